@@ -1,0 +1,249 @@
+//! BRDF models for the lookup (paper section 4, Eq. 2): any model gives r = rho * f_r * cos;
+//! the user picks it freely, which decouples the BRDF from the captured mesostructure.
+//!
+//! All models are scalar: r selects a layer, and colour comes from the shading map. Directions
+//! are in the local frame, z along the normal. The terms are in the same order as the WGSL
+//! shaders that mirror them.
+
+pub mod blinn_phong;
+pub mod ggx;
+pub mod lambert;
+pub mod modified_phong;
+
+use std::fmt;
+use std::str::FromStr;
+
+use glam::Vec3;
+
+pub use blinn_phong::BlinnPhong;
+pub use ggx::Ggx;
+pub use lambert::Lambert;
+pub use modified_phong::ModifiedPhong;
+
+use crate::error::{Error, Result};
+
+/// One of the library's BRDF models with its parameters.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum BrdfModel {
+    Lambert(Lambert),
+    ModifiedPhong(ModifiedPhong),
+    BlinnPhong(BlinnPhong),
+    Ggx(Ggx),
+}
+
+impl Default for BrdfModel {
+    fn default() -> Self {
+        BrdfModel::ModifiedPhong(ModifiedPhong::default())
+    }
+}
+
+impl BrdfModel {
+    /// f_r(view, light); zero when either direction is below the surface.
+    pub fn evaluate(&self, view: Vec3, light: Vec3) -> f32 {
+        if view.z <= 0.0 || light.z <= 0.0 {
+            return 0.0;
+        }
+        match self {
+            BrdfModel::Lambert(model) => model.evaluate(),
+            BrdfModel::ModifiedPhong(model) => model.evaluate(view, light),
+            BrdfModel::BlinnPhong(model) => model.evaluate(view, light),
+            BrdfModel::Ggx(model) => model.evaluate(view, light),
+        }
+    }
+
+    /// The model's name as the command line spells it.
+    pub fn name(&self) -> &'static str {
+        match self {
+            BrdfModel::Lambert(_) => "lambert",
+            BrdfModel::ModifiedPhong(_) => "phong",
+            BrdfModel::BlinnPhong(_) => "blinn-phong",
+            BrdfModel::Ggx(_) => "ggx",
+        }
+    }
+
+    /// The parameters as (name, value) pairs, in the order `Display` prints them.
+    pub fn parameters(&self) -> Vec<(&'static str, f32)> {
+        match *self {
+            BrdfModel::Lambert(m) => vec![("albedo", m.albedo)],
+            BrdfModel::ModifiedPhong(m) => vec![
+                ("exponent", m.exponent),
+                ("diffuse", m.diffuse),
+                ("specular", m.specular),
+            ],
+            BrdfModel::BlinnPhong(m) => vec![
+                ("exponent", m.exponent),
+                ("diffuse", m.diffuse),
+                ("specular", m.specular),
+            ],
+            BrdfModel::Ggx(m) => vec![
+                ("roughness", m.roughness),
+                ("f0", m.f0),
+                ("diffuse", m.diffuse),
+            ],
+        }
+    }
+
+    fn set_parameter(&mut self, name: &str, value: f32) -> bool {
+        let slot = match (self, name) {
+            (BrdfModel::Lambert(m), "albedo") => &mut m.albedo,
+            (BrdfModel::ModifiedPhong(m), "exponent") => &mut m.exponent,
+            (BrdfModel::ModifiedPhong(m), "diffuse" | "kd") => &mut m.diffuse,
+            (BrdfModel::ModifiedPhong(m), "specular" | "ks") => &mut m.specular,
+            (BrdfModel::BlinnPhong(m), "exponent") => &mut m.exponent,
+            (BrdfModel::BlinnPhong(m), "diffuse" | "kd") => &mut m.diffuse,
+            (BrdfModel::BlinnPhong(m), "specular" | "ks") => &mut m.specular,
+            (BrdfModel::Ggx(m), "roughness") => &mut m.roughness,
+            (BrdfModel::Ggx(m), "f0") => &mut m.f0,
+            (BrdfModel::Ggx(m), "diffuse" | "kd") => &mut m.diffuse,
+            _ => return false,
+        };
+        *slot = value;
+        true
+    }
+
+    /// Checks that the parameters describe a physically valid BRDF.
+    pub fn validate(&self) -> Result<()> {
+        let unit = |name: &'static str, value: f32| {
+            if (0.0..=1.0).contains(&value) {
+                Ok(())
+            } else {
+                Err(Error::parameter(name, value, "a value in [0, 1]"))
+            }
+        };
+        let lobes = |diffuse: f32, specular: f32, exponent: f32| {
+            unit("diffuse", diffuse)?;
+            unit("specular", specular)?;
+            if diffuse + specular > 1.0 + 1e-6 {
+                return Err(Error::parameter(
+                    "diffuse + specular",
+                    diffuse + specular,
+                    "at most 1, or the surface reflects more light than it receives",
+                ));
+            }
+            if !(0.0..=100_000.0).contains(&exponent) {
+                return Err(Error::parameter(
+                    "exponent",
+                    exponent,
+                    "a value in [0, 100000]",
+                ));
+            }
+            Ok(())
+        };
+        match *self {
+            BrdfModel::Lambert(m) => unit("albedo", m.albedo),
+            BrdfModel::ModifiedPhong(m) => lobes(m.diffuse, m.specular, m.exponent),
+            BrdfModel::BlinnPhong(m) => lobes(m.diffuse, m.specular, m.exponent),
+            BrdfModel::Ggx(m) => {
+                unit("f0", m.f0)?;
+                unit("diffuse", m.diffuse)?;
+                if !(ggx::MIN_ROUGHNESS..=1.0).contains(&m.roughness) {
+                    return Err(Error::parameter(
+                        "roughness",
+                        m.roughness,
+                        format!("a value in [{}, 1]", ggx::MIN_ROUGHNESS),
+                    ));
+                }
+                Ok(())
+            }
+        }
+    }
+}
+
+impl fmt::Display for BrdfModel {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let parameters: Vec<String> = self
+            .parameters()
+            .iter()
+            .map(|(name, value)| format!("{name}={value}"))
+            .collect();
+        write!(f, "{}:{}", self.name(), parameters.join(","))
+    }
+}
+
+/// The syntax the command line takes: `MODEL[:NAME=VALUE,...]`.
+pub const BRDF_SYNTAX: &str = "lambert[:albedo=A] | phong[:exponent=N,diffuse=KD,specular=KS] | \
+     blinn-phong[:exponent=N,diffuse=KD,specular=KS] | ggx[:roughness=R,f0=F,diffuse=KD]";
+
+impl FromStr for BrdfModel {
+    type Err = Error;
+
+    /// Parses `phong:exponent=60,specular=0.5`; unnamed parameters keep their defaults.
+    fn from_str(text: &str) -> Result<Self> {
+        let (name, arguments) = text.split_once(':').unwrap_or((text, ""));
+        let mut model = match name.trim().to_ascii_lowercase().as_str() {
+            "lambert" => BrdfModel::Lambert(Lambert::default()),
+            "phong" | "modified-phong" => BrdfModel::ModifiedPhong(ModifiedPhong::default()),
+            "blinn-phong" | "blinn" => BrdfModel::BlinnPhong(BlinnPhong::default()),
+            "ggx" | "cook-torrance" => BrdfModel::Ggx(Ggx::default()),
+            _ => return Err(Error::parameter("BRDF model", name, BRDF_SYNTAX)),
+        };
+        for argument in arguments.split(',').filter(|a| !a.trim().is_empty()) {
+            let (key, value) = argument
+                .split_once('=')
+                .ok_or_else(|| Error::parameter("BRDF parameter", argument, "NAME=VALUE"))?;
+            let value: f32 = value
+                .trim()
+                .parse()
+                .ok()
+                .filter(|v: &f32| v.is_finite())
+                .ok_or_else(|| {
+                    Error::parameter("BRDF parameter value", value, "a finite number")
+                })?;
+            if !model.set_parameter(key.trim(), value) {
+                return Err(Error::parameter(
+                    "BRDF parameter",
+                    key,
+                    format!("one of {} for {}", parameter_names(&model), model.name()),
+                ));
+            }
+        }
+        model.validate()?;
+        Ok(model)
+    }
+}
+
+fn parameter_names(model: &BrdfModel) -> String {
+    model
+        .parameters()
+        .iter()
+        .map(|(name, _)| *name)
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn parses_what_it_prints() {
+        for text in [
+            "lambert",
+            "phong:exponent=60",
+            "blinn:exponent=5,specular=0.2",
+            "ggx:roughness=0.3",
+        ] {
+            let model: BrdfModel = text.parse().unwrap();
+            let again: BrdfModel = model.to_string().parse().unwrap();
+            assert_eq!(model, again);
+        }
+        let phong: BrdfModel = "phong:exponent=60".parse().unwrap();
+        assert_eq!(phong.parameters()[0], ("exponent", 60.0));
+    }
+
+    #[test]
+    fn rejects_impossible_parameters_with_the_expected_range() {
+        for text in [
+            "metal",
+            "phong:exponent=-1",
+            "phong:diffuse=0.8,specular=0.8",
+            "ggx:roughness=0",
+            "phong:shininess=3",
+            "lambert:albedo=nan",
+            "phong:exponent",
+        ] {
+            let error = text.parse::<BrdfModel>().unwrap_err().to_string();
+            assert!(error.contains("expected"), "{text}: {error}");
+        }
+    }
+}

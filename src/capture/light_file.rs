@@ -1,0 +1,137 @@
+//! The RTI light file `dirs.lp`: a count line, then `FILENAME lx ly lz` per image.
+//!
+//! Real files disagree with themselves: counts that differ from the rows, trailing spaces,
+//! blank lines. The rows are the truth; a wrong count is a warning, not an error.
+
+use std::path::{Path, PathBuf};
+
+use glam::Vec3;
+
+use crate::error::{Error, Result};
+
+/// One row of a light file.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LightFileEntry {
+    /// The image's path as written in the file, relative to the file's folder.
+    pub file: PathBuf,
+    /// Direction toward the light (unit length in well-formed files).
+    pub direction: Vec3,
+}
+
+/// A parsed light file and what it noticed on the way.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LightFile {
+    pub entries: Vec<LightFileEntry>,
+    pub warnings: Vec<String>,
+}
+
+/// Reads and parses a light file.
+pub fn read_light_file(path: &Path) -> Result<LightFile> {
+    let text = std::fs::read_to_string(path).map_err(|source| Error::Read {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    parse_light_file(&text, path)
+}
+
+/// Parses the text of a light file; `path` only names it in messages.
+pub fn parse_light_file(text: &str, path: &Path) -> Result<LightFile> {
+    let error = |line: usize, message: String| Error::LightFile {
+        path: path.to_path_buf(),
+        line,
+        message,
+    };
+    let mut lines = text
+        .lines()
+        .enumerate()
+        .map(|(index, line)| (index + 1, line.trim()))
+        .filter(|(_, line)| !line.is_empty());
+
+    let (count_line, count_text) = lines
+        .next()
+        .ok_or_else(|| error(1, "the file is empty: expected a count line".into()))?;
+    let declared_count: usize = count_text.parse().map_err(|_| {
+        error(
+            count_line,
+            format!("expected the number of images, found {count_text:?}"),
+        )
+    })?;
+
+    let mut entries = Vec::new();
+    for (line, row) in lines {
+        let fields: Vec<&str> = row.split_whitespace().collect();
+        if fields.len() != 4 {
+            return Err(error(
+                line,
+                format!(
+                    "expected `FILENAME lx ly lz`, found {} fields in {row:?}",
+                    fields.len()
+                ),
+            ));
+        }
+        let mut direction = [0.0f32; 3];
+        for (component, text) in direction.iter_mut().zip(&fields[1..]) {
+            *component = text
+                .parse::<f32>()
+                .ok()
+                .filter(|value| value.is_finite())
+                .ok_or_else(|| {
+                    error(
+                        line,
+                        format!("expected a finite number for the light direction, found {text:?}"),
+                    )
+                })?;
+        }
+        let direction = Vec3::from(direction);
+        if direction.length() < 1e-6 {
+            return Err(error(
+                line,
+                "the light direction is the zero vector: expected a unit vector".into(),
+            ));
+        }
+        entries.push(LightFileEntry {
+            file: PathBuf::from(fields[0]),
+            direction,
+        });
+    }
+
+    let mut warnings = Vec::new();
+    if entries.len() != declared_count {
+        warnings.push(format!(
+            "{}: the count line says {declared_count} images but {} rows follow; using the rows",
+            path.display(),
+            entries.len()
+        ));
+    }
+    Ok(LightFile { entries, warnings })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn survives_trailing_spaces_blank_lines_and_a_wrong_count() {
+        let text = "3   \n\na.jpg 0 0 1\n\n b.jpg 0.5 0 0.866 \n";
+        let parsed = parse_light_file(text, Path::new("dirs.lp")).unwrap();
+        assert_eq!(parsed.entries.len(), 2);
+        assert_eq!(parsed.entries[1].file, PathBuf::from("b.jpg"));
+        assert_eq!(parsed.warnings.len(), 1);
+    }
+
+    #[test]
+    fn rejects_a_row_with_missing_numbers_naming_its_line() {
+        let text = "2\na.jpg 0 0 1\nb.jpg 0 0\n";
+        let message = parse_light_file(text, Path::new("dirs.lp"))
+            .unwrap_err()
+            .to_string();
+        assert!(message.contains("line 3"), "{message}");
+    }
+
+    #[test]
+    fn rejects_a_count_that_is_not_a_number() {
+        assert!(parse_light_file("lots\na.jpg 0 0 1\n", Path::new("x")).is_err());
+        assert!(parse_light_file("", Path::new("x")).is_err());
+        assert!(parse_light_file("1\na.jpg 0 nan 1\n", Path::new("x")).is_err());
+    }
+}

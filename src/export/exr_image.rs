@@ -1,0 +1,72 @@
+//! Plain linear RGB images as OpenEXR: reading captures and writing renders.
+
+use std::path::Path;
+
+use exr::prelude::*;
+use glam::Vec3;
+
+use super::atomic::write_atomically;
+use crate::error::{Error, Result as LibResult};
+use crate::linear_image::LinearImage;
+
+/// Reads the first layer of an EXR file as RGB (a Y-only file is read as grey).
+pub fn read_exr_rgb(path: &Path) -> LibResult<LinearImage> {
+    let error = |message: String| Error::ImageDecode {
+        path: path.to_path_buf(),
+        message,
+    };
+    let image = read()
+        .no_deep_data()
+        .largest_resolution_level()
+        .all_channels()
+        .first_valid_layer()
+        .all_attributes()
+        .from_file(path)
+        .map_err(|e| error(format!("{e}; expected an OpenEXR file")))?;
+    let layer = image.layer_data;
+    let (width, height) = (layer.size.width(), layer.size.height());
+    let find = |wanted: &str| {
+        layer.channel_data.list.iter().find(|channel| {
+            let name = channel.name.to_string();
+            let short = name.rsplit('.').next().unwrap_or(&name).to_string();
+            short.eq_ignore_ascii_case(wanted)
+        })
+    };
+    let channels = match (find("R"), find("G"), find("B"), find("Y")) {
+        (Some(r), Some(g), Some(b), _) => [r, g, b],
+        (_, _, _, Some(y)) => [y, y, y],
+        _ => {
+            return Err(error(
+                "no R, G, B (or Y) channels: expected an RGB or luminance image".into(),
+            ))
+        }
+    };
+    let samples: Vec<Vec<f32>> = channels
+        .iter()
+        .map(|channel| channel.sample_data.values_as_f32().collect())
+        .collect();
+    let pixels = (0..width * height)
+        .map(|i| Vec3::new(samples[0][i], samples[1][i], samples[2][i]))
+        .collect();
+    Ok(LinearImage {
+        width: width as u32,
+        height: height as u32,
+        pixels,
+    })
+}
+
+/// Writes a linear RGB image as a 32-bit float EXR, atomically.
+pub fn write_exr_rgb(path: &Path, image: &LinearImage) -> LibResult<()> {
+    let pixels = &image.pixels;
+    let width = image.width as usize;
+    write_atomically(path, |temporary| {
+        let channels = SpecificChannels::rgb(|position: Vec2<usize>| {
+            let p = pixels[position.y() * width + position.x()];
+            (p.x, p.y, p.z)
+        });
+        Image::from_channels((image.width as usize, image.height as usize), channels)
+            .write()
+            .to_file(temporary)
+            .map_err(|e| e.to_string())
+    })
+}

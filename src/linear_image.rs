@@ -1,0 +1,44 @@
+//! A linear-radiance RGB image: the unit every stage passes along (captures, slices, renders).
+
+use glam::Vec3;
+
+/// Row-major RGB pixels in linear radiance (top row first).
+#[derive(Debug, Clone, PartialEq)]
+pub struct LinearImage {
+    pub width: u32,
+    pub height: u32,
+    pub pixels: Vec<Vec3>,
+}
+
+/// Rec. 709 / sRGB luminance weights: the paper's "average radiance" of a colour image.
+pub const LUMINANCE_WEIGHTS: Vec3 = Vec3::new(0.2126, 0.7152, 0.0722);
+
+impl LinearImage {
+    /// A black image.
+    pub fn new(width: u32, height: u32) -> Self {
+        Self {
+            width,
+            height,
+            pixels: vec![Vec3::ZERO; width as usize * height as usize],
+        }
+    }
+
+    /// The pixel at column `x`, row `y`.
+    pub fn pixel(&self, x: u32, y: u32) -> Vec3 {
+        self.pixels[y as usize * self.width as usize + x as usize]
+    }
+
+    /// Mean luminance over all pixels, accumulated in f64 so a 4k image of small values loses
+    /// no precision.
+    pub fn average_radiance(&self) -> f64 {
+        if self.pixels.is_empty() {
+            return 0.0;
+        }
+        let sum: f64 = self
+            .pixels
+            .iter()
+            .map(|p| p.dot(LUMINANCE_WEIGHTS) as f64)
+            .sum();
+        sum / self.pixels.len() as f64
+    }
+}

@@ -1,0 +1,191 @@
+//! The lookup S(s, t, r) (paper section 4, Eq. 2 and 3) and the four lookup techniques that the
+//! paper's Figure 6 compares.
+//!
+//! S reads the shading map at (s, t, layer = r / a_max * (N - 1)): bilinear in (s, t) with
+//! wrap-around, linear between the two layers around `layer`. Renderers read every kind of map
+//! (full or, later, compressed) through [`ShadingSource`].
+
+use glam::{Vec2, Vec3};
+use serde::{Deserialize, Serialize};
+
+use crate::brdf::BrdfModel;
+use crate::linear_image::{LinearImage, LUMINANCE_WEIGHTS};
+use crate::shading_map::ShadingMap;
+
+/// Anything a renderer can look shading up in: a full shading map or a compressed one.
+pub trait ShadingSource: Sync {
+    fn slice_count(&self) -> usize;
+    /// The top slice's average radiance.
+    fn a_max(&self) -> f32;
+    /// The default shade factor rho of Eq. 2.
+    fn rho(&self) -> f32;
+    /// The map at (u, v) (wrapping, bilinear) and fractional `layer` in [0, N - 1].
+    fn sample_layer(&self, uv: Vec2, layer: f32) -> Vec3;
+}
+
+/// What to do where r exceeds a_max (paper section 4, "one special case").
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum AboveMax {
+    /// Use the brightest slice as it is.
+    Clamp,
+    /// Scale the brightest slice by r / a_max, so radiance keeps rising with r.
+    #[default]
+    Scale,
+}
+
+/// The lookup S(s, t, r): layer r / a_max * (N - 1), handled above a_max as `above`.
+pub fn lookup(source: &dyn ShadingSource, uv: Vec2, r: f32, above: AboveMax) -> Vec3 {
+    // NaN and negative r (a BRDF below the horizon) both read black.
+    if r.is_nan() || r <= 0.0 {
+        return Vec3::ZERO;
+    }
+    let a_max = source.a_max();
+    let top = (source.slice_count() - 1) as f32;
+    let layer = r / a_max * top;
+    if layer < top {
+        return source.sample_layer(uv, layer);
+    }
+    let brightest = source.sample_layer(uv, top);
+    match above {
+        AboveMax::Clamp => brightest,
+        AboveMax::Scale => brightest * (r / a_max),
+    }
+}
+
+/// The four techniques of the paper's Figure 6.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Technique {
+    /// One slice used as a texture (the top slice divided by a_max, so its mean is 1), times
+    /// r * L_i: plain texture mapping with a BRDF.
+    LitTexture,
+    /// The lookup done with the final radiance r * L_i instead of r, outside the integral of
+    /// Eq. 3: depends on the light's intensity.
+    LookupWithLi,
+    /// The layer chosen by the angle between light and normal (layer = (N-1) cos theta_i), the
+    /// slice normalized by its own average radiance, then times r * L_i.
+    Angular,
+    /// The paper's method: S(r) times the light's intensity.
+    #[default]
+    LookupWithR,
+}
+
+impl Technique {
+    pub const ALL: [Technique; 4] = [
+        Technique::LitTexture,
+        Technique::LookupWithLi,
+        Technique::Angular,
+        Technique::LookupWithR,
+    ];
+
+    /// The name the command line uses.
+    pub fn name(self) -> &'static str {
+        match self {
+            Technique::LitTexture => "lit",
+            Technique::LookupWithLi => "li",
+            Technique::Angular => "angular",
+            Technique::LookupWithR => "r",
+        }
+    }
+}
+
+/// Everything a technique needs at one surface point for one light.
+#[derive(Debug, Clone, Copy)]
+pub struct ShadingPoint {
+    pub uv: Vec2,
+    /// Toward the viewer, local frame (z = normal), unit length.
+    pub view: Vec3,
+    /// Toward the light, local frame, unit length.
+    pub light: Vec3,
+    /// The light's radiance arriving at the point (colour times intensity).
+    pub incident: Vec3,
+}
+
+/// Exit radiance toward the viewer from one light with one technique.
+pub fn shade(
+    source: &dyn ShadingSource,
+    technique: Technique,
+    brdf: &BrdfModel,
+    rho: f32,
+    above: AboveMax,
+    point: &ShadingPoint,
+) -> Vec3 {
+    let cos_light = point.light.z;
+    if cos_light <= 0.0 || point.view.z <= 0.0 {
+        return Vec3::ZERO;
+    }
+    // Eq. 2: r = rho * f_r(w_o, w_i) * cos(theta_i).
+    let r = rho * brdf.evaluate(point.view, point.light) * cos_light;
+    let a_max = source.a_max();
+    let top = (source.slice_count() - 1) as f32;
+    match technique {
+        Technique::LookupWithR => lookup(source, point.uv, r, above) * point.incident,
+        Technique::LookupWithLi => {
+            // A scalar lookup needs a scalar radiance: the light's luminance; its colour is
+            // applied after.
+            let intensity = point.incident.dot(LUMINANCE_WEIGHTS);
+            if intensity <= 0.0 {
+                return Vec3::ZERO;
+            }
+            lookup(source, point.uv, r * intensity, above) * (point.incident / intensity)
+        }
+        Technique::LitTexture => source.sample_layer(point.uv, top) / a_max * r * point.incident,
+        Technique::Angular => {
+            let layer = top * cos_light.min(1.0);
+            // Slice 0 is black and S is linear below layer 1, so S(layer) / layer is S(1)
+            // there: the normalized texture stays defined as the layer goes to zero.
+            let texture = if layer < 1.0 {
+                source.sample_layer(point.uv, 1.0) * (top / a_max)
+            } else {
+                source.sample_layer(point.uv, layer) * (top / (a_max * layer))
+            };
+            texture * r * point.incident
+        }
+    }
+}
+
+impl ShadingSource for ShadingMap {
+    fn slice_count(&self) -> usize {
+        self.slices.len()
+    }
+
+    fn a_max(&self) -> f32 {
+        self.metadata.a_max as f32
+    }
+
+    fn rho(&self) -> f32 {
+        self.metadata.rho
+    }
+
+    fn sample_layer(&self, uv: Vec2, layer: f32) -> Vec3 {
+        let top = self.slices.len() - 1;
+        let layer = layer.clamp(0.0, top as f32);
+        let lower = (layer.floor() as usize).min(top);
+        let weight = layer - lower as f32;
+        let below = sample_bilinear_wrapped(&self.slices[lower], uv);
+        if weight <= 0.0 || lower == top {
+            return below;
+        }
+        let above = sample_bilinear_wrapped(&self.slices[lower + 1], uv);
+        below + (above - below) * weight
+    }
+}
+
+/// Bilinear sample with texel centres at (i + 0.5) / width and wrap-around at every edge.
+pub fn sample_bilinear_wrapped(image: &LinearImage, uv: Vec2) -> Vec3 {
+    let (width, height) = (image.width as i64, image.height as i64);
+    let x = uv.x * image.width as f32 - 0.5;
+    let y = uv.y * image.height as f32 - 0.5;
+    let (x0, y0) = (x.floor(), y.floor());
+    let (fx, fy) = (x - x0, y - y0);
+    let wrap = |value: f32, size: i64| (value as i64).rem_euclid(size) as usize;
+    let (column0, row0) = (wrap(x0, width), wrap(y0, height));
+    let column1 = (column0 + 1) % width as usize;
+    let row1 = (row0 + 1) % height as usize;
+    let stride = width as usize;
+    let pixels = &image.pixels;
+    let top = pixels[row0 * stride + column0].lerp(pixels[row0 * stride + column1], fx);
+    let bottom = pixels[row1 * stride + column0].lerp(pixels[row1 * stride + column1], fx);
+    top.lerp(bottom, fy)
+}

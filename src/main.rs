@@ -1,0 +1,433 @@
+//! The `shadingmap` command line: a thin shell over the library.
+
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+use anyhow::{bail, Context, Result};
+use clap::{Parser, Subcommand, ValueEnum};
+use indicatif::{ProgressBar, ProgressStyle};
+
+use shadingmap::brdf::{BrdfModel, BRDF_SYNTAX};
+use shadingmap::capture::crop::CropRect;
+use shadingmap::capture::{CaptureOptions, Encoding, LightSelection};
+use shadingmap::export::exr_image::write_exr_rgb;
+use shadingmap::export::png_image::write_png_rgb8;
+use shadingmap::lookup::{AboveMax, Technique};
+use shadingmap::pipeline::{build_material, BuildOptions, BuildStage, DEFAULT_SLICES};
+use shadingmap::render::scene::{Camera, Light, Projection};
+use shadingmap::render::{RenderSettings, SceneKind, ToneCurve, ToneMapping};
+use shadingmap::sample::{write_sample_capture, SampleKind};
+use shadingmap::shading_map::{read_shading_map, SamplePrecision, ShadingMap};
+
+#[derive(Parser)]
+#[command(
+    name = "shadingmap",
+    version,
+    about = "Turn photos of a flat material into a relightable shading map (Kautz et al., GI 2004)"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Build a shading map from a capture folder (images + dirs.lp or capture.json).
+    Build(BuildArgs),
+    /// Render a shading map on a sphere or a plane with any BRDF.
+    Render(RenderArgs),
+    /// Print a shading map's size, slices, a_max and slice radiances.
+    Info(InfoArgs),
+    /// Generate a procedural capture (8-bit sRGB PNGs and capture.json).
+    Generate(GenerateArgs),
+}
+
+#[derive(clap::Args)]
+struct BuildArgs {
+    /// Capture folder.
+    capture: PathBuf,
+    /// Output folder: shading_map.exr, material.json, slices/, preview.png.
+    #[arg(short, long)]
+    output: PathBuf,
+    /// Width of the map in texels (default 512, never more than the crop).
+    #[arg(long)]
+    size: Option<u32>,
+    /// Number of slices N (slice 0 is black).
+    #[arg(long, default_value_t = DEFAULT_SLICES)]
+    slices: usize,
+    /// Crop rectangle X,Y,W,H in source pixels (default: the largest centred square).
+    #[arg(long)]
+    crop: Option<String>,
+    /// 8/16-bit images hold linear values, not sRGB.
+    #[arg(long)]
+    linear: bool,
+    /// Use every image above the horizon instead of one arc of a dome.
+    #[arg(long, conflicts_with = "azimuth")]
+    all_lights: bool,
+    /// Azimuth of the arc in degrees (default: the arc holding the most lights).
+    #[arg(long, allow_hyphen_values = true)]
+    azimuth: Option<f32>,
+    /// Half-width of the arc in degrees.
+    #[arg(long, default_value_t = 15.0)]
+    arc_tolerance: f32,
+    /// Store slices as 32-bit floats instead of half floats.
+    #[arg(long)]
+    float: bool,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum TechniqueArg {
+    /// The paper's lookup with r = rho f_r cos.
+    R,
+    /// The lookup with the final radiance r * L_i.
+    Li,
+    /// The layer chosen by the light's angle to the normal.
+    Angular,
+    /// One slice used as a texture, times r * L_i.
+    Lit,
+}
+
+#[derive(clap::Args)]
+struct RenderArgs {
+    /// A shading map (.exr written by `shadingmap build`).
+    map: PathBuf,
+    /// Output image: .exr for linear radiance, otherwise a tone-mapped sRGB PNG.
+    #[arg(short, long)]
+    output: PathBuf,
+    #[arg(long, value_enum, default_value = "sphere")]
+    scene: SceneArg,
+    /// BRDF model and parameters.
+    #[arg(long, default_value = "phong", help = format!("BRDF: {BRDF_SYNTAX}"))]
+    brdf: String,
+    #[arg(long, value_enum, default_value = "r")]
+    technique: TechniqueArg,
+    /// Light elevation in degrees above the horizontal.
+    #[arg(long, default_value_t = 45.0, allow_hyphen_values = true)]
+    light_elevation: f32,
+    /// Light azimuth in degrees around the vertical axis (0: from the camera's side).
+    #[arg(long, default_value_t = 30.0, allow_hyphen_values = true)]
+    light_azimuth: f32,
+    /// Light intensity.
+    #[arg(long, default_value_t = 1.0)]
+    light_intensity: f32,
+    /// Image size W or WxH.
+    #[arg(long, default_value = "512")]
+    size: String,
+    /// Samples per pixel.
+    #[arg(long, default_value_t = 4)]
+    spp: u32,
+    /// Exposure in stops.
+    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
+    exposure: f32,
+    #[arg(long, value_enum, default_value = "filmic")]
+    tone: ToneArg,
+    /// Shade factor rho of r = rho f_r cos (default: the map's own).
+    #[arg(long)]
+    rho: Option<f32>,
+    /// Above a_max: clamp at the brightest slice, or scale it by r / a_max.
+    #[arg(long, value_enum, default_value = "scale")]
+    above: AboveArg,
+    /// How often the material repeats around the sphere (or across the plane).
+    #[arg(long, default_value_t = 2.0)]
+    repeat: f32,
+    /// Perspective camera with this vertical field of view in degrees (default: orthographic).
+    #[arg(long)]
+    fov: Option<f32>,
+    /// Camera elevation in degrees (default: 0 for the sphere, 35 for the plane).
+    #[arg(long, allow_hyphen_values = true)]
+    view_elevation: Option<f32>,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum SceneArg {
+    Sphere,
+    Plane,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum ToneArg {
+    Filmic,
+    Clamp,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum AboveArg {
+    Clamp,
+    Scale,
+}
+
+#[derive(clap::Args)]
+struct InfoArgs {
+    /// A shading map (.exr).
+    map: PathBuf,
+    /// Print JSON instead of text.
+    #[arg(long)]
+    json: bool,
+}
+
+#[derive(clap::Args)]
+struct GenerateArgs {
+    /// Which procedural material.
+    #[arg(value_parser = ["weave"])]
+    sample: String,
+    /// Output folder.
+    #[arg(short, long)]
+    output: PathBuf,
+    /// Image size in pixels (square).
+    #[arg(long, default_value_t = 512)]
+    size: u32,
+}
+
+fn main() {
+    let cli = Cli::parse();
+    let outcome = match cli.command {
+        Command::Build(args) => build(args),
+        Command::Render(args) => render(args),
+        Command::Info(args) => info(args),
+        Command::Generate(args) => generate(args),
+    };
+    if let Err(error) = outcome {
+        eprintln!("error: {error:#}");
+        std::process::exit(1);
+    }
+}
+
+fn spinner(message: &str) -> ProgressBar {
+    let bar = ProgressBar::new_spinner();
+    bar.set_style(
+        ProgressStyle::with_template("{spinner} {msg} {elapsed}").expect("static template"),
+    );
+    bar.enable_steady_tick(Duration::from_millis(100));
+    bar.set_message(message.to_string());
+    bar
+}
+
+fn build(args: BuildArgs) -> Result<()> {
+    let selection = if args.all_lights {
+        LightSelection::All
+    } else {
+        LightSelection::Arc {
+            azimuth_deg: args.azimuth,
+            tolerance_deg: args.arc_tolerance,
+        }
+    };
+    let options = BuildOptions {
+        capture: CaptureOptions {
+            encoding: if args.linear {
+                Encoding::Linear
+            } else {
+                Encoding::Srgb
+            },
+            selection,
+        },
+        crop: args.crop.as_deref().map(CropRect::parse).transpose()?,
+        size: args.size,
+        slices: args.slices,
+        precision: if args.float {
+            SamplePrecision::Float
+        } else {
+            SamplePrecision::Half
+        },
+        ..BuildOptions::default()
+    };
+    let started = Instant::now();
+    let bar = spinner("loading capture");
+    let progress = |stage: BuildStage| {
+        bar.set_message(match stage {
+            BuildStage::Loading => "loading capture",
+            BuildStage::Resampling => "cropping and resampling",
+            BuildStage::Linearizing => "linearizing",
+            BuildStage::Previewing => "rendering preview",
+            BuildStage::Writing => "writing",
+        })
+    };
+    let outcome = build_material(&args.capture, &args.output, &options, &progress);
+    bar.finish_and_clear();
+    let report = outcome.with_context(|| format!("cannot build {}", args.capture.display()))?;
+    for warning in &report.warnings {
+        eprintln!("warning: {warning}");
+    }
+    println!("{}", report.selection.describe());
+    println!(
+        "{}x{} texels, {} slices, a_max {:.5}, rho {:.4}, in {:.2} s",
+        report.size[0],
+        report.size[1],
+        report.slices,
+        report.a_max,
+        report.rho,
+        started.elapsed().as_secs_f64()
+    );
+    for file in &report.files {
+        if file
+            .parent()
+            .and_then(Path::file_name)
+            .is_some_and(|n| n == "slices")
+        {
+            continue;
+        }
+        println!("wrote {}", file.display());
+    }
+    println!(
+        "wrote {} slice PNGs in {}",
+        report.slices,
+        args.output.join("slices").display()
+    );
+    Ok(())
+}
+
+fn parse_size(text: &str) -> Result<(u32, u32)> {
+    let parse = |part: &str| -> Result<u32> {
+        part.trim()
+            .parse::<u32>()
+            .with_context(|| format!("invalid size {text:?}: expected W or WxH in pixels"))
+    };
+    match text.split_once(['x', 'X']) {
+        Some((w, h)) => Ok((parse(w)?, parse(h)?)),
+        None => {
+            let side = parse(text)?;
+            Ok((side, side))
+        }
+    }
+}
+
+fn render(args: RenderArgs) -> Result<()> {
+    let map = read_shading_map(&args.map)?;
+    let brdf: BrdfModel = args.brdf.parse()?;
+    let (width, height) = parse_size(&args.size)?;
+    if !(args.light_intensity.is_finite() && args.light_intensity >= 0.0) {
+        bail!(
+            "invalid light intensity {}: expected a finite number >= 0",
+            args.light_intensity
+        );
+    }
+    let scene = match args.scene {
+        SceneArg::Sphere => SceneKind::Sphere,
+        SceneArg::Plane => SceneKind::Plane,
+    };
+    let mut camera = Camera::for_scene(scene);
+    if let Some(fov) = args.fov {
+        camera.projection = Projection::Perspective {
+            vertical_fov_deg: fov,
+        };
+    }
+    if let Some(elevation) = args.view_elevation {
+        camera.elevation_deg = elevation;
+    }
+    let light = match Light::directional(args.light_elevation, args.light_azimuth) {
+        Light::Directional { direction, .. } => Light::Directional {
+            direction,
+            radiance: glam::Vec3::splat(args.light_intensity),
+        },
+        point => point,
+    };
+    let settings = RenderSettings {
+        width,
+        height,
+        samples_per_pixel: args.spp,
+        scene,
+        camera,
+        lights: vec![light],
+        brdf,
+        technique: match args.technique {
+            TechniqueArg::R => Technique::LookupWithR,
+            TechniqueArg::Li => Technique::LookupWithLi,
+            TechniqueArg::Angular => Technique::Angular,
+            TechniqueArg::Lit => Technique::LitTexture,
+        },
+        above_max: match args.above {
+            AboveArg::Clamp => AboveMax::Clamp,
+            AboveArg::Scale => AboveMax::Scale,
+        },
+        rho: args.rho,
+        uv_repeat: args.repeat,
+        ..RenderSettings::default()
+    };
+    let started = Instant::now();
+    let bar = spinner("rendering");
+    let image = shadingmap::render(&map, &settings);
+    bar.finish_and_clear();
+    let image = image?;
+    let seconds = started.elapsed().as_secs_f64();
+    let is_exr = args
+        .output
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("exr"));
+    if is_exr {
+        write_exr_rgb(&args.output, &image)?;
+    } else {
+        let tone = ToneMapping {
+            exposure_stops: args.exposure,
+            curve: match args.tone {
+                ToneArg::Filmic => ToneCurve::Filmic,
+                ToneArg::Clamp => ToneCurve::Clamp,
+            },
+        };
+        write_png_rgb8(&args.output, width, height, &tone.to_srgb8(&image))?;
+    }
+    println!(
+        "rendered {width}x{height} at {} spp with {} on the CPU in {seconds:.3} s; wrote {}",
+        args.spp,
+        settings.brdf,
+        args.output.display()
+    );
+    Ok(())
+}
+
+fn describe(map: &ShadingMap) -> String {
+    let measured = map.measured_slice_radiances();
+    let mut text = format!(
+        "{}x{} texels, {} slices, a_max {:.6}, rho {:.5}\nslice  target r_i   measured\n",
+        map.width(),
+        map.height(),
+        map.slice_count(),
+        map.metadata.a_max,
+        map.metadata.rho
+    );
+    for (index, (target, measured)) in map
+        .metadata
+        .slice_radiances
+        .iter()
+        .zip(&measured)
+        .enumerate()
+    {
+        text.push_str(&format!("{index:5}  {target:10.6}  {measured:10.6}\n"));
+    }
+    text.push_str(&format!(
+        "source elevations (deg): {}",
+        map.metadata
+            .source_elevations_deg
+            .iter()
+            .map(|e| format!("{e:.1}"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    ));
+    text
+}
+
+fn info(args: InfoArgs) -> Result<()> {
+    let map = read_shading_map(&args.map)?;
+    if args.json {
+        let value = serde_json::json!({
+            "width": map.width(),
+            "height": map.height(),
+            "slices": map.slice_count(),
+            "a_max": map.metadata.a_max,
+            "rho": map.metadata.rho,
+            "slice_radiances": map.metadata.slice_radiances,
+            "measured_slice_radiances": map.measured_slice_radiances(),
+            "source_elevations_deg": map.metadata.source_elevations_deg,
+            "source_radiances": map.metadata.source_radiances,
+        });
+        println!("{}", serde_json::to_string_pretty(&value)?);
+    } else {
+        println!("{}", describe(&map));
+    }
+    Ok(())
+}
+
+fn generate(args: GenerateArgs) -> Result<()> {
+    let kind: SampleKind = args.sample.parse()?;
+    let files = write_sample_capture(kind, args.size, &args.output)?;
+    println!("wrote {} files into {}", files.len(), args.output.display());
+    Ok(())
+}

@@ -1,0 +1,153 @@
+//! The CPU reference renderer (paper section 4 and Figure 6): rays from an orthographic or
+//! perspective camera hit a sphere or a plane; each hit is shaded by the lookup technique with
+//! every light. Rows run in parallel with rayon; the sample pattern is fixed, so any thread
+//! count gives the same image.
+
+pub mod geometry;
+
+use glam::{Vec2, Vec3};
+use rayon::prelude::*;
+
+use crate::error::Result;
+use crate::linear_image::LinearImage;
+use crate::lookup::{shade, ShadingPoint, ShadingSource};
+use crate::render::scene::{Projection, RenderSettings};
+
+/// Renders linear radiance.
+pub fn render(source: &dyn ShadingSource, settings: &RenderSettings) -> Result<LinearImage> {
+    settings.validate()?;
+    let rho = settings.rho.unwrap_or_else(|| source.rho());
+    let camera = CameraFrame::new(settings);
+    let offsets = sample_offsets(settings.samples_per_pixel);
+    let mut image = LinearImage::new(settings.width, settings.height);
+    let scale = 1.0 / offsets.len() as f32;
+    image
+        .pixels
+        .par_chunks_mut(settings.width as usize)
+        .enumerate()
+        .for_each(|(row, pixels)| {
+            for (column, pixel) in pixels.iter_mut().enumerate() {
+                let mut sum = Vec3::ZERO;
+                for offset in &offsets {
+                    let film = Vec2::new(column as f32, row as f32) + *offset;
+                    sum += radiance_along(source, settings, rho, &camera, film);
+                }
+                *pixel = sum * scale;
+            }
+        });
+    Ok(image)
+}
+
+fn radiance_along(
+    source: &dyn ShadingSource,
+    settings: &RenderSettings,
+    rho: f32,
+    camera: &CameraFrame,
+    film: Vec2,
+) -> Vec3 {
+    let (origin, direction) = camera.ray(film);
+    let Some(hit) = geometry::intersect(settings.scene, origin, direction, settings.uv_repeat)
+    else {
+        return settings.background;
+    };
+    let view = hit.to_local(-direction);
+    let mut radiance = Vec3::ZERO;
+    for light in &settings.lights {
+        let (toward_light, incident) = light.arriving_at(hit.position);
+        let point = ShadingPoint {
+            uv: hit.uv,
+            view,
+            light: hit.to_local(toward_light),
+            incident,
+        };
+        radiance += shade(
+            source,
+            settings.technique,
+            &settings.brdf,
+            rho,
+            settings.above_max,
+            &point,
+        );
+    }
+    radiance
+}
+
+/// Camera position and axes, and how film positions map to rays.
+struct CameraFrame {
+    eye: Vec3,
+    forward: Vec3,
+    right: Vec3,
+    up: Vec3,
+    /// World units per pixel on the image plane through the origin (orthographic) or at unit
+    /// distance (perspective).
+    pixel_size: f32,
+    centre: Vec2,
+    perspective: bool,
+}
+
+impl CameraFrame {
+    fn new(settings: &RenderSettings) -> Self {
+        let camera = &settings.camera;
+        let toward_camera = camera.direction();
+        let forward = -toward_camera;
+        // Looking straight down, world up is degenerate: use -z as the image's up then.
+        let world_up = if forward.cross(Vec3::Y).length_squared() < 1e-8 {
+            Vec3::NEG_Z
+        } else {
+            Vec3::Y
+        };
+        let right = forward.cross(world_up).normalize();
+        let up = right.cross(forward);
+        let short_side = settings.width.min(settings.height) as f32;
+        let (eye, pixel_size, perspective) = match camera.projection {
+            Projection::Orthographic => (
+                toward_camera * 10.0,
+                2.0 * camera.half_extent / short_side,
+                false,
+            ),
+            Projection::Perspective { vertical_fov_deg } => {
+                let half_angle = vertical_fov_deg.to_radians() * 0.5;
+                // A sphere of radius `half_extent` at this distance spans the field of view.
+                let distance = camera.half_extent / half_angle.sin();
+                (
+                    toward_camera * distance,
+                    2.0 * half_angle.tan() / short_side,
+                    true,
+                )
+            }
+        };
+        Self {
+            eye,
+            forward,
+            right,
+            up,
+            pixel_size,
+            centre: Vec2::new(settings.width as f32, settings.height as f32) * 0.5,
+            perspective,
+        }
+    }
+
+    /// The ray through a film position (in pixels, top-left origin).
+    fn ray(&self, film: Vec2) -> (Vec3, Vec3) {
+        let offset = (film - self.centre) * self.pixel_size;
+        let across = self.right * offset.x - self.up * offset.y;
+        if self.perspective {
+            (self.eye, (self.forward + across).normalize())
+        } else {
+            (self.eye + across, self.forward)
+        }
+    }
+}
+
+/// Sample positions inside a pixel: the R2 low-discrepancy sequence (Roberts 2018), fixed, so
+/// renders are reproducible; one sample sits at the pixel centre.
+fn sample_offsets(count: u32) -> Vec<Vec2> {
+    if count == 1 {
+        return vec![Vec2::splat(0.5)];
+    }
+    // 1 / g and 1 / g^2 for the plastic number g, the generalized golden ratio in 2D.
+    const ALPHA: Vec2 = Vec2::new(0.754_877_7, 0.569_840_3);
+    (0..count)
+        .map(|i| (Vec2::splat(0.5) + ALPHA * i as f32).fract())
+        .collect()
+}

@@ -1,0 +1,203 @@
+//! What to render: one material on a sphere or a plane, a camera, lights, a BRDF. No general
+//! scene graph: a material preview needs none.
+
+use glam::Vec3;
+use serde::{Deserialize, Serialize};
+
+use crate::brdf::BrdfModel;
+use crate::error::{Error, Result};
+use crate::lookup::{AboveMax, Technique};
+
+/// The object the material is put on.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum SceneKind {
+    /// A unit sphere at the origin, seen from the front.
+    #[default]
+    Sphere,
+    /// A 2x2 square in the y = 0 plane, seen at an angle.
+    Plane,
+}
+
+/// How the camera projects.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Projection {
+    Orthographic,
+    Perspective { vertical_fov_deg: f32 },
+}
+
+/// A camera orbiting the origin: `elevation_deg` above the horizontal plane, `azimuth_deg`
+/// around the vertical axis (0 looks along -z), framing `half_extent` units around the origin.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Camera {
+    pub projection: Projection,
+    pub elevation_deg: f32,
+    pub azimuth_deg: f32,
+    pub half_extent: f32,
+}
+
+impl Camera {
+    /// The default view of a scene: the sphere from the front, the plane from 35 degrees.
+    pub fn for_scene(scene: SceneKind) -> Self {
+        Self {
+            projection: Projection::Orthographic,
+            elevation_deg: match scene {
+                SceneKind::Sphere => 0.0,
+                SceneKind::Plane => 35.0,
+            },
+            azimuth_deg: 0.0,
+            half_extent: 1.08,
+        }
+    }
+
+    /// Unit vector from the origin toward the camera.
+    pub fn direction(&self) -> Vec3 {
+        direction_from_angles(self.elevation_deg, self.azimuth_deg)
+    }
+}
+
+/// The direction with `elevation_deg` above the horizontal (x, z) plane, `azimuth_deg` around
+/// +y, measured from +z (toward the default camera) turning toward +x.
+pub fn direction_from_angles(elevation_deg: f32, azimuth_deg: f32) -> Vec3 {
+    let (elevation, azimuth) = (elevation_deg.to_radians(), azimuth_deg.to_radians());
+    Vec3::new(
+        elevation.cos() * azimuth.sin(),
+        elevation.sin(),
+        elevation.cos() * azimuth.cos(),
+    )
+}
+
+/// A light source.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Light {
+    /// A distant light from `direction` (toward the light), arriving with `radiance`.
+    Directional { direction: Vec3, radiance: Vec3 },
+    /// A point light at `position` with `intensity`; radiance falls off as 1 / d^2.
+    Point { position: Vec3, intensity: Vec3 },
+}
+
+impl Light {
+    /// A white distant light of unit intensity from the given angles (see
+    /// [`direction_from_angles`]).
+    pub fn directional(elevation_deg: f32, azimuth_deg: f32) -> Self {
+        Light::Directional {
+            direction: direction_from_angles(elevation_deg, azimuth_deg),
+            radiance: Vec3::ONE,
+        }
+    }
+
+    /// Direction toward the light and the radiance arriving at `position`.
+    pub fn arriving_at(&self, position: Vec3) -> (Vec3, Vec3) {
+        match *self {
+            Light::Directional {
+                direction,
+                radiance,
+            } => (direction.normalize_or_zero(), radiance),
+            Light::Point {
+                position: light_position,
+                intensity,
+            } => {
+                let offset = light_position - position;
+                let distance_squared = offset.length_squared().max(1e-8);
+                (
+                    offset / distance_squared.sqrt(),
+                    intensity / distance_squared,
+                )
+            }
+        }
+    }
+}
+
+/// Everything a renderer needs besides the material.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RenderSettings {
+    pub width: u32,
+    pub height: u32,
+    pub samples_per_pixel: u32,
+    pub scene: SceneKind,
+    pub camera: Camera,
+    pub lights: Vec<Light>,
+    #[serde(skip)]
+    pub brdf: BrdfModel,
+    pub technique: Technique,
+    pub above_max: AboveMax,
+    /// The shade factor of Eq. 2; `None` takes the map's own.
+    pub rho: Option<f32>,
+    /// How often the material repeats across the object (around the sphere's equator).
+    pub uv_repeat: f32,
+    /// Linear radiance where no object is hit.
+    pub background: Vec3,
+}
+
+impl Default for RenderSettings {
+    fn default() -> Self {
+        Self {
+            width: 512,
+            height: 512,
+            samples_per_pixel: 4,
+            scene: SceneKind::Sphere,
+            camera: Camera::for_scene(SceneKind::Sphere),
+            lights: vec![Light::directional(45.0, 30.0)],
+            brdf: BrdfModel::default(),
+            technique: Technique::LookupWithR,
+            above_max: AboveMax::Scale,
+            rho: None,
+            uv_repeat: 2.0,
+            background: Vec3::splat(0.02),
+        }
+    }
+}
+
+/// The largest image side a renderer accepts.
+pub const MAX_IMAGE_SIDE: u32 = 16384;
+/// The most samples per pixel.
+pub const MAX_SAMPLES_PER_PIXEL: u32 = 1024;
+
+impl RenderSettings {
+    /// Checks sizes, sample counts and factors once, where the settings are used.
+    pub fn validate(&self) -> Result<()> {
+        if !(1..=MAX_IMAGE_SIDE).contains(&self.width)
+            || !(1..=MAX_IMAGE_SIDE).contains(&self.height)
+        {
+            return Err(Error::parameter(
+                "image size",
+                format!("{}x{}", self.width, self.height),
+                format!("each side in 1..={MAX_IMAGE_SIDE}"),
+            ));
+        }
+        if !(1..=MAX_SAMPLES_PER_PIXEL).contains(&self.samples_per_pixel) {
+            return Err(Error::parameter(
+                "samples per pixel",
+                self.samples_per_pixel,
+                format!("1..={MAX_SAMPLES_PER_PIXEL}"),
+            ));
+        }
+        if !(self.uv_repeat.is_finite() && self.uv_repeat > 0.0) {
+            return Err(Error::parameter(
+                "uv repeat",
+                self.uv_repeat,
+                "a positive number",
+            ));
+        }
+        if let Some(rho) = self.rho {
+            if !(rho.is_finite() && rho > 0.0) {
+                return Err(Error::parameter("rho", rho, "a positive number"));
+            }
+        }
+        if let Projection::Perspective { vertical_fov_deg } = self.camera.projection {
+            if !(1.0..=150.0).contains(&vertical_fov_deg) {
+                return Err(Error::parameter(
+                    "field of view",
+                    vertical_fov_deg,
+                    "1 to 150 degrees",
+                ));
+            }
+        }
+        if self.lights.is_empty() {
+            return Err(Error::parameter("light count", 0, "at least one light"));
+        }
+        self.brdf.validate()
+    }
+}

@@ -1,0 +1,99 @@
+//! Procedural samples: mesostructures the project makes itself, "photographed" as the paper
+//! captures a material, so the bundled sample needs no outside data and its truth is known.
+
+pub mod height_field;
+pub mod photograph;
+pub mod weave;
+
+use std::path::{Path, PathBuf};
+use std::str::FromStr;
+
+use crate::capture::description::{CaptureDescription, DescribedImage};
+use crate::capture::srgb::encode_srgb_u8;
+use crate::capture::LightDirection;
+use crate::error::{Error, Result};
+use crate::export::atomic::write_bytes_atomically;
+use crate::export::png_image::write_png_rgb8;
+pub use height_field::Mesostructure;
+
+/// The procedural materials.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SampleKind {
+    Weave,
+}
+
+impl FromStr for SampleKind {
+    type Err = Error;
+    fn from_str(text: &str) -> Result<Self> {
+        match text {
+            "weave" => Ok(SampleKind::Weave),
+            _ => Err(Error::parameter("sample", text, "weave")),
+        }
+    }
+}
+
+impl SampleKind {
+    pub fn mesostructure(self, size: u32) -> Mesostructure {
+        match self {
+            SampleKind::Weave => weave::weave(size),
+        }
+    }
+
+    pub fn name(self) -> &'static str {
+        match self {
+            SampleKind::Weave => "weave",
+        }
+    }
+}
+
+/// Light elevations of a generated capture: ten, 10 to 90 degrees, as the paper captures.
+pub fn capture_elevations_deg() -> Vec<f32> {
+    (0..10).map(|i| 10.0 + i as f32 * 80.0 / 9.0).collect()
+}
+
+/// Writes a capture of the sample into `folder`: 8-bit sRGB PNGs and `capture.json`.
+pub fn write_sample_capture(kind: SampleKind, size: u32, folder: &Path) -> Result<Vec<PathBuf>> {
+    if !(8..=4096).contains(&size) {
+        return Err(Error::parameter("sample size", size, "8 to 4096 texels"));
+    }
+    std::fs::create_dir_all(folder).map_err(|e| Error::Write {
+        path: folder.to_path_buf(),
+        message: e.to_string(),
+    })?;
+    let surface = kind.mesostructure(size);
+    // A white Lambertian texel under normal light would read 0.9: bright, rarely clipped.
+    let intensity = 0.9 * std::f32::consts::PI;
+    let mut images = Vec::new();
+    let mut written = Vec::new();
+    for (index, elevation_deg) in capture_elevations_deg().into_iter().enumerate() {
+        let light = LightDirection {
+            elevation_deg,
+            azimuth_deg: 0.0,
+        };
+        let photo = photograph::photograph(&surface, light, intensity);
+        let bytes: Vec<u8> = photo
+            .pixels
+            .iter()
+            .flat_map(|p| p.to_array().map(encode_srgb_u8))
+            .collect();
+        let file = PathBuf::from(format!("light_{index:02}.png"));
+        let path = folder.join(&file);
+        write_png_rgb8(&path, size, size, &bytes)?;
+        written.push(path);
+        images.push(DescribedImage {
+            file,
+            elevation_deg,
+            azimuth_deg: 0.0,
+        });
+    }
+    let description = CaptureDescription {
+        material: format!("procedural {} (shadingmap generate)", kind.name()),
+        linear: false,
+        images,
+    };
+    let json = serde_json::to_string_pretty(&description).expect("plain data serializes");
+    let description_path = folder.join("capture.json");
+    write_bytes_atomically(&description_path, json.as_bytes())?;
+    written.push(description_path);
+    Ok(written)
+}

@@ -1,0 +1,163 @@
+//! The shading map's file: one OpenEXR file, a layer per slice (`slice_00`, `slice_01`, ...,
+//! channels R, G, B in half or float) and the metadata as JSON in a `shadingmap` attribute.
+
+use std::path::Path;
+
+use exr::prelude::*;
+use glam::Vec3;
+
+use super::map::{ShadingMap, ShadingMapMetadata};
+use crate::error::{Error, Result as LibResult};
+use crate::export::atomic::write_atomically;
+use crate::linear_image::LinearImage;
+
+/// Sample precision of a shading-map file.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum SamplePrecision {
+    /// 16-bit half floats: what the GPU samples; about 3 decimal digits.
+    #[default]
+    Half,
+    /// 32-bit floats: lossless.
+    Float,
+}
+
+const METADATA_ATTRIBUTE: &str = "shadingmap";
+
+/// Writes a shading map, atomically.
+pub fn write_shading_map(
+    path: &Path,
+    map: &ShadingMap,
+    precision: SamplePrecision,
+) -> LibResult<()> {
+    let metadata_json = serde_json::to_string(&map.metadata).map_err(|e| Error::Write {
+        path: path.to_path_buf(),
+        message: e.to_string(),
+    })?;
+    let metadata_text = Text::new_or_none(&metadata_json).ok_or_else(|| Error::Write {
+        path: path.to_path_buf(),
+        message: "the metadata holds characters EXR text cannot store".into(),
+    })?;
+    let size = (map.width() as usize, map.height() as usize);
+    let layers: Vec<Layer<AnyChannels<FlatSamples>>> = map
+        .slices
+        .iter()
+        .enumerate()
+        .map(|(index, slice)| {
+            let mut attributes = LayerAttributes::named(slice_layer_name(index).as_str());
+            if index == 0 {
+                attributes.other.insert(
+                    Text::from(METADATA_ATTRIBUTE),
+                    AttributeValue::Text(metadata_text.clone()),
+                );
+            }
+            let channel = |name: &str, component: usize| {
+                let values = slice.pixels.iter().map(|p| p[component]);
+                let samples = match precision {
+                    SamplePrecision::Half => FlatSamples::F16(values.map(f16::from_f32).collect()),
+                    SamplePrecision::Float => FlatSamples::F32(values.collect()),
+                };
+                AnyChannel::new(name, samples)
+            };
+            let channels: SmallVec<[AnyChannel<FlatSamples>; 4]> =
+                [channel("R", 0), channel("G", 1), channel("B", 2)]
+                    .into_iter()
+                    .collect();
+            Layer::new(
+                size,
+                attributes,
+                Encoding::FAST_LOSSLESS,
+                AnyChannels::sort(channels),
+            )
+        })
+        .collect();
+    let image = Image::from_layers(
+        ImageAttributes::new(IntegerBounds::from_dimensions(size)),
+        layers,
+    );
+    write_atomically(path, |temporary| {
+        image.write().to_file(temporary).map_err(|e| e.to_string())
+    })
+}
+
+fn slice_layer_name(index: usize) -> String {
+    format!("slice_{index:02}")
+}
+
+/// Reads a shading map written by [`write_shading_map`], checking that it is complete and that
+/// every sample is finite and non-negative.
+pub fn read_shading_map(path: &Path) -> LibResult<ShadingMap> {
+    let error = |message: String| Error::MapFile {
+        path: path.to_path_buf(),
+        message,
+    };
+    let image = read()
+        .no_deep_data()
+        .largest_resolution_level()
+        .all_channels()
+        .all_layers()
+        .all_attributes()
+        .from_file(path)
+        .map_err(|e| error(format!("{e}; expected a shading-map EXR")))?;
+    let metadata_text = image
+        .layer_data
+        .iter()
+        .find_map(
+            |layer| match layer.attributes.other.get(&Text::from(METADATA_ATTRIBUTE)) {
+                Some(AttributeValue::Text(text)) => Some(text.to_string()),
+                _ => None,
+            },
+        )
+        .ok_or_else(|| {
+            error("no shadingmap metadata: expected a file written by `shadingmap build`".into())
+        })?;
+    let metadata: ShadingMapMetadata = serde_json::from_str(&metadata_text)
+        .map_err(|e| error(format!("corrupt metadata: {e}")))?;
+    let slice_count = metadata.slice_radiances.len();
+    if slice_count < 2 || !(metadata.a_max > 0.0) || !metadata.rho.is_finite() {
+        return Err(error(format!(
+            "metadata says {slice_count} slices, a_max {}, rho {}: expected at least 2 slices, \
+             a positive a_max and a finite rho",
+            metadata.a_max, metadata.rho
+        )));
+    }
+
+    let mut slices = Vec::with_capacity(slice_count);
+    for index in 0..slice_count {
+        let name = slice_layer_name(index);
+        let layer = image
+            .layer_data
+            .iter()
+            .find(|layer| {
+                layer.attributes.layer_name.as_ref().map(|n| n.to_string()) == Some(name.clone())
+            })
+            .ok_or_else(|| {
+                error(format!(
+                    "layer {name} is missing: the metadata names {slice_count} slices"
+                ))
+            })?;
+        let channel = |wanted: &str| {
+            layer
+                .channel_data
+                .list
+                .iter()
+                .find(|c| c.name.to_string() == wanted)
+                .map(|c| c.sample_data.values_as_f32().collect::<Vec<f32>>())
+                .ok_or_else(|| error(format!("layer {name} has no {wanted} channel")))
+        };
+        let (r, g, b) = (channel("R")?, channel("G")?, channel("B")?);
+        let slice = LinearImage {
+            width: layer.size.width() as u32,
+            height: layer.size.height() as u32,
+            pixels: (0..r.len()).map(|i| Vec3::new(r[i], g[i], b[i])).collect(),
+        };
+        crate::capture::image_file::check_radiance(&slice, path)?;
+        let mismatched = slices.first().is_some_and(|first: &LinearImage| {
+            (first.width, first.height) != (slice.width, slice.height)
+        });
+        if mismatched {
+            return Err(error(format!("layer {name} differs in size from slice_00")));
+        }
+        slices.push(slice);
+    }
+    Ok(ShadingMap { slices, metadata })
+}

@@ -1,0 +1,10 @@
+//! The shading map (paper section 3.2): linearization (Eq. 1), the type, its EXR file.
+
+pub mod exr_file;
+pub mod linearize;
+pub mod map;
+pub mod slice_images;
+
+pub use exr_file::{read_shading_map, write_shading_map, SamplePrecision};
+pub use linearize::{linearize, Linearization, SliceSource};
+pub use map::{ShadingMap, ShadingMapMetadata};

@@ -1,0 +1,31 @@
+//! PNG pictures of the slices, for looking at: linear radiance times an exposure, sRGB-encoded.
+
+use std::path::{Path, PathBuf};
+
+use super::map::ShadingMap;
+use crate::capture::srgb::encode_srgb_u8;
+use crate::error::{Error, Result};
+use crate::export::png_image::write_png_rgb8;
+
+/// Writes `slice_00.png` ... into `folder` (created if needed); returns the paths written.
+/// `exposure` multiplies radiance before encoding: 1 shows an LDR capture as it was shot.
+pub fn write_slice_pngs(map: &ShadingMap, folder: &Path, exposure: f32) -> Result<Vec<PathBuf>> {
+    std::fs::create_dir_all(folder).map_err(|e| Error::Write {
+        path: folder.to_path_buf(),
+        message: e.to_string(),
+    })?;
+    map.slices
+        .iter()
+        .enumerate()
+        .map(|(index, slice)| {
+            let path = folder.join(format!("slice_{index:02}.png"));
+            let bytes: Vec<u8> = slice
+                .pixels
+                .iter()
+                .flat_map(|p| (*p * exposure).to_array().map(encode_srgb_u8))
+                .collect();
+            write_png_rgb8(&path, slice.width, slice.height, &bytes)?;
+            Ok(path)
+        })
+        .collect()
+}
