@@ -1,8 +1,8 @@
 //! Choosing which lights of a capture to use (paper section 3.1: one arc of elevations).
 //!
 //! A dome gives many azimuths. The paper's method needs one arc; since linearization only uses
-//! each image's average radiance, all images can be used too. Lights near the zenith belong to
-//! every arc: their azimuth is meaningless there.
+//! each image's average radiance, all images can be used too. A light within a degree of the
+//! zenith belongs to every arc: its azimuth is numerically meaningless.
 
 use serde::{Deserialize, Serialize};
 
@@ -100,8 +100,11 @@ pub fn select_lights(lights: &[LightDirection], selection: LightSelection) -> Se
     summary
 }
 
+/// Elevation above which a light's azimuth is rounding noise.
+const ZENITH_DEG: f32 = 89.0;
+
 fn on_arc(light: &LightDirection, azimuth_deg: f32, tolerance_deg: f32) -> bool {
-    light.elevation_deg >= 90.0 - tolerance_deg
+    light.elevation_deg >= ZENITH_DEG
         || azimuth_difference_deg(light.azimuth_deg, azimuth_deg) <= tolerance_deg
 }
 
@@ -150,7 +153,7 @@ mod tests {
             light(10.0, 0.0),
             light(30.0, 5.0),
             light(20.0, -4.0),
-            light(85.0, 170.0),
+            light(89.5, 170.0),
             light(-5.0, 0.0),
         ];
         let summary = select_lights(&lights, LightSelection::default());

@@ -113,7 +113,8 @@ pub fn read_shading_map(path: &Path) -> LibResult<ShadingMap> {
     let metadata: ShadingMapMetadata = serde_json::from_str(&metadata_text)
         .map_err(|e| error(format!("corrupt metadata: {e}")))?;
     let slice_count = metadata.slice_radiances.len();
-    if slice_count < 2 || !(metadata.a_max > 0.0) || !metadata.rho.is_finite() {
+    let a_max_valid = metadata.a_max.is_finite() && metadata.a_max > 0.0;
+    if slice_count < 2 || !a_max_valid || !metadata.rho.is_finite() {
         return Err(error(format!(
             "metadata says {slice_count} slices, a_max {}, rho {}: expected at least 2 slices, \
              a positive a_max and a finite rho",

@@ -57,19 +57,21 @@ pub fn linearize(images: &[CapturedImage], slice_count: usize) -> Result<Lineari
     let mut warnings = Vec::new();
     let mut order: Vec<usize> = (0..images.len()).collect();
     order.sort_by(|&a, &b| radiances[a].total_cmp(&radiances[b]).then(a.cmp(&b)));
-    if order.iter().enumerate().any(|(rank, &index)| rank != index) {
+    let out_of_order: Vec<usize> = (1..images.len())
+        .filter(|&i| radiances[i] < radiances[i - 1])
+        .collect();
+    if let Some(&first) = out_of_order.first() {
         warnings.push(format!(
-            "average radiance does not rise with light elevation ({}); images are sorted by \
-             radiance instead",
-            images
-                .iter()
-                .zip(&radiances)
-                .map(|(image, a)| format!("{:.1} deg: {a:.4}", image.light.elevation_deg))
-                .collect::<Vec<_>>()
-                .join(", ")
+            "average radiance does not rise with light elevation at {} of {} images (first: \
+             {:.4} at {:.1} deg after {:.4} at {:.1} deg); images are sorted by radiance instead",
+            out_of_order.len(),
+            images.len(),
+            radiances[first],
+            images[first].light.elevation_deg,
+            radiances[first - 1],
+            images[first - 1].light.elevation_deg,
         ));
     }
-
     // Knots of the piecewise-linear stack: black at radiance 0, then the images by radiance.
     let knots: Vec<(f64, Option<usize>)> = std::iter::once((0.0, None))
         .chain(order.iter().map(|&index| (radiances[index], Some(index))))

@@ -1,0 +1,100 @@
+//! Helpers shared by the integration tests: small captures written to temporary folders.
+
+#![allow(dead_code)]
+
+use std::path::{Path, PathBuf};
+
+use glam::Vec3;
+use shadingmap::capture::srgb::encode_srgb_u8;
+use shadingmap::export::png_image::write_png_rgb8;
+use shadingmap::LinearImage;
+
+/// The repository's root.
+pub fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+/// The bundled procedural capture.
+pub fn bundled_sample() -> PathBuf {
+    root().join("assets/captures/weave")
+}
+
+/// A folder of `../shared/data`, or None with a message saying why the test is skipped. Under
+/// CI (`SHADINGMAP_CI` set by `.ci/run`), where the data is always laid beside the clone, a
+/// missing folder fails the test instead of skipping it.
+pub fn shared_capture(name: &str) -> Option<PathBuf> {
+    let path = root().join("../shared/data").join(name);
+    if path.join("dirs.lp").is_file() {
+        Some(path)
+    } else if std::env::var_os("SHADINGMAP_CI").is_some() {
+        panic!(
+            "shared capture {name} is absent (expected {})",
+            path.display()
+        );
+    } else {
+        eprintln!(
+            "SKIPPED: shared capture {} is absent (expected {})",
+            name,
+            path.display()
+        );
+        None
+    }
+}
+
+/// Writes a linear image as an 8-bit sRGB PNG.
+pub fn write_png(path: &Path, image: &LinearImage) {
+    let bytes: Vec<u8> = image
+        .pixels
+        .iter()
+        .flat_map(|p| p.to_array().map(encode_srgb_u8))
+        .collect();
+    write_png_rgb8(path, image.width, image.height, &bytes).unwrap();
+}
+
+/// An image whose texels are `level` times a fixed pattern (varied, never above 1).
+pub fn patterned_image(width: u32, height: u32, level: f32) -> LinearImage {
+    let mut image = LinearImage::new(width, height);
+    for (index, pixel) in image.pixels.iter_mut().enumerate() {
+        let x = index as u32 % width;
+        let y = index as u32 / width;
+        let pattern = 0.5 + 0.5 * (((x * 7 + y * 13) % 11) as f32 / 10.0);
+        *pixel = Vec3::new(pattern, pattern * 0.8, pattern * 0.6) * level;
+    }
+    image
+}
+
+/// Writes a capture with a `dirs.lp`: one PNG per level, lit from the given elevations.
+pub fn write_lp_capture(folder: &Path, levels_and_elevations: &[(f32, f32)], size: (u32, u32)) {
+    std::fs::create_dir_all(folder).unwrap();
+    let mut light_file = format!("{}\n", levels_and_elevations.len());
+    for (index, &(level, elevation_deg)) in levels_and_elevations.iter().enumerate() {
+        let name = format!("image{index:02}.png");
+        write_png(&folder.join(&name), &patterned_image(size.0, size.1, level));
+        let e = elevation_deg.to_radians();
+        light_file.push_str(&format!("{name} {} 0 {}\n", e.cos(), e.sin()));
+    }
+    std::fs::write(folder.join("dirs.lp"), light_file).unwrap();
+}
+
+/// Ten images from 10 to 90 degrees, brighter as the light rises.
+pub fn ten_levels() -> Vec<(f32, f32)> {
+    (0..10)
+        .map(|i| (0.1 + 0.09 * i as f32, 10.0 + 80.0 * i as f32 / 9.0))
+        .collect()
+}
+
+/// Every file under a folder, recursively.
+pub fn files_under(folder: &Path) -> Vec<PathBuf> {
+    let mut found = Vec::new();
+    if let Ok(entries) = std::fs::read_dir(folder) {
+        for entry in entries.flatten() {
+            let path = entry.path();
+            if path.is_dir() {
+                found.extend(files_under(&path));
+            } else {
+                found.push(path);
+            }
+        }
+    }
+    found
+}
