@@ -3,7 +3,7 @@
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
-use anyhow::{bail, Context, Result};
+use anyhow::{Context, Result};
 use clap::{Parser, Subcommand, ValueEnum};
 use indicatif::{ProgressBar, ProgressStyle};
 
@@ -14,7 +14,7 @@ use shadingmap::export::exr_image::write_exr_rgb;
 use shadingmap::export::png_image::write_png_rgb8;
 use shadingmap::lookup::{AboveMax, Technique};
 use shadingmap::pipeline::{build_material, BuildOptions, BuildStage, DEFAULT_SLICES};
-use shadingmap::render::scene::{Camera, Light, Projection};
+use shadingmap::render::scene::{Camera, Light, Projection, LIGHT_SYNTAX};
 use shadingmap::render::{RenderSettings, SceneKind, ToneCurve, ToneMapping};
 use shadingmap::sample::{write_sample_capture, SampleKind};
 use shadingmap::shading_map::{read_shading_map, SamplePrecision, ShadingMap};
@@ -49,7 +49,7 @@ struct BuildArgs {
     /// Output folder: shading_map.exr, material.json, slices/, preview.png.
     #[arg(short, long)]
     output: PathBuf,
-    /// Width of the map in texels (default 512, never more than the crop).
+    /// Width of the map in texels; the height follows the crop's aspect [default: 512].
     #[arg(long)]
     size: Option<u32>,
     /// Number of slices N (slice 0 is black).
@@ -110,6 +110,9 @@ struct RenderArgs {
     /// Light intensity.
     #[arg(long, default_value_t = 1.0)]
     light_intensity: f32,
+    /// One or more lights, replacing the one above (repeat the option for more).
+    #[arg(long = "light", help = format!("A light: {LIGHT_SYNTAX}; repeat for more (replaces --light-elevation/--light-azimuth)"))]
+    lights: Vec<String>,
     /// Image size W or WxH.
     #[arg(long, default_value = "512")]
     size: String,
@@ -294,12 +297,6 @@ fn render(args: RenderArgs) -> Result<()> {
     let map = read_shading_map(&args.map)?;
     let brdf: BrdfModel = args.brdf.parse()?;
     let (width, height) = parse_size(&args.size)?;
-    if !(args.light_intensity.is_finite() && args.light_intensity >= 0.0) {
-        bail!(
-            "invalid light intensity {}: expected a finite number >= 0",
-            args.light_intensity
-        );
-    }
     let scene = match args.scene {
         SceneArg::Sphere => SceneKind::Sphere,
         SceneArg::Plane => SceneKind::Plane,
@@ -313,12 +310,17 @@ fn render(args: RenderArgs) -> Result<()> {
     if let Some(elevation) = args.view_elevation {
         camera.elevation_deg = elevation;
     }
-    let light = match Light::directional(args.light_elevation, args.light_azimuth) {
-        Light::Directional { direction, .. } => Light::Directional {
-            direction,
-            radiance: glam::Vec3::splat(args.light_intensity),
-        },
-        point => point,
+    let lights: Vec<Light> = if args.lights.is_empty() {
+        vec![format!(
+            "directional:{},{},{}",
+            args.light_elevation, args.light_azimuth, args.light_intensity
+        )
+        .parse()?]
+    } else {
+        args.lights
+            .iter()
+            .map(|spec| spec.parse())
+            .collect::<Result<_, _>>()?
     };
     let settings = RenderSettings {
         width,
@@ -326,7 +328,7 @@ fn render(args: RenderArgs) -> Result<()> {
         samples_per_pixel: args.spp,
         scene,
         camera,
-        lights: vec![light],
+        lights,
         brdf,
         technique: match args.technique {
             TechniqueArg::R => Technique::LookupWithR,

@@ -26,8 +26,7 @@ pub struct BuildOptions {
     pub capture: CaptureOptions,
     /// `None`: the largest centred square.
     pub crop: Option<CropRect>,
-    /// Width of the result (height follows the crop's aspect). `None`: [`DEFAULT_SIZE`], but
-    /// never larger than the crop, so small captures are not blown up.
+    /// Width of the result (height follows the crop's aspect). `None`: [`DEFAULT_SIZE`].
     pub size: Option<u32>,
     pub slices: usize,
     pub precision: SamplePrecision,
@@ -107,7 +106,7 @@ pub fn make_shading_map(
             return Err(Error::parameter("size", size, "2 to 8192 texels"))
         }
         Some(size) => size,
-        None => DEFAULT_SIZE.min(crop_rect.width),
+        None => DEFAULT_SIZE,
     };
     let height = ((width as u64 * crop_rect.height as u64) as f64 / crop_rect.width as f64)
         .round()

@@ -110,6 +110,43 @@ impl Light {
     }
 }
 
+/// The syntax the command line takes for a light.
+pub const LIGHT_SYNTAX: &str =
+    "directional:ELEVATION_DEG,AZIMUTH_DEG[,INTENSITY] | point:X,Y,Z[,INTENSITY]";
+
+impl std::str::FromStr for Light {
+    type Err = Error;
+
+    /// Parses `directional:45,30` or `point:0,3,2,5` (white light of the given intensity).
+    fn from_str(text: &str) -> Result<Self> {
+        let invalid = || Error::parameter("light", text, LIGHT_SYNTAX);
+        let (kind, numbers) = text.split_once(':').ok_or_else(invalid)?;
+        let numbers: Vec<f32> = numbers
+            .split(',')
+            .map(|n| n.trim().parse::<f32>().ok().filter(|v| v.is_finite()))
+            .collect::<Option<_>>()
+            .ok_or_else(invalid)?;
+        let intensity = |index: usize| -> Result<Vec3> {
+            let value = numbers.get(index).copied().unwrap_or(1.0);
+            if value < 0.0 {
+                return Err(Error::parameter("light intensity", value, "a number >= 0"));
+            }
+            Ok(Vec3::splat(value))
+        };
+        match (kind.trim(), numbers.len()) {
+            ("directional", 2 | 3) => Ok(Light::Directional {
+                direction: direction_from_angles(numbers[0], numbers[1]),
+                radiance: intensity(2)?,
+            }),
+            ("point", 3 | 4) => Ok(Light::Point {
+                position: Vec3::new(numbers[0], numbers[1], numbers[2]),
+                intensity: intensity(3)?,
+            }),
+            _ => Err(invalid()),
+        }
+    }
+}
+
 /// Everything a renderer needs besides the material.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct RenderSettings {

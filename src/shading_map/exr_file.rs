@@ -65,7 +65,7 @@ pub fn write_shading_map(
             Layer::new(
                 size,
                 attributes,
-                Encoding::FAST_LOSSLESS,
+                Encoding::SMALL_LOSSLESS,
                 AnyChannels::sort(channels),
             )
         })

@@ -1,0 +1,30 @@
+#!/usr/bin/env bash
+# Makes every picture in the README from the bundled sample: rerun after changing the renderer.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+cargo build --release --quiet
+shadingmap=target/release/shadingmap
+pictures=docs/pictures
+material=out/weave
+
+"$shadingmap" build assets/captures/weave -o "$material"
+map="$material/shading_map.exr"
+
+# The same data under two BRDFs (the paper's Figure 6, top rows: Phong exponents 5 and 60).
+for exponent in 5 60; do
+  "$shadingmap" render "$map" -o "$pictures/phong-$exponent.png" --size 256 \
+    --brdf "phong:exponent=$exponent,diffuse=0.3,specular=0.7"
+done
+# The four lookup techniques under a low, raking light of intensity 2 (one stop darker
+# exposure): with intensity 1, the lookup with L_i would equal the lookup with r.
+for technique in lit li angular r; do
+  "$shadingmap" render "$map" -o "$pictures/technique-$technique.png" --size 256 \
+    --technique "$technique" --brdf phong:exponent=60,diffuse=0.3,specular=0.7 \
+    --light-elevation 20 --light-azimuth 60 --light-intensity 2 --exposure -1
+done
+# The plane seen at an angle, with a perspective camera and two lights.
+"$shadingmap" render "$map" -o "$pictures/plane.png" --scene plane --size 512x320 --fov 35 \
+  --repeat 3 --light directional:25,40,0.8 --light point:-1.5,1.2,1,3
+# Three of the eight slices.
+for slice in 01 04 07; do cp "$material/slices/slice_$slice.png" "$pictures/slice_$slice.png"; done
+echo "pictures written to $pictures"
