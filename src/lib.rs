@@ -4,14 +4,16 @@
 //! A few photos of a flat material under a light at several elevations become a *shading map*:
 //! slices whose average radiance rises linearly. Any BRDF then picks the slice per pixel through
 //! r = rho * f_r * cos(theta_i). Data flows one way: [`capture`] -> [`shading_map`] ->
-//! [`lookup`] -> [`render`]; [`pipeline`] runs the stages end to end.
+//! [`compress`] -> [`lookup`] -> [`render`]; [`pipeline`] runs the stages end to end.
 
 pub mod brdf;
 pub mod capture;
+pub mod compress;
 pub mod error;
 pub mod export;
 pub mod linear_image;
 pub mod lookup;
+pub mod material;
 pub mod pipeline;
 pub mod render;
 pub mod sample;
@@ -19,9 +21,11 @@ pub mod shading_map;
 
 pub use brdf::BrdfModel;
 pub use capture::{load_capture, Capture, CaptureOptions, LightSelection};
+pub use compress::{compress, CompressedMap, CompressionModel, Precision};
 pub use error::{Error, Result};
 pub use linear_image::LinearImage;
 pub use lookup::{lookup, AboveMax, ShadingSource, Technique};
+pub use material::{read_material, Material};
 pub use pipeline::{build_material, BuildOptions, BuildReport};
 pub use render::{render, RenderSettings, SceneKind, ToneMapping};
 pub use shading_map::{linearize, read_shading_map, write_shading_map, ShadingMap};

@@ -174,18 +174,22 @@ impl ShadingSource for ShadingMap {
 
 /// Bilinear sample with texel centres at (i + 0.5) / width and wrap-around at every edge.
 pub fn sample_bilinear_wrapped(image: &LinearImage, uv: Vec2) -> Vec3 {
-    let (width, height) = (image.width as i64, image.height as i64);
-    let x = uv.x * image.width as f32 - 0.5;
-    let y = uv.y * image.height as f32 - 0.5;
+    bilinear_wrapped(image.width, image.height, uv, |texel| image.pixels[texel])
+}
+
+/// Bilinear filtering of any texel source: `fetch` returns the value of a row-major texel index.
+pub fn bilinear_wrapped(width: u32, height: u32, uv: Vec2, fetch: impl Fn(usize) -> Vec3) -> Vec3 {
+    let x = uv.x * width as f32 - 0.5;
+    let y = uv.y * height as f32 - 0.5;
     let (x0, y0) = (x.floor(), y.floor());
     let (fx, fy) = (x - x0, y - y0);
-    let wrap = |value: f32, size: i64| (value as i64).rem_euclid(size) as usize;
+    // NaN coordinates cast to 0: a defined texel rather than a panic.
+    let wrap = |value: f32, size: u32| (value as i64).rem_euclid(size as i64) as usize;
     let (column0, row0) = (wrap(x0, width), wrap(y0, height));
     let column1 = (column0 + 1) % width as usize;
     let row1 = (row0 + 1) % height as usize;
     let stride = width as usize;
-    let pixels = &image.pixels;
-    let top = pixels[row0 * stride + column0].lerp(pixels[row0 * stride + column1], fx);
-    let bottom = pixels[row1 * stride + column0].lerp(pixels[row1 * stride + column1], fx);
+    let top = fetch(row0 * stride + column0).lerp(fetch(row0 * stride + column1), fx);
+    let bottom = fetch(row1 * stride + column0).lerp(fetch(row1 * stride + column1), fx);
     top.lerp(bottom, fy)
 }

@@ -10,10 +10,13 @@ use indicatif::{ProgressBar, ProgressStyle};
 use shadingmap::brdf::{BrdfModel, BRDF_SYNTAX};
 use shadingmap::capture::crop::CropRect;
 use shadingmap::capture::{CaptureOptions, Encoding, LightSelection};
+use shadingmap::compress::fit_error::{fit_errors, heat_map_rgb8};
+use shadingmap::compress::{write_compressed_map, CompressionModel, Precision};
 use shadingmap::export::exr_image::write_exr_rgb;
 use shadingmap::export::png_image::write_png_rgb8;
 use shadingmap::lookup::{AboveMax, Technique};
 use shadingmap::pipeline::{build_material, BuildOptions, BuildStage, DEFAULT_SLICES};
+use shadingmap::read_material;
 use shadingmap::render::scene::{Camera, Light, Projection, LIGHT_SYNTAX};
 use shadingmap::render::{RenderSettings, SceneKind, ToneCurve, ToneMapping};
 use shadingmap::sample::{write_sample_capture, SampleKind};
@@ -40,6 +43,26 @@ enum Command {
     Info(InfoArgs),
     /// Generate a procedural capture (8-bit sRGB PNGs and capture.json).
     Generate(GenerateArgs),
+    /// Compress a shading map into a few parameters per texel and channel (paper section 5).
+    Compress(CompressArgs),
+}
+
+#[derive(clap::Args)]
+struct CompressArgs {
+    /// A shading map (.exr written by `shadingmap build`).
+    map: PathBuf,
+    /// Output: an EXR of parameter maps, readable by `shadingmap render`.
+    #[arg(short, long)]
+    output: PathBuf,
+    /// paper | power | power-free | quadratic | pca:K
+    #[arg(long, default_value = "power")]
+    model: String,
+    /// f32 | f16 | u8
+    #[arg(long, default_value = "f16")]
+    precision: String,
+    /// Also write a per-texel RMS heat map (PNG; white at the 99.9th percentile).
+    #[arg(long)]
+    error_map: Option<PathBuf>,
 }
 
 #[derive(clap::Args)]
@@ -89,7 +112,7 @@ enum TechniqueArg {
 
 #[derive(clap::Args)]
 struct RenderArgs {
-    /// A shading map (.exr written by `shadingmap build`).
+    /// A shading map (from `shadingmap build`) or a compressed one (from `shadingmap compress`).
     map: PathBuf,
     /// Output image: .exr for linear radiance, otherwise a tone-mapped sRGB PNG.
     #[arg(short, long)]
@@ -188,6 +211,7 @@ fn main() {
         Command::Render(args) => render(args),
         Command::Info(args) => info(args),
         Command::Generate(args) => generate(args),
+        Command::Compress(args) => compress(args),
     };
     if let Err(error) = outcome {
         eprintln!("error: {error:#}");
@@ -294,7 +318,7 @@ fn parse_size(text: &str) -> Result<(u32, u32)> {
 }
 
 fn render(args: RenderArgs) -> Result<()> {
-    let map = read_shading_map(&args.map)?;
+    let map = read_material(&args.map)?;
     let brdf: BrdfModel = args.brdf.parse()?;
     let (width, height) = parse_size(&args.size)?;
     let scene = match args.scene {
@@ -431,5 +455,42 @@ fn generate(args: GenerateArgs) -> Result<()> {
     let kind: SampleKind = args.sample.parse()?;
     let files = write_sample_capture(kind, args.size, &args.output)?;
     println!("wrote {} files into {}", files.len(), args.output.display());
+    Ok(())
+}
+
+fn compress(args: CompressArgs) -> Result<()> {
+    let model: CompressionModel = args.model.parse()?;
+    let precision: Precision = args.precision.parse()?;
+    let map = read_shading_map(&args.map)?;
+    let started = Instant::now();
+    let bar = spinner(&format!("fitting {model}"));
+    let compressed = shadingmap::compress(&map, model, precision);
+    bar.finish_and_clear();
+    let compressed = compressed?;
+    let seconds = started.elapsed().as_secs_f64();
+    let (error, heat) = fit_errors(&map, &compressed);
+    if let Some(path) = &args.error_map {
+        let mut sorted = heat.clone();
+        sorted.sort_by(f32::total_cmp);
+        let scale = sorted[((sorted.len() - 1) as f64 * 0.999) as usize].max(f32::MIN_POSITIVE);
+        write_png_rgb8(
+            path,
+            map.width(),
+            map.height(),
+            &heat_map_rgb8(&heat, scale),
+        )?;
+        println!("wrote {} (white at RMS {scale:.5})", path.display());
+    }
+    write_compressed_map(&args.output, &compressed)?;
+    println!(
+        "{model} at {precision}: {} bytes per texel (full map at f16: {}), rms {:.6}, max error {:.6}, \
+         PSNR {:.2} dB, fitted in {seconds:.3} s; wrote {}",
+        compressed.bytes_per_texel(),
+        map.slice_count() * 3 * 2,
+        error.rms,
+        error.max_error,
+        error.psnr_db,
+        args.output.display()
+    );
     Ok(())
 }

@@ -64,3 +64,13 @@ fn files_that_are_not_shading_maps_are_refused_with_a_reason() {
     let missing = folder.path().join("missing.exr");
     assert!(read_shading_map(&missing).is_err());
 }
+
+#[test]
+fn values_beyond_the_half_range_are_kept_by_writing_floats() {
+    let mut map = sample_map();
+    map.slices[5].pixels[7] = glam::Vec3::splat(1e5);
+    let folder = tempfile::tempdir().unwrap();
+    let path = folder.path().join("hdr.exr");
+    write_shading_map(&path, &map, SamplePrecision::Half).unwrap();
+    assert_eq!(read_shading_map(&path).unwrap(), map);
+}

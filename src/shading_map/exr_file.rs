@@ -14,7 +14,8 @@ use crate::linear_image::LinearImage;
 /// Sample precision of a shading-map file.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum SamplePrecision {
-    /// 16-bit half floats: what the GPU samples; about 3 decimal digits.
+    /// 16-bit half floats: what the GPU samples; about 3 decimal digits. A map with values
+    /// beyond the half range (65504) is written as float instead.
     #[default]
     Half,
     /// 32-bit floats: lossless.
@@ -37,6 +38,16 @@ pub fn write_shading_map(
         path: path.to_path_buf(),
         message: "the metadata holds characters EXR text cannot store".into(),
     })?;
+    let largest = map
+        .slices
+        .iter()
+        .flat_map(|s| s.pixels.iter())
+        .fold(0.0f32, |m, p| m.max(p.max_element()));
+    let precision = if largest > f16::MAX.to_f32() {
+        SamplePrecision::Float
+    } else {
+        precision
+    };
     let size = (map.width() as usize, map.height() as usize);
     let layers: Vec<Layer<AnyChannels<FlatSamples>>> = map
         .slices

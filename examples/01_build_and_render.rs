@@ -1,0 +1,41 @@
+//! Build a shading map from the bundled sample and render it with two BRDFs, through the
+//! library API: `cargo run --release --example 01_build_and_render`.
+
+use std::path::Path;
+
+use shadingmap::brdf::BrdfModel;
+use shadingmap::export::png_image::write_png_rgb8;
+use shadingmap::pipeline::{make_shading_map, BuildOptions};
+use shadingmap::{render, RenderSettings, ToneMapping};
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let capture = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/captures/weave");
+    let options = BuildOptions {
+        size: Some(256),
+        ..BuildOptions::default()
+    };
+    let (map, report) = make_shading_map(&capture, &options, &|_| {})?;
+    println!("{}; a_max {:.4}", report.selection.describe(), report.a_max);
+
+    let output = Path::new("out/examples");
+    std::fs::create_dir_all(output)?;
+    for brdf in ["phong:exponent=5", "ggx:roughness=0.25,f0=0.04"] {
+        let settings = RenderSettings {
+            width: 320,
+            height: 320,
+            brdf: brdf.parse::<BrdfModel>()?,
+            ..RenderSettings::default()
+        };
+        let image = render(&map, &settings)?;
+        let name = brdf.split(':').next().unwrap_or("render");
+        let path = output.join(format!("{name}.png"));
+        write_png_rgb8(
+            &path,
+            image.width,
+            image.height,
+            &ToneMapping::default().to_srgb8(&image),
+        )?;
+        println!("wrote {}", path.display());
+    }
+    Ok(())
+}

@@ -1,0 +1,248 @@
+//! A compressed shading map: per texel and colour channel a few parameters of a model, stored
+//! at a precision, read by renderers through the same [`ShadingSource`] as a full map.
+
+use glam::{Vec2, Vec3};
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+use super::linear_fit::{leading_eigenvectors, quadratic_projection};
+use super::model::{CompressionModel, Precision};
+use super::power_fit::{fit_paper, fit_power, fit_power_free, PowerFit, PowerTables};
+use super::quantize::{quantize_plane, PlaneScale};
+use crate::error::{Error, Result};
+use crate::lookup::{bilinear_wrapped, ShadingSource};
+use crate::shading_map::ShadingMap;
+
+/// What a compressed map's file stores beside its parameter planes.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CompressedMetadata {
+    pub model: CompressionModel,
+    pub precision: Precision,
+    pub width: u32,
+    pub height: u32,
+    pub slice_count: usize,
+    pub a_max: f64,
+    pub rho: f32,
+    /// One per plane: how its stored codes decode.
+    pub plane_scales: Vec<PlaneScale>,
+    /// PCA only: the basis curves, `components` of N samples each.
+    pub basis: Vec<Vec<f32>>,
+}
+
+/// Parameter planes and their metadata. Plane `p * 3 + c` holds parameter `p` of channel `c`
+/// for every texel (row-major), already rounded to the precision.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CompressedMap {
+    pub metadata: CompressedMetadata,
+    pub planes: Vec<Vec<f32>>,
+}
+
+/// Fits every texel of `map` with `model`, then rounds the parameters to `precision`.
+pub fn compress(
+    map: &ShadingMap,
+    model: CompressionModel,
+    precision: Precision,
+) -> Result<CompressedMap> {
+    let slice_count = map.slice_count();
+    if let CompressionModel::Pca { components } = model {
+        if components > slice_count {
+            return Err(Error::parameter(
+                "PCA components",
+                components,
+                format!("at most the slice count, {slice_count}"),
+            ));
+        }
+    }
+    let texels = map.width() as usize * map.height() as usize;
+    let per_channel = model.parameters_per_channel();
+    let basis = match model {
+        CompressionModel::Pca { components } => pca_basis(map, components),
+        _ => Vec::new(),
+    };
+    let tables = PowerTables::new(slice_count);
+    let quadratic = quadratic_projection(slice_count);
+
+    // Texel-major parameters, [texel][channel][parameter]: texels fit independently, so the
+    // result is the same for any thread count.
+    let mut parameters = vec![0.0f32; texels * 3 * per_channel];
+    parameters
+        .par_chunks_mut(3 * per_channel)
+        .enumerate()
+        .for_each(|(texel, out)| {
+            let mut samples = [0.0f64; 256];
+            for channel in 0..3 {
+                let samples = &mut samples[..slice_count];
+                for (sample, slice) in samples.iter_mut().zip(&map.slices) {
+                    *sample = slice.pixels[texel][channel] as f64;
+                }
+                let out = &mut out[channel * per_channel..(channel + 1) * per_channel];
+                let power = |fit: PowerFit, out: &mut [f32]| {
+                    out[0] = fit.k as f32;
+                    out[1] = fit.exponent as f32;
+                };
+                match model {
+                    CompressionModel::Paper => power(fit_paper(samples), out),
+                    CompressionModel::Power => power(fit_power(&tables, samples), out),
+                    CompressionModel::PowerFree => power(fit_power_free(&tables, samples), out),
+                    CompressionModel::Quadratic => {
+                        for (p, value) in out.iter_mut().enumerate() {
+                            *value = quadratic
+                                .iter()
+                                .zip(samples.iter())
+                                .map(|(w, s)| w[p] * s)
+                                .sum::<f64>() as f32;
+                        }
+                    }
+                    CompressionModel::Pca { .. } => {
+                        for (value, curve) in out.iter_mut().zip(&basis) {
+                            *value = curve
+                                .iter()
+                                .zip(samples.iter())
+                                .map(|(b, s)| *b as f64 * s)
+                                .sum::<f64>() as f32;
+                        }
+                    }
+                }
+            }
+        });
+
+    let plane_count = 3 * per_channel;
+    let mut planes: Vec<Vec<f32>> = (0..plane_count)
+        .map(|plane| {
+            let (parameter, channel) = (plane / 3, plane % 3);
+            (0..texels)
+                .map(|t| parameters[t * plane_count + channel * per_channel + parameter])
+                .collect()
+        })
+        .collect();
+    let plane_scales = planes
+        .iter_mut()
+        .map(|plane| quantize_plane(plane, precision))
+        .collect();
+    Ok(CompressedMap {
+        metadata: CompressedMetadata {
+            model,
+            precision,
+            width: map.width(),
+            height: map.height(),
+            slice_count,
+            a_max: map.metadata.a_max,
+            rho: map.metadata.rho,
+            plane_scales,
+            basis,
+        },
+        planes,
+    })
+}
+
+/// The `components` leading eigenvectors of the second moment of all texel curves.
+fn pca_basis(map: &ShadingMap, components: usize) -> Vec<Vec<f32>> {
+    let n = map.slice_count();
+    let texels = map.width() as usize * map.height() as usize;
+    // Sum of s s^T over texels and channels, per row of texels in parallel, added in order.
+    let row = map.width() as usize;
+    let partials: Vec<Vec<f64>> = (0..map.height() as usize)
+        .into_par_iter()
+        .map(|y| {
+            let mut moment = vec![0.0f64; n * n];
+            let mut curve = vec![0.0f64; n];
+            for texel in y * row..(y + 1) * row {
+                for channel in 0..3 {
+                    for (value, slice) in curve.iter_mut().zip(&map.slices) {
+                        *value = slice.pixels[texel][channel] as f64;
+                    }
+                    for i in 0..n {
+                        for j in 0..n {
+                            moment[i * n + j] += curve[i] * curve[j];
+                        }
+                    }
+                }
+            }
+            moment
+        })
+        .collect();
+    let mut moment = vec![0.0f64; n * n];
+    for partial in &partials {
+        for (m, p) in moment.iter_mut().zip(partial) {
+            *m += p;
+        }
+    }
+    let scale = 1.0 / (texels * 3) as f64;
+    moment.iter_mut().for_each(|m| *m *= scale);
+    leading_eigenvectors(&moment, n, components)
+        .into_iter()
+        .map(|v| v.into_iter().map(|x| x as f32).collect())
+        .collect()
+}
+
+impl CompressedMap {
+    pub fn texel_count(&self) -> usize {
+        self.metadata.width as usize * self.metadata.height as usize
+    }
+
+    /// Bytes of parameters per texel at the stored precision.
+    pub fn bytes_per_texel(&self) -> usize {
+        3 * self.metadata.model.parameters_per_channel() * self.metadata.precision.bytes()
+    }
+
+    /// The decoded value of one texel's channel at fractional layer `layer` in [0, N - 1].
+    pub fn decode(&self, texel: usize, channel: usize, layer: f32) -> f32 {
+        let plane = |parameter: usize| self.planes[parameter * 3 + channel][texel];
+        let top = (self.metadata.slice_count - 1) as f32;
+        let r = (layer / top).clamp(0.0, 1.0);
+        let value = match self.metadata.model {
+            CompressionModel::Paper | CompressionModel::Power | CompressionModel::PowerFree => {
+                if r <= 0.0 {
+                    0.0
+                } else {
+                    plane(0) * r.powf(plane(1))
+                }
+            }
+            CompressionModel::Quadratic => plane(0) + r * (plane(1) + r * plane(2)),
+            CompressionModel::Pca { .. } => {
+                let position = layer.clamp(0.0, top);
+                let lower = (position.floor() as usize).min(self.metadata.slice_count - 1);
+                let upper = (lower + 1).min(self.metadata.slice_count - 1);
+                let weight = position - lower as f32;
+                self.metadata
+                    .basis
+                    .iter()
+                    .enumerate()
+                    .map(|(p, curve)| {
+                        plane(p) * (curve[lower] + (curve[upper] - curve[lower]) * weight)
+                    })
+                    .sum()
+            }
+        };
+        // Radiance is never negative; a fit may dip below zero between samples.
+        value.max(0.0)
+    }
+
+    fn decode_texel(&self, texel: usize, layer: f32) -> Vec3 {
+        Vec3::new(
+            self.decode(texel, 0, layer),
+            self.decode(texel, 1, layer),
+            self.decode(texel, 2, layer),
+        )
+    }
+}
+
+impl ShadingSource for CompressedMap {
+    fn slice_count(&self) -> usize {
+        self.metadata.slice_count
+    }
+
+    fn a_max(&self) -> f32 {
+        self.metadata.a_max as f32
+    }
+
+    fn rho(&self) -> f32 {
+        self.metadata.rho
+    }
+
+    fn sample_layer(&self, uv: Vec2, layer: f32) -> Vec3 {
+        bilinear_wrapped(self.metadata.width, self.metadata.height, uv, |texel| {
+            self.decode_texel(texel, layer)
+        })
+    }
+}

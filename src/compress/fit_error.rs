@@ -1,0 +1,77 @@
+//! How far a compressed map is from the full one: over every texel, slice and channel, in the
+//! map's own units (linear radiance; 0..1 for LDR captures).
+
+use rayon::prelude::*;
+use serde::Serialize;
+
+use super::compressed_map::CompressedMap;
+use crate::shading_map::ShadingMap;
+
+/// Errors of a compressed map against its source, at the slices' own layers.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct FitError {
+    pub rms: f64,
+    pub max_error: f64,
+    /// 20 log10(peak / rms), peak the largest value of the full map.
+    pub psnr_db: f64,
+}
+
+/// Per-texel RMS over slices and channels (for heat maps), and the totals.
+pub fn fit_errors(map: &ShadingMap, compressed: &CompressedMap) -> (FitError, Vec<f32>) {
+    let texels = map.width() as usize * map.height() as usize;
+    let n = map.slice_count();
+    let per_texel: Vec<(f64, f64, f64)> = (0..texels)
+        .into_par_iter()
+        .map(|texel| {
+            let (mut squares, mut worst, mut peak) = (0.0f64, 0.0f64, 0.0f64);
+            for (layer, slice) in map.slices.iter().enumerate() {
+                let full = slice.pixels[texel];
+                for channel in 0..3 {
+                    let decoded = compressed.decode(texel, channel, layer as f32) as f64;
+                    let difference = decoded - full[channel] as f64;
+                    squares += difference * difference;
+                    worst = worst.max(difference.abs());
+                    peak = peak.max(full[channel] as f64);
+                }
+            }
+            (squares, worst, peak)
+        })
+        .collect();
+    let total: f64 = per_texel.iter().map(|t| t.0).sum();
+    let rms = (total / (texels * n * 3) as f64).sqrt();
+    let max_error = per_texel.iter().map(|t| t.1).fold(0.0, f64::max);
+    let peak = per_texel.iter().map(|t| t.2).fold(0.0, f64::max);
+    let psnr_db = if rms > 0.0 && peak > 0.0 {
+        20.0 * (peak / rms).log10()
+    } else {
+        f64::INFINITY
+    };
+    let heat = per_texel
+        .iter()
+        .map(|t| (t.0 / (n * 3) as f64).sqrt() as f32)
+        .collect();
+    (
+        FitError {
+            rms,
+            max_error,
+            psnr_db,
+        },
+        heat,
+    )
+}
+
+/// Colours per-texel errors black -> red -> yellow -> white, white at `scale`; 8-bit RGB.
+pub fn heat_map_rgb8(errors: &[f32], scale: f32) -> Vec<u8> {
+    errors
+        .iter()
+        .flat_map(|&e| {
+            let t = if scale > 0.0 {
+                (e / scale).clamp(0.0, 1.0)
+            } else {
+                0.0
+            } * 3.0;
+            let channel = |offset: f32| ((t - offset).clamp(0.0, 1.0) * 255.0).round() as u8;
+            [channel(0.0), channel(1.0), channel(2.0)]
+        })
+        .collect()
+}

@@ -1,0 +1,15 @@
+//! Compression (paper section 5, Eq. 4): per texel and colour channel, the N samples are
+//! replaced by a few parameters of a model, fitted, quantized and decoded on lookup.
+
+pub mod compressed_map;
+pub mod file;
+pub mod fit_error;
+pub mod linear_fit;
+pub mod model;
+pub mod power_fit;
+pub mod quantize;
+
+pub use compressed_map::{compress, CompressedMap, CompressedMetadata};
+pub use file::{read_compressed_map, write_compressed_map};
+pub use fit_error::{fit_errors, FitError};
+pub use model::{CompressionModel, Precision};
