@@ -6,6 +6,7 @@
 //! r = rho * f_r * cos(theta_i). Data flows one way: [`capture`] -> [`shading_map`] ->
 //! [`compress`] -> [`lookup`] -> [`render`]; [`pipeline`] runs the stages end to end.
 
+pub mod bench;
 pub mod brdf;
 pub mod capture;
 pub mod compress;

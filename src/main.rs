@@ -45,6 +45,38 @@ enum Command {
     Generate(GenerateArgs),
     /// Compress a shading map into a few parameters per texel and channel (paper section 5).
     Compress(CompressArgs),
+    /// Measure speed against error: `bench compress`.
+    Bench(BenchArgs),
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum Suite {
+    /// Every compression model and precision on each input.
+    Compress,
+}
+
+#[derive(clap::Args)]
+struct BenchArgs {
+    #[arg(value_enum)]
+    suite: Suite,
+    /// Write the report as JSON.
+    #[arg(long)]
+    json: Option<PathBuf>,
+    /// Measure this shading map only (default: the bundled sample and the shared captures).
+    #[arg(long)]
+    map: Option<PathBuf>,
+    /// Write a plot of error against time (PNG).
+    #[arg(long)]
+    plot: Option<PathBuf>,
+    /// Runs per measurement (the median is reported).
+    #[arg(long, default_value_t = 3)]
+    runs: usize,
+    /// Comma-separated models (default: all).
+    #[arg(long)]
+    models: Option<String>,
+    /// Where the shared real captures are.
+    #[arg(long, default_value = "../shared/data")]
+    data: PathBuf,
 }
 
 #[derive(clap::Args)]
@@ -212,6 +244,7 @@ fn main() {
         Command::Info(args) => info(args),
         Command::Generate(args) => generate(args),
         Command::Compress(args) => compress(args),
+        Command::Bench(args) => bench(args),
     };
     if let Err(error) = outcome {
         eprintln!("error: {error:#}");
@@ -492,5 +525,67 @@ fn compress(args: CompressArgs) -> Result<()> {
         error.psnr_db,
         args.output.display()
     );
+    Ok(())
+}
+
+fn bench(args: BenchArgs) -> Result<()> {
+    let Suite::Compress = args.suite;
+    if args.runs < 3 {
+        eprintln!("warning: medians of fewer than 3 runs are noisy");
+    }
+    let models: Vec<CompressionModel> = match &args.models {
+        Some(list) => list.split(',').map(str::parse).collect::<Result<_, _>>()?,
+        None => CompressionModel::all(),
+    };
+    let bar = spinner("building inputs");
+    // Run from the repository's root, where assets/ and ../shared/data are.
+    let outcome =
+        shadingmap::bench::default_inputs(Path::new("."), &args.data, args.map.as_deref());
+    bar.finish_and_clear();
+    let (inputs, notes) = outcome?;
+    for note in &notes {
+        eprintln!("note: {note}");
+    }
+    println!(
+        "{:<16} {:<11} {:<4} {:>9} {:>10} {:>10} {:>8} {:>6}",
+        "input", "model", "prec", "seconds", "rms", "max err", "PSNR dB", "B/tex"
+    );
+    let report =
+        shadingmap::bench::compress::bench_compress(&inputs, &models, args.runs, &|row| {
+            println!(
+                "{:<16} {:<11} {:<4} {:>9.4} {:>10.6} {:>10.6} {:>8.2} {:>6}",
+                row.input,
+                row.model,
+                row.precision,
+                row.seconds,
+                row.rms,
+                row.max_error,
+                row.psnr_db,
+                row.bytes_per_texel
+            );
+        })?;
+    for read in &report.read_once {
+        println!(
+            "{}: reading the map once ({} MB) takes {:.4} s",
+            read.input,
+            read.bytes / 1_000_000,
+            read.seconds
+        );
+    }
+    for best in &report.best {
+        println!(
+            "{}: at {} bytes per texel, {} {} is most accurate (rms {:.6})",
+            best.input, best.bytes_per_texel, best.model, best.precision, best.rms
+        );
+    }
+    if let Some(path) = &args.json {
+        let json = serde_json::to_string_pretty(&report)?;
+        shadingmap::export::atomic::write_bytes_atomically(path, json.as_bytes())?;
+        println!("wrote {}", path.display());
+    }
+    if let Some(path) = &args.plot {
+        shadingmap::bench::plot::plot_error_against_time(&report.rows, path)?;
+        println!("wrote {}", path.display());
+    }
     Ok(())
 }

@@ -43,6 +43,38 @@ pub fn compress(
     model: CompressionModel,
     precision: Precision,
 ) -> Result<CompressedMap> {
+    Ok(fit(map, model)?.quantize(precision))
+}
+
+/// Fitted parameters before quantization: `compress` is `fit` then `quantize`, split so one fit
+/// can be stored at several precisions.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FittedMap {
+    metadata: CompressedMetadata,
+    planes: Vec<Vec<f32>>,
+}
+
+impl FittedMap {
+    /// Rounds the parameter planes to `precision`.
+    pub fn quantize(&self, precision: Precision) -> CompressedMap {
+        let mut planes = self.planes.clone();
+        let plane_scales = planes
+            .iter_mut()
+            .map(|plane| quantize_plane(plane, precision))
+            .collect();
+        CompressedMap {
+            metadata: CompressedMetadata {
+                precision,
+                plane_scales,
+                ..self.metadata.clone()
+            },
+            planes,
+        }
+    }
+}
+
+/// Fits every texel of `map` with `model`, at full precision.
+pub fn fit(map: &ShadingMap, model: CompressionModel) -> Result<FittedMap> {
     let slice_count = map.slice_count();
     if let CompressionModel::Pca { components } = model {
         if components > slice_count {
@@ -107,7 +139,7 @@ pub fn compress(
         });
 
     let plane_count = 3 * per_channel;
-    let mut planes: Vec<Vec<f32>> = (0..plane_count)
+    let planes: Vec<Vec<f32>> = (0..plane_count)
         .map(|plane| {
             let (parameter, channel) = (plane / 3, plane % 3);
             (0..texels)
@@ -115,20 +147,16 @@ pub fn compress(
                 .collect()
         })
         .collect();
-    let plane_scales = planes
-        .iter_mut()
-        .map(|plane| quantize_plane(plane, precision))
-        .collect();
-    Ok(CompressedMap {
+    Ok(FittedMap {
         metadata: CompressedMetadata {
             model,
-            precision,
+            precision: Precision::F32,
             width: map.width(),
             height: map.height(),
             slice_count,
             a_max: map.metadata.a_max,
             rho: map.metadata.rho,
-            plane_scales,
+            plane_scales: vec![PlaneScale::IDENTITY; plane_count],
             basis,
         },
         planes,

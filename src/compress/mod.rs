@@ -9,7 +9,7 @@ pub mod model;
 pub mod power_fit;
 pub mod quantize;
 
-pub use compressed_map::{compress, CompressedMap, CompressedMetadata};
+pub use compressed_map::{compress, fit, CompressedMap, CompressedMetadata, FittedMap};
 pub use file::{read_compressed_map, write_compressed_map};
 pub use fit_error::{fit_errors, FitError};
 pub use model::{CompressionModel, Precision};

@@ -1,0 +1,77 @@
+//! The speed-versus-error suites behind `shadingmap bench` (DESIGN section 5): every row names
+//! what was measured, on which input and size, its median seconds over several runs, and its
+//! error. Ratios are meaningful within one run; absolute times are figures for one machine.
+
+pub mod compress;
+pub mod plot;
+
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use crate::error::Result;
+use crate::pipeline::{make_shading_map, BuildOptions};
+use crate::shading_map::{read_shading_map, ShadingMap};
+
+/// The median wall time of `runs` calls (at least one), and the last result.
+pub fn median_seconds<T>(runs: usize, mut work: impl FnMut() -> T) -> (f64, T) {
+    let mut times = Vec::with_capacity(runs.max(1));
+    let mut last = None;
+    for _ in 0..runs.max(1) {
+        let started = Instant::now();
+        let result = work();
+        times.push(started.elapsed().as_secs_f64());
+        last = Some(result);
+    }
+    times.sort_by(f64::total_cmp);
+    (times[times.len() / 2], last.expect("at least one run"))
+}
+
+/// A named map to measure on.
+pub struct BenchInput {
+    pub name: String,
+    pub map: ShadingMap,
+}
+
+/// The default inputs: the bundled sample and, where present, shared real captures, each built
+/// at 512x512 with 8 slices; or the one map given.
+pub fn default_inputs(
+    repository: &Path,
+    shared_data: &Path,
+    map: Option<&Path>,
+) -> Result<(Vec<BenchInput>, Vec<String>)> {
+    let mut notes = Vec::new();
+    if let Some(path) = map {
+        let name = path.display().to_string();
+        return Ok((
+            vec![BenchInput {
+                name,
+                map: read_shading_map(path)?,
+            }],
+            notes,
+        ));
+    }
+    let options = BuildOptions::default();
+    let mut captures: Vec<(String, PathBuf)> = vec![(
+        "sample-weave".into(),
+        repository.join("assets/captures/weave"),
+    )];
+    for name in ["realrti-item1", "realrti-item4"] {
+        let folder = shared_data.join(name);
+        if folder.join("dirs.lp").is_file() {
+            captures.push((name.into(), folder));
+        } else {
+            notes.push(format!(
+                "{} is absent: its rows are left out",
+                folder.display()
+            ));
+        }
+    }
+    let inputs = captures
+        .into_iter()
+        .map(|(name, folder)| {
+            let (map, _) = make_shading_map(&folder, &options, &|_| {})?;
+            Ok(BenchInput { name, map })
+        })
+        .collect::<Result<_>>()?;
+    Ok((inputs, notes))
+}
