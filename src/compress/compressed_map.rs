@@ -100,43 +100,46 @@ pub fn fit(map: &ShadingMap, model: CompressionModel) -> Result<FittedMap> {
     parameters
         .par_chunks_mut(3 * per_channel)
         .enumerate()
-        .for_each(|(texel, out)| {
-            let mut samples = [0.0f64; 256];
-            for channel in 0..3 {
-                let samples = &mut samples[..slice_count];
-                for (sample, slice) in samples.iter_mut().zip(&map.slices) {
-                    *sample = slice.pixels[texel][channel] as f64;
-                }
-                let out = &mut out[channel * per_channel..(channel + 1) * per_channel];
-                let power = |fit: PowerFit, out: &mut [f32]| {
-                    out[0] = fit.k as f32;
-                    out[1] = fit.exponent as f32;
-                };
-                match model {
-                    CompressionModel::Paper => power(fit_paper(samples), out),
-                    CompressionModel::Power => power(fit_power(&tables, samples), out),
-                    CompressionModel::PowerFree => power(fit_power_free(&tables, samples), out),
-                    CompressionModel::Quadratic => {
-                        for (p, value) in out.iter_mut().enumerate() {
-                            *value = quadratic
-                                .iter()
-                                .zip(samples.iter())
-                                .map(|(w, s)| w[p] * s)
-                                .sum::<f64>() as f32;
+        // One sample buffer per rayon work item, not a zeroed array per texel.
+        .for_each_init(
+            || vec![0.0f64; slice_count],
+            |samples, (texel, out)| {
+                for channel in 0..3 {
+                    let samples = &mut samples[..];
+                    for (sample, slice) in samples.iter_mut().zip(&map.slices) {
+                        *sample = slice.pixels[texel][channel] as f64;
+                    }
+                    let out = &mut out[channel * per_channel..(channel + 1) * per_channel];
+                    let power = |fit: PowerFit, out: &mut [f32]| {
+                        out[0] = fit.k as f32;
+                        out[1] = fit.exponent as f32;
+                    };
+                    match model {
+                        CompressionModel::Paper => power(fit_paper(samples), out),
+                        CompressionModel::Power => power(fit_power(&tables, samples), out),
+                        CompressionModel::PowerFree => power(fit_power_free(&tables, samples), out),
+                        CompressionModel::Quadratic => {
+                            for (p, value) in out.iter_mut().enumerate() {
+                                *value = quadratic
+                                    .iter()
+                                    .zip(samples.iter())
+                                    .map(|(w, s)| w[p] * s)
+                                    .sum::<f64>() as f32;
+                            }
+                        }
+                        CompressionModel::Pca { .. } => {
+                            for (value, curve) in out.iter_mut().zip(&basis) {
+                                *value = curve
+                                    .iter()
+                                    .zip(samples.iter())
+                                    .map(|(b, s)| *b as f64 * s)
+                                    .sum::<f64>() as f32;
+                            }
                         }
                     }
-                    CompressionModel::Pca { .. } => {
-                        for (value, curve) in out.iter_mut().zip(&basis) {
-                            *value = curve
-                                .iter()
-                                .zip(samples.iter())
-                                .map(|(b, s)| *b as f64 * s)
-                                .sum::<f64>() as f32;
-                        }
-                    }
                 }
-            }
-        });
+            },
+        );
 
     let plane_count = 3 * per_channel;
     let planes: Vec<Vec<f32>> = (0..plane_count)
