@@ -68,6 +68,9 @@ struct BenchArgs {
     /// Write a plot of error against time (PNG).
     #[arg(long)]
     plot: Option<PathBuf>,
+    /// Write the tables as Markdown.
+    #[arg(long)]
+    markdown: Option<PathBuf>,
     /// Runs per measurement (the median is reported).
     #[arg(long, default_value_t = 3)]
     runs: usize,
@@ -581,6 +584,10 @@ fn bench(args: BenchArgs) -> Result<()> {
     if let Some(path) = &args.json {
         let json = serde_json::to_string_pretty(&report)?;
         shadingmap::export::atomic::write_bytes_atomically(path, json.as_bytes())?;
+        println!("wrote {}", path.display());
+    }
+    if let Some(path) = &args.markdown {
+        shadingmap::export::atomic::write_bytes_atomically(path, report.markdown().as_bytes())?;
         println!("wrote {}", path.display());
     }
     if let Some(path) = &args.plot {

@@ -116,6 +116,51 @@ fn generate_build_info_and_render_work_together() {
         shadingmap::export::exr_image::read_exr_rgb(&folder.path().join("sphere.exr")).unwrap();
     assert_eq!((exr.width, exr.height), (40, 24));
 
+    // Compress, with a heat map, and render the compressed map.
+    let compressed = folder.path().join("compressed.exr");
+    let heat = folder.path().join("heat.png");
+    let (success, stdout, stderr) = shadingmap(&[
+        "compress",
+        text(&map),
+        "-o",
+        text(&compressed),
+        "--model",
+        "power-free",
+        "--precision",
+        "u8",
+        "--error-map",
+        text(&heat),
+    ]);
+    assert!(success, "{stderr}");
+    assert!(
+        stdout.contains("rms") && compressed.is_file() && heat.is_file(),
+        "{stdout}"
+    );
+    let render_output = folder.path().join("from-compressed.png");
+    let (success, _, stderr) = shadingmap(&[
+        "render",
+        text(&compressed),
+        "-o",
+        text(&render_output),
+        "--size",
+        "24",
+        "--spp",
+        "1",
+    ]);
+    assert!(success && render_output.is_file(), "{stderr}");
+    let (success, _, stderr) = shadingmap(&[
+        "compress",
+        text(&map),
+        "-o",
+        text(&folder.path().join("x.exr")),
+        "--model",
+        "pca:99",
+    ]);
+    assert!(
+        !success && stderr.contains("at most the slice count"),
+        "{stderr}"
+    );
+
     // A bad BRDF fails with its expected syntax and writes nothing.
     let output = folder.path().join("never.png");
     let (success, _, stderr) = shadingmap(&[

@@ -145,3 +145,36 @@ fn best_at_each_size(rows: &[CompressRow]) -> Vec<BestAtSize> {
     });
     best
 }
+
+impl CompressReport {
+    /// The report as Markdown tables: every row, then the most accurate model at each size.
+    pub fn markdown(&self) -> String {
+        let mut text = String::from(
+            "| input | model | precision | seconds | rms | max error | PSNR (dB) | bytes/texel |\n\
+             | --- | --- | --- | ---: | ---: | ---: | ---: | ---: |\n",
+        );
+        for row in &self.rows {
+            text.push_str(&format!(
+                "| {} | {} | {} | {:.4} | {:.6} | {:.6} | {:.2} | {} |\n",
+                row.input,
+                row.model,
+                row.precision,
+                row.seconds,
+                row.rms,
+                row.max_error,
+                row.psnr_db,
+                row.bytes_per_texel
+            ));
+        }
+        text.push_str(
+            "\n| input | bytes/texel | most accurate | rms |\n| --- | ---: | --- | ---: |\n",
+        );
+        for best in &self.best {
+            text.push_str(&format!(
+                "| {} | {} | {} {} | {:.6} |\n",
+                best.input, best.bytes_per_texel, best.model, best.precision, best.rms
+            ));
+        }
+        text
+    }
+}
