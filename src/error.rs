@@ -84,6 +84,9 @@ pub enum Error {
 
     #[error("shading map file {path}: {message}")]
     MapFile { path: PathBuf, message: String },
+
+    #[error("cancelled")]
+    Cancelled,
 }
 
 /// The library's result type.

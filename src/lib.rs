@@ -19,6 +19,7 @@ pub mod pipeline;
 pub mod render;
 pub mod sample;
 pub mod shading_map;
+pub mod synth;
 
 pub use brdf::BrdfModel;
 pub use capture::{load_capture, Capture, CaptureOptions, LightSelection};

@@ -20,7 +20,10 @@ use shadingmap::read_material;
 use shadingmap::render::scene::{Camera, Light, Projection, LIGHT_SYNTAX};
 use shadingmap::render::{RenderSettings, SceneKind, ToneCurve, ToneMapping};
 use shadingmap::sample::{write_sample_capture, SampleKind};
-use shadingmap::shading_map::{read_shading_map, SamplePrecision, ShadingMap};
+use shadingmap::shading_map::slice_images::write_slice_pngs;
+use shadingmap::shading_map::{read_shading_map, write_shading_map, SamplePrecision, ShadingMap};
+use shadingmap::synth::metrics::seam_score;
+use shadingmap::synth::{synthesize, tile_map, CancelToken, SourceMask, SynthesisOptions};
 
 #[derive(Parser)]
 #[command(
@@ -47,6 +50,38 @@ enum Command {
     Compress(CompressArgs),
     /// Measure speed against error: `bench compress`.
     Bench(BenchArgs),
+    /// Make a shading map tile seamlessly, at any size, by joint patch-based synthesis.
+    Synth(SynthArgs),
+}
+
+#[derive(clap::Args)]
+struct SynthArgs {
+    /// A shading map (.exr written by `shadingmap build`): the exemplar.
+    map: PathBuf,
+    /// Output shading map (.exr).
+    #[arg(short, long)]
+    output: PathBuf,
+    /// Output size W or WxH (default: the exemplar's size).
+    #[arg(long, conflicts_with = "same_size")]
+    size: Option<String>,
+    /// Keep the exemplar's size: make it tile without resizing.
+    #[arg(long)]
+    same_size: bool,
+    /// Patch side in texels.
+    #[arg(long, default_value_t = 64)]
+    patch: u32,
+    /// Overlap between patches in texels.
+    #[arg(long, default_value_t = 16)]
+    overlap: u32,
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Source mask: an image (white = use) or a JSON list of polygons
+    /// [{"points": [[x, y], ...], "include": true|false}].
+    #[arg(long)]
+    mask: Option<PathBuf>,
+    /// Also write the slices tiled 2x2 as PNGs into this folder, to look for seams.
+    #[arg(long)]
+    tiled_preview: Option<PathBuf>,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -248,6 +283,7 @@ fn main() {
         Command::Generate(args) => generate(args),
         Command::Compress(args) => compress(args),
         Command::Bench(args) => bench(args),
+        Command::Synth(args) => synth(args),
     };
     if let Err(error) = outcome {
         eprintln!("error: {error:#}");
@@ -593,6 +629,69 @@ fn bench(args: BenchArgs) -> Result<()> {
     if let Some(path) = &args.plot {
         shadingmap::bench::plot::plot_error_against_time(&report.rows, path)?;
         println!("wrote {}", path.display());
+    }
+    Ok(())
+}
+
+fn synth(args: SynthArgs) -> Result<()> {
+    let exemplar = read_shading_map(&args.map)?;
+    let (width, height) = match (&args.size, args.same_size) {
+        (Some(size), _) => parse_size(size)?,
+        _ => (exemplar.width(), exemplar.height()),
+    };
+    let mask = args
+        .mask
+        .as_deref()
+        .map(|path| SourceMask::read(path, exemplar.width(), exemplar.height()))
+        .transpose()?;
+    let options = SynthesisOptions {
+        patch: args.patch,
+        overlap: args.overlap,
+        seed: args.seed,
+        ..SynthesisOptions::new(width, height)
+    };
+    let started = Instant::now();
+    let bar = ProgressBar::new(1);
+    bar.set_style(
+        ProgressStyle::with_template("{bar:40} {pos}/{len} patches {elapsed}")
+            .expect("static template"),
+    );
+    let progress = |done: usize, total: usize| {
+        bar.set_length(total as u64);
+        bar.set_position(done as u64);
+    };
+    let outcome = synthesize(
+        &exemplar,
+        &options,
+        mask.as_ref(),
+        &progress,
+        &CancelToken::default(),
+    );
+    bar.finish_and_clear();
+    let synthesis = outcome?;
+    let seconds = started.elapsed().as_secs_f64();
+    write_shading_map(&args.output, &synthesis.map, SamplePrecision::Half)?;
+    let seams: Vec<String> = (1..synthesis.map.slice_count())
+        .map(|s| format!("{:.2}", seam_score(&synthesis.map, s)))
+        .collect();
+    println!(
+        "synthesized {width}x{height} from {}x{} (patch {}, overlap {}) in {seconds:.2} s; wrap seam \
+         scores per slice {}; wrote {}",
+        exemplar.width(),
+        exemplar.height(),
+        synthesis.patch,
+        synthesis.overlap,
+        seams.join(" "),
+        args.output.display()
+    );
+    if let Some(folder) = &args.tiled_preview {
+        let tiled = tile_map(&synthesis.map, 2, 2);
+        let files = write_slice_pngs(&tiled, folder, 1.0)?;
+        println!(
+            "wrote {} tiled slices into {}",
+            files.len(),
+            folder.display()
+        );
     }
     Ok(())
 }

@@ -1,0 +1,101 @@
+//! Appearance space (Lefebvre and Hoppe, "Appearance-space texture synthesis", 2006): each
+//! texel's 3N values (every slice, every channel) projected on their leading principal
+//! components, so patch matching sees all slices at once in a few numbers per texel.
+
+use rayon::prelude::*;
+
+use crate::compress::linear_fit::leading_eigenvectors;
+use crate::shading_map::ShadingMap;
+
+/// A few principal-component coordinates per texel, texel-major.
+#[derive(Debug, Clone)]
+pub struct AppearanceImage {
+    pub width: u32,
+    pub height: u32,
+    pub dimensions: usize,
+    pub values: Vec<f32>,
+}
+
+impl AppearanceImage {
+    /// The coordinates of texel (x, y).
+    pub fn texel(&self, x: u32, y: u32) -> &[f32] {
+        let start = (y as usize * self.width as usize + x as usize) * self.dimensions;
+        &self.values[start..start + self.dimensions]
+    }
+}
+
+/// Projects every texel of `map` on the `dimensions` leading principal components of its 3N
+/// values (centred; the covariance is estimated from every texel).
+pub fn appearance_space(map: &ShadingMap, dimensions: usize) -> AppearanceImage {
+    let n = map.slice_count() * 3;
+    let dimensions = dimensions.min(n).max(1);
+    let texels = map.width() as usize * map.height() as usize;
+    let vector = |texel: usize, out: &mut [f64]| {
+        for (slice_index, slice) in map.slices.iter().enumerate() {
+            let p = slice.pixels[texel];
+            out[slice_index * 3] = p.x as f64;
+            out[slice_index * 3 + 1] = p.y as f64;
+            out[slice_index * 3 + 2] = p.z as f64;
+        }
+    };
+    let mut mean = vec![0.0f64; n];
+    let mut buffer = vec![0.0f64; n];
+    for texel in 0..texels {
+        vector(texel, &mut buffer);
+        for (m, v) in mean.iter_mut().zip(&buffer) {
+            *m += v;
+        }
+    }
+    mean.iter_mut().for_each(|m| *m /= texels as f64);
+    // Covariance, accumulated per row of texels in parallel and summed in order.
+    let width = map.width() as usize;
+    let partials: Vec<Vec<f64>> = (0..map.height() as usize)
+        .into_par_iter()
+        .map(|y| {
+            let mut covariance = vec![0.0f64; n * n];
+            let mut centred = vec![0.0f64; n];
+            for texel in y * width..(y + 1) * width {
+                vector(texel, &mut centred);
+                for (c, m) in centred.iter_mut().zip(&mean) {
+                    *c -= m;
+                }
+                for i in 0..n {
+                    for j in 0..n {
+                        covariance[i * n + j] += centred[i] * centred[j];
+                    }
+                }
+            }
+            covariance
+        })
+        .collect();
+    let mut covariance = vec![0.0f64; n * n];
+    for partial in &partials {
+        for (c, p) in covariance.iter_mut().zip(partial) {
+            *c += p;
+        }
+    }
+    let axes = leading_eigenvectors(&covariance, n, dimensions);
+    let mut values = vec![0.0f32; texels * dimensions];
+    values.par_chunks_mut(dimensions).enumerate().for_each_init(
+        || vec![0.0f64; n],
+        |centred, (texel, out)| {
+            vector(texel, centred);
+            for (c, m) in centred.iter_mut().zip(&mean) {
+                *c -= m;
+            }
+            for (value, axis) in out.iter_mut().zip(&axes) {
+                *value = axis
+                    .iter()
+                    .zip(centred.iter())
+                    .map(|(a, c)| a * c)
+                    .sum::<f64>() as f32;
+            }
+        },
+    );
+    AppearanceImage {
+        width: map.width(),
+        height: map.height(),
+        dimensions,
+        values,
+    }
+}

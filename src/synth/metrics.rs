@@ -1,0 +1,204 @@
+//! How good a synthesized map is, for tests and the bench: seams across the wrap, exactness of
+//! copied texels, slice radiances, and coherence with the exemplar.
+
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use rayon::prelude::*;
+use serde::Serialize;
+
+use super::appearance::AppearanceImage;
+use crate::linear_image::LUMINANCE_WEIGHTS;
+use crate::shading_map::ShadingMap;
+
+/// The quality figures of one synthesized map.
+#[derive(Debug, Clone, Serialize)]
+pub struct SynthesisMetrics {
+    /// Per slice (slice 0 is black and left out): mean absolute luminance difference across the
+    /// wrap edges over the mean between interior neighbours. 1.0: the seam looks like any other
+    /// pair of neighbouring texels.
+    pub seam_scores: Vec<f64>,
+    /// Share of output texels whose whole N-slice vector equals some input texel's.
+    pub exact_texels: f64,
+    /// Per slice: |output average - input average| / input average.
+    pub radiance_errors: Vec<f64>,
+    /// Mean distance of output 5x5 neighbourhoods to their nearest exemplar neighbourhood,
+    /// over the exemplar's own (to its nearest neighbourhood at least 5 texels away).
+    pub coherence: f64,
+}
+
+impl SynthesisMetrics {
+    pub fn worst_seam(&self) -> f64 {
+        self.seam_scores.iter().cloned().fold(0.0, f64::max)
+    }
+    pub fn worst_radiance_error(&self) -> f64 {
+        self.radiance_errors.iter().cloned().fold(0.0, f64::max)
+    }
+}
+
+fn luminance(map: &ShadingMap, slice: usize, x: u32, y: u32) -> f64 {
+    map.slices[slice].pixel(x, y).dot(LUMINANCE_WEIGHTS) as f64
+}
+
+/// The wrap seam score of one slice (see [`SynthesisMetrics::seam_scores`]).
+pub fn seam_score(map: &ShadingMap, slice: usize) -> f64 {
+    let (w, h) = (map.width(), map.height());
+    let (mut interior, mut interior_count) = (0.0f64, 0usize);
+    let (mut seam, mut seam_count) = (0.0f64, 0usize);
+    for y in 0..h {
+        for x in 0..w {
+            let here = luminance(map, slice, x, y);
+            for (neighbour, on_seam) in [
+                (luminance(map, slice, (x + 1) % w, y), x + 1 == w),
+                (luminance(map, slice, x, (y + 1) % h), y + 1 == h),
+            ] {
+                let difference = (here - neighbour).abs();
+                if on_seam {
+                    seam += difference;
+                    seam_count += 1;
+                } else {
+                    interior += difference;
+                    interior_count += 1;
+                }
+            }
+        }
+    }
+    let interior_mean = interior / interior_count.max(1) as f64;
+    let seam_mean = seam / seam_count.max(1) as f64;
+    if interior_mean <= 0.0 {
+        return if seam_mean <= 0.0 { 1.0 } else { f64::INFINITY };
+    }
+    seam_mean / interior_mean
+}
+
+/// All metrics of `output` made from `input` (`appearance` is the input's appearance image,
+/// used for coherence); `seed` picks the sampled neighbourhoods.
+pub fn measure(
+    input: &ShadingMap,
+    output: &ShadingMap,
+    appearance: &AppearanceImage,
+    output_appearance: &AppearanceImage,
+    seed: u64,
+) -> SynthesisMetrics {
+    let seam_scores = (1..output.slice_count())
+        .map(|s| seam_score(output, s))
+        .collect();
+    let radiance_errors = input
+        .measured_slice_radiances()
+        .iter()
+        .zip(output.measured_slice_radiances())
+        .skip(1)
+        .map(|(a, b)| if *a > 0.0 { (a - b).abs() / a } else { b.abs() })
+        .collect();
+    SynthesisMetrics {
+        seam_scores,
+        exact_texels: exact_share(input, output),
+        radiance_errors,
+        coherence: coherence(appearance, output_appearance, seed),
+    }
+}
+
+fn texel_key(map: &ShadingMap, index: usize) -> Vec<u32> {
+    map.slices
+        .iter()
+        .flat_map(|s| s.pixels[index].to_array().map(f32::to_bits))
+        .collect()
+}
+
+fn exact_share(input: &ShadingMap, output: &ShadingMap) -> f64 {
+    let known: std::collections::HashSet<Vec<u32>> = (0..input.slices[0].pixels.len())
+        .map(|i| texel_key(input, i))
+        .collect();
+    let count = output.slices[0].pixels.len();
+    let exact = (0..count)
+        .filter(|&i| known.contains(&texel_key(output, i)))
+        .count();
+    exact as f64 / count as f64
+}
+
+const RADIUS: i64 = 2;
+const SAMPLES: usize = 400;
+
+fn neighbourhood_distance(
+    a: &AppearanceImage,
+    ax: i64,
+    ay: i64,
+    b: &AppearanceImage,
+    bx: i64,
+    by: i64,
+    wrap_a: bool,
+) -> f32 {
+    let mut total = 0.0f32;
+    for dy in -RADIUS..=RADIUS {
+        for dx in -RADIUS..=RADIUS {
+            let (x, y) = if wrap_a {
+                (
+                    (ax + dx).rem_euclid(a.width as i64),
+                    (ay + dy).rem_euclid(a.height as i64),
+                )
+            } else {
+                (ax + dx, ay + dy)
+            };
+            let p = a.texel(x as u32, y as u32);
+            let q = b.texel((bx + dx) as u32, (by + dy) as u32);
+            total += p.iter().zip(q).map(|(u, v)| (u - v) * (u - v)).sum::<f32>();
+        }
+    }
+    total.sqrt()
+}
+
+/// Mean nearest-neighbourhood distance of sampled output texels (wrapping) over that of sampled
+/// exemplar texels to exemplar neighbourhoods at least 5 texels away; exemplar neighbourhoods
+/// on a grid of stride 2.
+fn coherence(exemplar: &AppearanceImage, output: &AppearanceImage, seed: u64) -> f64 {
+    let (w, h) = (exemplar.width as i64, exemplar.height as i64);
+    if w <= 2 * RADIUS + 1 || h <= 2 * RADIUS + 1 {
+        return 1.0;
+    }
+    let candidates: Vec<(i64, i64)> = (RADIUS..h - RADIUS)
+        .step_by(2)
+        .flat_map(|y| (RADIUS..w - RADIUS).step_by(2).map(move |x| (x, y)))
+        .collect();
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let output_samples: Vec<(i64, i64)> = (0..SAMPLES)
+        .map(|_| {
+            (
+                rng.random_range(0..output.width as i64),
+                rng.random_range(0..output.height as i64),
+            )
+        })
+        .collect();
+    let exemplar_samples: Vec<(i64, i64)> = (0..SAMPLES)
+        .map(|_| {
+            (
+                rng.random_range(RADIUS..w - RADIUS),
+                rng.random_range(RADIUS..h - RADIUS),
+            )
+        })
+        .collect();
+    let nearest =
+        |image: &AppearanceImage, (x, y): (i64, i64), wrap: bool, exclude_self: bool| -> f64 {
+            candidates
+                .iter()
+                .filter(|&&(cx, cy)| !exclude_self || (cx - x).abs().max((cy - y).abs()) >= 5)
+                .map(|&(cx, cy)| neighbourhood_distance(image, x, y, exemplar, cx, cy, wrap))
+                .fold(f32::INFINITY, f32::min) as f64
+        };
+    let output_mean: f64 = output_samples
+        .par_iter()
+        .map(|&s| nearest(output, s, true, false))
+        .sum::<f64>()
+        / SAMPLES as f64;
+    let exemplar_mean: f64 = exemplar_samples
+        .par_iter()
+        .map(|&s| nearest(exemplar, s, false, true))
+        .sum::<f64>()
+        / SAMPLES as f64;
+    if exemplar_mean <= 0.0 {
+        return if output_mean <= 0.0 {
+            1.0
+        } else {
+            f64::INFINITY
+        };
+    }
+    output_mean / exemplar_mean
+}

@@ -1,0 +1,194 @@
+//! Tileable materials: joint patch-based synthesis of the whole N-slice stack (DESIGN section
+//! 2; the paper's section 6 notes its data suits synthesis "with higher-dimensional sample
+//! data"). Matching runs in an appearance space of all slices at once; output texels are whole
+//! N-slice vectors copied from the input, so every slice stays consistent with the others and
+//! the slices' average radiances stay linear. The output wraps.
+
+pub mod appearance;
+pub mod mask;
+pub mod metrics;
+pub mod quilting;
+pub mod seam;
+
+use std::sync::atomic::{AtomicBool, Ordering};
+
+use crate::error::{Error, Result};
+use crate::linear_image::LinearImage;
+use crate::shading_map::ShadingMap;
+pub use mask::{MaskPolygon, SourceMask};
+pub use metrics::SynthesisMetrics;
+
+/// Principal components used for matching: enough for the ~10 degrees of freedom of a stack
+/// of 8 slices, few enough to keep the search fast.
+pub const APPEARANCE_DIMENSIONS: usize = 6;
+
+/// What to synthesize.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SynthesisOptions {
+    pub width: u32,
+    pub height: u32,
+    /// Side of the square patches copied from the exemplar (shrunk to fit a small exemplar).
+    pub patch: u32,
+    /// Width of the overlap between neighbouring patches, where boundary cuts run.
+    pub overlap: u32,
+    pub seed: u64,
+}
+
+impl SynthesisOptions {
+    /// Defaults for an output size: patches of 64 texels with 16 of overlap.
+    pub fn new(width: u32, height: u32) -> Self {
+        Self {
+            width,
+            height,
+            patch: 64,
+            overlap: 16,
+            seed: 1,
+        }
+    }
+}
+
+/// A synthesized map and where each texel came from.
+pub struct Synthesis {
+    pub map: ShadingMap,
+    /// Output texel -> exemplar texel index, row-major.
+    pub source: Vec<u32>,
+    /// The patch and overlap used after fitting them to the exemplar.
+    pub patch: u32,
+    pub overlap: u32,
+}
+
+/// A flag another thread sets to stop a synthesis between patches.
+#[derive(Debug, Default)]
+pub struct CancelToken(AtomicBool);
+
+impl CancelToken {
+    pub fn cancel(&self) {
+        self.0.store(true, Ordering::Relaxed);
+    }
+    pub fn is_cancelled(&self) -> bool {
+        self.0.load(Ordering::Relaxed)
+    }
+}
+
+/// Synthesizes a tileable map of `options.width` x `options.height` from `exemplar`, taking
+/// patches only where `mask` allows. `progress(done, total)` hears each placed patch.
+pub fn synthesize(
+    exemplar: &ShadingMap,
+    options: &SynthesisOptions,
+    mask: Option<&SourceMask>,
+    progress: &dyn Fn(usize, usize),
+    cancel: &CancelToken,
+) -> Result<Synthesis> {
+    if !(8..=16384).contains(&options.width) || !(8..=16384).contains(&options.height) {
+        return Err(Error::parameter(
+            "output size",
+            format!("{}x{}", options.width, options.height),
+            "each side in 8..=16384",
+        ));
+    }
+    if options.patch < 4 || options.overlap == 0 || options.overlap * 2 > options.patch {
+        return Err(Error::parameter(
+            "patch and overlap",
+            format!("{} and {}", options.patch, options.overlap),
+            "a patch of at least 4 texels and an overlap from 1 to half the patch",
+        ));
+    }
+    let (src_w, src_h) = (exemplar.width(), exemplar.height());
+    // An exemplar smaller than the patch: shrink the patch (and the overlap with it).
+    let smallest_side = src_w
+        .min(src_h)
+        .min(options.width.min(options.height) / 2 + options.overlap);
+    let patch = options.patch.min(smallest_side).max(4);
+    let overlap = (options.overlap * patch / options.patch).clamp(1, patch / 2);
+    if src_w < 4 || src_h < 4 {
+        return Err(Error::parameter(
+            "exemplar size",
+            format!("{src_w}x{src_h}"),
+            "at least 4x4 texels",
+        ));
+    }
+    let mask = match mask {
+        Some(mask) if (mask.width, mask.height) != (src_w, src_h) => {
+            return Err(Error::parameter(
+                "mask size",
+                format!("{}x{}", mask.width, mask.height),
+                format!("the exemplar's {src_w}x{src_h}"),
+            ))
+        }
+        Some(mask) => mask.clone(),
+        None => SourceMask::full(src_w, src_h),
+    };
+    // Patch origins whose whole patch lies in the mask, from the summed-area table.
+    let sums = mask.summed_area();
+    let stride = src_w as usize + 1;
+    let origins_w = src_w - patch + 1;
+    let allowed_origins: Vec<bool> = (0..(src_h - patch + 1))
+        .flat_map(|y| (0..origins_w).map(move |x| (x, y)))
+        .map(|(x, y)| {
+            let (x0, y0, x1, y1) = (
+                x as usize,
+                y as usize,
+                (x + patch) as usize,
+                (y + patch) as usize,
+            );
+            let inside = sums[y1 * stride + x1] + sums[y0 * stride + x0]
+                - sums[y0 * stride + x1]
+                - sums[y1 * stride + x0];
+            inside == patch * patch
+        })
+        .collect();
+
+    let appearance = appearance::appearance_space(exemplar, APPEARANCE_DIMENSIONS);
+    let quilt = quilting::quilt(
+        &appearance,
+        &allowed_origins,
+        options,
+        patch,
+        overlap,
+        progress,
+        &|| cancel.is_cancelled(),
+    )?;
+    let slices = exemplar
+        .slices
+        .iter()
+        .map(|slice| LinearImage {
+            width: quilt.width,
+            height: quilt.height,
+            pixels: quilt
+                .source
+                .iter()
+                .map(|&s| slice.pixels[s as usize])
+                .collect(),
+        })
+        .collect();
+    Ok(Synthesis {
+        map: ShadingMap {
+            slices,
+            metadata: exemplar.metadata.clone(),
+        },
+        source: quilt.source,
+        patch,
+        overlap,
+    })
+}
+
+/// The map repeated `across` x `down` times: to look at a tileable map's seams.
+pub fn tile_map(map: &ShadingMap, across: u32, down: u32) -> ShadingMap {
+    let (w, h) = (map.width(), map.height());
+    let slices = map
+        .slices
+        .iter()
+        .map(|slice| LinearImage {
+            width: w * across,
+            height: h * down,
+            pixels: (0..h * down)
+                .flat_map(|y| (0..w * across).map(move |x| (x % w, y % h)))
+                .map(|(x, y)| slice.pixel(x, y))
+                .collect(),
+        })
+        .collect();
+    ShadingMap {
+        slices,
+        metadata: map.metadata.clone(),
+    }
+}
