@@ -86,8 +86,10 @@ struct SynthArgs {
 
 #[derive(Clone, Copy, ValueEnum)]
 enum Suite {
-    /// Every compression model and precision on each input.
+    /// Every compression model and precision on each input (maps of 512x512).
     Compress,
+    /// Tileable synthesis on each input (maps of 256x256), beside texture-synthesis if found.
+    Synth,
 }
 
 #[derive(clap::Args)]
@@ -115,6 +117,9 @@ struct BenchArgs {
     /// Where the shared real captures are.
     #[arg(long, default_value = "../shared/data")]
     data: PathBuf,
+    /// The texture-synthesis command line for `bench synth` (default: found on the PATH).
+    #[arg(long)]
+    peer: Option<PathBuf>,
 }
 
 #[derive(clap::Args)]
@@ -166,6 +171,12 @@ struct BuildArgs {
     /// Store slices as 32-bit floats instead of half floats.
     #[arg(long)]
     float: bool,
+    /// Make the map tileable by joint synthesis (see `shadingmap synth`).
+    #[arg(long)]
+    tile: bool,
+    /// Size of the tileable map, W or WxH (default: the map's own size).
+    #[arg(long, requires = "tile")]
+    tile_size: Option<String>,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -327,6 +338,17 @@ fn build(args: BuildArgs) -> Result<()> {
         } else {
             SamplePrecision::Half
         },
+        tile: match (args.tile, &args.tile_size) {
+            (false, _) => None,
+            (true, Some(size)) => {
+                let (width, height) = parse_size(size)?;
+                Some(SynthesisOptions::new(width, height))
+            }
+            (true, None) => {
+                let width = args.size.unwrap_or(shadingmap::pipeline::DEFAULT_SIZE);
+                Some(SynthesisOptions::new(width, width))
+            }
+        },
         ..BuildOptions::default()
     };
     let started = Instant::now();
@@ -338,6 +360,7 @@ fn build(args: BuildArgs) -> Result<()> {
             BuildStage::Linearizing => "linearizing",
             BuildStage::Previewing => "rendering preview",
             BuildStage::Writing => "writing",
+            BuildStage::Tiling => "making it tile",
         })
     };
     let outcome = build_material(&args.capture, &args.output, &options, &progress);
@@ -345,6 +368,20 @@ fn build(args: BuildArgs) -> Result<()> {
     let report = outcome.with_context(|| format!("cannot build {}", args.capture.display()))?;
     for warning in &report.warnings {
         eprintln!("warning: {warning}");
+    }
+    if let Some(tile) = &report.tile {
+        println!(
+            "made tileable at {}x{} (patch {}, overlap {}); wrap seam scores {}",
+            tile.size[0],
+            tile.size[1],
+            tile.patch,
+            tile.overlap,
+            tile.seam_scores
+                .iter()
+                .map(|s| format!("{s:.2}"))
+                .collect::<Vec<_>>()
+                .join(" ")
+        );
     }
     println!("{}", report.selection.describe());
     println!(
@@ -568,7 +605,9 @@ fn compress(args: CompressArgs) -> Result<()> {
 }
 
 fn bench(args: BenchArgs) -> Result<()> {
-    let Suite::Compress = args.suite;
+    if let Suite::Synth = args.suite {
+        return bench_synth(args);
+    }
     if args.runs < 3 {
         eprintln!("warning: medians of fewer than 3 runs are noisy");
     }
@@ -579,7 +618,7 @@ fn bench(args: BenchArgs) -> Result<()> {
     let bar = spinner("building inputs");
     // Run from the repository's root, where assets/ and ../shared/data are.
     let outcome =
-        shadingmap::bench::default_inputs(Path::new("."), &args.data, args.map.as_deref());
+        shadingmap::bench::default_inputs(Path::new("."), &args.data, args.map.as_deref(), 512);
     bar.finish_and_clear();
     let (inputs, notes) = outcome?;
     for note in &notes {
@@ -692,6 +731,45 @@ fn synth(args: SynthArgs) -> Result<()> {
             files.len(),
             folder.display()
         );
+    }
+    Ok(())
+}
+
+fn bench_synth(args: BenchArgs) -> Result<()> {
+    let bar = spinner("building inputs");
+    let outcome =
+        shadingmap::bench::default_inputs(Path::new("."), &args.data, args.map.as_deref(), 256);
+    bar.finish_and_clear();
+    let (inputs, notes) = outcome?;
+    for note in &notes {
+        eprintln!("note: {note}");
+    }
+    let peer = shadingmap::bench::synth::find_peer(args.peer.as_deref());
+    println!(
+        "{:<16} {:<31} {:>9} {:>8} {:>6} {:>7} {:>9} {:>9}",
+        "input", "method", "size", "seconds", "seam", "exact", "radiance", "coherence"
+    );
+    let report =
+        shadingmap::bench::synth::bench_synth(&inputs, args.runs, peer.as_deref(), &|row| {
+            println!(
+                "{:<16} {:<31} {:>9} {:>8.3} {:>6.3} {:>7.4} {:>9.5} {:>9.3}",
+                row.input,
+                row.method,
+                format!("{}x{}", row.out_width, row.out_height),
+                row.seconds,
+                row.seam_score,
+                row.exact_texels,
+                row.radiance_error,
+                row.coherence
+            );
+        })?;
+    for note in &report.notes {
+        println!("note: {note}");
+    }
+    if let Some(path) = &args.json {
+        let json = serde_json::to_string_pretty(&report)?;
+        shadingmap::export::atomic::write_bytes_atomically(path, json.as_bytes())?;
+        println!("wrote {}", path.display());
     }
     Ok(())
 }

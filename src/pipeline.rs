@@ -14,6 +14,8 @@ use crate::render::{render, RenderSettings, ToneMapping};
 use crate::shading_map::linearize::{linearize, SliceSource};
 use crate::shading_map::slice_images::write_slice_pngs;
 use crate::shading_map::{write_shading_map, SamplePrecision, ShadingMap};
+use crate::synth::metrics::seam_score;
+use crate::synth::{synthesize, CancelToken, SynthesisOptions};
 
 /// The default working size, as the paper downscales to 512x512.
 pub const DEFAULT_SIZE: u32 = 512;
@@ -32,6 +34,8 @@ pub struct BuildOptions {
     pub precision: SamplePrecision,
     /// Side of the preview sphere image; 0 skips it.
     pub preview_size: u32,
+    /// Make the map tileable by synthesis, at this size (None: leave it as captured).
+    pub tile: Option<SynthesisOptions>,
 }
 
 impl Default for BuildOptions {
@@ -43,6 +47,7 @@ impl Default for BuildOptions {
             slices: DEFAULT_SLICES,
             precision: SamplePrecision::Half,
             preview_size: 384,
+            tile: None,
         }
     }
 }
@@ -55,6 +60,7 @@ pub enum BuildStage {
     Linearizing,
     Writing,
     Previewing,
+    Tiling,
 }
 
 /// What `material.json` records: what was done, with which parameters, from which images.
@@ -76,7 +82,20 @@ pub struct BuildReport {
     pub slice_sources: Vec<SliceSource>,
     pub source_images: Vec<SourceImage>,
     pub warnings: Vec<String>,
+    /// The synthesis, where the map was made tileable.
+    pub tile: Option<TileRecord>,
     pub files: Vec<PathBuf>,
+}
+
+/// How a map was made tileable.
+#[derive(Debug, Clone, Serialize)]
+pub struct TileRecord {
+    pub size: [u32; 2],
+    pub patch: u32,
+    pub overlap: u32,
+    pub seed: u64,
+    /// Wrap seam score per slice (1.0: like the interior).
+    pub seam_scores: Vec<f64>,
 }
 
 /// One source image as the record lists it.
@@ -125,7 +144,31 @@ pub fn make_shading_map(
 
     progress(BuildStage::Linearizing);
     let linearization = linearize(&images, options.slices)?;
-    let map = linearization.map;
+    let mut map = linearization.map;
+    let tile = match &options.tile {
+        Some(tile_options) => {
+            progress(BuildStage::Tiling);
+            let synthesis = synthesize(
+                &map,
+                tile_options,
+                None,
+                &|_, _| {},
+                &CancelToken::default(),
+            )?;
+            let record = TileRecord {
+                size: [tile_options.width, tile_options.height],
+                patch: synthesis.patch,
+                overlap: synthesis.overlap,
+                seed: tile_options.seed,
+                seam_scores: (1..synthesis.map.slice_count())
+                    .map(|s| seam_score(&synthesis.map, s))
+                    .collect(),
+            };
+            map = synthesis.map;
+            Some(record)
+        }
+        None => None,
+    };
     let mut warnings = capture.warnings.clone();
     warnings.extend(linearization.warnings);
     let source_images = images
@@ -159,6 +202,7 @@ pub fn make_shading_map(
         slice_sources: linearization.slice_sources,
         source_images,
         warnings,
+        tile,
         files: Vec::new(),
     };
     Ok((map, report))

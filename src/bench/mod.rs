@@ -4,6 +4,7 @@
 
 pub mod compress;
 pub mod plot;
+pub mod synth;
 
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -33,11 +34,12 @@ pub struct BenchInput {
 }
 
 /// The default inputs: the bundled sample and, where present, shared real captures, each built
-/// at 512x512 with 8 slices; or the one map given.
+/// at `size` x `size` with 8 slices; or the one map given.
 pub fn default_inputs(
     repository: &Path,
     shared_data: &Path,
     map: Option<&Path>,
+    size: u32,
 ) -> Result<(Vec<BenchInput>, Vec<String>)> {
     let mut notes = Vec::new();
     if let Some(path) = map {
@@ -50,7 +52,10 @@ pub fn default_inputs(
             notes,
         ));
     }
-    let options = BuildOptions::default();
+    let options = BuildOptions {
+        size: Some(size),
+        ..BuildOptions::default()
+    };
     let mut captures: Vec<(String, PathBuf)> = vec![(
         "sample-weave".into(),
         repository.join("assets/captures/weave"),

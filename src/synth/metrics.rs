@@ -6,7 +6,8 @@ use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
 use serde::Serialize;
 
-use super::appearance::AppearanceImage;
+use super::appearance::{appearance_space, AppearanceImage};
+use super::APPEARANCE_DIMENSIONS;
 use crate::linear_image::LUMINANCE_WEIGHTS;
 use crate::shading_map::ShadingMap;
 
@@ -70,15 +71,30 @@ pub fn seam_score(map: &ShadingMap, slice: usize) -> f64 {
     seam_mean / interior_mean
 }
 
-/// All metrics of `output` made from `input` (`appearance` is the input's appearance image,
-/// used for coherence); `seed` picks the sampled neighbourhoods.
+/// All metrics of a synthesis from `input`; `seed` picks the sampled neighbourhoods. Coherence
+/// is measured in the input's appearance space, the output's texels mapped into it through
+/// `source` (output texel -> input texel).
 pub fn measure(
     input: &ShadingMap,
     output: &ShadingMap,
-    appearance: &AppearanceImage,
-    output_appearance: &AppearanceImage,
+    source: &[u32],
     seed: u64,
 ) -> SynthesisMetrics {
+    let appearance = appearance_space(input, APPEARANCE_DIMENSIONS);
+    let dims = appearance.dimensions;
+    let output_appearance = AppearanceImage {
+        width: output.width(),
+        height: output.height(),
+        dimensions: dims,
+        values: source
+            .iter()
+            .flat_map(|&s| {
+                appearance.values[s as usize * dims..(s as usize + 1) * dims]
+                    .iter()
+                    .copied()
+            })
+            .collect(),
+    };
     let seam_scores = (1..output.slice_count())
         .map(|s| seam_score(output, s))
         .collect();
@@ -93,7 +109,7 @@ pub fn measure(
         seam_scores,
         exact_texels: exact_share(input, output),
         radiance_errors,
-        coherence: coherence(appearance, output_appearance, seed),
+        coherence: coherence(&appearance, &output_appearance, seed),
     }
 }
 

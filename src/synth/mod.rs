@@ -139,8 +139,10 @@ pub fn synthesize(
         .collect();
 
     let appearance = appearance::appearance_space(exemplar, APPEARANCE_DIMENSIONS);
+    let brightness = lit_brightness(exemplar);
     let quilt = quilting::quilt(
         &appearance,
+        &brightness,
         &allowed_origins,
         options,
         patch,
@@ -191,4 +193,19 @@ pub fn tile_map(map: &ShadingMap, across: u32, down: u32) -> ShadingMap {
         slices,
         metadata: map.metadata.clone(),
     }
+}
+
+/// Each lit slice's luminance per texel: what the slices' average radiances are made of, and
+/// what the synthesis keeps balanced.
+fn lit_brightness(map: &ShadingMap) -> Vec<Vec<f32>> {
+    map.slices[1..]
+        .iter()
+        .map(|slice| {
+            slice
+                .pixels
+                .iter()
+                .map(|p| p.dot(crate::linear_image::LUMINANCE_WEIGHTS))
+                .collect()
+        })
+        .collect()
 }

@@ -13,12 +13,114 @@ use super::seam::{horizontal_cut, vertical_cut};
 use super::SynthesisOptions;
 use crate::error::{Error, Result};
 
-/// Most candidate positions scored exactly per patch; beyond, a seeded random subset.
-const CANDIDATES: usize = 1200;
-/// Best candidates whose neighbourhoods are searched again, texel by texel.
-const REFINED: usize = 4;
+/// Most candidate positions scored per patch, taken from the origins on a grid of stride 2
+/// (the local search below fills in between); beyond, a seeded random subset of them.
+const CANDIDATES: usize = 3000;
+/// Every this many overlap texels are scored in the first pass.
+const SCORE_STRIDE: usize = 3;
+/// Best candidates whose neighbourhoods are searched again, with every overlap texel.
+const REFINED: usize = 6;
 /// Radius of that local search.
-const REFINE_RADIUS: i64 = 3;
+const REFINE_RADIUS: i64 = 2;
+/// Weight of the brightness balance against the overlap match (both normalized by their
+/// variances): without it, a non-stationary exemplar's brighter or darker parts can win most
+/// patches and move the slices' average radiance by 15% or more.
+const BALANCE_WEIGHT: f64 = 1.0;
+/// How strongly a new patch is asked to make up for the output's running brightness error.
+const BALANCE_GAIN: f64 = 8.0;
+
+/// Keeps the output's mean brightness in every lit slice near the exemplar's while patches are
+/// chosen.
+struct Balance {
+    /// Per lit slice, a summed-area table of luminance, (width + 1) x (height + 1).
+    sums: Vec<Vec<f64>>,
+    stride: usize,
+    targets: Vec<f64>,
+    variances: Vec<f64>,
+    written_sums: Vec<f64>,
+    written_count: f64,
+}
+
+impl Balance {
+    /// `brightness[s][texel]`: the luminance of lit slice s.
+    fn new(brightness: &[Vec<f32>], width: u32, height: u32) -> Self {
+        let (w, h) = (width as usize, height as usize);
+        let stride = w + 1;
+        let count = (w * h) as f64;
+        let mut sums = Vec::new();
+        let mut targets = Vec::new();
+        let mut variances = Vec::new();
+        for slice in brightness {
+            let mut table = vec![0.0f64; stride * (h + 1)];
+            for y in 0..h {
+                let mut row = 0.0;
+                for x in 0..w {
+                    row += slice[y * w + x] as f64;
+                    table[(y + 1) * stride + x + 1] = table[y * stride + x + 1] + row;
+                }
+            }
+            let target = table[h * stride + w] / count;
+            let variance = slice
+                .iter()
+                .map(|&b| (b as f64 - target).powi(2))
+                .sum::<f64>()
+                / count;
+            sums.push(table);
+            targets.push(target);
+            variances.push(variance.max(1e-30));
+        }
+        Self {
+            written_sums: vec![0.0; sums.len()],
+            sums,
+            stride,
+            targets,
+            variances,
+            written_count: 0.0,
+        }
+    }
+
+    fn rectangle_mean(table: &[f64], stride: usize, x: u32, y: u32, w: usize, h: usize) -> f64 {
+        let (x0, y0) = (x as usize, y as usize);
+        let (x1, y1) = (x0 + w, y0 + h);
+        (table[y1 * stride + x1] + table[y0 * stride + x0]
+            - table[y0 * stride + x1]
+            - table[y1 * stride + x0])
+            / (w * h) as f64
+    }
+
+    /// How far a patch at (x, y) of w x h is, averaged over the lit slices, from the mean a new
+    /// patch should have now: the target, pushed against the output's running error so that
+    /// the running mean returns to the target (normalized by the exemplar's variance).
+    fn cost(&self, x: u32, y: u32, w: usize, h: usize) -> f64 {
+        let mut total = 0.0;
+        for (s, table) in self.sums.iter().enumerate() {
+            let running = if self.written_count > 0.0 {
+                self.written_sums[s] / self.written_count
+            } else {
+                self.targets[s]
+            };
+            let desired = self.targets[s] - BALANCE_GAIN * (running - self.targets[s]);
+            let mean = Self::rectangle_mean(table, self.stride, x, y, w, h);
+            total += (mean - desired).powi(2) / self.variances[s];
+        }
+        total / self.sums.len().max(1) as f64
+    }
+
+    /// Texel `from` of the exemplar replaces `previous` (None: an empty texel) in the output.
+    fn write(&mut self, brightness: &[Vec<f32>], previous: Option<usize>, from: usize) {
+        match previous {
+            None => self.written_count += 1.0,
+            Some(previous) => {
+                for (sum, slice) in self.written_sums.iter_mut().zip(brightness) {
+                    *sum -= slice[previous] as f64;
+                }
+            }
+        }
+        for (sum, slice) in self.written_sums.iter_mut().zip(brightness) {
+            *sum += slice[from] as f64;
+        }
+    }
+}
 
 /// Output texel -> exemplar texel index, row-major.
 pub struct Quilt {
@@ -38,8 +140,10 @@ fn grid(size: u32, step: u32) -> Vec<u32> {
 }
 
 /// Runs the quilting.
+#[allow(clippy::too_many_arguments)]
 pub fn quilt(
     exemplar: &AppearanceImage,
+    brightness: &[Vec<f32>],
     allowed_origins: &[bool],
     options: &SynthesisOptions,
     patch: u32,
@@ -62,6 +166,22 @@ pub fn quilt(
             format!("a usable region holding at least one {patch}x{patch} patch"),
         ));
     }
+    let mut coarse_origins: Vec<(u32, u32)> = origins
+        .iter()
+        .copied()
+        .filter(|&(x, y)| x % 2 == 0 && y % 2 == 0)
+        .collect();
+    if coarse_origins.is_empty() {
+        coarse_origins = origins.clone();
+    }
+    let mut balance = Balance::new(brightness, src_w, src_h);
+    let appearance_variance = (exemplar
+        .values
+        .iter()
+        .map(|&v| (v as f64) * (v as f64))
+        .sum::<f64>()
+        / (exemplar.values.len() / exemplar.dimensions.max(1)).max(1) as f64)
+        .max(1e-30);
     let mut source = vec![u32::MAX; out_w as usize * out_h as usize];
     let total = (columns.len() - 1) * (rows.len() - 1);
     let dims = exemplar.dimensions;
@@ -96,14 +216,17 @@ pub fn quilt(
             }
             let score = |(sx, sy): (u32, u32), stride: usize| -> f32 {
                 let mut error = 0.0f32;
+                let mut counted = 0usize;
                 for &(u, v, from) in overlap_texels.iter().step_by(stride) {
                     let candidate = exemplar.texel(sx + u as u32, sy + v as u32);
                     let written = &exemplar.values[from * dims..from * dims + dims];
                     for (a, b) in candidate.iter().zip(written) {
                         error += (a - b) * (a - b);
                     }
+                    counted += 1;
                 }
-                error
+                let matching = error as f64 / (counted.max(1) as f64 * appearance_variance);
+                (matching + BALANCE_WEIGHT * balance.cost(sx, sy, fw, fh)) as f32
             };
             let mut rng = ChaCha8Rng::seed_from_u64(
                 options.seed ^ ((l * 65_537 + k) as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15),
@@ -111,17 +234,17 @@ pub fn quilt(
             let chosen = if overlap_texels.is_empty() {
                 origins[rng.random_range(0..origins.len())]
             } else {
-                let candidates: Vec<(u32, u32)> = if origins.len() <= CANDIDATES {
-                    origins.clone()
+                let candidates: Vec<(u32, u32)> = if coarse_origins.len() <= CANDIDATES {
+                    coarse_origins.clone()
                 } else {
                     (0..CANDIDATES)
-                        .map(|_| origins[rng.random_range(0..origins.len())])
+                        .map(|_| coarse_origins[rng.random_range(0..coarse_origins.len())])
                         .collect()
                 };
                 let mut scored: Vec<(f32, usize, (u32, u32))> = candidates
                     .par_iter()
                     .enumerate()
-                    .map(|(i, &c)| (score(c, 2), i, c))
+                    .map(|(i, &c)| (score(c, SCORE_STRIDE), i, c))
                     .collect();
                 scored.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
                 // Search around the best few texel by texel, all overlap texels counted.
@@ -178,7 +301,11 @@ pub fn quilt(
                 for u in 0..fw {
                     if take[v * fw + u] {
                         let from = (chosen.1 + v as u32) * src_w + chosen.0 + u as u32;
-                        source[output_index(u, v)] = from;
+                        let index = output_index(u, v);
+                        let previous =
+                            (source[index] != u32::MAX).then_some(source[index] as usize);
+                        balance.write(brightness, previous, from as usize);
+                        source[index] = from;
                     }
                 }
             }

@@ -1,0 +1,344 @@
+//! `shadingmap bench synth`: joint tileable synthesis on each input, every quality metric, and
+//! beside it, where its command line is installed, Embark's texture-synthesis crate on the same
+//! job (its `--tiling` on the mean slice, its saved transform then applied to every slice).
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::time::Instant;
+
+use serde::Serialize;
+
+use super::{median_seconds, BenchInput};
+use crate::capture::image_file::{read_linear_image, Encoding};
+use crate::capture::srgb::encode_srgb_u8;
+use crate::error::{Error, Result};
+use crate::export::png_image::write_png_rgb8;
+use crate::linear_image::LinearImage;
+use crate::shading_map::ShadingMap;
+use crate::synth::metrics::{measure, seam_score};
+use crate::synth::{synthesize, CancelToken, SynthesisOptions};
+
+/// One measured case.
+#[derive(Debug, Clone, Serialize)]
+pub struct SynthRow {
+    pub input: String,
+    pub method: String,
+    pub out_width: u32,
+    pub out_height: u32,
+    pub slices: usize,
+    pub seconds: f64,
+    /// The worst slice's wrap seam score.
+    pub seam_score: f64,
+    pub exact_texels: f64,
+    /// The worst slice's relative radiance error.
+    pub radiance_error: f64,
+    pub coherence: f64,
+}
+
+/// The report, as `--json` writes it.
+#[derive(Debug, Clone, Serialize)]
+pub struct SynthReport {
+    pub suite: String,
+    pub rows: Vec<SynthRow>,
+    pub notes: Vec<String>,
+}
+
+/// The slices through 8-bit sRGB and back: what the peer sees and can output.
+fn quantized(map: &ShadingMap) -> ShadingMap {
+    let slices = map
+        .slices
+        .iter()
+        .map(|slice| LinearImage {
+            pixels: slice
+                .pixels
+                .iter()
+                .map(|p| {
+                    p.to_array()
+                        .map(|c| crate::capture::srgb::decode_srgb_u8(encode_srgb_u8(c)))
+                        .into()
+                })
+                .collect(),
+            ..slice.clone()
+        })
+        .collect();
+    ShadingMap {
+        slices,
+        metadata: map.metadata.clone(),
+    }
+}
+
+/// The mean of the lit slices: one image standing for the stack.
+fn mean_slice(map: &ShadingMap) -> LinearImage {
+    let lit = &map.slices[1..];
+    let mut mean = LinearImage::new(map.width(), map.height());
+    for slice in lit {
+        for (m, p) in mean.pixels.iter_mut().zip(&slice.pixels) {
+            *m += *p / lit.len() as f32;
+        }
+    }
+    mean
+}
+
+fn single_slice_map(map: &ShadingMap) -> ShadingMap {
+    let mean = mean_slice(map);
+    let a = mean.average_radiance();
+    ShadingMap {
+        slices: vec![LinearImage::new(map.width(), map.height()), mean],
+        metadata: crate::shading_map::ShadingMapMetadata {
+            a_max: a,
+            slice_radiances: vec![0.0, a],
+            ..map.metadata.clone()
+        },
+    }
+}
+
+fn ours(
+    input: &str,
+    method: &str,
+    map: &ShadingMap,
+    options: &SynthesisOptions,
+    runs: usize,
+) -> Result<SynthRow> {
+    let (seconds, synthesis) = median_seconds(runs, || {
+        synthesize(map, options, None, &|_, _| {}, &CancelToken::default())
+    });
+    let synthesis = synthesis?;
+    let metrics = measure(map, &synthesis.map, &synthesis.source, 11);
+    Ok(SynthRow {
+        input: input.into(),
+        method: method.into(),
+        out_width: options.width,
+        out_height: options.height,
+        slices: map.slice_count(),
+        seconds,
+        seam_score: metrics.worst_seam(),
+        exact_texels: metrics.exact_texels,
+        radiance_error: metrics.worst_radiance_error(),
+        coherence: metrics.coherence,
+    })
+}
+
+fn write_srgb(path: &Path, image: &LinearImage) -> Result<()> {
+    let bytes: Vec<u8> = image
+        .pixels
+        .iter()
+        .flat_map(|p| p.to_array().map(encode_srgb_u8))
+        .collect();
+    write_png_rgb8(path, image.width, image.height, &bytes)
+}
+
+fn run_peer(peer: &Path, arguments: &[&str]) -> Result<f64> {
+    let started = Instant::now();
+    let output = Command::new(peer)
+        .args(arguments)
+        .output()
+        .map_err(|e| Error::Write {
+            path: peer.to_path_buf(),
+            message: format!("cannot run the peer: {e}"),
+        })?;
+    if !output.status.success() {
+        return Err(Error::Write {
+            path: peer.to_path_buf(),
+            message: format!(
+                "the peer failed: {}",
+                String::from_utf8_lossy(&output.stderr).trim()
+            ),
+        });
+    }
+    Ok(started.elapsed().as_secs_f64())
+}
+
+/// The peer on the same job: `--tiling` on the mean slice, then `repeat` of its transform on
+/// every slice. Returns the single-slice row and the whole-stack row.
+fn peer_rows(
+    peer: &Path,
+    input: &str,
+    map: &ShadingMap,
+    width: u32,
+    height: u32,
+    work: &Path,
+) -> Result<(SynthRow, SynthRow)> {
+    let size = format!("{width}x{height}");
+    let mean = work.join("mean.png");
+    write_srgb(&mean, &mean_slice(map))?;
+    let transform = work.join("generate.xform");
+    let generated = work.join("generated.png");
+    let generate_seconds = run_peer(
+        peer,
+        &[
+            "--tiling",
+            "--no-progress",
+            "--seed",
+            "1",
+            "--out-size",
+            &size,
+            "--out",
+            generated.to_str().unwrap_or_default(),
+            "generate",
+            "--save-transform",
+            transform.to_str().unwrap_or_default(),
+            mean.to_str().unwrap_or_default(),
+        ],
+    )?;
+    let mut repeat_seconds = 0.0;
+    let mut slices = vec![LinearImage::new(width, height)];
+    for (index, slice) in map.slices.iter().enumerate().skip(1) {
+        let source = work.join(format!("slice_{index:02}.png"));
+        let output = work.join(format!("out_{index:02}.png"));
+        write_srgb(&source, slice)?;
+        repeat_seconds += run_peer(
+            peer,
+            &[
+                "--no-progress",
+                "--out",
+                output.to_str().unwrap_or_default(),
+                "repeat",
+                "--transform",
+                transform.to_str().unwrap_or_default(),
+                source.to_str().unwrap_or_default(),
+            ],
+        )?;
+        slices.push(read_linear_image(&output, Encoding::Srgb)?);
+    }
+    let reference = quantized(map);
+    let output = ShadingMap {
+        slices,
+        metadata: map.metadata.clone(),
+    };
+    // The peer reports no source map: measure coherence through the nearest exact texel is not
+    // possible, so the source is recovered by matching whole vectors.
+    let source = recover_source(&reference, &output);
+    let metrics = measure(&reference, &output, &source, 11);
+    let single_image = read_linear_image(&generated, Encoding::Srgb)?;
+    let single = ShadingMap {
+        slices: vec![LinearImage::new(width, height), single_image],
+        metadata: map.metadata.clone(),
+    };
+    Ok((
+        SynthRow {
+            input: input.into(),
+            method: "texture-synthesis (mean slice)".into(),
+            out_width: width,
+            out_height: height,
+            slices: 1,
+            seconds: generate_seconds,
+            seam_score: seam_score(&single, 1),
+            exact_texels: f64::NAN,
+            radiance_error: f64::NAN,
+            coherence: f64::NAN,
+        },
+        SynthRow {
+            input: input.into(),
+            method: "texture-synthesis + repeat".into(),
+            out_width: width,
+            out_height: height,
+            slices: map.slice_count(),
+            seconds: generate_seconds + repeat_seconds,
+            seam_score: metrics.worst_seam(),
+            exact_texels: metrics.exact_texels,
+            radiance_error: metrics.worst_radiance_error(),
+            coherence: metrics.coherence,
+        },
+    ))
+}
+
+/// For each output texel, an input texel with the same whole vector (or texel 0 where none).
+fn recover_source(input: &ShadingMap, output: &ShadingMap) -> Vec<u32> {
+    let key = |map: &ShadingMap, i: usize| -> Vec<u32> {
+        map.slices
+            .iter()
+            .flat_map(|s| s.pixels[i].to_array().map(f32::to_bits))
+            .collect()
+    };
+    let index: std::collections::HashMap<Vec<u32>, u32> = (0..input.slices[0].pixels.len())
+        .map(|i| (key(input, i), i as u32))
+        .collect();
+    (0..output.slices[0].pixels.len())
+        .map(|i| index.get(&key(output, i)).copied().unwrap_or(0))
+        .collect()
+}
+
+/// Finds the peer: the given path, or `texture-synthesis` on the PATH.
+pub fn find_peer(given: Option<&Path>) -> Option<PathBuf> {
+    if let Some(path) = given {
+        return path.is_file().then(|| path.to_path_buf());
+    }
+    std::env::var_os("PATH").and_then(|paths| {
+        std::env::split_paths(&paths)
+            .map(|folder| folder.join("texture-synthesis"))
+            .find(|candidate| candidate.is_file())
+    })
+}
+
+/// Runs the suite on inputs of 256x256: to 512x512 tileable, same-size tileable, the
+/// single-slice job, and the peer where it is found.
+pub fn bench_synth(
+    inputs: &[BenchInput],
+    runs: usize,
+    peer: Option<&Path>,
+    progress: &dyn Fn(&SynthRow),
+) -> Result<SynthReport> {
+    let mut rows = Vec::new();
+    let mut notes = Vec::new();
+    if peer.is_none() {
+        notes.push(
+            "texture-synthesis was not found: install it with `cargo install --locked texture-synthesis-cli --root DIR` \
+             and pass --peer DIR/bin/texture-synthesis; only our rows are reported"
+                .into(),
+        );
+    }
+    for input in inputs {
+        let map = &input.map;
+        let (w, h) = (map.width(), map.height());
+        let mut push = |row: SynthRow| {
+            progress(&row);
+            rows.push(row);
+        };
+        push(ours(
+            &input.name,
+            "quilt",
+            map,
+            &SynthesisOptions::new(2 * w, 2 * h),
+            runs,
+        )?);
+        push(ours(
+            &input.name,
+            "quilt (same size)",
+            map,
+            &SynthesisOptions::new(w, h),
+            runs,
+        )?);
+        push(ours(
+            &input.name,
+            "quilt (mean slice)",
+            &single_slice_map(map),
+            &SynthesisOptions::new(2 * w, 2 * h),
+            runs,
+        )?);
+        if let Some(peer) = peer {
+            let work = std::env::temp_dir().join(format!(
+                "shadingmap-peer-{}-{}",
+                std::process::id(),
+                input.name
+            ));
+            std::fs::create_dir_all(&work).map_err(|e| Error::Write {
+                path: work.clone(),
+                message: e.to_string(),
+            })?;
+            let outcome = peer_rows(peer, &input.name, map, 2 * w, 2 * h, &work);
+            let _ = std::fs::remove_dir_all(&work);
+            match outcome {
+                Ok((single, stack)) => {
+                    push(single);
+                    push(stack);
+                }
+                Err(error) => notes.push(format!("{}: the peer did not run: {error}", input.name)),
+            }
+        }
+    }
+    Ok(SynthReport {
+        suite: "synth".into(),
+        rows,
+        notes,
+    })
+}
