@@ -28,3 +28,12 @@ done
 # Three of the eight slices.
 for slice in 01 04 07; do cp "$material/slices/slice_$slice.png" "$pictures/slice_$slice.png"; done
 echo "pictures written to $pictures"
+
+# A tileable 512x512 map made from a 256x256 build of the sample, seen tiled 2x2 from above
+# and on a sphere.
+"$shadingmap" build assets/captures/weave -o out/weave-tile --size 256 --tile --tile-size 512
+"$shadingmap" render out/weave-tile/shading_map.exr -o "$pictures/tiled-2x2.png" --scene plane \
+  --view-elevation 90 --repeat 2 --size 512 --light-elevation 50 --light-azimuth 20
+"$shadingmap" render out/weave-tile/shading_map.exr -o "$pictures/tiled-sphere.png" --size 256 \
+  --repeat 4 --brdf phong:exponent=30,diffuse=0.5,specular=0.5
+echo "tiled pictures written to $pictures"
