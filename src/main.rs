@@ -243,6 +243,9 @@ struct RenderArgs {
     /// Camera elevation in degrees (default: 0 for the sphere, 35 for the plane).
     #[arg(long, allow_hyphen_values = true)]
     view_elevation: Option<f32>,
+    /// Render on the GPU (wgpu; needs the `gpu` feature); prints the adapter used.
+    #[arg(long)]
+    gpu: bool,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -479,7 +482,11 @@ fn render(args: RenderArgs) -> Result<()> {
     };
     let started = Instant::now();
     let bar = spinner("rendering");
-    let image = shadingmap::render(&map, &settings);
+    let (image, renderer) = if args.gpu {
+        render_gpu(&map, &settings)?
+    } else {
+        (shadingmap::render(&map, &settings), "the CPU".to_string())
+    };
     bar.finish_and_clear();
     let image = image?;
     let seconds = started.elapsed().as_secs_f64();
@@ -500,7 +507,7 @@ fn render(args: RenderArgs) -> Result<()> {
         write_png_rgb8(&args.output, width, height, &tone.to_srgb8(&image))?;
     }
     println!(
-        "rendered {width}x{height} at {} spp with {} on the CPU in {seconds:.3} s; wrote {}",
+        "rendered {width}x{height} at {} spp with {} on {renderer} in {seconds:.3} s; wrote {}",
         args.spp,
         settings.brdf,
         args.output.display()
@@ -772,4 +779,23 @@ fn bench_synth(args: BenchArgs) -> Result<()> {
         println!("wrote {}", path.display());
     }
     Ok(())
+}
+
+type Rendered = (shadingmap::Result<shadingmap::LinearImage>, String);
+
+#[cfg(feature = "gpu")]
+fn render_gpu(map: &shadingmap::Material, settings: &RenderSettings) -> Result<Rendered> {
+    use shadingmap::render::gpu::{render_on_gpu, GpuContext};
+    let Some(context) = GpuContext::headless()? else {
+        anyhow::bail!("no GPU adapter found: install a Vulkan driver (Mesa's lavapipe: apt-get install mesa-vulkan-drivers) or render without --gpu");
+    };
+    let shadingmap::Material::Full(full) = map else {
+        anyhow::bail!("the GPU renderer reads full shading maps only so far: render compressed maps without --gpu");
+    };
+    Ok((render_on_gpu(&context, full, settings), context.describe()))
+}
+
+#[cfg(not(feature = "gpu"))]
+fn render_gpu(_: &shadingmap::Material, _: &RenderSettings) -> Result<Rendered> {
+    anyhow::bail!("this build has no GPU renderer: build with `--features gpu`")
 }

@@ -2,6 +2,8 @@
 //! renderers, the CPU reference renderer, tone mapping.
 
 pub mod cpu;
+#[cfg(feature = "gpu")]
+pub mod gpu;
 pub mod scene;
 pub mod tone_map;
 

@@ -72,21 +72,22 @@ fn radiance_along(
     radiance
 }
 
-/// Camera position and axes, and how film positions map to rays.
-struct CameraFrame {
-    eye: Vec3,
-    forward: Vec3,
-    right: Vec3,
-    up: Vec3,
+/// Camera position and axes, and how film positions map to rays (the GPU renderer takes the
+/// same frame as uniforms).
+pub(crate) struct CameraFrame {
+    pub(crate) eye: Vec3,
+    pub(crate) forward: Vec3,
+    pub(crate) right: Vec3,
+    pub(crate) up: Vec3,
     /// World units per pixel on the image plane through the origin (orthographic) or at unit
     /// distance (perspective).
-    pixel_size: f32,
-    centre: Vec2,
-    perspective: bool,
+    pub(crate) pixel_size: f32,
+    pub(crate) centre: Vec2,
+    pub(crate) perspective: bool,
 }
 
 impl CameraFrame {
-    fn new(settings: &RenderSettings) -> Self {
+    pub(crate) fn new(settings: &RenderSettings) -> Self {
         let camera = &settings.camera;
         let toward_camera = camera.direction();
         let forward = -toward_camera;
@@ -141,7 +142,7 @@ impl CameraFrame {
 
 /// Sample positions inside a pixel: the R2 low-discrepancy sequence (Roberts 2018), fixed, so
 /// renders are reproducible; one sample sits at the pixel centre.
-fn sample_offsets(count: u32) -> Vec<Vec2> {
+pub(crate) fn sample_offsets(count: u32) -> Vec<Vec2> {
     if count == 1 {
         return vec![Vec2::splat(0.5)];
     }

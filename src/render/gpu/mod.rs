@@ -1,0 +1,412 @@
+//! The real-time preview on wgpu (paper section 4.1, with what old hardware could not do): the
+//! shading map is a 2D texture array, one layer per slice, sampled bilinearly in (s, t) with the
+//! two layers around r blended in the shader, so the r axis is never filtered across. This
+//! module renders headless into an offscreen texture; `preview.wgsl` beside it holds the shader,
+//! whose every function mirrors the CPU renderer's.
+
+use glam::Vec3;
+use wgpu::util::DeviceExt;
+
+use crate::brdf::BrdfModel;
+use crate::error::{Error, Result};
+use crate::linear_image::LinearImage;
+use crate::lookup::{AboveMax, ShadingSource, Technique};
+use crate::render::cpu::{sample_offsets, CameraFrame};
+use crate::render::scene::{Light, RenderSettings, SceneKind};
+use crate::shading_map::ShadingMap;
+
+/// The most lights the shader takes.
+pub const MAX_LIGHTS: usize = 4;
+/// The most samples per pixel the shader takes.
+pub const MAX_SAMPLES: u32 = 64;
+
+/// A device to render with, and what it is.
+pub struct GpuContext {
+    pub device: wgpu::Device,
+    pub queue: wgpu::Queue,
+    pub adapter: wgpu::AdapterInfo,
+}
+
+impl GpuContext {
+    /// The best adapter there is, headless; `Ok(None)` where there is none.
+    pub fn headless() -> Result<Option<Self>> {
+        let instance =
+            wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle_from_env());
+        let adapter =
+            match pollster::block_on(instance.request_adapter(&wgpu::RequestAdapterOptions {
+                power_preference: wgpu::PowerPreference::HighPerformance,
+                force_fallback_adapter: false,
+                compatible_surface: None,
+                ..Default::default()
+            })) {
+                Ok(adapter) => adapter,
+                Err(_) => return Ok(None),
+            };
+        let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
+            label: Some("shadingmap"),
+            required_limits: wgpu::Limits::downlevel_defaults().using_resolution(adapter.limits()),
+            ..Default::default()
+        }))
+        .map_err(|e| Error::parameter("GPU device", e, "a device with the default limits"))?;
+        Ok(Some(Self {
+            device,
+            queue,
+            adapter: adapter.get_info(),
+        }))
+    }
+
+    /// "name (backend, device type)", as the CLI prints it.
+    pub fn describe(&self) -> String {
+        format!(
+            "{} ({:?}, {:?})",
+            self.adapter.name, self.adapter.backend, self.adapter.device_type
+        )
+    }
+}
+
+/// Uniforms, laid out as `Params` in preview.wgsl (every field a vec4 for alignment).
+#[repr(C)]
+#[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
+struct Params {
+    eye: [f32; 4],
+    forward: [f32; 4],
+    right: [f32; 4],
+    up: [f32; 4],
+    image: [f32; 4],
+    material: [f32; 4],
+    mode: [f32; 4],
+    brdf: [f32; 4],
+    background: [f32; 4],
+    lights: [[f32; 12]; MAX_LIGHTS],
+    offsets: [[f32; 4]; MAX_SAMPLES as usize],
+}
+
+fn with_w(v: Vec3, w: f32) -> [f32; 4] {
+    [v.x, v.y, v.z, w]
+}
+
+fn params(map: &ShadingMap, settings: &RenderSettings) -> Params {
+    let camera = CameraFrame::new(settings);
+    let mut brdf = [0.0f32; 4];
+    for (slot, (_, value)) in brdf.iter_mut().zip(settings.brdf.parameters()) {
+        *slot = value;
+    }
+    let mut lights = [[0.0f32; 12]; MAX_LIGHTS];
+    for (slot, light) in lights.iter_mut().zip(&settings.lights) {
+        let (kind, vector, colour) = match *light {
+            Light::Directional {
+                direction,
+                radiance,
+            } => (0.0, direction, radiance),
+            Light::Point {
+                position,
+                intensity,
+            } => (1.0, position, intensity),
+        };
+        slot[0] = kind;
+        slot[4..8].copy_from_slice(&with_w(vector, 0.0));
+        slot[8..12].copy_from_slice(&with_w(colour, 0.0));
+    }
+    let mut offsets = [[0.0f32; 4]; MAX_SAMPLES as usize];
+    for (slot, offset) in offsets
+        .iter_mut()
+        .zip(sample_offsets(settings.samples_per_pixel))
+    {
+        *slot = [offset.x, offset.y, 0.0, 0.0];
+    }
+    Params {
+        eye: with_w(camera.eye, if camera.perspective { 1.0 } else { 0.0 }),
+        forward: with_w(camera.forward, camera.pixel_size),
+        right: with_w(camera.right, camera.centre.x),
+        up: with_w(camera.up, camera.centre.y),
+        image: [
+            settings.width as f32,
+            settings.height as f32,
+            settings.samples_per_pixel as f32,
+            match settings.scene {
+                SceneKind::Sphere => 0.0,
+                SceneKind::Plane => 1.0,
+            },
+        ],
+        material: [
+            map.a_max(),
+            map.slice_count() as f32,
+            settings.rho.unwrap_or_else(|| map.rho()),
+            settings.uv_repeat,
+        ],
+        mode: [
+            match settings.technique {
+                Technique::LitTexture => 0.0,
+                Technique::LookupWithLi => 1.0,
+                Technique::Angular => 2.0,
+                Technique::LookupWithR => 3.0,
+            },
+            match settings.above_max {
+                AboveMax::Clamp => 0.0,
+                AboveMax::Scale => 1.0,
+            },
+            match settings.brdf {
+                BrdfModel::Lambert(_) => 0.0,
+                BrdfModel::ModifiedPhong(_) => 1.0,
+                BrdfModel::BlinnPhong(_) => 2.0,
+                BrdfModel::Ggx(_) => 3.0,
+            },
+            settings.lights.len() as f32,
+        ],
+        brdf,
+        background: with_w(settings.background, 1.0),
+        lights,
+        offsets,
+    }
+}
+
+/// Bytes of one row of a texture copy, padded to wgpu's alignment.
+fn padded_row(bytes: u32) -> u32 {
+    bytes.div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT
+}
+
+/// The shading map as a 2D texture array of half floats, one layer per slice.
+fn upload_slices(context: &GpuContext, map: &ShadingMap) -> wgpu::Texture {
+    let size = wgpu::Extent3d {
+        width: map.width(),
+        height: map.height(),
+        depth_or_array_layers: map.slice_count() as u32,
+    };
+    let mut texels = Vec::with_capacity(map.slices.len() * map.slices[0].pixels.len() * 4);
+    for slice in &map.slices {
+        for p in &slice.pixels {
+            texels.extend([p.x, p.y, p.z, 1.0].map(|c| half::f16::from_f32(c).to_bits()));
+        }
+    }
+    context.device.create_texture_with_data(
+        &context.queue,
+        &wgpu::TextureDescriptor {
+            label: Some("shading map"),
+            size,
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: wgpu::TextureFormat::Rgba16Float,
+            usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
+            view_formats: &[],
+        },
+        wgpu::util::TextureDataOrder::LayerMajor,
+        bytemuck::cast_slice(&texels),
+    )
+}
+
+/// Renders linear radiance on the GPU with the same settings the CPU renderer takes.
+pub fn render_on_gpu(
+    context: &GpuContext,
+    map: &ShadingMap,
+    settings: &RenderSettings,
+) -> Result<LinearImage> {
+    settings.validate()?;
+    let largest = context.device.limits().max_texture_dimension_2d;
+    if settings.width > largest || settings.height > largest {
+        return Err(Error::parameter(
+            "image size",
+            format!("{}x{}", settings.width, settings.height),
+            format!("each side at most {largest} on this GPU"),
+        ));
+    }
+    if settings.samples_per_pixel > MAX_SAMPLES || settings.lights.len() > MAX_LIGHTS {
+        return Err(Error::parameter(
+            "GPU samples and lights",
+            format!(
+                "{} samples, {} lights",
+                settings.samples_per_pixel,
+                settings.lights.len()
+            ),
+            format!("at most {MAX_SAMPLES} samples per pixel and {MAX_LIGHTS} lights"),
+        ));
+    }
+    let device = &context.device;
+    let shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+        label: Some("preview.wgsl"),
+        source: wgpu::ShaderSource::Wgsl(include_str!("preview.wgsl").into()),
+    });
+    let texture = upload_slices(context, map);
+    let view = texture.create_view(&wgpu::TextureViewDescriptor {
+        dimension: Some(wgpu::TextureViewDimension::D2Array),
+        ..Default::default()
+    });
+    let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
+        label: Some("slices"),
+        address_mode_u: wgpu::AddressMode::Repeat,
+        address_mode_v: wgpu::AddressMode::Repeat,
+        mag_filter: wgpu::FilterMode::Linear,
+        min_filter: wgpu::FilterMode::Linear,
+        ..Default::default()
+    });
+    let uniforms = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+        label: Some("params"),
+        contents: bytemuck::bytes_of(&params(map, settings)),
+        usage: wgpu::BufferUsages::UNIFORM,
+    });
+    let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+        label: Some("preview"),
+        entries: &[
+            wgpu::BindGroupLayoutEntry {
+                binding: 0,
+                visibility: wgpu::ShaderStages::FRAGMENT,
+                ty: wgpu::BindingType::Buffer {
+                    ty: wgpu::BufferBindingType::Uniform,
+                    has_dynamic_offset: false,
+                    min_binding_size: None,
+                },
+                count: None,
+            },
+            wgpu::BindGroupLayoutEntry {
+                binding: 1,
+                visibility: wgpu::ShaderStages::FRAGMENT,
+                ty: wgpu::BindingType::Texture {
+                    sample_type: wgpu::TextureSampleType::Float { filterable: true },
+                    view_dimension: wgpu::TextureViewDimension::D2Array,
+                    multisampled: false,
+                },
+                count: None,
+            },
+            wgpu::BindGroupLayoutEntry {
+                binding: 2,
+                visibility: wgpu::ShaderStages::FRAGMENT,
+                ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
+                count: None,
+            },
+        ],
+    });
+    let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: Some("preview"),
+        layout: &layout,
+        entries: &[
+            wgpu::BindGroupEntry {
+                binding: 0,
+                resource: uniforms.as_entire_binding(),
+            },
+            wgpu::BindGroupEntry {
+                binding: 1,
+                resource: wgpu::BindingResource::TextureView(&view),
+            },
+            wgpu::BindGroupEntry {
+                binding: 2,
+                resource: wgpu::BindingResource::Sampler(&sampler),
+            },
+        ],
+    });
+    let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+        label: Some("preview"),
+        bind_group_layouts: &[Some(&layout)],
+        immediate_size: 0,
+    });
+    let format = wgpu::TextureFormat::Rgba32Float;
+    let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+        label: Some("preview"),
+        layout: Some(&pipeline_layout),
+        vertex: wgpu::VertexState {
+            module: &shader,
+            entry_point: Some("vertex_main"),
+            compilation_options: Default::default(),
+            buffers: &[],
+        },
+        primitive: wgpu::PrimitiveState::default(),
+        depth_stencil: None,
+        multisample: wgpu::MultisampleState::default(),
+        fragment: Some(wgpu::FragmentState {
+            module: &shader,
+            entry_point: Some("fragment_main"),
+            compilation_options: Default::default(),
+            targets: &[Some(wgpu::ColorTargetState {
+                format,
+                blend: None,
+                write_mask: wgpu::ColorWrites::ALL,
+            })],
+        }),
+        multiview_mask: None,
+        cache: None,
+    });
+    let extent = wgpu::Extent3d {
+        width: settings.width,
+        height: settings.height,
+        depth_or_array_layers: 1,
+    };
+    let target = device.create_texture(&wgpu::TextureDescriptor {
+        label: Some("preview target"),
+        size: extent,
+        mip_level_count: 1,
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D2,
+        format,
+        usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+        view_formats: &[],
+    });
+    let target_view = target.create_view(&wgpu::TextureViewDescriptor::default());
+    let row_bytes = padded_row(settings.width * 16);
+    let readback = device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("readback"),
+        size: row_bytes as u64 * settings.height as u64,
+        usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+        mapped_at_creation: false,
+    });
+    let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+        label: Some("preview"),
+    });
+    {
+        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("preview"),
+            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                view: &target_view,
+                depth_slice: None,
+                resolve_target: None,
+                ops: wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
+                    store: wgpu::StoreOp::Store,
+                },
+            })],
+            ..Default::default()
+        });
+        pass.set_pipeline(&pipeline);
+        pass.set_bind_group(0, &bind_group, &[]);
+        pass.draw(0..3, 0..1);
+    }
+    encoder.copy_texture_to_buffer(
+        wgpu::TexelCopyTextureInfo {
+            texture: &target,
+            mip_level: 0,
+            origin: wgpu::Origin3d::ZERO,
+            aspect: wgpu::TextureAspect::All,
+        },
+        wgpu::TexelCopyBufferInfo {
+            buffer: &readback,
+            layout: wgpu::TexelCopyBufferLayout {
+                offset: 0,
+                bytes_per_row: Some(row_bytes),
+                rows_per_image: Some(settings.height),
+            },
+        },
+        extent,
+    );
+    context.queue.submit([encoder.finish()]);
+    let slice = readback.slice(..);
+    slice.map_async(wgpu::MapMode::Read, |_| {});
+    device
+        .poll(wgpu::PollType::Wait {
+            submission_index: None,
+            timeout: None,
+        })
+        .map_err(|e| Error::parameter("GPU readback", e, "the GPU to finish the frame"))?;
+    let bytes = slice
+        .get_mapped_range()
+        .map_err(|e| Error::parameter("GPU readback", e, "a mapped readback buffer"))?;
+    let floats: &[f32] = bytemuck::cast_slice(&bytes);
+    let stride = row_bytes as usize / 4;
+    let mut image = LinearImage::new(settings.width, settings.height);
+    for (y, row) in image.pixels.chunks_mut(settings.width as usize).enumerate() {
+        for (x, pixel) in row.iter_mut().enumerate() {
+            let at = y * stride + x * 4;
+            *pixel = Vec3::new(floats[at], floats[at + 1], floats[at + 2]);
+        }
+    }
+    drop(bytes);
+    readback.unmap();
+    Ok(image)
+}

@@ -1,0 +1,290 @@
+// The shading-map preview (paper section 4.1): per pixel, a ray from the same camera as the CPU
+// reference renderer hits the sphere or the plane; r = rho * f_r * cos(theta_i) picks the layer
+// of the shading map, a 2D texture array sampled bilinearly in (s, t) and blended between two
+// layers in the shader, so the r axis is never filtered across. Every function mirrors the Rust
+// one named in its comment, term by term.
+
+struct Light {
+    // x: 0 directional (vector = direction toward the light), 1 point (vector = position).
+    kind: vec4<f32>,
+    vector: vec4<f32>,
+    colour: vec4<f32>,
+}
+
+struct Params {
+    eye: vec4<f32>,        // xyz; w: 1 perspective, 0 orthographic
+    forward: vec4<f32>,    // xyz; w: pixel size
+    right: vec4<f32>,      // xyz; w: film centre x
+    up: vec4<f32>,         // xyz; w: film centre y
+    image: vec4<f32>,      // width, height, samples per pixel, scene (0 sphere, 1 plane)
+    material: vec4<f32>,   // a_max, slice count, rho, uv repeat
+    mode: vec4<f32>,       // technique (0 lit, 1 L_i, 2 angular, 3 r), above a_max (0 clamp,
+                           // 1 scale), BRDF (0 Lambert, 1 modified Phong, 2 Blinn-Phong, 3 GGX),
+                           // light count
+    brdf: vec4<f32>,       // the model's parameters, in BrdfModel::parameters() order
+    background: vec4<f32>,
+    lights: array<Light, 4>,
+    offsets: array<vec4<f32>, 64>, // xy: sample positions inside the pixel
+}
+
+@group(0) @binding(0) var<uniform> params: Params;
+@group(0) @binding(1) var slices: texture_2d_array<f32>;
+@group(0) @binding(2) var slice_sampler: sampler;
+
+const PI: f32 = 3.14159265358979;
+const LUMINANCE: vec3<f32> = vec3<f32>(0.2126, 0.7152, 0.0722);
+
+@vertex
+fn vertex_main(@builtin(vertex_index) index: u32) -> @builtin(position) vec4<f32> {
+    // One triangle covering the screen.
+    let x = f32((index << 1u) & 2u);
+    let y = f32(index & 2u);
+    return vec4<f32>(x * 2.0 - 1.0, 1.0 - y * 2.0, 0.0, 1.0);
+}
+
+// brdf::ModifiedPhong::evaluate (Lafortune and Willems 1994):
+// k_d / pi + k_s (n + 2) / (2 pi) cos^n(alpha), alpha from the light's mirror direction.
+fn modified_phong(view: vec3<f32>, light: vec3<f32>) -> f32 {
+    let exponent = params.brdf.x;
+    let mirror = vec3<f32>(-light.x, -light.y, light.z);
+    let cos_alpha = max(dot(view, mirror), 0.0);
+    let lobe = (exponent + 2.0) / (2.0 * PI) * pow(cos_alpha, exponent);
+    return params.brdf.y / PI + params.brdf.z * lobe;
+}
+
+// brdf::BlinnPhong::evaluate: k_d / pi + k_s (n + 2) / (8 pi) (n . h)^n (Blinn distribution
+// with the implicit geometry term; Real-Time Rendering 3rd ed., 7.6).
+fn blinn_phong(view: vec3<f32>, light: vec3<f32>) -> f32 {
+    let exponent = params.brdf.x;
+    let sum = view + light;
+    var cos_half = 0.0;
+    if (dot(sum, sum) > 0.0) {
+        cos_half = max(normalize(sum).z, 0.0);
+    }
+    let lobe = (exponent + 2.0) / (8.0 * PI) * pow(cos_half, exponent);
+    return params.brdf.y / PI + params.brdf.z * lobe;
+}
+
+// brdf::Ggx::evaluate (Walter et al. 2007; Smith G1 for GGX; Schlick's Fresnel).
+fn schlick(f0: f32, cosine: f32) -> f32 {
+    return f0 + (1.0 - f0) * pow(1.0 - clamp(cosine, 0.0, 1.0), 5.0);
+}
+
+fn ggx(view: vec3<f32>, light: vec3<f32>) -> f32 {
+    let roughness = max(params.brdf.x, 0.02);
+    let f0 = params.brdf.y;
+    let cos_view = max(view.z, 1e-6);
+    let cos_light = max(light.z, 1e-6);
+    let alpha = roughness * roughness;
+    let alpha2 = alpha * alpha;
+    let sum = view + light;
+    var half_vector = vec3<f32>(0.0);
+    if (dot(sum, sum) > 0.0) {
+        half_vector = normalize(sum);
+    }
+    let cos_half = max(half_vector.z, 0.0);
+    // Trowbridge-Reitz / GGX normal distribution (Walter et al., Eq. 33).
+    let denominator = cos_half * cos_half * (alpha2 - 1.0) + 1.0;
+    let distribution = alpha2 / (PI * denominator * denominator);
+    // Smith G1 for GGX (Walter et al., Eq. 34), separable: G = G1(l) G1(v).
+    let g1_light = 2.0 * cos_light / (cos_light + sqrt(alpha2 + (1.0 - alpha2) * cos_light * cos_light));
+    let g1_view = 2.0 * cos_view / (cos_view + sqrt(alpha2 + (1.0 - alpha2) * cos_view * cos_view));
+    let fresnel = schlick(f0, dot(view, half_vector));
+    let specular = distribution * g1_light * g1_view * fresnel / (4.0 * cos_light * cos_view);
+    let diffuse = params.brdf.z / PI * (1.0 - schlick(f0, cos_light)) * (1.0 - schlick(f0, cos_view));
+    return diffuse + specular;
+}
+
+// brdf::BrdfModel::evaluate: zero below the surface.
+fn brdf(view: vec3<f32>, light: vec3<f32>) -> f32 {
+    if (view.z <= 0.0 || light.z <= 0.0) {
+        return 0.0;
+    }
+    let model = u32(params.mode.z);
+    if (model == 0u) {
+        return params.brdf.x / PI;
+    } else if (model == 1u) {
+        return modified_phong(view, light);
+    } else if (model == 2u) {
+        return blinn_phong(view, light);
+    }
+    return ggx(view, light);
+}
+
+// ShadingSource::sample_layer for ShadingMap: bilinear (the sampler wraps), linear between the
+// two layers around `layer`.
+fn sample_layer(uv: vec2<f32>, layer: f32) -> vec3<f32> {
+    let top = params.material.y - 1.0;
+    let l = clamp(layer, 0.0, top);
+    let lower = min(floor(l), top);
+    let weight = l - lower;
+    let below = textureSampleLevel(slices, slice_sampler, uv, i32(lower), 0.0).rgb;
+    if (weight <= 0.0 || lower >= top) {
+        return below;
+    }
+    let above = textureSampleLevel(slices, slice_sampler, uv, i32(lower) + 1, 0.0).rgb;
+    return below + (above - below) * weight;
+}
+
+// lookup::lookup: S(s, t, r), clamped or scaled above a_max.
+fn lookup(uv: vec2<f32>, r: f32) -> vec3<f32> {
+    if (!(r > 0.0)) {
+        return vec3<f32>(0.0);
+    }
+    let a_max = params.material.x;
+    let top = params.material.y - 1.0;
+    let layer = r / a_max * top;
+    if (layer < top) {
+        return sample_layer(uv, layer);
+    }
+    let brightest = sample_layer(uv, top);
+    if (params.mode.y < 0.5) {
+        return brightest;
+    }
+    return brightest * (r / a_max);
+}
+
+// lookup::shade: exit radiance from one light with one technique.
+fn shade(uv: vec2<f32>, view: vec3<f32>, light: vec3<f32>, incident: vec3<f32>) -> vec3<f32> {
+    let cos_light = light.z;
+    if (cos_light <= 0.0 || view.z <= 0.0) {
+        return vec3<f32>(0.0);
+    }
+    let rho = params.material.z;
+    // Eq. 2: r = rho * f_r(w_o, w_i) * cos(theta_i).
+    let r = rho * brdf(view, light) * cos_light;
+    let a_max = params.material.x;
+    let top = params.material.y - 1.0;
+    let technique = u32(params.mode.x);
+    if (technique == 3u) {
+        return lookup(uv, r) * incident;
+    } else if (technique == 1u) {
+        let intensity = dot(incident, LUMINANCE);
+        if (intensity <= 0.0) {
+            return vec3<f32>(0.0);
+        }
+        return lookup(uv, r * intensity) * (incident / intensity);
+    } else if (technique == 0u) {
+        return sample_layer(uv, top) / a_max * r * incident;
+    }
+    let layer = top * min(cos_light, 1.0);
+    var texture = vec3<f32>(0.0);
+    if (layer < 1.0) {
+        texture = sample_layer(uv, 1.0) * (top / a_max);
+    } else {
+        texture = sample_layer(uv, layer) * (top / (a_max * layer));
+    }
+    return texture * r * incident;
+}
+
+struct Hit {
+    found: bool,
+    position: vec3<f32>,
+    tangent: vec3<f32>,
+    bitangent: vec3<f32>,
+    normal: vec3<f32>,
+    uv: vec2<f32>,
+}
+
+// render::cpu::geometry::intersect_sphere and intersect_plane.
+fn intersect(origin: vec3<f32>, direction: vec3<f32>) -> Hit {
+    var hit: Hit;
+    hit.found = false;
+    let repeat = params.material.w;
+    if (params.image.w < 0.5) {
+        let half_b = dot(origin, direction);
+        let c = dot(origin, origin) - 1.0;
+        let discriminant = half_b * half_b - c;
+        if (discriminant < 0.0) {
+            return hit;
+        }
+        let root = sqrt(discriminant);
+        var t = -half_b - root;
+        if (t <= 0.0) {
+            t = -half_b + root;
+        }
+        if (t <= 0.0) {
+            return hit;
+        }
+        let normal = normalize(origin + t * direction);
+        let longitude = atan2(normal.x, normal.z);
+        let colatitude = acos(clamp(normal.y, -1.0, 1.0));
+        hit.found = true;
+        hit.position = normal;
+        hit.normal = normal;
+        hit.tangent = vec3<f32>(cos(longitude), 0.0, -sin(longitude));
+        hit.bitangent = cross(normal, hit.tangent);
+        hit.uv = vec2<f32>((longitude / (2.0 * PI) + 0.5) * repeat, colatitude / PI * repeat * 0.5);
+        return hit;
+    }
+    if (abs(direction.y) < 1e-8) {
+        return hit;
+    }
+    let t = -origin.y / direction.y;
+    if (t <= 0.0) {
+        return hit;
+    }
+    let position = origin + t * direction;
+    if (abs(position.x) > 1.0 || abs(position.z) > 1.0) {
+        return hit;
+    }
+    hit.found = true;
+    hit.position = position;
+    hit.tangent = vec3<f32>(1.0, 0.0, 0.0);
+    hit.bitangent = vec3<f32>(0.0, 0.0, -1.0);
+    hit.normal = vec3<f32>(0.0, 1.0, 0.0);
+    hit.uv = vec2<f32>((position.x + 1.0) * 0.5, (position.z + 1.0) * 0.5) * repeat;
+    return hit;
+}
+
+fn to_local(hit: Hit, direction: vec3<f32>) -> vec3<f32> {
+    return vec3<f32>(dot(direction, hit.tangent), dot(direction, hit.bitangent), dot(direction, hit.normal));
+}
+
+// render::cpu::radiance_along.
+fn radiance_along(film: vec2<f32>) -> vec3<f32> {
+    let offset = (film - vec2<f32>(params.right.w, params.up.w)) * params.forward.w;
+    let across = params.right.xyz * offset.x - params.up.xyz * offset.y;
+    var origin = params.eye.xyz;
+    var direction = params.forward.xyz;
+    if (params.eye.w > 0.5) {
+        direction = normalize(params.forward.xyz + across);
+    } else {
+        origin = params.eye.xyz + across;
+    }
+    let hit = intersect(origin, direction);
+    if (!hit.found) {
+        return params.background.rgb;
+    }
+    let view = to_local(hit, -direction);
+    var radiance = vec3<f32>(0.0);
+    let count = u32(params.mode.w);
+    for (var i = 0u; i < count; i = i + 1u) {
+        let light = params.lights[i];
+        var toward = vec3<f32>(0.0);
+        var incident = light.colour.rgb;
+        if (light.kind.x < 0.5) {
+            if (dot(light.vector.xyz, light.vector.xyz) > 0.0) {
+                toward = normalize(light.vector.xyz);
+            }
+        } else {
+            let to_light = light.vector.xyz - hit.position;
+            let distance_squared = max(dot(to_light, to_light), 1e-8);
+            toward = to_light / sqrt(distance_squared);
+            incident = light.colour.rgb / distance_squared;
+        }
+        radiance = radiance + shade(hit.uv, view, to_local(hit, toward), incident);
+    }
+    return radiance;
+}
+
+@fragment
+fn fragment_main(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f32> {
+    let pixel = floor(position.xy);
+    let samples = u32(params.image.z);
+    var sum = vec3<f32>(0.0);
+    for (var i = 0u; i < samples; i = i + 1u) {
+        sum = sum + radiance_along(pixel + params.offsets[i].xy);
+    }
+    return vec4<f32>(sum / f32(samples), 1.0);
+}

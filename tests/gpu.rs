@@ -1,0 +1,121 @@
+//! The wgpu preview against the CPU reference: for every technique and BRDF model, the sample
+//! sphere at 256x256 matches within a mean absolute difference of 1/255 and a 99th percentile
+//! of 4/255 on the sRGB output. Runs on any adapter (Mesa's lavapipe in CI); where there is none
+//! it says so and skips, except under `.ci/run` (SHADINGMAP_CI), where that is a failure.
+
+#![cfg(feature = "gpu")]
+
+mod common;
+
+use shadingmap::brdf::BrdfModel;
+use shadingmap::pipeline::{make_shading_map, BuildOptions};
+use shadingmap::render::gpu::{render_on_gpu, GpuContext};
+use shadingmap::render::scene::{Camera, Light, Projection};
+use shadingmap::{render, RenderSettings, SceneKind, Technique, ToneMapping};
+
+fn context() -> Option<GpuContext> {
+    let context = GpuContext::headless().expect("a GPU device");
+    if context.is_none() {
+        if std::env::var_os("SHADINGMAP_CI").is_some() {
+            panic!("no GPU adapter: CI installs Mesa's lavapipe (mesa-vulkan-drivers), so one must exist");
+        }
+        eprintln!("SKIPPED: no GPU adapter (install mesa-vulkan-drivers for lavapipe)");
+    }
+    context
+}
+
+/// (mean, 99th percentile) of the absolute differences of two sRGB images, in 1/255 units.
+fn differences(a: &[u8], b: &[u8]) -> (f64, u8) {
+    let mut all: Vec<u8> = a.iter().zip(b).map(|(x, y)| x.abs_diff(*y)).collect();
+    let mean = all.iter().map(|&d| d as f64).sum::<f64>() / all.len() as f64;
+    all.sort_unstable();
+    (mean, all[(all.len() - 1) * 99 / 100])
+}
+
+#[test]
+fn every_technique_and_brdf_matches_the_cpu_reference() {
+    let Some(context) = context() else {
+        return;
+    };
+    eprintln!("adapter: {}", context.describe());
+    let options = BuildOptions {
+        size: Some(128),
+        ..BuildOptions::default()
+    };
+    let (map, _) = make_shading_map(&common::bundled_sample(), &options, &|_| {}).unwrap();
+    let tone = ToneMapping::default();
+    let mut worst = (0.0f64, 0u8);
+    for technique in Technique::ALL {
+        for brdf in [
+            "lambert",
+            "phong:exponent=60,diffuse=0.3,specular=0.7",
+            "blinn-phong:exponent=40",
+            "ggx:roughness=0.3",
+        ] {
+            let settings = RenderSettings {
+                width: 256,
+                height: 256,
+                technique,
+                brdf: brdf.parse::<BrdfModel>().unwrap(),
+                ..RenderSettings::default()
+            };
+            let cpu = tone.to_srgb8(&render(&map, &settings).unwrap());
+            let gpu = tone.to_srgb8(&render_on_gpu(&context, &map, &settings).unwrap());
+            let (mean, p99) = differences(&cpu, &gpu);
+            assert!(
+                mean <= 1.0 && p99 <= 4,
+                "{technique:?} {brdf}: mean {mean:.3}/255, p99 {p99}/255"
+            );
+            worst = (worst.0.max(mean), worst.1.max(p99));
+        }
+    }
+    eprintln!("worst mean {:.3}/255, worst p99 {}/255", worst.0, worst.1);
+}
+
+#[test]
+fn the_plane_perspective_and_several_lights_match_too() {
+    let Some(context) = context() else {
+        return;
+    };
+    let options = BuildOptions {
+        size: Some(96),
+        ..BuildOptions::default()
+    };
+    let (map, _) = make_shading_map(&common::bundled_sample(), &options, &|_| {}).unwrap();
+    let settings = RenderSettings {
+        width: 200,
+        height: 120,
+        samples_per_pixel: 5,
+        scene: SceneKind::Plane,
+        camera: Camera {
+            projection: Projection::Perspective {
+                vertical_fov_deg: 35.0,
+            },
+            ..Camera::for_scene(SceneKind::Plane)
+        },
+        lights: vec![
+            Light::directional(25.0, 40.0),
+            Light::Point {
+                position: glam::Vec3::new(-1.5, 1.2, 1.0),
+                intensity: glam::Vec3::new(3.0, 2.5, 2.0),
+            },
+        ],
+        uv_repeat: 3.0,
+        above_max: shadingmap::AboveMax::Clamp,
+        ..RenderSettings::default()
+    };
+    let tone = ToneMapping::default();
+    let cpu = tone.to_srgb8(&render(&map, &settings).unwrap());
+    let gpu = tone.to_srgb8(&render_on_gpu(&context, &map, &settings).unwrap());
+    let (mean, p99) = differences(&cpu, &gpu);
+    assert!(mean <= 1.0 && p99 <= 4, "mean {mean:.3}/255, p99 {p99}/255");
+    // More lights than the shader holds: a clear error.
+    let too_many = RenderSettings {
+        lights: vec![Light::directional(45.0, 0.0); 5],
+        ..settings
+    };
+    assert!(render_on_gpu(&context, &map, &too_many)
+        .unwrap_err()
+        .to_string()
+        .contains("at most"));
+}
