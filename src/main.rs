@@ -90,6 +90,8 @@ enum Suite {
     Compress,
     /// Tileable synthesis on each input (maps of 256x256), beside texture-synthesis if found.
     Synth,
+    /// CPU render time (800x800, 4 spp) and GPU frame times (512 and 1024) on the sample.
+    Render,
 }
 
 #[derive(clap::Args)]
@@ -615,6 +617,9 @@ fn bench(args: BenchArgs) -> Result<()> {
     if let Suite::Synth = args.suite {
         return bench_synth(args);
     }
+    if let Suite::Render = args.suite {
+        return bench_render(args);
+    }
     if args.runs < 3 {
         eprintln!("warning: medians of fewer than 3 runs are noisy");
     }
@@ -798,4 +803,31 @@ fn render_gpu(map: &shadingmap::Material, settings: &RenderSettings) -> Result<R
 #[cfg(not(feature = "gpu"))]
 fn render_gpu(_: &shadingmap::Material, _: &RenderSettings) -> Result<Rendered> {
     anyhow::bail!("this build has no GPU renderer: build with `--features gpu`")
+}
+
+fn bench_render(args: BenchArgs) -> Result<()> {
+    let bar = spinner("building the sample");
+    let outcome =
+        shadingmap::bench::default_inputs(Path::new("."), &args.data, args.map.as_deref(), 512);
+    bar.finish_and_clear();
+    let (inputs, _) = outcome?;
+    let input = &inputs[0];
+    let report = shadingmap::bench::render::bench_render(input, 100, &|row| {
+        println!(
+            "{:<4} {:<48} {:>5}x{:<5} {:>3} spp  {:>9.5} s  ({} runs)",
+            row.renderer, row.adapter, row.width, row.height, row.spp, row.seconds, row.frames
+        );
+    })?;
+    for memory in &report.texture_memory {
+        println!("{:<44} {:>10} bytes", memory.material, memory.bytes);
+    }
+    for note in &report.notes {
+        println!("note: {note}");
+    }
+    if let Some(path) = &args.json {
+        let json = serde_json::to_string_pretty(&report)?;
+        shadingmap::export::atomic::write_bytes_atomically(path, json.as_bytes())?;
+        println!("wrote {}", path.display());
+    }
+    Ok(())
 }

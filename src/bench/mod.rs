@@ -4,6 +4,7 @@
 
 pub mod compress;
 pub mod plot;
+pub mod render;
 pub mod synth;
 
 use std::path::{Path, PathBuf};

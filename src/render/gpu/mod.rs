@@ -85,7 +85,7 @@ fn with_w(v: Vec3, w: f32) -> [f32; 4] {
     [v.x, v.y, v.z, w]
 }
 
-fn params(map: &ShadingMap, settings: &RenderSettings) -> Params {
+fn params(map: &GpuMaterial, settings: &RenderSettings) -> Params {
     let camera = CameraFrame::new(settings);
     let mut brdf = [0.0f32; 4];
     for (slot, (_, value)) in brdf.iter_mut().zip(settings.brdf.parameters()) {
@@ -129,9 +129,9 @@ fn params(map: &ShadingMap, settings: &RenderSettings) -> Params {
             },
         ],
         material: [
-            map.a_max(),
-            map.slice_count() as f32,
-            settings.rho.unwrap_or_else(|| map.rho()),
+            map.a_max,
+            map.slice_count as f32,
+            settings.rho.unwrap_or(map.rho),
             settings.uv_repeat,
         ],
         mode: [
@@ -195,166 +195,211 @@ fn upload_slices(context: &GpuContext, map: &ShadingMap) -> wgpu::Texture {
     )
 }
 
-/// Renders linear radiance on the GPU with the same settings the CPU renderer takes.
-pub fn render_on_gpu(
-    context: &GpuContext,
-    map: &ShadingMap,
-    settings: &RenderSettings,
-) -> Result<LinearImage> {
-    settings.validate()?;
-    let largest = context.device.limits().max_texture_dimension_2d;
-    if settings.width > largest || settings.height > largest {
-        return Err(Error::parameter(
-            "image size",
-            format!("{}x{}", settings.width, settings.height),
-            format!("each side at most {largest} on this GPU"),
-        ));
+/// The compiled preview pipeline, reusable for many frames and materials.
+pub struct GpuRenderer<'a> {
+    context: &'a GpuContext,
+    layout: wgpu::BindGroupLayout,
+    pipeline: wgpu::RenderPipeline,
+    sampler: wgpu::Sampler,
+}
+
+/// A shading map on the GPU.
+pub struct GpuMaterial {
+    view: wgpu::TextureView,
+    /// Bytes of texture memory it takes.
+    pub bytes: u64,
+    a_max: f32,
+    rho: f32,
+    slice_count: usize,
+}
+
+/// A frame's GPU resources: the target, its readback buffer, the uniforms.
+struct Frame {
+    target_view: wgpu::TextureView,
+    target: wgpu::Texture,
+    readback: wgpu::Buffer,
+    row_bytes: u32,
+    bind_group: wgpu::BindGroup,
+}
+
+const TARGET_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32Float;
+
+impl<'a> GpuRenderer<'a> {
+    /// Compiles the shader and the pipeline.
+    pub fn new(context: &'a GpuContext) -> Self {
+        let device = &context.device;
+        let shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("preview.wgsl"),
+            source: wgpu::ShaderSource::Wgsl(include_str!("preview.wgsl").into()),
+        });
+        let fragment_entry = |binding, ty| wgpu::BindGroupLayoutEntry {
+            binding,
+            visibility: wgpu::ShaderStages::FRAGMENT,
+            ty,
+            count: None,
+        };
+        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("preview"),
+            entries: &[
+                fragment_entry(
+                    0,
+                    wgpu::BindingType::Buffer {
+                        ty: wgpu::BufferBindingType::Uniform,
+                        has_dynamic_offset: false,
+                        min_binding_size: None,
+                    },
+                ),
+                fragment_entry(
+                    1,
+                    wgpu::BindingType::Texture {
+                        sample_type: wgpu::TextureSampleType::Float { filterable: true },
+                        view_dimension: wgpu::TextureViewDimension::D2Array,
+                        multisampled: false,
+                    },
+                ),
+                fragment_entry(
+                    2,
+                    wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
+                ),
+            ],
+        });
+        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("preview"),
+            bind_group_layouts: &[Some(&layout)],
+            immediate_size: 0,
+        });
+        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some("preview"),
+            layout: Some(&pipeline_layout),
+            vertex: wgpu::VertexState {
+                module: &shader,
+                entry_point: Some("vertex_main"),
+                compilation_options: Default::default(),
+                buffers: &[],
+            },
+            primitive: wgpu::PrimitiveState::default(),
+            depth_stencil: None,
+            multisample: wgpu::MultisampleState::default(),
+            fragment: Some(wgpu::FragmentState {
+                module: &shader,
+                entry_point: Some("fragment_main"),
+                compilation_options: Default::default(),
+                targets: &[Some(wgpu::ColorTargetState {
+                    format: TARGET_FORMAT,
+                    blend: None,
+                    write_mask: wgpu::ColorWrites::ALL,
+                })],
+            }),
+            multiview_mask: None,
+            cache: None,
+        });
+        let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
+            label: Some("slices"),
+            address_mode_u: wgpu::AddressMode::Repeat,
+            address_mode_v: wgpu::AddressMode::Repeat,
+            mag_filter: wgpu::FilterMode::Linear,
+            min_filter: wgpu::FilterMode::Linear,
+            ..Default::default()
+        });
+        Self {
+            context,
+            layout,
+            pipeline,
+            sampler,
+        }
     }
-    if settings.samples_per_pixel > MAX_SAMPLES || settings.lights.len() > MAX_LIGHTS {
-        return Err(Error::parameter(
-            "GPU samples and lights",
-            format!(
-                "{} samples, {} lights",
-                settings.samples_per_pixel,
-                settings.lights.len()
-            ),
-            format!("at most {MAX_SAMPLES} samples per pixel and {MAX_LIGHTS} lights"),
-        ));
+
+    /// Uploads a shading map as a texture array of half floats.
+    pub fn upload(&self, map: &ShadingMap) -> GpuMaterial {
+        let texture = upload_slices(self.context, map);
+        GpuMaterial {
+            view: texture.create_view(&wgpu::TextureViewDescriptor {
+                dimension: Some(wgpu::TextureViewDimension::D2Array),
+                ..Default::default()
+            }),
+            bytes: map.width() as u64 * map.height() as u64 * map.slice_count() as u64 * 8,
+            a_max: map.a_max(),
+            rho: map.rho(),
+            slice_count: map.slice_count(),
+        }
     }
-    let device = &context.device;
-    let shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-        label: Some("preview.wgsl"),
-        source: wgpu::ShaderSource::Wgsl(include_str!("preview.wgsl").into()),
-    });
-    let texture = upload_slices(context, map);
-    let view = texture.create_view(&wgpu::TextureViewDescriptor {
-        dimension: Some(wgpu::TextureViewDimension::D2Array),
-        ..Default::default()
-    });
-    let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
-        label: Some("slices"),
-        address_mode_u: wgpu::AddressMode::Repeat,
-        address_mode_v: wgpu::AddressMode::Repeat,
-        mag_filter: wgpu::FilterMode::Linear,
-        min_filter: wgpu::FilterMode::Linear,
-        ..Default::default()
-    });
-    let uniforms = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-        label: Some("params"),
-        contents: bytemuck::bytes_of(&params(map, settings)),
-        usage: wgpu::BufferUsages::UNIFORM,
-    });
-    let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-        label: Some("preview"),
-        entries: &[
-            wgpu::BindGroupLayoutEntry {
-                binding: 0,
-                visibility: wgpu::ShaderStages::FRAGMENT,
-                ty: wgpu::BindingType::Buffer {
-                    ty: wgpu::BufferBindingType::Uniform,
-                    has_dynamic_offset: false,
-                    min_binding_size: None,
+
+    fn frame(&self, material: &GpuMaterial, settings: &RenderSettings) -> Result<Frame> {
+        settings.validate()?;
+        let device = &self.context.device;
+        let largest = device.limits().max_texture_dimension_2d;
+        if settings.width > largest || settings.height > largest {
+            return Err(Error::parameter(
+                "image size",
+                format!("{}x{}", settings.width, settings.height),
+                format!("each side at most {largest} on this GPU"),
+            ));
+        }
+        if settings.samples_per_pixel > MAX_SAMPLES || settings.lights.len() > MAX_LIGHTS {
+            return Err(Error::parameter(
+                "GPU samples and lights",
+                format!(
+                    "{} samples, {} lights",
+                    settings.samples_per_pixel,
+                    settings.lights.len()
+                ),
+                format!("at most {MAX_SAMPLES} samples per pixel and {MAX_LIGHTS} lights"),
+            ));
+        }
+        let uniforms = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("params"),
+            contents: bytemuck::bytes_of(&params(material, settings)),
+            usage: wgpu::BufferUsages::UNIFORM,
+        });
+        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("preview"),
+            layout: &self.layout,
+            entries: &[
+                wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: uniforms.as_entire_binding(),
                 },
-                count: None,
-            },
-            wgpu::BindGroupLayoutEntry {
-                binding: 1,
-                visibility: wgpu::ShaderStages::FRAGMENT,
-                ty: wgpu::BindingType::Texture {
-                    sample_type: wgpu::TextureSampleType::Float { filterable: true },
-                    view_dimension: wgpu::TextureViewDimension::D2Array,
-                    multisampled: false,
+                wgpu::BindGroupEntry {
+                    binding: 1,
+                    resource: wgpu::BindingResource::TextureView(&material.view),
                 },
-                count: None,
-            },
-            wgpu::BindGroupLayoutEntry {
-                binding: 2,
-                visibility: wgpu::ShaderStages::FRAGMENT,
-                ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
-                count: None,
-            },
-        ],
-    });
-    let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-        label: Some("preview"),
-        layout: &layout,
-        entries: &[
-            wgpu::BindGroupEntry {
-                binding: 0,
-                resource: uniforms.as_entire_binding(),
-            },
-            wgpu::BindGroupEntry {
-                binding: 1,
-                resource: wgpu::BindingResource::TextureView(&view),
-            },
-            wgpu::BindGroupEntry {
-                binding: 2,
-                resource: wgpu::BindingResource::Sampler(&sampler),
-            },
-        ],
-    });
-    let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-        label: Some("preview"),
-        bind_group_layouts: &[Some(&layout)],
-        immediate_size: 0,
-    });
-    let format = wgpu::TextureFormat::Rgba32Float;
-    let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-        label: Some("preview"),
-        layout: Some(&pipeline_layout),
-        vertex: wgpu::VertexState {
-            module: &shader,
-            entry_point: Some("vertex_main"),
-            compilation_options: Default::default(),
-            buffers: &[],
-        },
-        primitive: wgpu::PrimitiveState::default(),
-        depth_stencil: None,
-        multisample: wgpu::MultisampleState::default(),
-        fragment: Some(wgpu::FragmentState {
-            module: &shader,
-            entry_point: Some("fragment_main"),
-            compilation_options: Default::default(),
-            targets: &[Some(wgpu::ColorTargetState {
-                format,
-                blend: None,
-                write_mask: wgpu::ColorWrites::ALL,
-            })],
-        }),
-        multiview_mask: None,
-        cache: None,
-    });
-    let extent = wgpu::Extent3d {
-        width: settings.width,
-        height: settings.height,
-        depth_or_array_layers: 1,
-    };
-    let target = device.create_texture(&wgpu::TextureDescriptor {
-        label: Some("preview target"),
-        size: extent,
-        mip_level_count: 1,
-        sample_count: 1,
-        dimension: wgpu::TextureDimension::D2,
-        format,
-        usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
-        view_formats: &[],
-    });
-    let target_view = target.create_view(&wgpu::TextureViewDescriptor::default());
-    let row_bytes = padded_row(settings.width * 16);
-    let readback = device.create_buffer(&wgpu::BufferDescriptor {
-        label: Some("readback"),
-        size: row_bytes as u64 * settings.height as u64,
-        usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
-        mapped_at_creation: false,
-    });
-    let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
-        label: Some("preview"),
-    });
-    {
+                wgpu::BindGroupEntry {
+                    binding: 2,
+                    resource: wgpu::BindingResource::Sampler(&self.sampler),
+                },
+            ],
+        });
+        let target = device.create_texture(&wgpu::TextureDescriptor {
+            label: Some("preview target"),
+            size: extent(settings),
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: TARGET_FORMAT,
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+            view_formats: &[],
+        });
+        let row_bytes = padded_row(settings.width * 16);
+        let readback = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("readback"),
+            size: row_bytes as u64 * settings.height as u64,
+            usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        Ok(Frame {
+            target_view: target.create_view(&wgpu::TextureViewDescriptor::default()),
+            target,
+            readback,
+            row_bytes,
+            bind_group,
+        })
+    }
+
+    fn draw(&self, frame: &Frame, encoder: &mut wgpu::CommandEncoder) {
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some("preview"),
             color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                view: &target_view,
+                view: &frame.target_view,
                 depth_slice: None,
                 resolve_target: None,
                 ops: wgpu::Operations {
@@ -364,49 +409,113 @@ pub fn render_on_gpu(
             })],
             ..Default::default()
         });
-        pass.set_pipeline(&pipeline);
-        pass.set_bind_group(0, &bind_group, &[]);
+        pass.set_pipeline(&self.pipeline);
+        pass.set_bind_group(0, &frame.bind_group, &[]);
         pass.draw(0..3, 0..1);
     }
-    encoder.copy_texture_to_buffer(
-        wgpu::TexelCopyTextureInfo {
-            texture: &target,
-            mip_level: 0,
-            origin: wgpu::Origin3d::ZERO,
-            aspect: wgpu::TextureAspect::All,
-        },
-        wgpu::TexelCopyBufferInfo {
-            buffer: &readback,
-            layout: wgpu::TexelCopyBufferLayout {
-                offset: 0,
-                bytes_per_row: Some(row_bytes),
-                rows_per_image: Some(settings.height),
-            },
-        },
-        extent,
-    );
-    context.queue.submit([encoder.finish()]);
-    let slice = readback.slice(..);
-    slice.map_async(wgpu::MapMode::Read, |_| {});
-    device
-        .poll(wgpu::PollType::Wait {
-            submission_index: None,
-            timeout: None,
-        })
-        .map_err(|e| Error::parameter("GPU readback", e, "the GPU to finish the frame"))?;
-    let bytes = slice
-        .get_mapped_range()
-        .map_err(|e| Error::parameter("GPU readback", e, "a mapped readback buffer"))?;
-    let floats: &[f32] = bytemuck::cast_slice(&bytes);
-    let stride = row_bytes as usize / 4;
-    let mut image = LinearImage::new(settings.width, settings.height);
-    for (y, row) in image.pixels.chunks_mut(settings.width as usize).enumerate() {
-        for (x, pixel) in row.iter_mut().enumerate() {
-            let at = y * stride + x * 4;
-            *pixel = Vec3::new(floats[at], floats[at + 1], floats[at + 2]);
-        }
+
+    fn wait(&self) -> Result<()> {
+        self.context
+            .device
+            .poll(wgpu::PollType::Wait {
+                submission_index: None,
+                timeout: None,
+            })
+            .map(|_| ())
+            .map_err(|e| Error::parameter("GPU frame", e, "the GPU to finish the frame"))
     }
-    drop(bytes);
-    readback.unmap();
-    Ok(image)
+
+    /// Renders linear radiance with the same settings the CPU renderer takes.
+    pub fn render(&self, material: &GpuMaterial, settings: &RenderSettings) -> Result<LinearImage> {
+        let frame = self.frame(material, settings)?;
+        let device = &self.context.device;
+        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+            label: Some("preview"),
+        });
+        self.draw(&frame, &mut encoder);
+        encoder.copy_texture_to_buffer(
+            wgpu::TexelCopyTextureInfo {
+                texture: &frame.target,
+                mip_level: 0,
+                origin: wgpu::Origin3d::ZERO,
+                aspect: wgpu::TextureAspect::All,
+            },
+            wgpu::TexelCopyBufferInfo {
+                buffer: &frame.readback,
+                layout: wgpu::TexelCopyBufferLayout {
+                    offset: 0,
+                    bytes_per_row: Some(frame.row_bytes),
+                    rows_per_image: Some(settings.height),
+                },
+            },
+            extent(settings),
+        );
+        self.context.queue.submit([encoder.finish()]);
+        let slice = frame.readback.slice(..);
+        slice.map_async(wgpu::MapMode::Read, |_| {});
+        self.wait()?;
+        let bytes = slice
+            .get_mapped_range()
+            .map_err(|e| Error::parameter("GPU readback", e, "a mapped readback buffer"))?;
+        let floats: &[f32] = bytemuck::cast_slice(&bytes);
+        let stride = frame.row_bytes as usize / 4;
+        let mut image = LinearImage::new(settings.width, settings.height);
+        for (y, row) in image.pixels.chunks_mut(settings.width as usize).enumerate() {
+            for (x, pixel) in row.iter_mut().enumerate() {
+                let at = y * stride + x * 4;
+                *pixel = Vec3::new(floats[at], floats[at + 1], floats[at + 2]);
+            }
+        }
+        drop(bytes);
+        frame.readback.unmap();
+        Ok(image)
+    }
+
+    /// Seconds per frame for `frames` redraws after `warm_up` (each submitted and waited for;
+    /// nothing read back): what the preview costs the GPU per redraw.
+    pub fn frame_seconds(
+        &self,
+        material: &GpuMaterial,
+        settings: &RenderSettings,
+        warm_up: usize,
+        frames: usize,
+    ) -> Result<Vec<f64>> {
+        let frame = self.frame(material, settings)?;
+        let mut times = Vec::with_capacity(frames);
+        for index in 0..warm_up + frames {
+            let started = std::time::Instant::now();
+            let mut encoder =
+                self.context
+                    .device
+                    .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                        label: Some("frame"),
+                    });
+            self.draw(&frame, &mut encoder);
+            self.context.queue.submit([encoder.finish()]);
+            self.wait()?;
+            if index >= warm_up {
+                times.push(started.elapsed().as_secs_f64());
+            }
+        }
+        Ok(times)
+    }
+}
+
+fn extent(settings: &RenderSettings) -> wgpu::Extent3d {
+    wgpu::Extent3d {
+        width: settings.width,
+        height: settings.height,
+        depth_or_array_layers: 1,
+    }
+}
+
+/// Renders once: compiles the pipeline, uploads the map, renders, reads back.
+pub fn render_on_gpu(
+    context: &GpuContext,
+    map: &ShadingMap,
+    settings: &RenderSettings,
+) -> Result<LinearImage> {
+    let renderer = GpuRenderer::new(context);
+    let material = renderer.upload(map);
+    renderer.render(&material, settings)
 }

@@ -1,0 +1,150 @@
+//! `shadingmap bench render`: the CPU reference renderer on the paper's offline figure (800x800
+//! at 4 samples per pixel; the paper: about 3 minutes on a P4 1.7 GHz), and the GPU preview's
+//! frame time at 512x512 and 1024x1024 on whichever adapter is there, with the texture memory
+//! of the full map and of each compressed model.
+
+use serde::Serialize;
+
+use super::{median_seconds, BenchInput};
+use crate::compress::{CompressionModel, Precision};
+use crate::error::Result;
+use crate::lookup::Technique;
+use crate::render::{render, RenderSettings};
+
+/// One measured configuration.
+#[derive(Debug, Clone, Serialize)]
+pub struct RenderRow {
+    pub renderer: String,
+    pub adapter: String,
+    pub width: u32,
+    pub height: u32,
+    pub spp: u32,
+    pub technique: String,
+    /// Median seconds per image (CPU: of 5 renders; GPU: of the frames).
+    pub seconds: f64,
+    pub frames: usize,
+}
+
+/// Texture memory of one way of storing the material.
+#[derive(Debug, Clone, Serialize)]
+pub struct TextureMemory {
+    pub material: String,
+    pub bytes: u64,
+}
+
+#[derive(Debug, Clone, Serialize)]
+pub struct RenderReport {
+    pub suite: String,
+    pub input: String,
+    pub rows: Vec<RenderRow>,
+    pub texture_memory: Vec<TextureMemory>,
+    pub notes: Vec<String>,
+}
+
+/// Runs the suite on one input.
+pub fn bench_render(
+    input: &BenchInput,
+    frames: usize,
+    progress: &dyn Fn(&RenderRow),
+) -> Result<RenderReport> {
+    let map = &input.map;
+    let mut rows = Vec::new();
+    let mut notes = Vec::new();
+    let settings = RenderSettings {
+        width: 800,
+        height: 800,
+        samples_per_pixel: 4,
+        technique: Technique::LookupWithR,
+        ..RenderSettings::default()
+    };
+    render(map, &settings)?;
+    let (seconds, image) = median_seconds(5, || render(map, &settings));
+    image?;
+    let row = RenderRow {
+        renderer: "cpu".into(),
+        adapter: format!("CPU, {} threads", rayon::current_num_threads()),
+        width: 800,
+        height: 800,
+        spp: 4,
+        technique: "r".into(),
+        seconds,
+        frames: 5,
+    };
+    progress(&row);
+    rows.push(row);
+    gpu_rows(input, frames, &mut rows, &mut notes, progress)?;
+
+    let texels = map.width() as u64 * map.height() as u64;
+    let mut texture_memory = vec![TextureMemory {
+        material: format!("full map, {} layers of RGBA16F", map.slice_count()),
+        bytes: texels * map.slice_count() as u64 * 8,
+    }];
+    for model in CompressionModel::all() {
+        for precision in [Precision::F16, Precision::U8] {
+            let per_texel = 3 * model.parameters_per_channel() as u64 * precision.bytes() as u64;
+            texture_memory.push(TextureMemory {
+                material: format!("{model} {precision} (RGB parameter planes)"),
+                bytes: texels * per_texel,
+            });
+        }
+    }
+    Ok(RenderReport {
+        suite: "render".into(),
+        input: input.name.clone(),
+        rows,
+        texture_memory,
+        notes,
+    })
+}
+
+#[cfg(feature = "gpu")]
+fn gpu_rows(
+    input: &BenchInput,
+    frames: usize,
+    rows: &mut Vec<RenderRow>,
+    notes: &mut Vec<String>,
+    progress: &dyn Fn(&RenderRow),
+) -> Result<()> {
+    use crate::render::gpu::{GpuContext, GpuRenderer};
+    let Some(context) = GpuContext::headless()? else {
+        notes.push("no GPU adapter: GPU rows left out".into());
+        return Ok(());
+    };
+    let renderer = GpuRenderer::new(&context);
+    let material = renderer.upload(&input.map);
+    for side in [512u32, 1024] {
+        let settings = RenderSettings {
+            width: side,
+            height: side,
+            samples_per_pixel: 1,
+            ..RenderSettings::default()
+        };
+        let mut times = renderer.frame_seconds(&material, &settings, 10, frames.max(100))?;
+        times.sort_by(f64::total_cmp);
+        let row = RenderRow {
+            renderer: "gpu".into(),
+            adapter: context.describe(),
+            width: side,
+            height: side,
+            spp: 1,
+            technique: "r".into(),
+            seconds: times[times.len() / 2],
+            frames: times.len(),
+        };
+        progress(&row);
+        rows.push(row);
+    }
+    Ok(())
+}
+
+#[cfg(not(feature = "gpu"))]
+fn gpu_rows(
+    _: &BenchInput,
+    _: usize,
+    _: &mut Vec<RenderRow>,
+    notes: &mut Vec<String>,
+    _: &dyn Fn(&RenderRow),
+) -> Result<()> {
+    notes.push("built without the gpu feature: GPU rows left out".into());
+    Ok(())
+}
