@@ -790,14 +790,13 @@ type Rendered = (shadingmap::Result<shadingmap::LinearImage>, String);
 
 #[cfg(feature = "gpu")]
 fn render_gpu(map: &shadingmap::Material, settings: &RenderSettings) -> Result<Rendered> {
-    use shadingmap::render::gpu::{render_on_gpu, GpuContext};
+    use shadingmap::render::gpu::{GpuContext, GpuRenderer};
     let Some(context) = GpuContext::headless()? else {
         anyhow::bail!("no GPU adapter found: install a Vulkan driver (Mesa's lavapipe: apt-get install mesa-vulkan-drivers) or render without --gpu");
     };
-    let shadingmap::Material::Full(full) = map else {
-        anyhow::bail!("the GPU renderer reads full shading maps only so far: render compressed maps without --gpu");
-    };
-    Ok((render_on_gpu(&context, full, settings), context.describe()))
+    let renderer = GpuRenderer::new(&context)?;
+    let material = renderer.upload_material(map)?;
+    Ok((renderer.render(&material, settings), context.describe()))
 }
 
 #[cfg(not(feature = "gpu"))]

@@ -119,3 +119,40 @@ fn the_plane_perspective_and_several_lights_match_too() {
         .to_string()
         .contains("at most"));
 }
+
+#[test]
+fn compressed_maps_match_the_cpu_reference() {
+    let Some(context) = context() else {
+        return;
+    };
+    let options = BuildOptions {
+        size: Some(96),
+        ..BuildOptions::default()
+    };
+    let (map, _) = make_shading_map(&common::bundled_sample(), &options, &|_| {}).unwrap();
+    let renderer = shadingmap::render::gpu::GpuRenderer::new(&context).unwrap();
+    let tone = ToneMapping::default();
+    let settings = RenderSettings {
+        width: 256,
+        height: 256,
+        brdf: "phong:exponent=40,diffuse=0.4,specular=0.6"
+            .parse()
+            .unwrap(),
+        ..RenderSettings::default()
+    };
+    for model in shadingmap::CompressionModel::all() {
+        for precision in [shadingmap::Precision::F16, shadingmap::Precision::U8] {
+            let compressed = shadingmap::compress(&map, model, precision).unwrap();
+            let material = renderer
+                .upload_material(&shadingmap::Material::Compressed(compressed.clone()))
+                .unwrap();
+            let cpu = tone.to_srgb8(&render(&compressed, &settings).unwrap());
+            let gpu = tone.to_srgb8(&renderer.render(&material, &settings).unwrap());
+            let (mean, p99) = differences(&cpu, &gpu);
+            assert!(
+                mean <= 1.0 && p99 <= 4,
+                "{model} {precision}: mean {mean:.3}/255, p99 {p99}/255"
+            );
+        }
+    }
+}

@@ -110,7 +110,7 @@ fn gpu_rows(
         notes.push("no GPU adapter: GPU rows left out".into());
         return Ok(());
     };
-    let renderer = GpuRenderer::new(&context);
+    let renderer = GpuRenderer::new(&context)?;
     let material = renderer.upload(&input.map);
     for side in [512u32, 1024] {
         let settings = RenderSettings {

@@ -8,9 +8,11 @@ use glam::Vec3;
 use wgpu::util::DeviceExt;
 
 use crate::brdf::BrdfModel;
+use crate::compress::{CompressedMap, CompressionModel};
 use crate::error::{Error, Result};
 use crate::linear_image::LinearImage;
 use crate::lookup::{AboveMax, ShadingSource, Technique};
+use crate::material::Material;
 use crate::render::cpu::{sample_offsets, CameraFrame};
 use crate::render::scene::{Light, RenderSettings, SceneKind};
 use crate::shading_map::ShadingMap;
@@ -79,7 +81,12 @@ struct Params {
     background: [f32; 4],
     lights: [[f32; 12]; MAX_LIGHTS],
     offsets: [[f32; 4]; MAX_SAMPLES as usize],
+    compressed: [f32; 4],
+    basis: [[f32; 4]; BASIS_VECTORS],
 }
+
+/// vec4s of PCA basis in the uniforms: components x slices at most 4 x this.
+const BASIS_VECTORS: usize = 64;
 
 fn with_w(v: Vec3, w: f32) -> [f32; 4] {
     [v.x, v.y, v.z, w]
@@ -157,6 +164,8 @@ fn params(map: &GpuMaterial, settings: &RenderSettings) -> Params {
         background: with_w(settings.background, 1.0),
         lights,
         offsets,
+        compressed: map.compressed,
+        basis: map.basis,
     }
 }
 
@@ -203,9 +212,12 @@ pub struct GpuRenderer<'a> {
     sampler: wgpu::Sampler,
 }
 
-/// A shading map on the GPU.
+/// A shading map on the GPU: a full map's slices, or a compressed map's parameters.
 pub struct GpuMaterial {
     view: wgpu::TextureView,
+    parameters: wgpu::TextureView,
+    compressed: [f32; 4],
+    basis: [[f32; 4]; BASIS_VECTORS],
     /// Bytes of texture memory it takes.
     pub bytes: u64,
     a_max: f32,
@@ -225,9 +237,11 @@ struct Frame {
 const TARGET_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32Float;
 
 impl<'a> GpuRenderer<'a> {
-    /// Compiles the shader and the pipeline.
-    pub fn new(context: &'a GpuContext) -> Self {
+    /// Compiles the shader and the pipeline; a validation error (a driver that rejects the
+    /// shader, say) is returned, not raised as a panic.
+    pub fn new(context: &'a GpuContext) -> Result<Self> {
         let device = &context.device;
+        let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
         let shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("preview.wgsl"),
             source: wgpu::ShaderSource::Wgsl(include_str!("preview.wgsl").into()),
@@ -260,6 +274,14 @@ impl<'a> GpuRenderer<'a> {
                 fragment_entry(
                     2,
                     wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
+                ),
+                fragment_entry(
+                    3,
+                    wgpu::BindingType::Texture {
+                        sample_type: wgpu::TextureSampleType::Float { filterable: false },
+                        view_dimension: wgpu::TextureViewDimension::D2Array,
+                        multisampled: false,
+                    },
                 ),
             ],
         });
@@ -301,27 +323,152 @@ impl<'a> GpuRenderer<'a> {
             min_filter: wgpu::FilterMode::Linear,
             ..Default::default()
         });
-        Self {
+        if let Some(error) = pollster::block_on(scope.pop()) {
+            return Err(Error::parameter(
+                "GPU pipeline",
+                error,
+                "a shader and pipeline the device accepts",
+            ));
+        }
+        Ok(Self {
             context,
             layout,
             pipeline,
             sampler,
-        }
+        })
     }
 
     /// Uploads a shading map as a texture array of half floats.
     pub fn upload(&self, map: &ShadingMap) -> GpuMaterial {
         let texture = upload_slices(self.context, map);
         GpuMaterial {
-            view: texture.create_view(&wgpu::TextureViewDescriptor {
-                dimension: Some(wgpu::TextureViewDimension::D2Array),
-                ..Default::default()
-            }),
+            view: array_view(&texture),
+            parameters: array_view(&self.float_layers(1, 1, &[0.0; 4])),
+            compressed: [0.0; 4],
+            basis: [[0.0; 4]; BASIS_VECTORS],
             bytes: map.width() as u64 * map.height() as u64 * map.slice_count() as u64 * 8,
             a_max: map.a_max(),
             rho: map.rho(),
             slice_count: map.slice_count(),
         }
+    }
+
+    /// Uploads a compressed map: a texture array of f32 parameter planes, one layer per
+    /// parameter with the colour channels in RGB, decoded in the shader.
+    pub fn upload_compressed(&self, map: &CompressedMap) -> Result<GpuMaterial> {
+        let metadata = &map.metadata;
+        let per_channel = metadata.model.parameters_per_channel();
+        let basis_values = metadata.basis.len() * metadata.slice_count;
+        if basis_values > BASIS_VECTORS * 4 {
+            return Err(Error::parameter(
+                "PCA basis on the GPU",
+                format!(
+                    "{} components of {} slices",
+                    metadata.basis.len(),
+                    metadata.slice_count
+                ),
+                format!("at most {} values", BASIS_VECTORS * 4),
+            ));
+        }
+        let texels = map.texel_count();
+        let mut data = Vec::with_capacity(per_channel * texels * 4);
+        for parameter in 0..per_channel {
+            for texel in 0..texels {
+                for channel in 0..3 {
+                    data.push(map.planes[parameter * 3 + channel][texel]);
+                }
+                data.push(0.0);
+            }
+        }
+        let mut basis = [[0.0f32; 4]; BASIS_VECTORS];
+        for (index, value) in metadata.basis.iter().flatten().enumerate() {
+            basis[index / 4][index % 4] = *value;
+        }
+        let kind = match metadata.model {
+            CompressionModel::Paper | CompressionModel::Power | CompressionModel::PowerFree => 1.0,
+            CompressionModel::Quadratic => 2.0,
+            CompressionModel::Pca { .. } => 3.0,
+        };
+        let parameters =
+            self.float_layers_sized(metadata.width, metadata.height, per_channel as u32, &data);
+        Ok(GpuMaterial {
+            view: array_view(&self.half_placeholder()),
+            parameters: array_view(&parameters),
+            compressed: [
+                kind,
+                per_channel as f32,
+                metadata.width as f32,
+                metadata.height as f32,
+            ],
+            basis,
+            bytes: (texels * per_channel * 16) as u64,
+            a_max: metadata.a_max as f32,
+            rho: metadata.rho,
+            slice_count: metadata.slice_count,
+        })
+    }
+
+    /// Uploads either kind of material.
+    pub fn upload_material(&self, material: &Material) -> Result<GpuMaterial> {
+        match material {
+            Material::Full(map) => Ok(self.upload(map)),
+            Material::Compressed(map) => self.upload_compressed(map),
+        }
+    }
+
+    fn float_layers(&self, width: u32, height: u32, data: &[f32]) -> wgpu::Texture {
+        self.float_layers_sized(width, height, 1, data)
+    }
+
+    fn float_layers_sized(
+        &self,
+        width: u32,
+        height: u32,
+        layers: u32,
+        data: &[f32],
+    ) -> wgpu::Texture {
+        self.context.device.create_texture_with_data(
+            &self.context.queue,
+            &wgpu::TextureDescriptor {
+                label: Some("parameters"),
+                size: wgpu::Extent3d {
+                    width,
+                    height,
+                    depth_or_array_layers: layers,
+                },
+                mip_level_count: 1,
+                sample_count: 1,
+                dimension: wgpu::TextureDimension::D2,
+                format: wgpu::TextureFormat::Rgba32Float,
+                usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
+                view_formats: &[],
+            },
+            wgpu::util::TextureDataOrder::LayerMajor,
+            bytemuck::cast_slice(data),
+        )
+    }
+
+    /// A 1x1 texture array standing in for the slices of a compressed material.
+    fn half_placeholder(&self) -> wgpu::Texture {
+        self.context.device.create_texture_with_data(
+            &self.context.queue,
+            &wgpu::TextureDescriptor {
+                label: Some("no slices"),
+                size: wgpu::Extent3d {
+                    width: 1,
+                    height: 1,
+                    depth_or_array_layers: 2,
+                },
+                mip_level_count: 1,
+                sample_count: 1,
+                dimension: wgpu::TextureDimension::D2,
+                format: wgpu::TextureFormat::Rgba16Float,
+                usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
+                view_formats: &[],
+            },
+            wgpu::util::TextureDataOrder::LayerMajor,
+            &[0u8; 16],
+        )
     }
 
     fn frame(&self, material: &GpuMaterial, settings: &RenderSettings) -> Result<Frame> {
@@ -366,6 +513,10 @@ impl<'a> GpuRenderer<'a> {
                 wgpu::BindGroupEntry {
                     binding: 2,
                     resource: wgpu::BindingResource::Sampler(&self.sampler),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 3,
+                    resource: wgpu::BindingResource::TextureView(&material.parameters),
                 },
             ],
         });
@@ -427,8 +578,18 @@ impl<'a> GpuRenderer<'a> {
 
     /// Renders linear radiance with the same settings the CPU renderer takes.
     pub fn render(&self, material: &GpuMaterial, settings: &RenderSettings) -> Result<LinearImage> {
-        let frame = self.frame(material, settings)?;
         let device = &self.context.device;
+        let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
+        let frame = self.frame(material, settings);
+        let validation = pollster::block_on(scope.pop());
+        let frame = frame?;
+        if let Some(error) = validation {
+            return Err(Error::parameter(
+                "GPU frame",
+                error,
+                "resources the device accepts",
+            ));
+        }
         let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
             label: Some("preview"),
         });
@@ -501,6 +662,13 @@ impl<'a> GpuRenderer<'a> {
     }
 }
 
+fn array_view(texture: &wgpu::Texture) -> wgpu::TextureView {
+    texture.create_view(&wgpu::TextureViewDescriptor {
+        dimension: Some(wgpu::TextureViewDimension::D2Array),
+        ..Default::default()
+    })
+}
+
 fn extent(settings: &RenderSettings) -> wgpu::Extent3d {
     wgpu::Extent3d {
         width: settings.width,
@@ -515,7 +683,7 @@ pub fn render_on_gpu(
     map: &ShadingMap,
     settings: &RenderSettings,
 ) -> Result<LinearImage> {
-    let renderer = GpuRenderer::new(context);
+    let renderer = GpuRenderer::new(context)?;
     let material = renderer.upload(map);
     renderer.render(&material, settings)
 }

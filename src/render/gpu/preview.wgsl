@@ -25,11 +25,17 @@ struct Params {
     background: vec4<f32>,
     lights: array<Light, 4>,
     offsets: array<vec4<f32>, 64>, // xy: sample positions inside the pixel
+    // x: 0 a full map in `slices`, 1 k r^K, 2 a + b r + c r^2, 3 PCA weights, in `parameters`;
+    // y: parameters per channel; z, w: width and height in texels.
+    compressed: vec4<f32>,
+    // PCA basis curves, component-major, N samples each, packed four to a vec4.
+    basis: array<vec4<f32>, 64>,
 }
 
 @group(0) @binding(0) var<uniform> params: Params;
 @group(0) @binding(1) var slices: texture_2d_array<f32>;
 @group(0) @binding(2) var slice_sampler: sampler;
+@group(0) @binding(3) var parameters: texture_2d_array<f32>;
 
 const PI: f32 = 3.14159265358979;
 const LUMINANCE: vec3<f32> = vec3<f32>(0.2126, 0.7152, 0.0722);
@@ -111,9 +117,63 @@ fn brdf(view: vec3<f32>, light: vec3<f32>) -> f32 {
     return ggx(view, light);
 }
 
+fn basis_value(component: u32, sample: u32) -> f32 {
+    let index = component * u32(params.material.y) + sample;
+    return params.basis[index / 4u][index % 4u];
+}
+
+// compress::CompressedMap::decode: one texel's value at fractional `layer`.
+fn decode(texel: vec2<i32>, layer: f32) -> vec3<f32> {
+    let top = params.material.y - 1.0;
+    let r = clamp(layer / top, 0.0, 1.0);
+    let kind = u32(params.compressed.x);
+    var value = vec3<f32>(0.0);
+    if (kind == 1u) {
+        if (r > 0.0) {
+            let k = textureLoad(parameters, texel, 0, 0).rgb;
+            let exponent = textureLoad(parameters, texel, 1, 0).rgb;
+            value = k * pow(vec3<f32>(r), exponent);
+        }
+    } else if (kind == 2u) {
+        let a = textureLoad(parameters, texel, 0, 0).rgb;
+        let b = textureLoad(parameters, texel, 1, 0).rgb;
+        let c = textureLoad(parameters, texel, 2, 0).rgb;
+        value = a + r * (b + r * c);
+    } else {
+        let position = clamp(layer, 0.0, top);
+        let lower = u32(min(floor(position), top));
+        let upper = min(lower + 1u, u32(top));
+        let weight = position - f32(lower);
+        let components = u32(params.compressed.y);
+        for (var p = 0u; p < components; p = p + 1u) {
+            let low = basis_value(p, lower);
+            let curve = low + (basis_value(p, upper) - low) * weight;
+            value = value + textureLoad(parameters, texel, i32(p), 0).rgb * curve;
+        }
+    }
+    // Radiance is never negative; a fit may dip below zero between samples.
+    return max(value, vec3<f32>(0.0));
+}
+
+// lookup::bilinear_wrapped over decoded texels: texel centres at (i + 0.5) / width, wrapping.
+fn sample_compressed(uv: vec2<f32>, layer: f32) -> vec3<f32> {
+    let size = vec2<i32>(i32(params.compressed.z), i32(params.compressed.w));
+    let position = uv * vec2<f32>(size) - 0.5;
+    let origin = floor(position);
+    let fraction = position - origin;
+    let c0 = ((vec2<i32>(origin) % size) + size) % size;
+    let c1 = (c0 + vec2<i32>(1, 1)) % size;
+    let top = mix(decode(c0, layer), decode(vec2<i32>(c1.x, c0.y), layer), fraction.x);
+    let bottom = mix(decode(vec2<i32>(c0.x, c1.y), layer), decode(c1, layer), fraction.x);
+    return mix(top, bottom, fraction.y);
+}
+
 // ShadingSource::sample_layer for ShadingMap: bilinear (the sampler wraps), linear between the
-// two layers around `layer`.
+// two layers around `layer`; for a compressed map, CompressedMap::sample_layer.
 fn sample_layer(uv: vec2<f32>, layer: f32) -> vec3<f32> {
+    if (params.compressed.x > 0.5) {
+        return sample_compressed(uv, layer);
+    }
     let top = params.material.y - 1.0;
     let l = clamp(layer, 0.0, top);
     let lower = min(floor(l), top);
