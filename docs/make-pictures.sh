@@ -2,7 +2,8 @@
 # Makes every picture in the README from the bundled sample: rerun after changing the renderer.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-cargo build --release --quiet
+cargo build --release --quiet --features gpu
+export XDG_RUNTIME_DIR="${XDG_RUNTIME_DIR:-$(mktemp -d)}"
 shadingmap=target/release/shadingmap
 pictures=docs/pictures
 material=out/weave
@@ -37,3 +38,13 @@ echo "pictures written to $pictures"
 "$shadingmap" render out/weave-tile/shading_map.exr -o "$pictures/tiled-sphere.png" --size 256 \
   --repeat 4 --brdf phong:exponent=30,diffuse=0.5,specular=0.5
 echo "tiled pictures written to $pictures"
+
+# The same sphere from the CPU reference renderer and from the wgpu preview (needs an adapter,
+# e.g. Mesa's lavapipe).
+for renderer in cpu gpu; do
+  flag=""
+  [ "$renderer" = gpu ] && flag="--gpu"
+  "$shadingmap" render "$map" -o "$pictures/renderer-$renderer.png" --size 256 $flag \
+    --brdf ggx:roughness=0.3,f0=0.04,diffuse=0.8
+done
+echo "renderer pictures written to $pictures"

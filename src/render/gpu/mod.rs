@@ -208,7 +208,8 @@ fn upload_slices(context: &GpuContext, map: &ShadingMap) -> wgpu::Texture {
 pub struct GpuRenderer<'a> {
     context: &'a GpuContext,
     layout: wgpu::BindGroupLayout,
-    pipeline: wgpu::RenderPipeline,
+    /// One pipeline per material kind (MATERIAL_KIND in the shader).
+    pipelines: Vec<wgpu::RenderPipeline>,
     sampler: wgpu::Sampler,
 }
 
@@ -290,31 +291,37 @@ impl<'a> GpuRenderer<'a> {
             bind_group_layouts: &[Some(&layout)],
             immediate_size: 0,
         });
-        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("preview"),
-            layout: Some(&pipeline_layout),
-            vertex: wgpu::VertexState {
-                module: &shader,
-                entry_point: Some("vertex_main"),
-                compilation_options: Default::default(),
-                buffers: &[],
-            },
-            primitive: wgpu::PrimitiveState::default(),
-            depth_stencil: None,
-            multisample: wgpu::MultisampleState::default(),
-            fragment: Some(wgpu::FragmentState {
-                module: &shader,
-                entry_point: Some("fragment_main"),
-                compilation_options: Default::default(),
-                targets: &[Some(wgpu::ColorTargetState {
-                    format: TARGET_FORMAT,
-                    blend: None,
-                    write_mask: wgpu::ColorWrites::ALL,
-                })],
-            }),
-            multiview_mask: None,
-            cache: None,
-        });
+        let pipeline = |kind: u32| {
+            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                label: Some("preview"),
+                layout: Some(&pipeline_layout),
+                vertex: wgpu::VertexState {
+                    module: &shader,
+                    entry_point: Some("vertex_main"),
+                    compilation_options: Default::default(),
+                    buffers: &[],
+                },
+                primitive: wgpu::PrimitiveState::default(),
+                depth_stencil: None,
+                multisample: wgpu::MultisampleState::default(),
+                fragment: Some(wgpu::FragmentState {
+                    module: &shader,
+                    entry_point: Some("fragment_main"),
+                    compilation_options: wgpu::PipelineCompilationOptions {
+                        constants: &[("MATERIAL_KIND", kind as f64)],
+                        ..Default::default()
+                    },
+                    targets: &[Some(wgpu::ColorTargetState {
+                        format: TARGET_FORMAT,
+                        blend: None,
+                        write_mask: wgpu::ColorWrites::ALL,
+                    })],
+                }),
+                multiview_mask: None,
+                cache: None,
+            })
+        };
+        let pipelines = (0..4).map(pipeline).collect();
         let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
             label: Some("slices"),
             address_mode_u: wgpu::AddressMode::Repeat,
@@ -333,7 +340,7 @@ impl<'a> GpuRenderer<'a> {
         Ok(Self {
             context,
             layout,
-            pipeline,
+            pipelines,
             sampler,
         })
     }
@@ -546,7 +553,7 @@ impl<'a> GpuRenderer<'a> {
         })
     }
 
-    fn draw(&self, frame: &Frame, encoder: &mut wgpu::CommandEncoder) {
+    fn draw(&self, frame: &Frame, material: &GpuMaterial, encoder: &mut wgpu::CommandEncoder) {
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some("preview"),
             color_attachments: &[Some(wgpu::RenderPassColorAttachment {
@@ -560,7 +567,7 @@ impl<'a> GpuRenderer<'a> {
             })],
             ..Default::default()
         });
-        pass.set_pipeline(&self.pipeline);
+        pass.set_pipeline(&self.pipelines[material.compressed[0] as usize]);
         pass.set_bind_group(0, &frame.bind_group, &[]);
         pass.draw(0..3, 0..1);
     }
@@ -593,7 +600,7 @@ impl<'a> GpuRenderer<'a> {
         let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
             label: Some("preview"),
         });
-        self.draw(&frame, &mut encoder);
+        self.draw(&frame, material, &mut encoder);
         encoder.copy_texture_to_buffer(
             wgpu::TexelCopyTextureInfo {
                 texture: &frame.target,
@@ -651,7 +658,7 @@ impl<'a> GpuRenderer<'a> {
                     .create_command_encoder(&wgpu::CommandEncoderDescriptor {
                         label: Some("frame"),
                     });
-            self.draw(&frame, &mut encoder);
+            self.draw(&frame, material, &mut encoder);
             self.context.queue.submit([encoder.finish()]);
             self.wait()?;
             if index >= warm_up {

@@ -25,8 +25,8 @@ struct Params {
     background: vec4<f32>,
     lights: array<Light, 4>,
     offsets: array<vec4<f32>, 64>, // xy: sample positions inside the pixel
-    // x: 0 a full map in `slices`, 1 k r^K, 2 a + b r + c r^2, 3 PCA weights, in `parameters`;
-    // y: parameters per channel; z, w: width and height in texels.
+    // x: the material kind (as MATERIAL_KIND); y: parameters per channel; z, w: width and
+    // height in texels.
     compressed: vec4<f32>,
     // PCA basis curves, component-major, N samples each, packed four to a vec4.
     basis: array<vec4<f32>, 64>,
@@ -36,6 +36,10 @@ struct Params {
 @group(0) @binding(1) var slices: texture_2d_array<f32>;
 @group(0) @binding(2) var slice_sampler: sampler;
 @group(0) @binding(3) var parameters: texture_2d_array<f32>;
+
+// The material's kind, fixed per pipeline so each pipeline holds only its own decoder:
+// 0 a full map in `slices`, 1 k r^K, 2 a + b r + c r^2, 3 PCA weights, in `parameters`.
+override MATERIAL_KIND: u32 = 0u;
 
 const PI: f32 = 3.14159265358979;
 const LUMINANCE: vec3<f32> = vec3<f32>(0.2126, 0.7152, 0.0722);
@@ -126,7 +130,7 @@ fn basis_value(component: u32, sample: u32) -> f32 {
 fn decode(texel: vec2<i32>, layer: f32) -> vec3<f32> {
     let top = params.material.y - 1.0;
     let r = clamp(layer / top, 0.0, 1.0);
-    let kind = u32(params.compressed.x);
+    let kind = MATERIAL_KIND;
     var value = vec3<f32>(0.0);
     if (kind == 1u) {
         if (r > 0.0) {
@@ -171,7 +175,7 @@ fn sample_compressed(uv: vec2<f32>, layer: f32) -> vec3<f32> {
 // ShadingSource::sample_layer for ShadingMap: bilinear (the sampler wraps), linear between the
 // two layers around `layer`; for a compressed map, CompressedMap::sample_layer.
 fn sample_layer(uv: vec2<f32>, layer: f32) -> vec3<f32> {
-    if (params.compressed.x > 0.5) {
+    if (MATERIAL_KIND != 0u) {
         return sample_compressed(uv, layer);
     }
     let top = params.material.y - 1.0;
