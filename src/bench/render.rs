@@ -76,15 +76,24 @@ pub fn bench_render(
 
     let texels = map.width() as u64 * map.height() as u64;
     let mut texture_memory = vec![TextureMemory {
-        material: format!("full map, {} layers of RGBA16F", map.slice_count()),
+        material: format!(
+            "full map: {} RGBA16F layers, as uploaded",
+            map.slice_count()
+        ),
         bytes: texels * map.slice_count() as u64 * 8,
     }];
     for model in CompressionModel::all() {
+        let parameters = model.parameters_per_channel() as u64;
+        // The renderer uploads parameters as RGBA32F layers today; packed RGB planes at f16 or
+        // u8 are what they would take in textures of those formats.
+        texture_memory.push(TextureMemory {
+            material: format!("{model}: {parameters} RGBA32F layers, as uploaded"),
+            bytes: texels * parameters * 16,
+        });
         for precision in [Precision::F16, Precision::U8] {
-            let per_texel = 3 * model.parameters_per_channel() as u64 * precision.bytes() as u64;
             texture_memory.push(TextureMemory {
-                material: format!("{model} {precision} (RGB parameter planes)"),
-                bytes: texels * per_texel,
+                material: format!("{model}: RGB planes at {precision}, packed"),
+                bytes: texels * 3 * parameters * precision.bytes() as u64,
             });
         }
     }
