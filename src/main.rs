@@ -669,9 +669,7 @@ fn bench(args: BenchArgs) -> Result<()> {
         );
     }
     if let Some(path) = &args.json {
-        let json = serde_json::to_string_pretty(&report)?;
-        shadingmap::export::atomic::write_bytes_atomically(path, json.as_bytes())?;
-        println!("wrote {}", path.display());
+        write_json(path, &report)?;
     }
     if let Some(path) = &args.markdown {
         shadingmap::export::atomic::write_bytes_atomically(path, report.markdown().as_bytes())?;
@@ -779,9 +777,7 @@ fn bench_synth(args: BenchArgs) -> Result<()> {
         println!("note: {note}");
     }
     if let Some(path) = &args.json {
-        let json = serde_json::to_string_pretty(&report)?;
-        shadingmap::export::atomic::write_bytes_atomically(path, json.as_bytes())?;
-        println!("wrote {}", path.display());
+        write_json(path, &report)?;
     }
     Ok(())
 }
@@ -824,9 +820,15 @@ fn bench_render(args: BenchArgs) -> Result<()> {
         println!("note: {note}");
     }
     if let Some(path) = &args.json {
-        let json = serde_json::to_string_pretty(&report)?;
-        shadingmap::export::atomic::write_bytes_atomically(path, json.as_bytes())?;
-        println!("wrote {}", path.display());
+        write_json(path, &report)?;
     }
+    Ok(())
+}
+
+/// Writes a report as pretty JSON, atomically, and says so.
+fn write_json(path: &Path, report: &impl serde::Serialize) -> Result<()> {
+    let json = serde_json::to_string_pretty(report)?;
+    shadingmap::export::atomic::write_bytes_atomically(path, json.as_bytes())?;
+    println!("wrote {}", path.display());
     Ok(())
 }

@@ -11,6 +11,7 @@ use super::model::Precision;
 use super::quantize::{decode_code, stored_code};
 use crate::error::{Error, Result as LibResult};
 use crate::export::atomic::write_atomically;
+use crate::export::exr_image::{read_layered_exr, text_attribute};
 
 pub const COMPRESSED_ATTRIBUTE: &str = "shadingmap-compressed";
 
@@ -88,22 +89,13 @@ pub fn read_compressed_map(path: &Path) -> LibResult<CompressedMap> {
         path: path.to_path_buf(),
         message,
     };
-    let image = read()
-        .no_deep_data()
-        .largest_resolution_level()
-        .all_channels()
-        .all_layers()
-        .all_attributes()
-        .from_file(path)
-        .map_err(|e| error(format!("{e}; expected a compressed shading-map EXR")))?;
-    let json = image
-        .layer_data
-        .iter()
-        .find_map(|layer| match layer.attributes.other.get(&Text::from(COMPRESSED_ATTRIBUTE)) {
-            Some(AttributeValue::Text(text)) => Some(text.to_string()),
-            _ => None,
-        })
-        .ok_or_else(|| error("no shadingmap-compressed metadata: expected a file written by `shadingmap compress`".into()))?;
+    let image = read_layered_exr(path, "a compressed shading-map EXR")?;
+    let json = text_attribute(&image, COMPRESSED_ATTRIBUTE).ok_or_else(|| {
+        error(
+            "no shadingmap-compressed metadata: expected a file written by `shadingmap compress`"
+                .into(),
+        )
+    })?;
     let metadata: CompressedMetadata =
         serde_json::from_str(&json).map_err(|e| error(format!("corrupt metadata: {e}")))?;
     let per_channel = metadata.model.parameters_per_channel();

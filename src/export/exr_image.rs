@@ -55,6 +55,38 @@ pub fn read_exr_rgb(path: &Path) -> LibResult<LinearImage> {
     })
 }
 
+/// Every layer of an EXR file with all channels and attributes: what the map files are read
+/// with. `expected` names the file kind for the message on failure.
+pub fn read_layered_exr(
+    path: &Path,
+    expected: &str,
+) -> LibResult<Image<Layers<AnyChannels<FlatSamples>>>> {
+    read()
+        .no_deep_data()
+        .largest_resolution_level()
+        .all_channels()
+        .all_layers()
+        .all_attributes()
+        .from_file(path)
+        .map_err(|e| Error::MapFile {
+            path: path.to_path_buf(),
+            message: format!("{e}; expected {expected}"),
+        })
+}
+
+/// The first text attribute called `name` on any layer.
+pub fn text_attribute(
+    image: &Image<Layers<AnyChannels<FlatSamples>>>,
+    name: &str,
+) -> Option<String> {
+    image.layer_data.iter().find_map(
+        |layer| match layer.attributes.other.get(&Text::from(name)) {
+            Some(AttributeValue::Text(text)) => Some(text.to_string()),
+            _ => None,
+        },
+    )
+}
+
 /// Writes a linear RGB image as a 32-bit float EXR, atomically.
 pub fn write_exr_rgb(path: &Path, image: &LinearImage) -> LibResult<()> {
     let pixels = &image.pixels;

@@ -9,6 +9,7 @@ use glam::Vec3;
 use super::map::{ShadingMap, ShadingMapMetadata};
 use crate::error::{Error, Result as LibResult};
 use crate::export::atomic::write_atomically;
+use crate::export::exr_image::{read_layered_exr, text_attribute};
 use crate::linear_image::LinearImage;
 
 /// Sample precision of a shading-map file.
@@ -101,26 +102,10 @@ pub fn read_shading_map(path: &Path) -> LibResult<ShadingMap> {
         path: path.to_path_buf(),
         message,
     };
-    let image = read()
-        .no_deep_data()
-        .largest_resolution_level()
-        .all_channels()
-        .all_layers()
-        .all_attributes()
-        .from_file(path)
-        .map_err(|e| error(format!("{e}; expected a shading-map EXR")))?;
-    let metadata_text = image
-        .layer_data
-        .iter()
-        .find_map(
-            |layer| match layer.attributes.other.get(&Text::from(METADATA_ATTRIBUTE)) {
-                Some(AttributeValue::Text(text)) => Some(text.to_string()),
-                _ => None,
-            },
-        )
-        .ok_or_else(|| {
-            error("no shadingmap metadata: expected a file written by `shadingmap build`".into())
-        })?;
+    let image = read_layered_exr(path, "a shading-map EXR")?;
+    let metadata_text = text_attribute(&image, METADATA_ATTRIBUTE).ok_or_else(|| {
+        error("no shadingmap metadata: expected a file written by `shadingmap build`".into())
+    })?;
     let metadata: ShadingMapMetadata = serde_json::from_str(&metadata_text)
         .map_err(|e| error(format!("corrupt metadata: {e}")))?;
     let slice_count = metadata.slice_radiances.len();
