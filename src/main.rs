@@ -248,6 +248,9 @@ struct RenderArgs {
     /// Render on the GPU (wgpu; needs the `gpu` feature); prints the adapter used.
     #[arg(long)]
     gpu: bool,
+    /// With --gpu: filter each pixel's texture footprint through the layers' mip chains.
+    #[arg(long, requires = "gpu")]
+    mipmaps: bool,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -480,6 +483,7 @@ fn render(args: RenderArgs) -> Result<()> {
         },
         rho: args.rho,
         uv_repeat: args.repeat,
+        mipmaps: args.mipmaps,
         ..RenderSettings::default()
     };
     let started = Instant::now();

@@ -156,3 +156,65 @@ fn compressed_maps_match_the_cpu_reference() {
         }
     }
 }
+
+/// Mip chains made on the GPU filter a minified texture: a plane at a grazing angle with the
+/// material repeated 24 times, one sample per pixel, is closer to a 64-sample CPU reference
+/// with mipmaps than without.
+#[test]
+fn mipmaps_reduce_aliasing_of_a_minified_material() {
+    let Some(context) = context() else {
+        return;
+    };
+    let options = BuildOptions {
+        size: Some(128),
+        ..BuildOptions::default()
+    };
+    let (map, _) = make_shading_map(&common::bundled_sample(), &options, &|_| {}).unwrap();
+    let base = RenderSettings {
+        width: 160,
+        height: 160,
+        samples_per_pixel: 1,
+        scene: SceneKind::Plane,
+        camera: Camera {
+            elevation_deg: 20.0,
+            ..Camera::for_scene(SceneKind::Plane)
+        },
+        uv_repeat: 24.0,
+        lights: vec![Light::directional(60.0, 20.0)],
+        ..RenderSettings::default()
+    };
+    let reference = render(
+        &map,
+        &RenderSettings {
+            samples_per_pixel: 64,
+            ..base.clone()
+        },
+    )
+    .unwrap();
+    let renderer = shadingmap::render::gpu::GpuRenderer::new(&context).unwrap();
+    let material = renderer.upload(&map);
+    let error = |mipmaps: bool| {
+        let image = renderer
+            .render(
+                &material,
+                &RenderSettings {
+                    mipmaps,
+                    ..base.clone()
+                },
+            )
+            .unwrap();
+        image
+            .pixels
+            .iter()
+            .zip(&reference.pixels)
+            .map(|(a, b)| (*a - *b).abs().element_sum() as f64)
+            .sum::<f64>()
+            / image.pixels.len() as f64
+    };
+    let (aliased, filtered) = (error(false), error(true));
+    eprintln!("mean error against 64 spp: without mipmaps {aliased:.5}, with {filtered:.5}");
+    assert!(
+        filtered < aliased * 0.8,
+        "without {aliased}, with {filtered}"
+    );
+}

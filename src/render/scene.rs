@@ -166,6 +166,10 @@ pub struct RenderSettings {
     pub uv_repeat: f32,
     /// Linear radiance where no object is hit.
     pub background: Vec3,
+    /// GPU only: read each pixel's footprint from the layers' mip chains. The CPU reference
+    /// reads the full-resolution layers and antialiases by supersampling.
+    #[serde(default)]
+    pub mipmaps: bool,
 }
 
 impl Default for RenderSettings {
@@ -183,6 +187,7 @@ impl Default for RenderSettings {
             rho: None,
             uv_repeat: 2.0,
             background: Vec3::splat(0.02),
+            mipmaps: false,
         }
     }
 }

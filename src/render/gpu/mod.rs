@@ -4,6 +4,8 @@
 //! module renders headless into an offscreen texture; `preview.wgsl` beside it holds the shader,
 //! whose every function mirrors the CPU renderer's.
 
+pub mod mipmaps;
+
 use glam::Vec3;
 use wgpu::util::DeviceExt;
 
@@ -83,6 +85,7 @@ struct Params {
     offsets: [[f32; 4]; MAX_SAMPLES as usize],
     compressed: [f32; 4],
     basis: [[f32; 4]; BASIS_VECTORS],
+    filtering: [f32; 4],
 }
 
 /// vec4s of PCA basis in the uniforms: components x slices at most 4 x this.
@@ -166,6 +169,7 @@ fn params(map: &GpuMaterial, settings: &RenderSettings) -> Params {
         offsets,
         compressed: map.compressed,
         basis: map.basis,
+        filtering: [if settings.mipmaps { 1.0 } else { 0.0 }, 0.0, 0.0, 0.0],
     }
 }
 
@@ -187,21 +191,35 @@ fn upload_slices(context: &GpuContext, map: &ShadingMap) -> wgpu::Texture {
             texels.extend([p.x, p.y, p.z, 1.0].map(|c| half::f16::from_f32(c).to_bits()));
         }
     }
-    context.device.create_texture_with_data(
-        &context.queue,
-        &wgpu::TextureDescriptor {
-            label: Some("shading map"),
-            size,
-            mip_level_count: 1,
-            sample_count: 1,
-            dimension: wgpu::TextureDimension::D2,
-            format: wgpu::TextureFormat::Rgba16Float,
-            usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
-            view_formats: &[],
+    let texture = context.device.create_texture(&wgpu::TextureDescriptor {
+        label: Some("shading map"),
+        size,
+        mip_level_count: mipmaps::level_count(map.width(), map.height()),
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D2,
+        format: wgpu::TextureFormat::Rgba16Float,
+        usage: wgpu::TextureUsages::TEXTURE_BINDING
+            | wgpu::TextureUsages::COPY_DST
+            | wgpu::TextureUsages::RENDER_ATTACHMENT,
+        view_formats: &[],
+    });
+    context.queue.write_texture(
+        wgpu::TexelCopyTextureInfo {
+            texture: &texture,
+            mip_level: 0,
+            origin: wgpu::Origin3d::ZERO,
+            aspect: wgpu::TextureAspect::All,
         },
-        wgpu::util::TextureDataOrder::LayerMajor,
         bytemuck::cast_slice(&texels),
-    )
+        wgpu::TexelCopyBufferLayout {
+            offset: 0,
+            bytes_per_row: Some(map.width() * 8),
+            rows_per_image: Some(map.height()),
+        },
+        size,
+    );
+    mipmaps::generate_mipmaps(context, &texture);
+    texture
 }
 
 /// The compiled preview pipeline, reusable for many frames and materials.
@@ -328,6 +346,7 @@ impl<'a> GpuRenderer<'a> {
             address_mode_v: wgpu::AddressMode::Repeat,
             mag_filter: wgpu::FilterMode::Linear,
             min_filter: wgpu::FilterMode::Linear,
+            mipmap_filter: wgpu::MipmapFilterMode::Linear,
             ..Default::default()
         });
         if let Some(error) = pollster::block_on(scope.pop()) {
@@ -353,7 +372,15 @@ impl<'a> GpuRenderer<'a> {
             parameters: array_view(&self.float_layers(1, 1, &[0.0; 4])),
             compressed: [0.0; 4],
             basis: [[0.0; 4]; BASIS_VECTORS],
-            bytes: map.width() as u64 * map.height() as u64 * map.slice_count() as u64 * 8,
+            bytes: (0..mipmaps::level_count(map.width(), map.height()))
+                .map(|level| {
+                    let (w, h) = (
+                        (map.width() >> level).max(1),
+                        (map.height() >> level).max(1),
+                    );
+                    w as u64 * h as u64 * map.slice_count() as u64 * 8
+                })
+                .sum(),
             a_max: map.a_max(),
             rho: map.rho(),
             slice_count: map.slice_count(),

@@ -30,7 +30,13 @@ struct Params {
     compressed: vec4<f32>,
     // PCA basis curves, component-major, N samples each, packed four to a vec4.
     basis: array<vec4<f32>, 64>,
+    // x: 1 reads the mip level of each pixel's texture footprint, 0 reads level 0 (as the CPU
+    // reference does).
+    filtering: vec4<f32>,
 }
+
+// The mip level of the current pixel's footprint (0 without mipmaps).
+var<private> lod: f32 = 0.0;
 
 @group(0) @binding(0) var<uniform> params: Params;
 @group(0) @binding(1) var slices: texture_2d_array<f32>;
@@ -182,11 +188,11 @@ fn sample_layer(uv: vec2<f32>, layer: f32) -> vec3<f32> {
     let l = clamp(layer, 0.0, top);
     let lower = min(floor(l), top);
     let weight = l - lower;
-    let below = textureSampleLevel(slices, slice_sampler, uv, i32(lower), 0.0).rgb;
+    let below = textureSampleLevel(slices, slice_sampler, uv, i32(lower), lod).rgb;
     if (weight <= 0.0 || lower >= top) {
         return below;
     }
-    let above = textureSampleLevel(slices, slice_sampler, uv, i32(lower) + 1, 0.0).rgb;
+    let above = textureSampleLevel(slices, slice_sampler, uv, i32(lower) + 1, lod).rgb;
     return below + (above - below) * weight;
 }
 
@@ -305,6 +311,43 @@ fn to_local(hit: Hit, direction: vec3<f32>) -> vec3<f32> {
     return vec3<f32>(dot(direction, hit.tangent), dot(direction, hit.bitangent), dot(direction, hit.normal));
 }
 
+fn camera_ray_origin(film: vec2<f32>) -> vec3<f32> {
+    let offset = (film - vec2<f32>(params.right.w, params.up.w)) * params.forward.w;
+    let across = params.right.xyz * offset.x - params.up.xyz * offset.y;
+    if (params.eye.w > 0.5) {
+        return params.eye.xyz;
+    }
+    return params.eye.xyz + across;
+}
+
+fn camera_ray_direction(film: vec2<f32>) -> vec3<f32> {
+    let offset = (film - vec2<f32>(params.right.w, params.up.w)) * params.forward.w;
+    let across = params.right.xyz * offset.x - params.up.xyz * offset.y;
+    if (params.eye.w > 0.5) {
+        return normalize(params.forward.xyz + across);
+    }
+    return params.forward.xyz;
+}
+
+// The mip level whose texels match the pixel's footprint, from the texture coordinates where
+// the rays through the neighbouring pixels land (ray differentials; integer jumps of u at the
+// sphere's seam removed). Level 0 where a neighbour misses the object.
+fn footprint_lod(film: vec2<f32>) -> f32 {
+    let centre = intersect(camera_ray_origin(film), camera_ray_direction(film));
+    let right = intersect(camera_ray_origin(film + vec2<f32>(1.0, 0.0)), camera_ray_direction(film + vec2<f32>(1.0, 0.0)));
+    let below = intersect(camera_ray_origin(film + vec2<f32>(0.0, 1.0)), camera_ray_direction(film + vec2<f32>(0.0, 1.0)));
+    if (!centre.found || !right.found || !below.found) {
+        return 0.0;
+    }
+    let size = vec2<f32>(textureDimensions(slices));
+    var dx = right.uv - centre.uv;
+    var dy = below.uv - centre.uv;
+    dx = dx - round(dx);
+    dy = dy - round(dy);
+    let footprint = max(length(dx * size), length(dy * size));
+    return max(log2(max(footprint, 1e-8)), 0.0);
+}
+
 // render::cpu::radiance_along.
 fn radiance_along(film: vec2<f32>) -> vec3<f32> {
     let offset = (film - vec2<f32>(params.right.w, params.up.w)) * params.forward.w;
@@ -345,6 +388,9 @@ fn radiance_along(film: vec2<f32>) -> vec3<f32> {
 @fragment
 fn fragment_main(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f32> {
     let pixel = floor(position.xy);
+    if (params.filtering.x > 0.5) {
+        lod = footprint_lod(pixel + vec2<f32>(0.5));
+    }
     let samples = u32(params.image.z);
     var sum = vec3<f32>(0.0);
     for (var i = 0u; i < samples; i = i + 1u) {
