@@ -48,3 +48,13 @@ for renderer in cpu gpu; do
     --brdf ggx:roughness=0.3,f0=0.04,diffuse=0.8
 done
 echo "renderer pictures written to $pictures"
+
+# A minified plane (the material repeated 24 times at a grazing view), one sample per pixel on
+# the GPU, without and with the layers' mip chains.
+for mode in plain mipmaps; do
+  flag=""
+  [ "$mode" = mipmaps ] && flag="--mipmaps"
+  "$shadingmap" render "$map" -o "$pictures/minified-$mode.png" --gpu $flag --scene plane \
+    --view-elevation 20 --repeat 24 --size 256 --spp 1 --light-elevation 60 --light-azimuth 20
+done
+echo "mipmap pictures written to $pictures"

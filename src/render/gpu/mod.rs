@@ -226,14 +226,17 @@ fn upload_slices(context: &GpuContext, map: &ShadingMap) -> wgpu::Texture {
 pub struct GpuRenderer<'a> {
     context: &'a GpuContext,
     layout: wgpu::BindGroupLayout,
-    /// One pipeline per material kind (MATERIAL_KIND in the shader).
+    /// One pipeline per material kind and mipmap mode (MATERIAL_KIND * 2 + MIPMAPS).
     pipelines: Vec<wgpu::RenderPipeline>,
     sampler: wgpu::Sampler,
 }
 
 /// A shading map on the GPU: a full map's slices, or a compressed map's parameters.
 pub struct GpuMaterial {
+    /// Every mip level, for frames with mipmaps.
     view: wgpu::TextureView,
+    /// Level 0 only: a view with one level keeps software rasterizers on their fast path.
+    view_level0: wgpu::TextureView,
     parameters: wgpu::TextureView,
     compressed: [f32; 4],
     basis: [[f32; 4]; BASIS_VECTORS],
@@ -326,7 +329,10 @@ impl<'a> GpuRenderer<'a> {
                     module: &shader,
                     entry_point: Some("fragment_main"),
                     compilation_options: wgpu::PipelineCompilationOptions {
-                        constants: &[("MATERIAL_KIND", kind as f64)],
+                        constants: &[
+                            ("MATERIAL_KIND", (kind / 2) as f64),
+                            ("MIPMAPS", (kind % 2) as f64),
+                        ],
                         ..Default::default()
                     },
                     targets: &[Some(wgpu::ColorTargetState {
@@ -339,7 +345,7 @@ impl<'a> GpuRenderer<'a> {
                 cache: None,
             })
         };
-        let pipelines = (0..4).map(pipeline).collect();
+        let pipelines = (0..8).map(pipeline).collect();
         let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
             label: Some("slices"),
             address_mode_u: wgpu::AddressMode::Repeat,
@@ -369,6 +375,11 @@ impl<'a> GpuRenderer<'a> {
         let texture = upload_slices(self.context, map);
         GpuMaterial {
             view: array_view(&texture),
+            view_level0: texture.create_view(&wgpu::TextureViewDescriptor {
+                dimension: Some(wgpu::TextureViewDimension::D2Array),
+                mip_level_count: Some(1),
+                ..Default::default()
+            }),
             parameters: array_view(&self.float_layers(1, 1, &[0.0; 4])),
             compressed: [0.0; 4],
             basis: [[0.0; 4]; BASIS_VECTORS],
@@ -425,8 +436,10 @@ impl<'a> GpuRenderer<'a> {
         };
         let parameters =
             self.float_layers_sized(metadata.width, metadata.height, per_channel as u32, &data);
+        let placeholder = self.half_placeholder();
         Ok(GpuMaterial {
-            view: array_view(&self.half_placeholder()),
+            view: array_view(&placeholder),
+            view_level0: array_view(&placeholder),
             parameters: array_view(&parameters),
             compressed: [
                 kind,
@@ -542,7 +555,11 @@ impl<'a> GpuRenderer<'a> {
                 },
                 wgpu::BindGroupEntry {
                     binding: 1,
-                    resource: wgpu::BindingResource::TextureView(&material.view),
+                    resource: wgpu::BindingResource::TextureView(if settings.mipmaps {
+                        &material.view
+                    } else {
+                        &material.view_level0
+                    }),
                 },
                 wgpu::BindGroupEntry {
                     binding: 2,
@@ -580,7 +597,13 @@ impl<'a> GpuRenderer<'a> {
         })
     }
 
-    fn draw(&self, frame: &Frame, material: &GpuMaterial, encoder: &mut wgpu::CommandEncoder) {
+    fn draw(
+        &self,
+        frame: &Frame,
+        material: &GpuMaterial,
+        mipmaps: bool,
+        encoder: &mut wgpu::CommandEncoder,
+    ) {
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some("preview"),
             color_attachments: &[Some(wgpu::RenderPassColorAttachment {
@@ -594,7 +617,7 @@ impl<'a> GpuRenderer<'a> {
             })],
             ..Default::default()
         });
-        pass.set_pipeline(&self.pipelines[material.compressed[0] as usize]);
+        pass.set_pipeline(&self.pipelines[material.compressed[0] as usize * 2 + mipmaps as usize]);
         pass.set_bind_group(0, &frame.bind_group, &[]);
         pass.draw(0..3, 0..1);
     }
@@ -627,7 +650,7 @@ impl<'a> GpuRenderer<'a> {
         let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
             label: Some("preview"),
         });
-        self.draw(&frame, material, &mut encoder);
+        self.draw(&frame, material, settings.mipmaps, &mut encoder);
         encoder.copy_texture_to_buffer(
             wgpu::TexelCopyTextureInfo {
                 texture: &frame.target,
@@ -685,7 +708,7 @@ impl<'a> GpuRenderer<'a> {
                     .create_command_encoder(&wgpu::CommandEncoderDescriptor {
                         label: Some("frame"),
                     });
-            self.draw(&frame, material, &mut encoder);
+            self.draw(&frame, material, settings.mipmaps, &mut encoder);
             self.context.queue.submit([encoder.finish()]);
             self.wait()?;
             if index >= warm_up {

@@ -30,8 +30,7 @@ struct Params {
     compressed: vec4<f32>,
     // PCA basis curves, component-major, N samples each, packed four to a vec4.
     basis: array<vec4<f32>, 64>,
-    // x: 1 reads the mip level of each pixel's texture footprint, 0 reads level 0 (as the CPU
-    // reference does).
+    // x: 1 with mipmaps (as MIPMAPS); unused otherwise.
     filtering: vec4<f32>,
 }
 
@@ -46,6 +45,9 @@ var<private> lod: f32 = 0.0;
 // The material's kind, fixed per pipeline so each pipeline holds only its own decoder:
 // 0 a full map in `slices`, 1 k r^K, 2 a + b r + c r^2, 3 PCA weights, in `parameters`.
 override MATERIAL_KIND: u32 = 0u;
+// 1: read each pixel's footprint from the mip chains; 0: level 0, as the CPU reference does.
+// Fixed per pipeline too, so a frame without mipmaps carries no footprint code.
+override MIPMAPS: u32 = 0u;
 
 const PI: f32 = 3.14159265358979;
 const LUMINANCE: vec3<f32> = vec3<f32>(0.2126, 0.7152, 0.0722);
@@ -178,6 +180,15 @@ fn sample_compressed(uv: vec2<f32>, layer: f32) -> vec3<f32> {
     return mix(top, bottom, fraction.y);
 }
 
+// One slice, bilinear (the sampler wraps): at the footprint's mip level, or at level 0 as a
+// constant, which keeps software rasterizers on their fast path.
+fn sample_slice(uv: vec2<f32>, slice: i32) -> vec3<f32> {
+    if (MIPMAPS == 1u) {
+        return textureSampleLevel(slices, slice_sampler, uv, slice, lod).rgb;
+    }
+    return textureSampleLevel(slices, slice_sampler, uv, slice, 0.0).rgb;
+}
+
 // ShadingSource::sample_layer for ShadingMap: bilinear (the sampler wraps), linear between the
 // two layers around `layer`; for a compressed map, CompressedMap::sample_layer.
 fn sample_layer(uv: vec2<f32>, layer: f32) -> vec3<f32> {
@@ -188,11 +199,11 @@ fn sample_layer(uv: vec2<f32>, layer: f32) -> vec3<f32> {
     let l = clamp(layer, 0.0, top);
     let lower = min(floor(l), top);
     let weight = l - lower;
-    let below = textureSampleLevel(slices, slice_sampler, uv, i32(lower), lod).rgb;
+    let below = sample_slice(uv, i32(lower));
     if (weight <= 0.0 || lower >= top) {
         return below;
     }
-    let above = textureSampleLevel(slices, slice_sampler, uv, i32(lower) + 1, lod).rgb;
+    let above = sample_slice(uv, i32(lower) + 1);
     return below + (above - below) * weight;
 }
 
@@ -388,7 +399,7 @@ fn radiance_along(film: vec2<f32>) -> vec3<f32> {
 @fragment
 fn fragment_main(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f32> {
     let pixel = floor(position.xy);
-    if (params.filtering.x > 0.5) {
+    if (MIPMAPS == 1u) {
         lod = footprint_lod(pixel + vec2<f32>(0.5));
     }
     let samples = u32(params.image.z);
