@@ -58,3 +58,10 @@ for mode in plain mipmaps; do
     --view-elevation 20 --repeat 24 --size 256 --spp 1 --light-elevation 60 --light-azimuth 20
 done
 echo "mipmap pictures written to $pictures"
+
+# The leather sample (random cells, so tiling is not free): built at 256, made tileable at
+# 512, seen tiled 2x2 from above.
+"$shadingmap" build assets/captures/leather -o out/leather-tile --size 256 --tile --tile-size 512
+"$shadingmap" render out/leather-tile/shading_map.exr -o "$pictures/leather-tiled-2x2.png" \
+  --scene plane --view-elevation 90 --repeat 2 --size 512 --light-elevation 50 --light-azimuth 20
+echo "leather pictures written to $pictures"

@@ -283,7 +283,7 @@ struct InfoArgs {
 #[derive(clap::Args)]
 struct GenerateArgs {
     /// Which procedural material.
-    #[arg(value_parser = ["weave"])]
+    #[arg(value_parser = ["weave", "leather"])]
     sample: String,
     /// Output folder.
     #[arg(short, long)]

@@ -52,6 +52,18 @@ fn the_bundled_sample_linearizes() {
 }
 
 #[test]
+fn the_leather_sample_linearizes() {
+    let folder = common::root().join("assets/captures/leather");
+    let options = BuildOptions {
+        size: Some(96),
+        ..BuildOptions::default()
+    };
+    let (map, report) = make_shading_map(&folder, &options, &|_| {}).unwrap();
+    assert_eq!(report.source_images.len(), 10);
+    assert_linear(&map);
+}
+
+#[test]
 fn a_real_dome_capture_linearizes_along_one_arc() {
     let Some(folder) = common::shared_capture("realrti-item1") else {
         return;

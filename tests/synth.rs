@@ -77,6 +77,13 @@ fn the_sample_becomes_a_larger_tileable_map() {
 }
 
 #[test]
+fn the_leather_sample_becomes_tileable() {
+    // Random cells: tiling is not free. The configuration, 256x256 to 512x512.
+    let input = built(&common::root().join("assets/captures/leather"), 256, 8);
+    assert_tileable(&input, &SynthesisOptions::new(512, 512));
+}
+
+#[test]
 fn a_real_capture_becomes_tileable() {
     let Some(folder) = common::shared_capture("realrti-item1") else {
         return;

@@ -2,6 +2,7 @@
 //! captures a material, so the bundled sample needs no outside data and its truth is known.
 
 pub mod height_field;
+pub mod leather;
 pub mod photograph;
 pub mod weave;
 
@@ -20,6 +21,7 @@ pub use height_field::Mesostructure;
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum SampleKind {
     Weave,
+    Leather,
 }
 
 impl FromStr for SampleKind {
@@ -27,7 +29,8 @@ impl FromStr for SampleKind {
     fn from_str(text: &str) -> Result<Self> {
         match text {
             "weave" => Ok(SampleKind::Weave),
-            _ => Err(Error::parameter("sample", text, "weave")),
+            "leather" => Ok(SampleKind::Leather),
+            _ => Err(Error::parameter("sample", text, "weave or leather")),
         }
     }
 }
@@ -36,12 +39,14 @@ impl SampleKind {
     pub fn mesostructure(self, size: u32) -> Mesostructure {
         match self {
             SampleKind::Weave => weave::weave(size),
+            SampleKind::Leather => leather::leather(size),
         }
     }
 
     pub fn name(self) -> &'static str {
         match self {
             SampleKind::Weave => "weave",
+            SampleKind::Leather => "leather",
         }
     }
 }
