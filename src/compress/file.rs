@@ -10,64 +10,41 @@ use super::compressed_map::{CompressedMap, CompressedMetadata};
 use super::model::Precision;
 use super::quantize::{decode_code, stored_code};
 use crate::error::{Error, Result as LibResult};
-use crate::export::atomic::write_atomically;
-use crate::export::exr_image::{read_layered_exr, text_attribute};
+use crate::export::exr_image::{read_layered_exr, text_attribute, write_layered_exr};
 
 pub const COMPRESSED_ATTRIBUTE: &str = "shadingmap-compressed";
 
 /// Writes a compressed map, atomically.
 pub fn write_compressed_map(path: &Path, map: &CompressedMap) -> LibResult<()> {
-    let error = |message: String| Error::Write {
-        path: path.to_path_buf(),
-        message,
-    };
-    let json = serde_json::to_string(&map.metadata).map_err(|e| error(e.to_string()))?;
-    let text = Text::new_or_none(&json)
-        .ok_or_else(|| error("metadata not storable as EXR text".into()))?;
     let metadata = &map.metadata;
-    let size = (metadata.width as usize, metadata.height as usize);
-    let layers: Vec<Layer<AnyChannels<FlatSamples>>> = (0..metadata.model.parameters_per_channel())
+    let layers = (0..metadata.model.parameters_per_channel())
         .map(|parameter| {
-            let mut attributes = LayerAttributes::named(format!("param_{parameter}").as_str());
-            if parameter == 0 {
-                attributes.other.insert(
-                    Text::from(COMPRESSED_ATTRIBUTE),
-                    AttributeValue::Text(text.clone()),
-                );
-            }
-            let channels: SmallVec<[AnyChannel<FlatSamples>; 4]> = ["R", "G", "B"]
-                .iter()
-                .enumerate()
-                .map(|(channel, name)| {
-                    let plane = parameter * 3 + channel;
-                    let scale = metadata.plane_scales[plane];
-                    let codes = map.planes[plane]
-                        .iter()
-                        .map(move |&v| stored_code(v, scale, metadata.precision));
-                    let samples = match metadata.precision {
-                        Precision::F32 => FlatSamples::F32(codes.collect()),
-                        Precision::F16 | Precision::U8 => {
-                            FlatSamples::F16(codes.map(f16::from_f32).collect())
-                        }
-                    };
-                    AnyChannel::new(*name, samples)
-                })
-                .collect();
-            Layer::new(
-                size,
-                attributes,
-                Encoding::SMALL_LOSSLESS,
-                AnyChannels::sort(channels),
+            let channel = |channel: usize| {
+                let plane = parameter * 3 + channel;
+                let scale = metadata.plane_scales[plane];
+                let codes = map.planes[plane]
+                    .iter()
+                    .map(move |&v| stored_code(v, scale, metadata.precision));
+                match metadata.precision {
+                    Precision::F32 => FlatSamples::F32(codes.collect()),
+                    Precision::F16 | Precision::U8 => {
+                        FlatSamples::F16(codes.map(f16::from_f32).collect())
+                    }
+                }
+            };
+            (
+                format!("param_{parameter}"),
+                [channel(0), channel(1), channel(2)],
             )
         })
         .collect();
-    let image = Image::from_layers(
-        ImageAttributes::new(IntegerBounds::from_dimensions(size)),
+    write_layered_exr(
+        path,
+        (metadata.width as usize, metadata.height as usize),
+        COMPRESSED_ATTRIBUTE,
+        metadata,
         layers,
-    );
-    write_atomically(path, |temporary| {
-        image.write().to_file(temporary).map_err(|e| e.to_string())
-    })
+    )
 }
 
 /// Whether an EXR file is a compressed map (reads only its headers).

@@ -87,6 +87,57 @@ pub fn text_attribute(
     )
 }
 
+/// Writes a multi-layer EXR, atomically: one layer per (name, [R, G, B] samples), ZIP
+/// compressed, and `metadata` as JSON in a text attribute called `attribute` on the first layer.
+/// The shading map and the compressed map files are both written through this.
+pub fn write_layered_exr(
+    path: &Path,
+    size: (usize, usize),
+    attribute: &str,
+    metadata: &impl serde::Serialize,
+    layers: Vec<(String, [FlatSamples; 3])>,
+) -> LibResult<()> {
+    let error = |message: String| Error::Write {
+        path: path.to_path_buf(),
+        message,
+    };
+    let json = serde_json::to_string(metadata).map_err(|e| error(e.to_string()))?;
+    let text = Text::new_or_none(&json)
+        .ok_or_else(|| error("the metadata holds characters EXR text cannot store".into()))?;
+    let layers: Vec<Layer<AnyChannels<FlatSamples>>> = layers
+        .into_iter()
+        .enumerate()
+        .map(|(index, (name, [r, g, b]))| {
+            let mut attributes = LayerAttributes::named(name.as_str());
+            if index == 0 {
+                attributes
+                    .other
+                    .insert(Text::from(attribute), AttributeValue::Text(text.clone()));
+            }
+            let channels: SmallVec<[AnyChannel<FlatSamples>; 4]> = [
+                AnyChannel::new("R", r),
+                AnyChannel::new("G", g),
+                AnyChannel::new("B", b),
+            ]
+            .into_iter()
+            .collect();
+            Layer::new(
+                size,
+                attributes,
+                Encoding::SMALL_LOSSLESS,
+                AnyChannels::sort(channels),
+            )
+        })
+        .collect();
+    let image = Image::from_layers(
+        ImageAttributes::new(IntegerBounds::from_dimensions(size)),
+        layers,
+    );
+    write_atomically(path, |temporary| {
+        image.write().to_file(temporary).map_err(|e| e.to_string())
+    })
+}
+
 /// Writes a linear RGB image as a 32-bit float EXR, atomically.
 pub fn write_exr_rgb(path: &Path, image: &LinearImage) -> LibResult<()> {
     let pixels = &image.pixels;

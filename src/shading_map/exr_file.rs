@@ -8,8 +8,7 @@ use glam::Vec3;
 
 use super::map::{ShadingMap, ShadingMapMetadata};
 use crate::error::{Error, Result as LibResult};
-use crate::export::atomic::write_atomically;
-use crate::export::exr_image::{read_layered_exr, text_attribute};
+use crate::export::exr_image::{read_layered_exr, text_attribute, write_layered_exr};
 use crate::linear_image::LinearImage;
 
 /// Sample precision of a shading-map file.
@@ -31,14 +30,6 @@ pub fn write_shading_map(
     map: &ShadingMap,
     precision: SamplePrecision,
 ) -> LibResult<()> {
-    let metadata_json = serde_json::to_string(&map.metadata).map_err(|e| Error::Write {
-        path: path.to_path_buf(),
-        message: e.to_string(),
-    })?;
-    let metadata_text = Text::new_or_none(&metadata_json).ok_or_else(|| Error::Write {
-        path: path.to_path_buf(),
-        message: "the metadata holds characters EXR text cannot store".into(),
-    })?;
     let largest = map
         .slices
         .iter()
@@ -49,46 +40,31 @@ pub fn write_shading_map(
     } else {
         precision
     };
-    let size = (map.width() as usize, map.height() as usize);
-    let layers: Vec<Layer<AnyChannels<FlatSamples>>> = map
+    let layers = map
         .slices
         .iter()
         .enumerate()
         .map(|(index, slice)| {
-            let mut attributes = LayerAttributes::named(slice_layer_name(index).as_str());
-            if index == 0 {
-                attributes.other.insert(
-                    Text::from(METADATA_ATTRIBUTE),
-                    AttributeValue::Text(metadata_text.clone()),
-                );
-            }
-            let channel = |name: &str, component: usize| {
+            let channel = |component: usize| {
                 let values = slice.pixels.iter().map(|p| p[component]);
-                let samples = match precision {
+                match precision {
                     SamplePrecision::Half => FlatSamples::F16(values.map(f16::from_f32).collect()),
                     SamplePrecision::Float => FlatSamples::F32(values.collect()),
-                };
-                AnyChannel::new(name, samples)
+                }
             };
-            let channels: SmallVec<[AnyChannel<FlatSamples>; 4]> =
-                [channel("R", 0), channel("G", 1), channel("B", 2)]
-                    .into_iter()
-                    .collect();
-            Layer::new(
-                size,
-                attributes,
-                Encoding::SMALL_LOSSLESS,
-                AnyChannels::sort(channels),
+            (
+                slice_layer_name(index),
+                [channel(0), channel(1), channel(2)],
             )
         })
         .collect();
-    let image = Image::from_layers(
-        ImageAttributes::new(IntegerBounds::from_dimensions(size)),
+    write_layered_exr(
+        path,
+        (map.width() as usize, map.height() as usize),
+        METADATA_ATTRIBUTE,
+        &map.metadata,
         layers,
-    );
-    write_atomically(path, |temporary| {
-        image.write().to_file(temporary).map_err(|e| e.to_string())
-    })
+    )
 }
 
 fn slice_layer_name(index: usize) -> String {
