@@ -5,7 +5,7 @@ use glam::{Vec2, Vec3};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use super::linear_fit::{leading_eigenvectors, quadratic_projection};
+use super::linear_fit::{leading_eigenvectors, quadratic_projection, second_moment};
 use super::model::{CompressionModel, Precision};
 use super::power_fit::{fit_paper, fit_power, fit_power_free, PowerFit, PowerTables};
 use super::quantize::{quantize_plane, PlaneScale};
@@ -170,34 +170,14 @@ pub fn fit(map: &ShadingMap, model: CompressionModel) -> Result<FittedMap> {
 fn pca_basis(map: &ShadingMap, components: usize) -> Vec<Vec<f32>> {
     let n = map.slice_count();
     let texels = map.width() as usize * map.height() as usize;
-    // Sum of s s^T over texels and channels, per row of texels in parallel, added in order.
-    let row = map.width() as usize;
-    let partials: Vec<Vec<f64>> = (0..map.height() as usize)
-        .into_par_iter()
-        .map(|y| {
-            let mut moment = vec![0.0f64; n * n];
-            let mut curve = vec![0.0f64; n];
-            for texel in y * row..(y + 1) * row {
-                for channel in 0..3 {
-                    for (value, slice) in curve.iter_mut().zip(&map.slices) {
-                        *value = slice.pixels[texel][channel] as f64;
-                    }
-                    for i in 0..n {
-                        for j in 0..n {
-                            moment[i * n + j] += curve[i] * curve[j];
-                        }
-                    }
-                }
-            }
-            moment
-        })
-        .collect();
-    let mut moment = vec![0.0f64; n * n];
-    for partial in &partials {
-        for (m, p) in moment.iter_mut().zip(partial) {
-            *m += p;
+    // Sum of s s^T over the N-sample curves of every texel and channel.
+    let width = map.width() as usize;
+    let mut moment = second_moment(n, map.height() as usize, width * 3, |y, item, curve| {
+        let (texel, channel) = (y * width + item / 3, item % 3);
+        for (value, slice) in curve.iter_mut().zip(&map.slices) {
+            *value = slice.pixels[texel][channel] as f64;
         }
-    }
+    });
     let scale = 1.0 / (texels * 3) as f64;
     moment.iter_mut().for_each(|m| *m *= scale);
     leading_eigenvectors(&moment, n, components)

@@ -56,6 +56,42 @@ pub fn quadratic_projection(slice_count: usize) -> Vec<[f64; 3]> {
         .collect()
 }
 
+/// The second moment sum v v^T (`size` x `size`) of `rows * per_row` vectors, where
+/// `fill(row, item, out)` writes each one. Rows run in parallel and their sums are added in row
+/// order, so the result is the same for any thread count. Both the PCA basis of compression
+/// and the appearance space of synthesis are built on it.
+pub fn second_moment(
+    size: usize,
+    rows: usize,
+    per_row: usize,
+    fill: impl Fn(usize, usize, &mut [f64]) + Sync,
+) -> Vec<f64> {
+    use rayon::prelude::*;
+    let partials: Vec<Vec<f64>> = (0..rows)
+        .into_par_iter()
+        .map(|row| {
+            let mut moment = vec![0.0f64; size * size];
+            let mut vector = vec![0.0f64; size];
+            for item in 0..per_row {
+                fill(row, item, &mut vector);
+                for i in 0..size {
+                    for j in 0..size {
+                        moment[i * size + j] += vector[i] * vector[j];
+                    }
+                }
+            }
+            moment
+        })
+        .collect();
+    let mut moment = vec![0.0f64; size * size];
+    for partial in &partials {
+        for (m, p) in moment.iter_mut().zip(partial) {
+            *m += p;
+        }
+    }
+    moment
+}
+
 /// The `count` eigenvectors of a symmetric matrix with the largest eigenvalues, by cyclic
 /// Jacobi rotations; each vector has unit length and a non-negative sum (a fixed sign, so
 /// results do not depend on rounding).

@@ -4,7 +4,7 @@
 
 use rayon::prelude::*;
 
-use crate::compress::linear_fit::leading_eigenvectors;
+use crate::compress::linear_fit::{leading_eigenvectors, second_moment};
 use crate::shading_map::ShadingMap;
 
 /// A few principal-component coordinates per texel, texel-major.
@@ -47,33 +47,14 @@ pub fn appearance_space(map: &ShadingMap, dimensions: usize) -> AppearanceImage 
         }
     }
     mean.iter_mut().for_each(|m| *m /= texels as f64);
-    // Covariance, accumulated per row of texels in parallel and summed in order.
+    // Covariance: the second moment of the centred vectors.
     let width = map.width() as usize;
-    let partials: Vec<Vec<f64>> = (0..map.height() as usize)
-        .into_par_iter()
-        .map(|y| {
-            let mut covariance = vec![0.0f64; n * n];
-            let mut centred = vec![0.0f64; n];
-            for texel in y * width..(y + 1) * width {
-                vector(texel, &mut centred);
-                for (c, m) in centred.iter_mut().zip(&mean) {
-                    *c -= m;
-                }
-                for i in 0..n {
-                    for j in 0..n {
-                        covariance[i * n + j] += centred[i] * centred[j];
-                    }
-                }
-            }
-            covariance
-        })
-        .collect();
-    let mut covariance = vec![0.0f64; n * n];
-    for partial in &partials {
-        for (c, p) in covariance.iter_mut().zip(partial) {
-            *c += p;
+    let covariance = second_moment(n, map.height() as usize, width, |y, x, centred| {
+        vector(y * width + x, centred);
+        for (c, m) in centred.iter_mut().zip(&mean) {
+            *c -= m;
         }
-    }
+    });
     let axes = leading_eigenvectors(&covariance, n, dimensions);
     let mut values = vec![0.0f32; texels * dimensions];
     values.par_chunks_mut(dimensions).enumerate().for_each_init(
