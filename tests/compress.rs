@@ -6,9 +6,10 @@ mod common;
 
 use glam::Vec3;
 use proptest::prelude::*;
+use shadingmap::compress::fast_power::{fit_power, Kernel, PowerBatch, LANES};
 use shadingmap::compress::fit_error::fit_errors;
 use shadingmap::compress::power_fit::{
-    fit_paper, fit_power, fit_power_free, power_error, PowerTables, K_MAX, K_MIN,
+    fit_paper, fit_power_free, power_error, PowerTables, K_MAX, K_MIN,
 };
 use shadingmap::compress::{
     compress, read_compressed_map, write_compressed_map, CompressionModel, Precision,
@@ -143,6 +144,53 @@ fn the_fast_fit_matches_or_beats_the_paper_on_every_texel_of_the_sample() {
         worse, 0,
         "{worse} texel channels where power is worse than paper"
     );
+}
+
+/// Every texel channel of the sample and the hard cases, LANES to a batch, fitted by every
+/// kernel this CPU runs and curve by curve: all give the same bits, so a lane's fit does not
+/// depend on its neighbours and the AVX2 kernel is the portable one, faster.
+#[test]
+fn every_kernel_and_every_lane_gives_the_same_fit() {
+    let map = sample_map(32);
+    let mut curves: Vec<Vec<f64>> = (0..32 * 32 * 3)
+        .map(|item| {
+            map.slices
+                .iter()
+                .map(|s| s.pixels[item / 3][item % 3] as f64)
+                .collect()
+        })
+        .collect();
+    curves.extend(
+        hard_curves(map.slice_count())
+            .into_iter()
+            .map(|c| c.into_iter().map(f64::from).collect()),
+    );
+    let n = map.slice_count();
+    let tables = PowerTables::new(n);
+    let mut kernels = vec![Kernel::Portable];
+    if Kernel::detect() != Kernel::Portable {
+        kernels.push(Kernel::detect());
+    } else {
+        eprintln!("only the portable kernel runs on this CPU");
+    }
+    let singles: Vec<_> = curves.iter().map(|c| fit_power(&tables, c)).collect();
+    for kernel in kernels {
+        let mut batch = PowerBatch::with_kernel(n, kernel);
+        for (chunk, expected) in curves.chunks(LANES).zip(singles.chunks(LANES)) {
+            let rows: Vec<[f64; LANES]> = (0..n)
+                .map(|slice| std::array::from_fn(|lane| chunk[lane % chunk.len()][slice]))
+                .collect();
+            let fits = batch.fit(&tables, &rows);
+            for (fit, single) in fits.iter().zip(expected) {
+                assert_eq!(fit.k.to_bits(), single.k.to_bits(), "{kernel:?}");
+                assert_eq!(
+                    fit.exponent.to_bits(),
+                    single.exponent.to_bits(),
+                    "{kernel:?}: {fit:?} vs {single:?}"
+                );
+            }
+        }
+    }
 }
 
 proptest! {

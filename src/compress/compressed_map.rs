@@ -5,9 +5,10 @@ use glam::{Vec2, Vec3};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
+use super::fast_power::{PowerBatch, LANES};
 use super::linear_fit::{leading_eigenvectors, quadratic_projection, second_moment};
 use super::model::{CompressionModel, Precision};
-use super::power_fit::{fit_paper, fit_power, fit_power_free, PowerFit, PowerTables};
+use super::power_fit::{fit_paper, fit_power_free, PowerFit, PowerTables};
 use super::quantize::{quantize_plane, PlaneScale};
 use crate::error::{Error, Result};
 use crate::lookup::{bilinear_wrapped, ShadingSource};
@@ -94,48 +95,32 @@ pub fn fit(map: &ShadingMap, model: CompressionModel) -> Result<FittedMap> {
     let tables = PowerTables::new(slice_count);
     let quadratic = quadratic_projection(slice_count);
 
-    // Texel-major parameters, [texel][channel][parameter]: texels fit independently, so the
-    // result is the same for any thread count.
+    // Texel-major parameters, [texel][channel][parameter], fitted in chunks of LANES texels:
+    // texels fit independently and chunks are fixed by texel index, so the result is the same
+    // for any thread count.
     let mut parameters = vec![0.0f32; texels * 3 * per_channel];
     parameters
-        .par_chunks_mut(3 * per_channel)
+        .par_chunks_mut(LANES * 3 * per_channel)
         .enumerate()
-        // One sample buffer per rayon work item, not a zeroed array per texel.
+        // Buffers per rayon work item, not per chunk.
         .for_each_init(
-            || vec![0.0f64; slice_count],
-            |samples, (texel, out)| {
-                for channel in 0..3 {
-                    let samples = &mut samples[..];
-                    for (sample, slice) in samples.iter_mut().zip(&map.slices) {
-                        *sample = slice.pixels[texel][channel] as f64;
-                    }
-                    let out = &mut out[channel * per_channel..(channel + 1) * per_channel];
-                    let power = |fit: PowerFit, out: &mut [f32]| {
-                        out[0] = fit.k as f32;
-                        out[1] = fit.exponent as f32;
-                    };
-                    match model {
-                        CompressionModel::Paper => power(fit_paper(samples), out),
-                        CompressionModel::Power => power(fit_power(&tables, samples), out),
-                        CompressionModel::PowerFree => power(fit_power_free(&tables, samples), out),
-                        CompressionModel::Quadratic => {
-                            for (p, value) in out.iter_mut().enumerate() {
-                                *value = quadratic
-                                    .iter()
-                                    .zip(samples.iter())
-                                    .map(|(w, s)| w[p] * s)
-                                    .sum::<f64>() as f32;
-                            }
+            || ChunkScratch::new(slice_count),
+            |scratch, (chunk, out)| {
+                let first = chunk * LANES;
+                let chunk_texels = out.len() / (3 * per_channel);
+                if model == CompressionModel::Power {
+                    fit_power_chunk(map, &tables, scratch, first, chunk_texels, out);
+                    return;
+                }
+                for (offset, out) in out.chunks_exact_mut(3 * per_channel).enumerate() {
+                    let texel = first + offset;
+                    for channel in 0..3 {
+                        let samples = &mut scratch.samples[..];
+                        for (sample, slice) in samples.iter_mut().zip(&map.slices) {
+                            *sample = slice.pixels[texel][channel] as f64;
                         }
-                        CompressionModel::Pca { .. } => {
-                            for (value, curve) in out.iter_mut().zip(&basis) {
-                                *value = curve
-                                    .iter()
-                                    .zip(samples.iter())
-                                    .map(|(b, s)| *b as f64 * s)
-                                    .sum::<f64>() as f32;
-                            }
-                        }
+                        let out = &mut out[channel * per_channel..(channel + 1) * per_channel];
+                        fit_texel_channel(model, &tables, &quadratic, &basis, samples, out);
                     }
                 }
             },
@@ -143,6 +128,7 @@ pub fn fit(map: &ShadingMap, model: CompressionModel) -> Result<FittedMap> {
 
     let plane_count = 3 * per_channel;
     let planes: Vec<Vec<f32>> = (0..plane_count)
+        .into_par_iter()
         .map(|plane| {
             let (parameter, channel) = (plane / 3, plane % 3);
             (0..texels)
@@ -164,6 +150,86 @@ pub fn fit(map: &ShadingMap, model: CompressionModel) -> Result<FittedMap> {
         },
         planes,
     })
+}
+
+/// Buffers for fitting one chunk of texels.
+struct ChunkScratch {
+    samples: Vec<f64>,
+    lanes: Vec<[f64; LANES]>,
+    batch: PowerBatch,
+}
+
+impl ChunkScratch {
+    fn new(slice_count: usize) -> Self {
+        Self {
+            samples: vec![0.0; slice_count],
+            lanes: vec![[0.0; LANES]; slice_count],
+            batch: PowerBatch::new(slice_count),
+        }
+    }
+}
+
+/// The fast power fit of up to LANES texels from `first`, a batch per channel (a short last
+/// chunk repeats its last texel in the spare lanes).
+fn fit_power_chunk(
+    map: &ShadingMap,
+    tables: &PowerTables,
+    scratch: &mut ChunkScratch,
+    first: usize,
+    chunk_texels: usize,
+    out: &mut [f32],
+) {
+    for channel in 0..3 {
+        for (row, slice) in scratch.lanes.iter_mut().zip(&map.slices) {
+            for (lane, value) in row.iter_mut().enumerate() {
+                *value = slice.pixels[first + lane.min(chunk_texels - 1)][channel] as f64;
+            }
+        }
+        let fits = scratch.batch.fit(tables, &scratch.lanes);
+        for (lane, fit) in fits.iter().take(chunk_texels).enumerate() {
+            let parameters = &mut out[(lane * 3 + channel) * 2..][..2];
+            parameters[0] = fit.k as f32;
+            parameters[1] = fit.exponent as f32;
+        }
+    }
+}
+
+/// One texel channel's parameters under any model but the batched power fit.
+fn fit_texel_channel(
+    model: CompressionModel,
+    tables: &PowerTables,
+    quadratic: &[[f64; 3]],
+    basis: &[Vec<f32>],
+    samples: &[f64],
+    out: &mut [f32],
+) {
+    let power = |fit: PowerFit, out: &mut [f32]| {
+        out[0] = fit.k as f32;
+        out[1] = fit.exponent as f32;
+    };
+    match model {
+        CompressionModel::Paper => power(fit_paper(samples), out),
+        CompressionModel::Power => power(super::fast_power::fit_power(tables, samples), out),
+        CompressionModel::PowerFree => power(fit_power_free(tables, samples), out),
+        CompressionModel::Quadratic => {
+            for (p, value) in out.iter_mut().enumerate() {
+                *value = quadratic
+                    .iter()
+                    .zip(samples.iter())
+                    .map(|(w, s)| w[p] * s)
+                    .sum::<f64>() as f32;
+            }
+        }
+        CompressionModel::Pca { .. } => {
+            for (value, curve) in out.iter_mut().zip(basis) {
+                *value = curve
+                    .iter()
+                    .zip(samples.iter())
+                    .map(|(b, s)| *b as f64 * s)
+                    .sum::<f64>() as f32;
+            }
+        }
+    }
 }
 
 /// The `components` leading eigenvectors of the second moment of all texel curves.

@@ -2,6 +2,7 @@
 //! replaced by a few parameters of a model, fitted, quantized and decoded on lookup.
 
 pub mod compressed_map;
+pub mod fast_power;
 pub mod file;
 pub mod fit_error;
 pub mod linear_fit;

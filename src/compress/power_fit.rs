@@ -5,14 +5,9 @@
 //!   a coarse pass in steps of [`COARSE_STEP`], then a fine pass in steps of [`FINE_STEP`]
 //!   within one coarse step of the coarse minimum. The error is the sum of squares over all N
 //!   samples.
-//! - [`fit_power`]: the same model and objective, solved fast. The r_i are the same for every
-//!   texel, so r_i^K on the paper's coarse grid is a table shared by all texels, and a branch
-//!   and bound over blocks of the grid finds the coarse minimum while scanning only a few
-//!   blocks. The minimum within one coarse step of it (the paper's fine-pass interval) is then
-//!   found by Newton on E'(K) from the vertex of the coarse parabola, so its error is never
-//!   above the paper's fine grid's (where E is convex there; the result is also never above
-//!   the coarse point's). Tested against `fit_paper` on every texel of the sample and on
-//!   random curves.
+//! - [`fit_power`](super::fast_power): the same model and objective, solved fast from the
+//!   [`PowerTables`] shared by all texels (module `fast_power`). Tested against `fit_paper` on
+//!   every texel of the sample and on random curves.
 //! - [`fit_power_free`]: k and K both fitted. For fixed K the best k is sum s_i p_i / sum p_i^2
 //!   (p_i = r_i^K), leaving E(K) = sum s_i^2 - (sum s_i p_i)^2 / sum p_i^2 to minimize in K.
 
@@ -107,21 +102,19 @@ pub struct PowerTables {
     pub power_squares: Vec<f64>,
     /// r_i^K_j for the slices whose power varies with K (i = 1 .. N-2), laid out [i][j] so the
     /// coarse pass runs along j in vector registers.
-    varying: Vec<f64>,
+    pub(crate) varying: Vec<f64>,
     /// The same in f32, for the coarse pass: twice the lanes, and f32 ranks the grid points as
     /// f64 does except where two are within rounding of each other.
-    varying_f32: Vec<f32>,
+    pub(crate) varying_f32: Vec<f32>,
     /// Blocks of the coarse grid for the branch and bound: how many, and the powers at each
     /// block's first and last grid point, laid out [i][block].
-    block_count: usize,
-    block_first: Vec<f32>,
-    block_last: Vec<f32>,
+    pub(crate) block_count: usize,
+    pub(crate) block_first: Vec<f32>,
+    pub(crate) block_last: Vec<f32>,
 }
 
 /// Grid points per block of the coarse pass's branch and bound.
-const BLOCK: usize = 8;
-/// The most blocks a table holds.
-const MAX_BLOCKS: usize = MAX_COARSE / BLOCK;
+pub(crate) const BLOCK: usize = 16;
 
 impl PowerTables {
     pub fn new(slice_count: usize) -> Self {
@@ -182,209 +175,6 @@ impl PowerTables {
 
 /// The most coarse grid points a table holds (for stack buffers in the hot loop).
 const MAX_COARSE: usize = 256;
-
-/// e^y by its Taylor series: to degree 11 for |y| <= 0.6 (relative error below 1e-11), or to
-/// degree 7 where the caller knows |y| <= 0.2 (below 6e-11): an exp without a libm call, for
-/// the refinement's inner loop. Refinement steps stay within one coarse step (0.1) of a grid
-/// point, so |y| <= 0.1 |ln r_1| = 0.1 ln(N - 1): at most 0.2 for N <= 8.
-#[inline(always)]
-fn exp_small<const SHORT: bool>(y: f64) -> f64 {
-    const C: [f64; 12] = [
-        1.0,
-        1.0,
-        1.0 / 2.0,
-        1.0 / 6.0,
-        1.0 / 24.0,
-        1.0 / 120.0,
-        1.0 / 720.0,
-        1.0 / 5040.0,
-        1.0 / 40320.0,
-        1.0 / 362880.0,
-        1.0 / 3628800.0,
-        1.0 / 39916800.0,
-    ];
-    let terms = if SHORT { &C[..8] } else { &C[..] };
-    terms.iter().rev().fold(0.0, |sum, &c| sum * y + c)
-}
-
-/// g(d), g'(d)/2 and g''(d)/2 at K = K_centre + d, from the powers at K_centre. The powers are
-/// computed in a loop of their own, which the compiler vectorizes; the sums follow.
-#[inline(always)]
-fn newton_terms<const SHORT: bool>(
-    at_centre: &[f64],
-    log_r: &[f64],
-    targets: &[f64],
-    powers: &mut [f64],
-    d: f64,
-) -> (f64, f64, f64) {
-    for ((p, &power), &l) in powers.iter_mut().zip(at_centre).zip(log_r) {
-        *p = power * exp_small::<SHORT>(d * l);
-    }
-    let (mut g, mut first, mut second) = (0.0, 0.0, 0.0);
-    for ((&p, &l), &x) in powers.iter().zip(log_r).zip(targets) {
-        let residual = p - x;
-        g += residual * residual;
-        first += l * p * residual;
-        second += l * l * p * (2.0 * p - x);
-    }
-    (g, first, second)
-}
-
-/// The paper's model and objective, fast (see the module docs).
-///
-/// With k = s_(N-1) fixed, only slices 1 .. N-2 depend on K, and minimizing E is minimizing
-/// g(K) = sum_i (r_i^K - x_i)^2 with x_i = s_i / k. The coarse pass evaluates g at the paper's
-/// coarse grid from the table; the refinement runs Newton on g within one coarse step of the
-/// coarse minimum, starting at the vertex of the parabola through the three coarse values
-/// around it, with r_i^(K_j + d) = r_i^K_j e^(d ln r_i) and e^y from a short series.
-pub fn fit_power(tables: &PowerTables, samples: &[f64]) -> PowerFit {
-    // Scratch for three arrays of N - 2 values: on the stack for the usual slice counts (a
-    // large zeroed array per call would cost more than the fit).
-    const INLINE: usize = 30;
-    let varying = samples.len().saturating_sub(2);
-    if varying <= INLINE {
-        let mut scratch = [0.0f64; 3 * INLINE];
-        fit_power_in(tables, samples, &mut scratch[..3 * varying])
-    } else {
-        fit_power_in(tables, samples, &mut vec![0.0; 3 * varying])
-    }
-}
-
-#[multiversion::multiversion(targets("x86_64+avx2+fma", "x86_64+sse4.1"))]
-fn fit_power_in(tables: &PowerTables, samples: &[f64], scratch: &mut [f64]) -> PowerFit {
-    let n = samples.len();
-    let k = samples[n - 1];
-    let count = tables.exponents.len();
-    if k <= 0.0 || n < 3 {
-        // k = 0, or N = 2 (r is 0 or 1 only): every K fits equally.
-        return PowerFit {
-            k: k.max(0.0),
-            exponent: K_UNDETERMINED,
-        };
-    }
-    let varying = n - 2;
-    let (targets, rest) = scratch.split_at_mut(varying);
-    let (at_centre, powers) = rest.split_at_mut(varying);
-    let reciprocal = 1.0 / k;
-    for (target, &s) in targets.iter_mut().zip(&samples[1..n - 1]) {
-        *target = s * reciprocal;
-    }
-    let targets = &*targets;
-
-    // Coarse pass, by branch and bound over blocks of BLOCK grid points. r_i^K_j falls with j,
-    // so within a block each term (r_i^K_j - x_i)^2 is at least the squared distance from x_i
-    // to the block's range of r_i^K_j: a lower bound on g over the whole block from its two
-    // end columns. g at every block's first point gives an upper bound on the minimum; only
-    // blocks whose lower bound is below it are scanned. The result is the coarse scan's own
-    // minimum (up to f32 rounding), at a fraction of its cost.
-    let blocks = tables.block_count;
-    let mut bound = [0.0f32; MAX_BLOCKS];
-    let mut start = [0.0f32; MAX_BLOCKS];
-    let (bound, start) = (&mut bound[..blocks], &mut start[..blocks]);
-    for ((high, low), &x) in tables
-        .block_first
-        .chunks_exact(blocks)
-        .zip(tables.block_last.chunks_exact(blocks))
-        .zip(targets)
-    {
-        let x = x as f32;
-        for (((b, g), &h), &l) in bound.iter_mut().zip(start.iter_mut()).zip(high).zip(low) {
-            let at_start = h - x;
-            *g += at_start * at_start;
-            let outside = (l - x).max(0.0) + (x - h).max(0.0);
-            *b += outside * outside;
-        }
-    }
-    let mut lowest = f32::INFINITY;
-    let mut centre = 0;
-    for (block, &g) in start.iter().enumerate() {
-        if g < lowest {
-            lowest = g;
-            centre = block * BLOCK;
-        }
-    }
-    for (block, &block_bound) in bound.iter().enumerate() {
-        // A margin for f32 rounding: a block pruned here cannot hold a smaller value.
-        if block_bound > lowest * (1.0 + 1e-5) {
-            continue;
-        }
-        let first = block * BLOCK;
-        let last = (first + BLOCK).min(count);
-        let mut scan = [0.0f32; BLOCK];
-        for (row, &x) in tables.varying_f32.chunks_exact(count).zip(targets) {
-            let x = x as f32;
-            for (g, &p) in scan.iter_mut().zip(&row[first..last]) {
-                let d = p - x;
-                *g += d * d;
-            }
-        }
-        for (offset, &g) in scan[..last - first].iter().enumerate() {
-            if g < lowest {
-                lowest = g;
-                centre = first + offset;
-            }
-        }
-    }
-    // The parabola and the comparison below use exact f64 values around the minimum.
-    let mut coarse = [f64::INFINITY; 3];
-    let exact = |j: usize| -> f64 {
-        targets
-            .iter()
-            .enumerate()
-            .map(|(i, &x)| (tables.varying[i * count + j] - x).powi(2))
-            .sum()
-    };
-    for (slot, offset) in coarse.iter_mut().zip([-1i64, 0, 1]) {
-        let j = centre as i64 + offset;
-        if (0..count as i64).contains(&j) {
-            *slot = exact(j as usize);
-        }
-    }
-
-    // Refinement in d = K - K_centre, within the paper's fine-pass interval.
-    let low = (K_MIN - tables.exponents[centre]).max(-COARSE_STEP);
-    let high = (K_MAX - tables.exponents[centre]).min(COARSE_STEP);
-    let mut d = 0.0;
-    if centre > 0 && centre + 1 < count {
-        let (before, at, after) = (coarse[0], coarse[1], coarse[2]);
-        let curvature = before - 2.0 * at + after;
-        if curvature > 0.0 {
-            d = (COARSE_STEP * (before - after) / (2.0 * curvature)).clamp(low, high);
-        }
-    }
-    let log_r = &tables.log_r[..varying];
-    for (power, row) in at_centre.iter_mut().zip(tables.varying.chunks_exact(count)) {
-        *power = row[centre];
-    }
-    let at_centre = &*at_centre;
-    // The parabola's vertex is within O(step^3) of the minimum, and Newton converges
-    // quadratically from there: usually two steps meet the tolerance below.
-    let short_series = n <= 8;
-    let mut best = (coarse[1], 0.0);
-    for _ in 0..10 {
-        let (g, first, second) = if short_series {
-            newton_terms::<true>(at_centre, log_r, targets, powers, d)
-        } else {
-            newton_terms::<false>(at_centre, log_r, targets, powers, d)
-        };
-        if g < best.0 {
-            best = (g, d);
-        }
-        if second <= 0.0 {
-            break;
-        }
-        let next = (d - first / second).clamp(low, high);
-        // K is stored as f32: a step below 1e-10 changes nothing that is kept.
-        if (next - d).abs() < 1e-10 {
-            break;
-        }
-        d = next;
-    }
-    PowerFit {
-        k,
-        exponent: (tables.exponents[centre] + best.1).clamp(K_MIN, K_MAX),
-    }
-}
 
 /// k and K both fitted (see the module docs).
 pub fn fit_power_free(tables: &PowerTables, samples: &[f64]) -> PowerFit {
@@ -462,6 +252,7 @@ pub fn fit_power_free(tables: &PowerTables, samples: &[f64]) -> PowerFit {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::compress::fast_power::fit_power;
 
     fn curve(k: f64, exponent: f64, n: usize) -> Vec<f64> {
         (0..n)
