@@ -103,6 +103,8 @@ pub fn plot_error_against_time(rows: &[CompressRow], path: &Path) -> Result<()> 
         }
         chart
             .configure_series_labels()
+            // Between the fast models and the slow ones, where no point falls.
+            .position(SeriesLabelPosition::UpperMiddle)
             .background_style(WHITE.mix(0.9))
             .border_style(BLACK)
             .label_font(("sans-serif", 14))
