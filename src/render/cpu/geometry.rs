@@ -62,9 +62,15 @@ fn intersect_sphere(origin: Vec3, direction: Vec3, uv_repeat: f32) -> Option<Sur
     let normal = (origin + t * direction).normalize();
     let longitude = normal.x.atan2(normal.z);
     let colatitude = normal.y.clamp(-1.0, 1.0).acos();
-    // d(position)/d(longitude), normalized; undefined exactly at the poles, where any
-    // horizontal tangent serves an isotropic BRDF.
-    let tangent = Vec3::new(longitude.cos(), 0.0, -longitude.sin());
+    // d(position)/d(longitude), normalized: (cos, 0, -sin) of the longitude, from the normal
+    // without trigonometry. Undefined exactly at the poles, where any horizontal tangent serves
+    // an isotropic BRDF: (1, 0, 0), as atan2(0, 0) = 0 gives.
+    let horizontal = (normal.x * normal.x + normal.z * normal.z).sqrt();
+    let tangent = if horizontal > 0.0 {
+        Vec3::new(normal.z / horizontal, 0.0, -normal.x / horizontal)
+    } else {
+        Vec3::X
+    };
     let bitangent = normal.cross(tangent);
     Some(SurfaceHit {
         position: normal,

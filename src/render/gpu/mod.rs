@@ -5,6 +5,7 @@
 //! whose every function mirrors the CPU renderer's.
 
 pub mod mipmaps;
+mod pipelines;
 
 use glam::Vec3;
 use wgpu::util::DeviceExt;
@@ -18,6 +19,7 @@ use crate::material::Material;
 use crate::render::cpu::{sample_offsets, CameraFrame};
 use crate::render::scene::{Light, RenderSettings, SceneKind};
 use crate::shading_map::ShadingMap;
+use pipelines::{PipelineCache, PipelineKey};
 
 /// The most lights the shader takes.
 pub const MAX_LIGHTS: usize = 4;
@@ -227,7 +229,7 @@ pub struct GpuRenderer<'a> {
     context: &'a GpuContext,
     layout: wgpu::BindGroupLayout,
     /// One pipeline per material kind and mipmap mode (MATERIAL_KIND * 2 + MIPMAPS).
-    pipelines: Vec<wgpu::RenderPipeline>,
+    pipelines: PipelineCache,
     sampler: wgpu::Sampler,
 }
 
@@ -254,6 +256,7 @@ struct Frame {
     readback: wgpu::Buffer,
     row_bytes: u32,
     bind_group: wgpu::BindGroup,
+    pipeline: wgpu::RenderPipeline,
 }
 
 const TARGET_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32Float;
@@ -312,40 +315,7 @@ impl<'a> GpuRenderer<'a> {
             bind_group_layouts: &[Some(&layout)],
             immediate_size: 0,
         });
-        let pipeline = |kind: u32| {
-            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-                label: Some("preview"),
-                layout: Some(&pipeline_layout),
-                vertex: wgpu::VertexState {
-                    module: &shader,
-                    entry_point: Some("vertex_main"),
-                    compilation_options: Default::default(),
-                    buffers: &[],
-                },
-                primitive: wgpu::PrimitiveState::default(),
-                depth_stencil: None,
-                multisample: wgpu::MultisampleState::default(),
-                fragment: Some(wgpu::FragmentState {
-                    module: &shader,
-                    entry_point: Some("fragment_main"),
-                    compilation_options: wgpu::PipelineCompilationOptions {
-                        constants: &[
-                            ("MATERIAL_KIND", (kind / 2) as f64),
-                            ("MIPMAPS", (kind % 2) as f64),
-                        ],
-                        ..Default::default()
-                    },
-                    targets: &[Some(wgpu::ColorTargetState {
-                        format: TARGET_FORMAT,
-                        blend: None,
-                        write_mask: wgpu::ColorWrites::ALL,
-                    })],
-                }),
-                multiview_mask: None,
-                cache: None,
-            })
-        };
-        let pipelines = (0..8).map(pipeline).collect();
+        let pipelines = PipelineCache::new(shader, pipeline_layout, TARGET_FORMAT);
         let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
             label: Some("slices"),
             address_mode_u: wgpu::AddressMode::Repeat,
@@ -540,6 +510,10 @@ impl<'a> GpuRenderer<'a> {
                 format!("at most {MAX_SAMPLES} samples per pixel and {MAX_LIGHTS} lights"),
             ));
         }
+        let pipeline = self.pipelines.get(
+            device,
+            PipelineKey::new(material.compressed[0] as u32, settings),
+        )?;
         let uniforms = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some("params"),
             contents: bytemuck::bytes_of(&params(material, settings)),
@@ -594,16 +568,11 @@ impl<'a> GpuRenderer<'a> {
             readback,
             row_bytes,
             bind_group,
+            pipeline,
         })
     }
 
-    fn draw(
-        &self,
-        frame: &Frame,
-        material: &GpuMaterial,
-        mipmaps: bool,
-        encoder: &mut wgpu::CommandEncoder,
-    ) {
+    fn draw(&self, frame: &Frame, encoder: &mut wgpu::CommandEncoder) {
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some("preview"),
             color_attachments: &[Some(wgpu::RenderPassColorAttachment {
@@ -617,7 +586,7 @@ impl<'a> GpuRenderer<'a> {
             })],
             ..Default::default()
         });
-        pass.set_pipeline(&self.pipelines[material.compressed[0] as usize * 2 + mipmaps as usize]);
+        pass.set_pipeline(&frame.pipeline);
         pass.set_bind_group(0, &frame.bind_group, &[]);
         pass.draw(0..3, 0..1);
     }
@@ -650,7 +619,7 @@ impl<'a> GpuRenderer<'a> {
         let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
             label: Some("preview"),
         });
-        self.draw(&frame, material, settings.mipmaps, &mut encoder);
+        self.draw(&frame, &mut encoder);
         encoder.copy_texture_to_buffer(
             wgpu::TexelCopyTextureInfo {
                 texture: &frame.target,
@@ -708,7 +677,7 @@ impl<'a> GpuRenderer<'a> {
                     .create_command_encoder(&wgpu::CommandEncoderDescriptor {
                         label: Some("frame"),
                     });
-            self.draw(&frame, material, settings.mipmaps, &mut encoder);
+            self.draw(&frame, &mut encoder);
             self.context.queue.submit([encoder.finish()]);
             self.wait()?;
             if index >= warm_up {

@@ -48,6 +48,18 @@ override MATERIAL_KIND: u32 = 0u;
 // 1: read each pixel's footprint from the mip chains; 0: level 0, as the CPU reference does.
 // Fixed per pipeline too, so a frame without mipmaps carries no footprint code.
 override MIPMAPS: u32 = 0u;
+// The BRDF model (0 Lambert, 1 modified Phong, 2 Blinn-Phong, 3 GGX), the technique (0 lit
+// texture, 1 lookup with L_i, 2 angular, 3 lookup with r) and the scene (0 sphere, 1 plane),
+// fixed per pipeline as well (pipelines.rs): a software rasterizer runs both sides of a branch,
+// so a frame pays only for the model, technique and scene it shows.
+override BRDF_MODEL: u32 = 1u;
+override TECHNIQUE: u32 = 3u;
+override SCENE: u32 = 0u;
+// Samples per pixel and lights, fixed per pipeline too so both loops have constant trip counts
+// and unroll: lavapipe runs a loop of uniform but unknown length with per-lane masks, and
+// samples textures inside it on a slow path (measured: a third of the frame at 1024x1024).
+override SAMPLES: u32 = 1u;
+override LIGHTS: u32 = 1u;
 
 const PI: f32 = 3.14159265358979;
 const LUMINANCE: vec3<f32> = vec3<f32>(0.2126, 0.7152, 0.0722);
@@ -118,12 +130,11 @@ fn brdf(view: vec3<f32>, light: vec3<f32>) -> f32 {
     if (view.z <= 0.0 || light.z <= 0.0) {
         return 0.0;
     }
-    let model = u32(params.mode.z);
-    if (model == 0u) {
+    if (BRDF_MODEL == 0u) {
         return params.brdf.x / PI;
-    } else if (model == 1u) {
+    } else if (BRDF_MODEL == 1u) {
         return modified_phong(view, light);
-    } else if (model == 2u) {
+    } else if (BRDF_MODEL == 2u) {
         return blinn_phong(view, light);
     }
     return ggx(view, light);
@@ -190,7 +201,10 @@ fn sample_slice(uv: vec2<f32>, slice: i32) -> vec3<f32> {
 }
 
 // ShadingSource::sample_layer for ShadingMap: bilinear (the sampler wraps), linear between the
-// two layers around `layer`; for a compressed map, CompressedMap::sample_layer.
+// two layers around `layer`; for a compressed map, CompressedMap::sample_layer. Both layers are
+// always fetched (the upper one clamped to the top): where the weight is 0 or the lower layer is
+// the top, the blend gives the lower one exactly, as the CPU's early return does, and there is
+// no branch for a software rasterizer to run both sides of.
 fn sample_layer(uv: vec2<f32>, layer: f32) -> vec3<f32> {
     if (MATERIAL_KIND != 0u) {
         return sample_compressed(uv, layer);
@@ -200,29 +214,19 @@ fn sample_layer(uv: vec2<f32>, layer: f32) -> vec3<f32> {
     let lower = min(floor(l), top);
     let weight = l - lower;
     let below = sample_slice(uv, i32(lower));
-    if (weight <= 0.0 || lower >= top) {
-        return below;
-    }
-    let above = sample_slice(uv, i32(lower) + 1);
+    let above = sample_slice(uv, i32(min(lower + 1.0, top)));
     return below + (above - below) * weight;
 }
 
-// lookup::lookup: S(s, t, r), clamped or scaled above a_max.
+// lookup::lookup: S(s, t, r), clamped or scaled above a_max. One sample_layer, at the layer or
+// the top: the CPU's two branches as a select, so only one layer pair is fetched.
 fn lookup(uv: vec2<f32>, r: f32) -> vec3<f32> {
-    if (!(r > 0.0)) {
-        return vec3<f32>(0.0);
-    }
     let a_max = params.material.x;
     let top = params.material.y - 1.0;
     let layer = r / a_max * top;
-    if (layer < top) {
-        return sample_layer(uv, layer);
-    }
-    let brightest = sample_layer(uv, top);
-    if (params.mode.y < 0.5) {
-        return brightest;
-    }
-    return brightest * (r / a_max);
+    let value = sample_layer(uv, min(layer, top));
+    let scale = select(1.0, r / a_max, layer >= top && params.mode.y >= 0.5);
+    return select(vec3<f32>(0.0), value * scale, r > 0.0);
 }
 
 // lookup::shade: exit radiance from one light with one technique.
@@ -236,7 +240,7 @@ fn shade(uv: vec2<f32>, view: vec3<f32>, light: vec3<f32>, incident: vec3<f32>) 
     let r = rho * brdf(view, light) * cos_light;
     let a_max = params.material.x;
     let top = params.material.y - 1.0;
-    let technique = u32(params.mode.x);
+    let technique = TECHNIQUE;
     if (technique == 3u) {
         return lookup(uv, r) * incident;
     } else if (technique == 1u) {
@@ -248,13 +252,10 @@ fn shade(uv: vec2<f32>, view: vec3<f32>, light: vec3<f32>, incident: vec3<f32>) 
     } else if (technique == 0u) {
         return sample_layer(uv, top) / a_max * r * incident;
     }
-    let layer = top * min(cos_light, 1.0);
-    var texture = vec3<f32>(0.0);
-    if (layer < 1.0) {
-        texture = sample_layer(uv, 1.0) * (top / a_max);
-    } else {
-        texture = sample_layer(uv, layer) * (top / (a_max * layer));
-    }
+    // The angular technique: the layer of the light's elevation, at least 1 (as the CPU's
+    // branch below layer 1 does), divided by it.
+    let layer = max(top * min(cos_light, 1.0), 1.0);
+    let texture = sample_layer(uv, layer) * (top / (a_max * layer));
     return texture * r * incident;
 }
 
@@ -272,7 +273,7 @@ fn intersect(origin: vec3<f32>, direction: vec3<f32>) -> Hit {
     var hit: Hit;
     hit.found = false;
     let repeat = params.material.w;
-    if (params.image.w < 0.5) {
+    if (SCENE == 0u) {
         let half_b = dot(origin, direction);
         let c = dot(origin, origin) - 1.0;
         let discriminant = half_b * half_b - c;
@@ -293,7 +294,10 @@ fn intersect(origin: vec3<f32>, direction: vec3<f32>) -> Hit {
         hit.found = true;
         hit.position = normal;
         hit.normal = normal;
-        hit.tangent = vec3<f32>(cos(longitude), 0.0, -sin(longitude));
+        // (cos, 0, -sin) of the longitude, from the normal without trigonometry; (1, 0, 0) at
+        // the poles, where atan2(0, 0) = 0.
+        let horizontal = sqrt(normal.x * normal.x + normal.z * normal.z);
+        hit.tangent = select(vec3<f32>(1.0, 0.0, 0.0), vec3<f32>(normal.z, 0.0, -normal.x) / horizontal, horizontal > 0.0);
         hit.bitangent = cross(normal, hit.tangent);
         hit.uv = vec2<f32>((longitude / (2.0 * PI) + 0.5) * repeat, colatitude / PI * repeat * 0.5);
         return hit;
@@ -376,8 +380,7 @@ fn radiance_along(film: vec2<f32>) -> vec3<f32> {
     }
     let view = to_local(hit, -direction);
     var radiance = vec3<f32>(0.0);
-    let count = u32(params.mode.w);
-    for (var i = 0u; i < count; i = i + 1u) {
+    for (var i = 0u; i < LIGHTS; i = i + 1u) {
         let light = params.lights[i];
         var toward = vec3<f32>(0.0);
         var incident = light.colour.rgb;
@@ -402,10 +405,9 @@ fn fragment_main(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f3
     if (MIPMAPS == 1u) {
         lod = footprint_lod(pixel + vec2<f32>(0.5));
     }
-    let samples = u32(params.image.z);
     var sum = vec3<f32>(0.0);
-    for (var i = 0u; i < samples; i = i + 1u) {
+    for (var i = 0u; i < SAMPLES; i = i + 1u) {
         sum = sum + radiance_along(pixel + params.offsets[i].xy);
     }
-    return vec4<f32>(sum / f32(samples), 1.0);
+    return vec4<f32>(sum / f32(SAMPLES), 1.0);
 }

@@ -1,0 +1,147 @@
+//! The preview's render pipelines, one per combination of what a frame's shader must do: the
+//! material's kind, mipmaps or not, the BRDF model, the technique, the scene, the samples per
+//! pixel and the light count. Each is fixed
+//! by WGSL override constants, so the driver compiles only that combination's code. On a GPU
+//! this saves registers; on a software rasterizer such as lavapipe, which runs both sides of
+//! every branch under a lane mask, it is what makes the frame fast. Pipelines are compiled on
+//! first use and kept.
+
+use std::collections::HashMap;
+use std::sync::Mutex;
+
+use crate::brdf::BrdfModel;
+use crate::error::{Error, Result};
+use crate::lookup::Technique;
+use crate::render::scene::{RenderSettings, SceneKind};
+
+/// What one pipeline is specialized for; the values are those of preview.wgsl's overrides.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub(super) struct PipelineKey {
+    /// MATERIAL_KIND: 0 full map, 1 power, 2 quadratic, 3 PCA.
+    pub material_kind: u32,
+    /// MIPMAPS.
+    pub mipmaps: bool,
+    /// BRDF_MODEL: 0 Lambert, 1 modified Phong, 2 Blinn-Phong, 3 GGX.
+    pub brdf: u32,
+    /// TECHNIQUE: 0 lit texture, 1 lookup with L_i, 2 angular, 3 lookup with r.
+    pub technique: u32,
+    /// SCENE: 0 sphere, 1 plane.
+    pub scene: u32,
+    /// SAMPLES: per pixel.
+    pub samples: u32,
+    /// LIGHTS: how many.
+    pub lights: u32,
+}
+
+impl PipelineKey {
+    pub fn new(material_kind: u32, settings: &RenderSettings) -> Self {
+        Self {
+            material_kind,
+            mipmaps: settings.mipmaps,
+            brdf: match settings.brdf {
+                BrdfModel::Lambert(_) => 0,
+                BrdfModel::ModifiedPhong(_) => 1,
+                BrdfModel::BlinnPhong(_) => 2,
+                BrdfModel::Ggx(_) => 3,
+            },
+            technique: match settings.technique {
+                Technique::LitTexture => 0,
+                Technique::LookupWithLi => 1,
+                Technique::Angular => 2,
+                Technique::LookupWithR => 3,
+            },
+            scene: match settings.scene {
+                SceneKind::Sphere => 0,
+                SceneKind::Plane => 1,
+            },
+            samples: settings.samples_per_pixel,
+            lights: settings.lights.len() as u32,
+        }
+    }
+
+    fn constants(&self) -> [(&'static str, f64); 7] {
+        [
+            ("MATERIAL_KIND", self.material_kind as f64),
+            ("MIPMAPS", self.mipmaps as u32 as f64),
+            ("BRDF_MODEL", self.brdf as f64),
+            ("TECHNIQUE", self.technique as f64),
+            ("SCENE", self.scene as f64),
+            ("SAMPLES", self.samples as f64),
+            ("LIGHTS", self.lights as f64),
+        ]
+    }
+}
+
+/// The shader, its layout, and the pipelines compiled so far.
+pub(super) struct PipelineCache {
+    shader: wgpu::ShaderModule,
+    layout: wgpu::PipelineLayout,
+    target_format: wgpu::TextureFormat,
+    compiled: Mutex<HashMap<PipelineKey, wgpu::RenderPipeline>>,
+}
+
+impl PipelineCache {
+    pub fn new(
+        shader: wgpu::ShaderModule,
+        layout: wgpu::PipelineLayout,
+        target_format: wgpu::TextureFormat,
+    ) -> Self {
+        Self {
+            shader,
+            layout,
+            target_format,
+            compiled: Mutex::new(HashMap::new()),
+        }
+    }
+
+    /// The pipeline for `key`, compiled now if it is the first time; a validation error (a
+    /// driver that rejects the shader, say) is returned, not raised as a panic.
+    pub fn get(&self, device: &wgpu::Device, key: PipelineKey) -> Result<wgpu::RenderPipeline> {
+        let mut compiled = self
+            .compiled
+            .lock()
+            .unwrap_or_else(|poisoned| poisoned.into_inner());
+        if let Some(pipeline) = compiled.get(&key) {
+            return Ok(pipeline.clone());
+        }
+        let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
+        let constants = key.constants();
+        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some("preview"),
+            layout: Some(&self.layout),
+            vertex: wgpu::VertexState {
+                module: &self.shader,
+                entry_point: Some("vertex_main"),
+                compilation_options: Default::default(),
+                buffers: &[],
+            },
+            primitive: wgpu::PrimitiveState::default(),
+            depth_stencil: None,
+            multisample: wgpu::MultisampleState::default(),
+            fragment: Some(wgpu::FragmentState {
+                module: &self.shader,
+                entry_point: Some("fragment_main"),
+                compilation_options: wgpu::PipelineCompilationOptions {
+                    constants: &constants,
+                    ..Default::default()
+                },
+                targets: &[Some(wgpu::ColorTargetState {
+                    format: self.target_format,
+                    blend: None,
+                    write_mask: wgpu::ColorWrites::ALL,
+                })],
+            }),
+            multiview_mask: None,
+            cache: None,
+        });
+        if let Some(error) = pollster::block_on(scope.pop()) {
+            return Err(Error::parameter(
+                "GPU pipeline",
+                error,
+                "a shader and pipeline the device accepts",
+            ));
+        }
+        compiled.insert(key, pipeline.clone());
+        Ok(pipeline)
+    }
+}
