@@ -218,3 +218,167 @@ fn mipmaps_reduce_aliasing_of_a_minified_material() {
         "without {aliased}, with {filtered}"
     );
 }
+
+/// Display output, tone-mapped and sRGB-encoded in the shader as the editor's viewport shows
+/// it: into an sRGB target (the hardware encodes) and a plain Unorm one (the shader encodes), at
+/// two exposures and both tone curves, it matches the CPU image put through the same
+/// ToneMapping. Drawn inside a larger target at an offset through a viewport, as an editor
+/// embeds it, it gives the same pixels there.
+#[test]
+fn display_output_matches_the_cpu_tone_curve_and_embeds_at_an_offset() {
+    let Some(context) = context() else {
+        return;
+    };
+    use shadingmap::render::gpu::{GpuRenderer, Output};
+    use shadingmap::render::ToneCurve;
+    let options = BuildOptions {
+        size: Some(128),
+        ..BuildOptions::default()
+    };
+    let (map, _) = make_shading_map(&common::bundled_sample(), &options, &|_| {}).unwrap();
+    let renderer = GpuRenderer::new(&context).unwrap();
+    let material = renderer.upload(&map);
+    let settings = RenderSettings {
+        width: 192,
+        height: 160,
+        brdf: "ggx:roughness=0.3".parse::<BrdfModel>().unwrap(),
+        ..RenderSettings::default()
+    };
+    let linear = render(&map, &settings).unwrap();
+    let mut worst = (0.0f64, 0u8);
+    for tone in [
+        ToneMapping::default(),
+        ToneMapping {
+            exposure_stops: 1.5,
+            curve: ToneCurve::Clamp,
+        },
+        ToneMapping {
+            exposure_stops: -2.0,
+            curve: ToneCurve::Filmic,
+        },
+    ] {
+        let cpu = tone.to_srgb8(&linear);
+        for format in [
+            wgpu::TextureFormat::Rgba8UnormSrgb,
+            wgpu::TextureFormat::Rgba8Unorm,
+        ] {
+            let gpu = renderer
+                .render_display(&material, &settings, &tone, format)
+                .unwrap();
+            let (mean, p99) = differences(&cpu, &gpu);
+            assert!(
+                mean <= 1.0 && p99 <= 4,
+                "{tone:?} {format:?}: mean {mean:.3}/255, p99 {p99}/255"
+            );
+            worst = (worst.0.max(mean), worst.1.max(p99));
+        }
+    }
+    eprintln!(
+        "display: worst mean {:.3}/255, worst p99 {}/255",
+        worst.0, worst.1
+    );
+
+    // The same frame drawn at (37, 21) in a 256x224 target through a viewport.
+    let tone = ToneMapping::default();
+    let format = wgpu::TextureFormat::Rgba8UnormSrgb;
+    let alone = renderer
+        .render_display(&material, &settings, &tone, format)
+        .unwrap();
+    let (x0, y0, width, height) = (37u32, 21u32, 256u32, 224u32);
+    let prepared = renderer
+        .prepare(
+            &material,
+            &settings,
+            Output::Display(format),
+            &tone,
+            [x0, y0],
+        )
+        .unwrap();
+    let device = &context.device;
+    let target = device.create_texture(&wgpu::TextureDescriptor {
+        label: Some("editor frame"),
+        size: wgpu::Extent3d {
+            width,
+            height,
+            depth_or_array_layers: 1,
+        },
+        mip_level_count: 1,
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D2,
+        format,
+        usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+        view_formats: &[],
+    });
+    let readback = device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("readback"),
+        size: (width * 4 * height) as u64,
+        usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+        mapped_at_creation: false,
+    });
+    let view = target.create_view(&wgpu::TextureViewDescriptor::default());
+    let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor::default());
+    {
+        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("editor"),
+            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                view: &view,
+                depth_slice: None,
+                resolve_target: None,
+                ops: wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(wgpu::Color::RED),
+                    store: wgpu::StoreOp::Store,
+                },
+            })],
+            ..Default::default()
+        });
+        pass.set_viewport(
+            x0 as f32,
+            y0 as f32,
+            settings.width as f32,
+            settings.height as f32,
+            0.0,
+            1.0,
+        );
+        renderer.paint(&prepared, &mut pass);
+    }
+    encoder.copy_texture_to_buffer(
+        wgpu::TexelCopyTextureInfo {
+            texture: &target,
+            mip_level: 0,
+            origin: wgpu::Origin3d::ZERO,
+            aspect: wgpu::TextureAspect::All,
+        },
+        wgpu::TexelCopyBufferInfo {
+            buffer: &readback,
+            layout: wgpu::TexelCopyBufferLayout {
+                offset: 0,
+                bytes_per_row: Some(width * 4),
+                rows_per_image: Some(height),
+            },
+        },
+        wgpu::Extent3d {
+            width,
+            height,
+            depth_or_array_layers: 1,
+        },
+    );
+    context.queue.submit([encoder.finish()]);
+    readback.slice(..).map_async(wgpu::MapMode::Read, |_| {});
+    device
+        .poll(wgpu::PollType::Wait {
+            submission_index: None,
+            timeout: None,
+        })
+        .unwrap();
+    let bytes = readback.slice(..).get_mapped_range().unwrap().to_vec();
+    let pixel = |x: u32, y: u32| &bytes[((y * width + x) * 4) as usize..][..3];
+    for y in 0..settings.height {
+        for x in 0..settings.width {
+            let expected = &alone[((y * settings.width + x) * 3) as usize..][..3];
+            assert_eq!(pixel(x0 + x, y0 + y), expected, "at ({x}, {y})");
+        }
+    }
+    // Outside the viewport the target keeps its clear colour.
+    assert_eq!(pixel(x0 - 1, y0), &[255, 0, 0]);
+    assert_eq!(pixel(x0, y0 + settings.height), &[255, 0, 0]);
+}

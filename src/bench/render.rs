@@ -114,7 +114,7 @@ fn gpu_rows(
     notes: &mut Vec<String>,
     progress: &dyn Fn(&RenderRow),
 ) -> Result<()> {
-    use crate::render::gpu::{GpuContext, GpuRenderer};
+    use crate::render::gpu::{GpuContext, GpuRenderer, Output};
     let Some(context) = GpuContext::headless()? else {
         notes.push("no GPU adapter: GPU rows left out".into());
         return Ok(());
@@ -128,7 +128,10 @@ fn gpu_rows(
             samples_per_pixel: 1,
             ..RenderSettings::default()
         };
-        let mut times = renderer.frame_seconds(&material, &settings, 10, frames.max(100))?;
+        // What the preview draws: display values into an 8-bit sRGB target.
+        let output = Output::Display(wgpu::TextureFormat::Rgba8UnormSrgb);
+        let mut times =
+            renderer.frame_seconds(&material, &settings, output, 10, frames.max(100))?;
         times.sort_by(f64::total_cmp);
         let row = RenderRow {
             renderer: "gpu".into(),

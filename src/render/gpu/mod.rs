@@ -18,7 +18,9 @@ use crate::lookup::{AboveMax, ShadingSource, Technique};
 use crate::material::Material;
 use crate::render::cpu::{sample_offsets, CameraFrame};
 use crate::render::scene::{Light, RenderSettings, SceneKind};
+use crate::render::tone_map::{ToneCurve, ToneMapping};
 use crate::shading_map::ShadingMap;
+pub use pipelines::Output;
 use pipelines::{PipelineCache, PipelineKey};
 
 /// The most lights the shader takes.
@@ -88,6 +90,7 @@ struct Params {
     compressed: [f32; 4],
     basis: [[f32; 4]; BASIS_VECTORS],
     filtering: [f32; 4],
+    display: [f32; 4],
 }
 
 /// vec4s of PCA basis in the uniforms: components x slices at most 4 x this.
@@ -172,6 +175,7 @@ fn params(map: &GpuMaterial, settings: &RenderSettings) -> Params {
         compressed: map.compressed,
         basis: map.basis,
         filtering: [if settings.mipmaps { 1.0 } else { 0.0 }, 0.0, 0.0, 0.0],
+        display: [1.0, 0.0, 0.0, 0.0],
     }
 }
 
@@ -249,17 +253,21 @@ pub struct GpuMaterial {
     slice_count: usize,
 }
 
-/// A frame's GPU resources: the target, its readback buffer, the uniforms.
+/// What draws one frame: the pipeline for its settings and output, and its bindings (the
+/// uniforms, the material).
+pub struct PreparedFrame {
+    pipeline: wgpu::RenderPipeline,
+    bind_group: wgpu::BindGroup,
+}
+
+/// An offscreen frame: the prepared draw, its target and the target's readback buffer.
 struct Frame {
     target_view: wgpu::TextureView,
     target: wgpu::Texture,
     readback: wgpu::Buffer,
     row_bytes: u32,
-    bind_group: wgpu::BindGroup,
-    pipeline: wgpu::RenderPipeline,
+    prepared: PreparedFrame,
 }
-
-const TARGET_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32Float;
 
 impl<'a> GpuRenderer<'a> {
     /// Compiles the shader and the pipeline; a validation error (a driver that rejects the
@@ -315,7 +323,7 @@ impl<'a> GpuRenderer<'a> {
             bind_group_layouts: &[Some(&layout)],
             immediate_size: 0,
         });
-        let pipelines = PipelineCache::new(shader, pipeline_layout, TARGET_FORMAT);
+        let pipelines = PipelineCache::new(shader, pipeline_layout);
         let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
             label: Some("slices"),
             address_mode_u: wgpu::AddressMode::Repeat,
@@ -488,7 +496,18 @@ impl<'a> GpuRenderer<'a> {
         )
     }
 
-    fn frame(&self, material: &GpuMaterial, settings: &RenderSettings) -> Result<Frame> {
+    /// The pipeline and bindings that draw `material` with `settings` into a target of
+    /// `output`'s kind: what an editor prepares before its render pass, then hands to
+    /// [`paint`](Self::paint). `origin` is where the preview's pixel (0, 0) lies in the target
+    /// (a viewport's corner); `tone` applies to display output only.
+    pub fn prepare(
+        &self,
+        material: &GpuMaterial,
+        settings: &RenderSettings,
+        output: Output,
+        tone: &ToneMapping,
+        origin: [u32; 2],
+    ) -> Result<PreparedFrame> {
         settings.validate()?;
         let device = &self.context.device;
         let largest = device.limits().max_texture_dimension_2d;
@@ -512,11 +531,21 @@ impl<'a> GpuRenderer<'a> {
         }
         let pipeline = self.pipelines.get(
             device,
-            PipelineKey::new(material.compressed[0] as u32, settings),
+            PipelineKey::new(material.compressed[0] as u32, settings, output),
         )?;
+        let mut uniforms = params(material, settings);
+        uniforms.display = [
+            tone.exposure_stops.exp2(),
+            match tone.curve {
+                ToneCurve::Filmic => 0.0,
+                ToneCurve::Clamp => 1.0,
+            },
+            origin[0] as f32,
+            origin[1] as f32,
+        ];
         let uniforms = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some("params"),
-            contents: bytemuck::bytes_of(&params(material, settings)),
+            contents: bytemuck::bytes_of(&uniforms),
             usage: wgpu::BufferUsages::UNIFORM,
         });
         let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
@@ -545,17 +574,43 @@ impl<'a> GpuRenderer<'a> {
                 },
             ],
         });
+        Ok(PreparedFrame {
+            pipeline,
+            bind_group,
+        })
+    }
+
+    /// Records the prepared frame's draw into `pass` (one full-screen triangle; the pass's
+    /// viewport and scissor pick where it lands).
+    pub fn paint(&self, frame: &PreparedFrame, pass: &mut wgpu::RenderPass<'_>) {
+        pass.set_pipeline(&frame.pipeline);
+        pass.set_bind_group(0, &frame.bind_group, &[]);
+        pass.draw(0..3, 0..1);
+    }
+
+    /// A prepared frame and an offscreen target of `output`'s format with its readback buffer.
+    fn frame(
+        &self,
+        material: &GpuMaterial,
+        settings: &RenderSettings,
+        output: Output,
+        tone: &ToneMapping,
+    ) -> Result<Frame> {
+        let prepared = self.prepare(material, settings, output, tone, [0, 0])?;
+        let device = &self.context.device;
+        let format = output.format();
         let target = device.create_texture(&wgpu::TextureDescriptor {
             label: Some("preview target"),
             size: extent(settings),
             mip_level_count: 1,
             sample_count: 1,
             dimension: wgpu::TextureDimension::D2,
-            format: TARGET_FORMAT,
+            format,
             usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
             view_formats: &[],
         });
-        let row_bytes = padded_row(settings.width * 16);
+        let pixel_bytes = format.block_copy_size(None).unwrap_or(4);
+        let row_bytes = padded_row(settings.width * pixel_bytes);
         let readback = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("readback"),
             size: row_bytes as u64 * settings.height as u64,
@@ -567,8 +622,7 @@ impl<'a> GpuRenderer<'a> {
             target,
             readback,
             row_bytes,
-            bind_group,
-            pipeline,
+            prepared,
         })
     }
 
@@ -586,9 +640,7 @@ impl<'a> GpuRenderer<'a> {
             })],
             ..Default::default()
         });
-        pass.set_pipeline(&frame.pipeline);
-        pass.set_bind_group(0, &frame.bind_group, &[]);
-        pass.draw(0..3, 0..1);
+        self.paint(&frame.prepared, &mut pass);
     }
 
     fn wait(&self) -> Result<()> {
@@ -602,11 +654,18 @@ impl<'a> GpuRenderer<'a> {
             .map_err(|e| Error::parameter("GPU frame", e, "the GPU to finish the frame"))
     }
 
-    /// Renders linear radiance with the same settings the CPU renderer takes.
-    pub fn render(&self, material: &GpuMaterial, settings: &RenderSettings) -> Result<LinearImage> {
+    /// Draws one offscreen frame and reads it back: the rows of the target, each
+    /// `row_bytes` long (padded to wgpu's copy alignment).
+    fn draw_and_read(
+        &self,
+        material: &GpuMaterial,
+        settings: &RenderSettings,
+        output: Output,
+        tone: &ToneMapping,
+    ) -> Result<(Vec<u8>, usize)> {
         let device = &self.context.device;
         let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
-        let frame = self.frame(material, settings);
+        let frame = self.frame(material, settings, output, tone);
         let validation = pollster::block_on(scope.pop());
         let frame = frame?;
         if let Some(error) = validation {
@@ -643,9 +702,18 @@ impl<'a> GpuRenderer<'a> {
         self.wait()?;
         let bytes = slice
             .get_mapped_range()
-            .map_err(|e| Error::parameter("GPU readback", e, "a mapped readback buffer"))?;
+            .map_err(|e| Error::parameter("GPU readback", e, "a mapped readback buffer"))?
+            .to_vec();
+        frame.readback.unmap();
+        Ok((bytes, frame.row_bytes as usize))
+    }
+
+    /// Renders linear radiance with the same settings the CPU renderer takes.
+    pub fn render(&self, material: &GpuMaterial, settings: &RenderSettings) -> Result<LinearImage> {
+        let (bytes, row_bytes) =
+            self.draw_and_read(material, settings, Output::Linear, &ToneMapping::default())?;
         let floats: &[f32] = bytemuck::cast_slice(&bytes);
-        let stride = frame.row_bytes as usize / 4;
+        let stride = row_bytes / 4;
         let mut image = LinearImage::new(settings.width, settings.height);
         for (y, row) in image.pixels.chunks_mut(settings.width as usize).enumerate() {
             for (x, pixel) in row.iter_mut().enumerate() {
@@ -653,9 +721,38 @@ impl<'a> GpuRenderer<'a> {
                 *pixel = Vec3::new(floats[at], floats[at + 1], floats[at + 2]);
             }
         }
-        drop(bytes);
-        frame.readback.unmap();
         Ok(image)
+    }
+
+    /// Renders what the preview shows: exposed, tone-mapped and sRGB-encoded in the shader,
+    /// into an `Rgba8UnormSrgb` or `Rgba8Unorm` target; returns 8-bit sRGB RGB bytes, as
+    /// [`ToneMapping::to_srgb8`] gives for the CPU's image.
+    pub fn render_display(
+        &self,
+        material: &GpuMaterial,
+        settings: &RenderSettings,
+        tone: &ToneMapping,
+        format: wgpu::TextureFormat,
+    ) -> Result<Vec<u8>> {
+        if !matches!(
+            format,
+            wgpu::TextureFormat::Rgba8UnormSrgb | wgpu::TextureFormat::Rgba8Unorm
+        ) {
+            return Err(Error::parameter(
+                "display format",
+                format!("{format:?}"),
+                "Rgba8UnormSrgb or Rgba8Unorm",
+            ));
+        }
+        let (bytes, row_bytes) =
+            self.draw_and_read(material, settings, Output::Display(format), tone)?;
+        let mut rgb = Vec::with_capacity(settings.width as usize * settings.height as usize * 3);
+        for row in bytes.chunks_exact(row_bytes) {
+            for pixel in row[..settings.width as usize * 4].chunks_exact(4) {
+                rgb.extend_from_slice(&pixel[..3]);
+            }
+        }
+        Ok(rgb)
     }
 
     /// Seconds per frame for `frames` redraws after `warm_up` (each submitted and waited for;
@@ -664,10 +761,11 @@ impl<'a> GpuRenderer<'a> {
         &self,
         material: &GpuMaterial,
         settings: &RenderSettings,
+        output: Output,
         warm_up: usize,
         frames: usize,
     ) -> Result<Vec<f64>> {
-        let frame = self.frame(material, settings)?;
+        let frame = self.frame(material, settings, output, &ToneMapping::default())?;
         let mut times = Vec::with_capacity(frames);
         for index in 0..warm_up + frames {
             let started = std::time::Instant::now();

@@ -1,6 +1,7 @@
 //! The preview's render pipelines, one per combination of what a frame's shader must do: the
 //! material's kind, mipmaps or not, the BRDF model, the technique, the scene, the samples per
-//! pixel and the light count. Each is fixed
+//! pixel, the light count and the output (linear radiance, or display values in a target
+//! format). Each is fixed
 //! by WGSL override constants, so the driver compiles only that combination's code. On a GPU
 //! this saves registers; on a software rasterizer such as lavapipe, which runs both sides of
 //! every branch under a lane mask, it is what makes the frame fast. Pipelines are compiled on
@@ -13,6 +14,36 @@ use crate::brdf::BrdfModel;
 use crate::error::{Error, Result};
 use crate::lookup::Technique;
 use crate::render::scene::{RenderSettings, SceneKind};
+
+/// What a frame's pixels hold.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Output {
+    /// Linear radiance in an Rgba32Float target, for reading back (the CLI, the tests).
+    Linear,
+    /// Exposed, tone-mapped and sRGB-encoded display values in a target of this format: an
+    /// sRGB format (the hardware encodes) or a plain 8-bit Unorm one (the shader encodes), such
+    /// as an editor's viewport.
+    Display(wgpu::TextureFormat),
+}
+
+impl Output {
+    /// The target's format.
+    pub fn format(self) -> wgpu::TextureFormat {
+        match self {
+            Self::Linear => wgpu::TextureFormat::Rgba32Float,
+            Self::Display(format) => format,
+        }
+    }
+
+    /// preview.wgsl's OUTPUT.
+    fn shader_value(self) -> u32 {
+        match self {
+            Self::Linear => 0,
+            Self::Display(format) if format.is_srgb() => 1,
+            Self::Display(_) => 2,
+        }
+    }
+}
 
 /// What one pipeline is specialized for; the values are those of preview.wgsl's overrides.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -31,10 +62,12 @@ pub(super) struct PipelineKey {
     pub samples: u32,
     /// LIGHTS: how many.
     pub lights: u32,
+    /// OUTPUT, and the target's format.
+    pub output: Output,
 }
 
 impl PipelineKey {
-    pub fn new(material_kind: u32, settings: &RenderSettings) -> Self {
+    pub fn new(material_kind: u32, settings: &RenderSettings, output: Output) -> Self {
         Self {
             material_kind,
             mipmaps: settings.mipmaps,
@@ -56,10 +89,11 @@ impl PipelineKey {
             },
             samples: settings.samples_per_pixel,
             lights: settings.lights.len() as u32,
+            output,
         }
     }
 
-    fn constants(&self) -> [(&'static str, f64); 7] {
+    fn constants(&self) -> [(&'static str, f64); 8] {
         [
             ("MATERIAL_KIND", self.material_kind as f64),
             ("MIPMAPS", self.mipmaps as u32 as f64),
@@ -68,6 +102,7 @@ impl PipelineKey {
             ("SCENE", self.scene as f64),
             ("SAMPLES", self.samples as f64),
             ("LIGHTS", self.lights as f64),
+            ("OUTPUT", self.output.shader_value() as f64),
         ]
     }
 }
@@ -76,20 +111,14 @@ impl PipelineKey {
 pub(super) struct PipelineCache {
     shader: wgpu::ShaderModule,
     layout: wgpu::PipelineLayout,
-    target_format: wgpu::TextureFormat,
     compiled: Mutex<HashMap<PipelineKey, wgpu::RenderPipeline>>,
 }
 
 impl PipelineCache {
-    pub fn new(
-        shader: wgpu::ShaderModule,
-        layout: wgpu::PipelineLayout,
-        target_format: wgpu::TextureFormat,
-    ) -> Self {
+    pub fn new(shader: wgpu::ShaderModule, layout: wgpu::PipelineLayout) -> Self {
         Self {
             shader,
             layout,
-            target_format,
             compiled: Mutex::new(HashMap::new()),
         }
     }
@@ -126,7 +155,7 @@ impl PipelineCache {
                     ..Default::default()
                 },
                 targets: &[Some(wgpu::ColorTargetState {
-                    format: self.target_format,
+                    format: key.output.format(),
                     blend: None,
                     write_mask: wgpu::ColorWrites::ALL,
                 })],

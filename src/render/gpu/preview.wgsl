@@ -32,6 +32,9 @@ struct Params {
     basis: array<vec4<f32>, 64>,
     // x: 1 with mipmaps (as MIPMAPS); unused otherwise.
     filtering: vec4<f32>,
+    // For display output: x: the exposure's factor 2^stops, y: the tone curve (0 filmic,
+    // 1 clamp); zw: where the preview's pixel (0, 0) lies in the target (a viewport's origin).
+    display: vec4<f32>,
 }
 
 // The mip level of the current pixel's footprint (0 without mipmaps).
@@ -60,6 +63,10 @@ override SCENE: u32 = 0u;
 // samples textures inside it on a slow path (measured: a third of the frame at 1024x1024).
 override SAMPLES: u32 = 1u;
 override LIGHTS: u32 = 1u;
+// What a pixel holds: 0 linear radiance (an Rgba32Float target, read back and tone-mapped on the
+// CPU); 1 the tone-mapped display value, for an sRGB target whose hardware encodes it; 2 the
+// display value sRGB-encoded here, for a plain Unorm target such as egui's.
+override OUTPUT: u32 = 0u;
 
 const PI: f32 = 3.14159265358979;
 const LUMINANCE: vec3<f32> = vec3<f32>(0.2126, 0.7152, 0.0722);
@@ -399,9 +406,38 @@ fn radiance_along(film: vec2<f32>) -> vec3<f32> {
     return radiance;
 }
 
+// render::tone_map::ToneMapping::apply: exposure, then the filmic curve (Narkowicz 2015) or a
+// clip at 1. NaN reads 0 and infinity 1, as on the CPU.
+fn tone_map(linear: f32) -> f32 {
+    let exposed = linear * params.display.x;
+    let x = select(0.0, exposed, exposed > 0.0);
+    if (params.display.y > 0.5) {
+        return min(x, 1.0);
+    }
+    let filmic = clamp((x * (2.51 * x + 0.03)) / (x * (2.43 * x + 0.59) + 0.14), 0.0, 1.0);
+    return select(filmic, 1.0, x > 3.4e38);
+}
+
+// capture::srgb::linear_to_srgb.
+fn encode_srgb(value: f32) -> f32 {
+    let linear = clamp(value, 0.0, 1.0);
+    return select(1.055 * pow(linear, 1.0 / 2.4) - 0.055, linear * 12.92, linear <= 0.0031308);
+}
+
+fn output(radiance: vec3<f32>) -> vec4<f32> {
+    if (OUTPUT == 0u) {
+        return vec4<f32>(radiance, 1.0);
+    }
+    let display = vec3<f32>(tone_map(radiance.r), tone_map(radiance.g), tone_map(radiance.b));
+    if (OUTPUT == 1u) {
+        return vec4<f32>(display, 1.0);
+    }
+    return vec4<f32>(encode_srgb(display.r), encode_srgb(display.g), encode_srgb(display.b), 1.0);
+}
+
 @fragment
 fn fragment_main(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f32> {
-    let pixel = floor(position.xy);
+    let pixel = floor(position.xy - params.display.zw);
     if (MIPMAPS == 1u) {
         lod = footprint_lod(pixel + vec2<f32>(0.5));
     }
@@ -409,5 +445,5 @@ fn fragment_main(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f3
     for (var i = 0u; i < SAMPLES; i = i + 1u) {
         sum = sum + radiance_along(pixel + params.offsets[i].xy);
     }
-    return vec4<f32>(sum / f32(SAMPLES), 1.0);
+    return output(sum / f32(SAMPLES));
 }
