@@ -5,6 +5,7 @@
 //! the slices' average radiances stay linear. The output wraps.
 
 pub mod appearance;
+pub mod border;
 pub mod mask;
 pub mod metrics;
 pub mod quilting;
@@ -150,17 +151,15 @@ pub fn synthesize(
         progress,
         &|| cancel.is_cancelled(),
     )?;
+    let shift = border::quietest_border(exemplar, &quilt.source, quilt.width, quilt.height);
+    let source = border::shift_source(&quilt.source, quilt.width, quilt.height, shift);
     let slices = exemplar
         .slices
         .iter()
         .map(|slice| LinearImage {
             width: quilt.width,
             height: quilt.height,
-            pixels: quilt
-                .source
-                .iter()
-                .map(|&s| slice.pixels[s as usize])
-                .collect(),
+            pixels: source.iter().map(|&s| slice.pixels[s as usize]).collect(),
         })
         .collect();
     Ok(Synthesis {
@@ -168,7 +167,7 @@ pub fn synthesize(
             slices,
             metadata: exemplar.metadata.clone(),
         },
-        source: quilt.source,
+        source,
         patch,
         overlap,
     })
