@@ -633,8 +633,13 @@ fn bench(args: BenchArgs) -> Result<()> {
     };
     let bar = spinner("building inputs");
     // Run from the repository's root, where assets/ and ../shared/data are.
-    let outcome =
-        shadingmap::bench::default_inputs(Path::new("."), &args.data, args.map.as_deref(), 512);
+    let outcome = shadingmap::bench::default_inputs(
+        Path::new("."),
+        &args.data,
+        args.map.as_deref(),
+        512,
+        &[SampleKind::Weave],
+    );
     bar.finish_and_clear();
     let (inputs, notes) = outcome?;
     for note in &notes {
@@ -751,8 +756,13 @@ fn synth(args: SynthArgs) -> Result<()> {
 
 fn bench_synth(args: BenchArgs) -> Result<()> {
     let bar = spinner("building inputs");
-    let outcome =
-        shadingmap::bench::default_inputs(Path::new("."), &args.data, args.map.as_deref(), 256);
+    let outcome = shadingmap::bench::default_inputs(
+        Path::new("."),
+        &args.data,
+        args.map.as_deref(),
+        256,
+        &[SampleKind::Weave, SampleKind::Leather],
+    );
     bar.finish_and_clear();
     let (inputs, notes) = outcome?;
     for note in &notes {
@@ -806,8 +816,13 @@ fn render_gpu(_: &shadingmap::Material, _: &RenderSettings) -> Result<Rendered> 
 
 fn bench_render(args: BenchArgs) -> Result<()> {
     let bar = spinner("building the sample");
-    let outcome =
-        shadingmap::bench::default_inputs(Path::new("."), &args.data, args.map.as_deref(), 512);
+    let outcome = shadingmap::bench::default_inputs(
+        Path::new("."),
+        &args.data,
+        args.map.as_deref(),
+        512,
+        &[SampleKind::Weave],
+    );
     bar.finish_and_clear();
     let (inputs, _) = outcome?;
     let input = &inputs[0];

@@ -141,11 +141,22 @@ fn compressed_maps_match_the_cpu_reference() {
         ..RenderSettings::default()
     };
     for model in shadingmap::CompressionModel::all() {
-        for precision in [shadingmap::Precision::F16, shadingmap::Precision::U8] {
+        for (precision, texel_bytes) in [
+            (shadingmap::Precision::F32, 16),
+            (shadingmap::Precision::F16, 8),
+            (shadingmap::Precision::U8, 4),
+        ] {
             let compressed = shadingmap::compress(&map, model, precision).unwrap();
             let material = renderer
                 .upload_material(&shadingmap::Material::Compressed(compressed.clone()))
                 .unwrap();
+            // Uploaded in the precision's own format: a layer per parameter, RGB in a
+            // four-channel texel.
+            assert_eq!(
+                material.bytes,
+                (96 * 96 * model.parameters_per_channel() * texel_bytes) as u64,
+                "{model} {precision}"
+            );
             let cpu = tone.to_srgb8(&render(&compressed, &settings).unwrap());
             let gpu = tone.to_srgb8(&renderer.render(&material, &settings).unwrap());
             let (mean, p99) = differences(&cpu, &gpu);

@@ -12,6 +12,7 @@ use std::time::Instant;
 
 use crate::error::Result;
 use crate::pipeline::{make_shading_map, BuildOptions};
+use crate::sample::SampleKind;
 use crate::shading_map::{read_shading_map, ShadingMap};
 
 /// The median wall time of `runs` calls (at least one), and the last result.
@@ -34,13 +35,14 @@ pub struct BenchInput {
     pub map: ShadingMap,
 }
 
-/// The default inputs: the bundled sample and, where present, shared real captures, each built
-/// at `size` x `size` with 8 slices; or the one map given.
+/// The default inputs: the bundled `samples` and, where present, shared real captures, each
+/// built at `size` x `size` with 8 slices; or the one map given.
 pub fn default_inputs(
     repository: &Path,
     shared_data: &Path,
     map: Option<&Path>,
     size: u32,
+    samples: &[SampleKind],
 ) -> Result<(Vec<BenchInput>, Vec<String>)> {
     let mut notes = Vec::new();
     if let Some(path) = map {
@@ -57,10 +59,15 @@ pub fn default_inputs(
         size: Some(size),
         ..BuildOptions::default()
     };
-    let mut captures: Vec<(String, PathBuf)> = vec![(
-        "sample-weave".into(),
-        repository.join("assets/captures/weave"),
-    )];
+    let mut captures: Vec<(String, PathBuf)> = samples
+        .iter()
+        .map(|kind| {
+            (
+                format!("sample-{}", kind.name()),
+                repository.join("assets/captures").join(kind.name()),
+            )
+        })
+        .collect();
     for name in ["realrti-item1", "realrti-item4"] {
         let folder = shared_data.join(name);
         if folder.join("dirs.lp").is_file() {

@@ -75,25 +75,34 @@ pub fn bench_render(
     gpu_rows(input, frames, &mut rows, &mut notes, progress)?;
 
     let texels = map.width() as u64 * map.height() as u64;
+    // Every mip level down to 1x1, as the renderer makes them.
+    let (mut width, mut height, mut chain) = (map.width() as u64, map.height() as u64, 0);
+    loop {
+        chain += width * height;
+        if width == 1 && height == 1 {
+            break;
+        }
+        (width, height) = ((width / 2).max(1), (height / 2).max(1));
+    }
     let mut texture_memory = vec![TextureMemory {
         material: format!(
-            "full map: {} RGBA16F layers, as uploaded",
+            "full map: {} RGBA16F layers with mip chains",
             map.slice_count()
         ),
-        bytes: texels * map.slice_count() as u64 * 8,
+        bytes: chain * map.slice_count() as u64 * 8,
     }];
     for model in CompressionModel::all() {
         let parameters = model.parameters_per_channel() as u64;
-        // The renderer uploads parameters as RGBA32F layers today; packed RGB planes at f16 or
-        // u8 are what they would take in textures of those formats.
-        texture_memory.push(TextureMemory {
-            material: format!("{model}: {parameters} RGBA32F layers, as uploaded"),
-            bytes: texels * parameters * 16,
-        });
-        for precision in [Precision::F16, Precision::U8] {
+        // As the renderer uploads them: a layer per parameter, RGB in a four-channel texel of
+        // the precision's format (render/gpu/compressed.rs).
+        for (precision, format, texel_bytes) in [
+            (Precision::F32, "RGBA32F", 16),
+            (Precision::F16, "RGBA16F", 8),
+            (Precision::U8, "RGBA8", 4),
+        ] {
             texture_memory.push(TextureMemory {
-                material: format!("{model}: RGB planes at {precision}, packed"),
-                bytes: texels * 3 * parameters * precision.bytes() as u64,
+                material: format!("{model} {precision}: {parameters} {format} layers"),
+                bytes: texels * parameters * texel_bytes,
             });
         }
     }

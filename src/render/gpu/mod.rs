@@ -4,6 +4,7 @@
 //! module renders headless into an offscreen texture; `preview.wgsl` beside it holds the shader,
 //! whose every function mirrors the CPU renderer's.
 
+mod compressed;
 pub mod mipmaps;
 mod pipelines;
 
@@ -11,7 +12,6 @@ use glam::Vec3;
 use wgpu::util::DeviceExt;
 
 use crate::brdf::BrdfModel;
-use crate::compress::{CompressedMap, CompressionModel};
 use crate::error::{Error, Result};
 use crate::linear_image::LinearImage;
 use crate::lookup::{AboveMax, ShadingSource, Technique};
@@ -91,10 +91,14 @@ struct Params {
     basis: [[f32; 4]; BASIS_VECTORS],
     filtering: [f32; 4],
     display: [f32; 4],
+    parameter_scale: [[f32; 4]; MAX_PARAMETERS],
+    parameter_offset: [[f32; 4]; MAX_PARAMETERS],
 }
 
 /// vec4s of PCA basis in the uniforms: components x slices at most 4 x this.
 const BASIS_VECTORS: usize = 64;
+/// The most parameters per channel a compressed material may have on the GPU.
+const MAX_PARAMETERS: usize = 16;
 
 fn with_w(v: Vec3, w: f32) -> [f32; 4] {
     [v.x, v.y, v.z, w]
@@ -176,6 +180,8 @@ fn params(map: &GpuMaterial, settings: &RenderSettings) -> Params {
         basis: map.basis,
         filtering: [if settings.mipmaps { 1.0 } else { 0.0 }, 0.0, 0.0, 0.0],
         display: [1.0, 0.0, 0.0, 0.0],
+        parameter_scale: map.parameter_scale,
+        parameter_offset: map.parameter_offset,
     }
 }
 
@@ -246,6 +252,9 @@ pub struct GpuMaterial {
     parameters: wgpu::TextureView,
     compressed: [f32; 4],
     basis: [[f32; 4]; BASIS_VECTORS],
+    /// Per parameter layer, per channel: value = stored * scale + offset.
+    parameter_scale: [[f32; 4]; MAX_PARAMETERS],
+    parameter_offset: [[f32; 4]; MAX_PARAMETERS],
     /// Bytes of texture memory it takes.
     pub bytes: u64,
     a_max: f32,
@@ -358,9 +367,15 @@ impl<'a> GpuRenderer<'a> {
                 mip_level_count: Some(1),
                 ..Default::default()
             }),
-            parameters: array_view(&self.float_layers(1, 1, &[0.0; 4])),
+            parameters: array_view(&self.parameter_layers(
+                (1, 1, 1),
+                wgpu::TextureFormat::Rgba32Float,
+                &[0u8; 16],
+            )),
             compressed: [0.0; 4],
             basis: [[0.0; 4]; BASIS_VECTORS],
+            parameter_scale: [[0.0; 4]; MAX_PARAMETERS],
+            parameter_offset: [[0.0; 4]; MAX_PARAMETERS],
             bytes: (0..mipmaps::level_count(map.width(), map.height()))
                 .map(|level| {
                     let (w, h) = (
@@ -376,63 +391,6 @@ impl<'a> GpuRenderer<'a> {
         }
     }
 
-    /// Uploads a compressed map: a texture array of f32 parameter planes, one layer per
-    /// parameter with the colour channels in RGB, decoded in the shader.
-    pub fn upload_compressed(&self, map: &CompressedMap) -> Result<GpuMaterial> {
-        let metadata = &map.metadata;
-        let per_channel = metadata.model.parameters_per_channel();
-        let basis_values = metadata.basis.len() * metadata.slice_count;
-        if basis_values > BASIS_VECTORS * 4 {
-            return Err(Error::parameter(
-                "PCA basis on the GPU",
-                format!(
-                    "{} components of {} slices",
-                    metadata.basis.len(),
-                    metadata.slice_count
-                ),
-                format!("at most {} values", BASIS_VECTORS * 4),
-            ));
-        }
-        let texels = map.texel_count();
-        let mut data = Vec::with_capacity(per_channel * texels * 4);
-        for parameter in 0..per_channel {
-            for texel in 0..texels {
-                for channel in 0..3 {
-                    data.push(map.planes[parameter * 3 + channel][texel]);
-                }
-                data.push(0.0);
-            }
-        }
-        let mut basis = [[0.0f32; 4]; BASIS_VECTORS];
-        for (index, value) in metadata.basis.iter().flatten().enumerate() {
-            basis[index / 4][index % 4] = *value;
-        }
-        let kind = match metadata.model {
-            CompressionModel::Paper | CompressionModel::Power | CompressionModel::PowerFree => 1.0,
-            CompressionModel::Quadratic => 2.0,
-            CompressionModel::Pca { .. } => 3.0,
-        };
-        let parameters =
-            self.float_layers_sized(metadata.width, metadata.height, per_channel as u32, &data);
-        let placeholder = self.half_placeholder();
-        Ok(GpuMaterial {
-            view: array_view(&placeholder),
-            view_level0: array_view(&placeholder),
-            parameters: array_view(&parameters),
-            compressed: [
-                kind,
-                per_channel as f32,
-                metadata.width as f32,
-                metadata.height as f32,
-            ],
-            basis,
-            bytes: (texels * per_channel * 16) as u64,
-            a_max: metadata.a_max as f32,
-            rho: metadata.rho,
-            slice_count: metadata.slice_count,
-        })
-    }
-
     /// Uploads either kind of material.
     pub fn upload_material(&self, material: &Material) -> Result<GpuMaterial> {
         match material {
@@ -441,16 +399,13 @@ impl<'a> GpuRenderer<'a> {
         }
     }
 
-    fn float_layers(&self, width: u32, height: u32, data: &[f32]) -> wgpu::Texture {
-        self.float_layers_sized(width, height, 1, data)
-    }
-
-    fn float_layers_sized(
+    /// A texture array of `layers` layers of `width` x `height` texels of `format`, from
+    /// `data` (layer-major, rows tightly packed).
+    fn parameter_layers(
         &self,
-        width: u32,
-        height: u32,
-        layers: u32,
-        data: &[f32],
+        (width, height, layers): (u32, u32, u32),
+        format: wgpu::TextureFormat,
+        data: &[u8],
     ) -> wgpu::Texture {
         self.context.device.create_texture_with_data(
             &self.context.queue,
@@ -464,12 +419,12 @@ impl<'a> GpuRenderer<'a> {
                 mip_level_count: 1,
                 sample_count: 1,
                 dimension: wgpu::TextureDimension::D2,
-                format: wgpu::TextureFormat::Rgba32Float,
+                format,
                 usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
                 view_formats: &[],
             },
             wgpu::util::TextureDataOrder::LayerMajor,
-            bytemuck::cast_slice(data),
+            data,
         )
     }
 

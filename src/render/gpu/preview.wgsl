@@ -35,6 +35,11 @@ struct Params {
     // For display output: x: the exposure's factor 2^stops, y: the tone curve (0 filmic,
     // 1 clamp); zw: where the preview's pixel (0, 0) lies in the target (a viewport's origin).
     display: vec4<f32>,
+    // Per parameter layer of a compressed map, per channel: value = stored * scale + offset
+    // (f16 layers: the plane's power-of-two scale; u8 layers, read as code / 255: 255 times
+    // the plane's scale, and its offset; f32: 1 and 0).
+    parameter_scale: array<vec4<f32>, 16>,
+    parameter_offset: array<vec4<f32>, 16>,
 }
 
 // The mip level of the current pixel's footprint (0 without mipmaps).
@@ -152,6 +157,12 @@ fn basis_value(component: u32, sample: u32) -> f32 {
     return params.basis[index / 4u][index % 4u];
 }
 
+// One parameter of a texel, its stored code decoded (compress::quantize::decode_code).
+fn parameter(texel: vec2<i32>, index: u32) -> vec3<f32> {
+    let stored = textureLoad(parameters, texel, i32(index), 0).rgb;
+    return stored * params.parameter_scale[index].xyz + params.parameter_offset[index].xyz;
+}
+
 // compress::CompressedMap::decode: one texel's value at fractional `layer`.
 fn decode(texel: vec2<i32>, layer: f32) -> vec3<f32> {
     let top = params.material.y - 1.0;
@@ -160,14 +171,14 @@ fn decode(texel: vec2<i32>, layer: f32) -> vec3<f32> {
     var value = vec3<f32>(0.0);
     if (kind == 1u) {
         if (r > 0.0) {
-            let k = textureLoad(parameters, texel, 0, 0).rgb;
-            let exponent = textureLoad(parameters, texel, 1, 0).rgb;
+            let k = parameter(texel, 0u);
+            let exponent = parameter(texel, 1u);
             value = k * pow(vec3<f32>(r), exponent);
         }
     } else if (kind == 2u) {
-        let a = textureLoad(parameters, texel, 0, 0).rgb;
-        let b = textureLoad(parameters, texel, 1, 0).rgb;
-        let c = textureLoad(parameters, texel, 2, 0).rgb;
+        let a = parameter(texel, 0u);
+        let b = parameter(texel, 1u);
+        let c = parameter(texel, 2u);
         value = a + r * (b + r * c);
     } else {
         let position = clamp(layer, 0.0, top);
@@ -178,7 +189,7 @@ fn decode(texel: vec2<i32>, layer: f32) -> vec3<f32> {
         for (var p = 0u; p < components; p = p + 1u) {
             let low = basis_value(p, lower);
             let curve = low + (basis_value(p, upper) - low) * weight;
-            value = value + textureLoad(parameters, texel, i32(p), 0).rgb * curve;
+            value = value + parameter(texel, p) * curve;
         }
     }
     // Radiance is never negative; a fit may dip below zero between samples.
