@@ -29,50 +29,66 @@ pub fn quietest_border(
                 .collect()
         })
         .collect();
-    // Per slice: the summed difference across each column boundary (between column x - 1 and
-    // x, cyclically) and each row boundary, and the mean over all neighbour pairs.
-    let per_slice: Vec<(Vec<f64>, Vec<f64>, f64)> = luminance
+    let per_slice: Vec<LineDifferences> = luminance
         .par_iter()
-        .map(|values| {
-            let at = |x: usize, y: usize| values[y * w + x] as f64;
-            let mut columns = vec![0.0; w];
-            let mut rows = vec![0.0; h];
-            for y in 0..h {
-                for x in 0..w {
-                    let here = at(x, y);
-                    columns[x] += (here - at((x + w - 1) % w, y)).abs();
-                    rows[y] += (here - at(x, (y + h - 1) % h)).abs();
-                }
-            }
-            let mean =
-                (columns.iter().sum::<f64>() + rows.iter().sum::<f64>()) / (2 * w * h) as f64;
-            (columns, rows, mean)
-        })
+        .map(|values| LineDifferences::new(values, w, h))
         .collect();
-    let quietest =
-        |count: usize, length: usize, pick: &dyn Fn(&(Vec<f64>, Vec<f64>, f64)) -> &Vec<f64>| {
-            let worst_slice = |line: usize| {
-                per_slice
-                    .iter()
-                    .filter(|slice| slice.2 > 0.0)
-                    .map(|slice| pick(slice)[line] / (length as f64 * slice.2))
-                    .fold(0.0, f64::max)
-            };
-            (0..count)
-                .map(|line| (worst_slice(line), line))
-                .fold((f64::INFINITY, 0), |best, candidate| {
-                    if candidate.0 < best.0 {
-                        candidate
-                    } else {
-                        best
-                    }
-                })
-                .1 as u32
+    // The line whose worst slice differs least across it, relative to that slice's mean.
+    let quietest = |count: usize, length: usize, pick: fn(&LineDifferences) -> &[f64]| {
+        let worst_slice = |line: usize| {
+            per_slice
+                .iter()
+                .filter(|slice| slice.mean > 0.0)
+                .map(|slice| pick(slice)[line] / (length as f64 * slice.mean))
+                .fold(0.0, f64::max)
         };
+        (0..count)
+            .map(|line| (worst_slice(line), line))
+            .fold((f64::INFINITY, 0), |best, candidate| {
+                if candidate.0 < best.0 {
+                    candidate
+                } else {
+                    best
+                }
+            })
+            .1 as u32
+    };
     (
-        quietest(w, h, &|slice| &slice.0),
-        quietest(h, w, &|slice| &slice.1),
+        quietest(w, h, |slice| &slice.columns),
+        quietest(h, w, |slice| &slice.rows),
     )
+}
+
+/// One slice's summed differences across each column boundary (between column x - 1 and x,
+/// cyclically) and each row boundary, and the mean over all neighbour pairs.
+struct LineDifferences {
+    columns: Vec<f64>,
+    rows: Vec<f64>,
+    mean: f64,
+}
+
+impl LineDifferences {
+    fn new(values: &[f32], w: usize, h: usize) -> Self {
+        let mut columns = vec![0.0; w];
+        let mut rows = vec![0.0; h];
+        for (y, (row, previous)) in values
+            .chunks_exact(w)
+            .zip(values.chunks_exact(w).cycle().skip(h - 1))
+            .enumerate()
+        {
+            for (x, (column, &here)) in columns.iter_mut().zip(row).enumerate() {
+                let left = row[(x + w - 1) % w];
+                *column += (here as f64 - left as f64).abs();
+                rows[y] += (here as f64 - previous[x] as f64).abs();
+            }
+        }
+        let mean = (columns.iter().sum::<f64>() + rows.iter().sum::<f64>()) / (2 * w * h) as f64;
+        Self {
+            columns,
+            rows,
+            mean,
+        }
+    }
 }
 
 /// `source` shifted cyclically so output (dx, dy) lands at (0, 0).
