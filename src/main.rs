@@ -631,17 +631,7 @@ fn bench(args: BenchArgs) -> Result<()> {
         Some(list) => list.split(',').map(str::parse).collect::<Result<_, _>>()?,
         None => CompressionModel::all(),
     };
-    let bar = spinner("building inputs");
-    // Run from the repository's root, where assets/ and ../shared/data are.
-    let outcome = shadingmap::bench::default_inputs(
-        Path::new("."),
-        &args.data,
-        args.map.as_deref(),
-        512,
-        &[SampleKind::Weave],
-    );
-    bar.finish_and_clear();
-    let (inputs, notes) = outcome?;
+    let (inputs, notes) = bench_inputs(&args, 512, &[SampleKind::Weave])?;
     for note in &notes {
         eprintln!("note: {note}");
     }
@@ -754,17 +744,28 @@ fn synth(args: SynthArgs) -> Result<()> {
     Ok(())
 }
 
-fn bench_synth(args: BenchArgs) -> Result<()> {
+/// The bench's inputs, built at `size` (with a spinner): `--map`, or the bundled `samples` and
+/// the shared captures found under `--data`. Run from the repository's root, where assets/ and
+/// ../shared/data are.
+fn bench_inputs(
+    args: &BenchArgs,
+    size: u32,
+    samples: &[SampleKind],
+) -> Result<(Vec<shadingmap::bench::BenchInput>, Vec<String>)> {
     let bar = spinner("building inputs");
     let outcome = shadingmap::bench::default_inputs(
         Path::new("."),
         &args.data,
         args.map.as_deref(),
-        256,
-        &[SampleKind::Weave, SampleKind::Leather],
+        size,
+        samples,
     );
     bar.finish_and_clear();
-    let (inputs, notes) = outcome?;
+    Ok(outcome?)
+}
+
+fn bench_synth(args: BenchArgs) -> Result<()> {
+    let (inputs, notes) = bench_inputs(&args, 256, &[SampleKind::Weave, SampleKind::Leather])?;
     for note in &notes {
         eprintln!("note: {note}");
     }
@@ -815,16 +816,7 @@ fn render_gpu(_: &shadingmap::Material, _: &RenderSettings) -> Result<Rendered> 
 }
 
 fn bench_render(args: BenchArgs) -> Result<()> {
-    let bar = spinner("building the sample");
-    let outcome = shadingmap::bench::default_inputs(
-        Path::new("."),
-        &args.data,
-        args.map.as_deref(),
-        512,
-        &[SampleKind::Weave],
-    );
-    bar.finish_and_clear();
-    let (inputs, _) = outcome?;
+    let (inputs, _) = bench_inputs(&args, 512, &[SampleKind::Weave])?;
     let input = &inputs[0];
     let report = shadingmap::bench::render::bench_render(input, 100, &|row| {
         println!(

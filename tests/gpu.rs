@@ -24,6 +24,17 @@ fn context() -> Option<GpuContext> {
     context
 }
 
+/// The bundled sample built at `size` x `size`.
+fn sample_map(size: u32) -> shadingmap::ShadingMap {
+    let options = BuildOptions {
+        size: Some(size),
+        ..BuildOptions::default()
+    };
+    make_shading_map(&common::bundled_sample(), &options, &|_| {})
+        .unwrap()
+        .0
+}
+
 /// (mean, 99th percentile) of the absolute differences of two sRGB images, in 1/255 units.
 fn differences(a: &[u8], b: &[u8]) -> (f64, u8) {
     let mut all: Vec<u8> = a.iter().zip(b).map(|(x, y)| x.abs_diff(*y)).collect();
@@ -38,11 +49,7 @@ fn every_technique_and_brdf_matches_the_cpu_reference() {
         return;
     };
     eprintln!("adapter: {}", context.describe());
-    let options = BuildOptions {
-        size: Some(128),
-        ..BuildOptions::default()
-    };
-    let (map, _) = make_shading_map(&common::bundled_sample(), &options, &|_| {}).unwrap();
+    let map = sample_map(128);
     let tone = ToneMapping::default();
     let mut worst = (0.0f64, 0u8);
     for technique in Technique::ALL {
@@ -77,11 +84,7 @@ fn the_plane_perspective_and_several_lights_match_too() {
     let Some(context) = context() else {
         return;
     };
-    let options = BuildOptions {
-        size: Some(96),
-        ..BuildOptions::default()
-    };
-    let (map, _) = make_shading_map(&common::bundled_sample(), &options, &|_| {}).unwrap();
+    let map = sample_map(96);
     let settings = RenderSettings {
         width: 200,
         height: 120,
@@ -125,11 +128,7 @@ fn compressed_maps_match_the_cpu_reference() {
     let Some(context) = context() else {
         return;
     };
-    let options = BuildOptions {
-        size: Some(96),
-        ..BuildOptions::default()
-    };
-    let (map, _) = make_shading_map(&common::bundled_sample(), &options, &|_| {}).unwrap();
+    let map = sample_map(96);
     let renderer = shadingmap::render::gpu::GpuRenderer::new(&context).unwrap();
     let tone = ToneMapping::default();
     let settings = RenderSettings {
@@ -176,11 +175,7 @@ fn mipmaps_reduce_aliasing_of_a_minified_material() {
     let Some(context) = context() else {
         return;
     };
-    let options = BuildOptions {
-        size: Some(128),
-        ..BuildOptions::default()
-    };
-    let (map, _) = make_shading_map(&common::bundled_sample(), &options, &|_| {}).unwrap();
+    let map = sample_map(128);
     let base = RenderSettings {
         width: 160,
         height: 160,
@@ -242,11 +237,7 @@ fn display_output_matches_the_cpu_tone_curve_and_embeds_at_an_offset() {
     };
     use shadingmap::render::gpu::{GpuRenderer, Output};
     use shadingmap::render::ToneCurve;
-    let options = BuildOptions {
-        size: Some(128),
-        ..BuildOptions::default()
-    };
-    let (map, _) = make_shading_map(&common::bundled_sample(), &options, &|_| {}).unwrap();
+    let map = sample_map(128);
     let renderer = GpuRenderer::new(&context).unwrap();
     let material = renderer.upload(&map);
     let settings = RenderSettings {
@@ -320,12 +311,6 @@ fn display_output_matches_the_cpu_tone_curve_and_embeds_at_an_offset() {
         usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
         view_formats: &[],
     });
-    let readback = device.create_buffer(&wgpu::BufferDescriptor {
-        label: Some("readback"),
-        size: (width * 4 * height) as u64,
-        usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
-        mapped_at_creation: false,
-    });
     let view = target.create_view(&wgpu::TextureViewDescriptor::default());
     let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor::default());
     {
@@ -352,36 +337,8 @@ fn display_output_matches_the_cpu_tone_curve_and_embeds_at_an_offset() {
         );
         renderer.paint(&prepared, &mut pass);
     }
-    encoder.copy_texture_to_buffer(
-        wgpu::TexelCopyTextureInfo {
-            texture: &target,
-            mip_level: 0,
-            origin: wgpu::Origin3d::ZERO,
-            aspect: wgpu::TextureAspect::All,
-        },
-        wgpu::TexelCopyBufferInfo {
-            buffer: &readback,
-            layout: wgpu::TexelCopyBufferLayout {
-                offset: 0,
-                bytes_per_row: Some(width * 4),
-                rows_per_image: Some(height),
-            },
-        },
-        wgpu::Extent3d {
-            width,
-            height,
-            depth_or_array_layers: 1,
-        },
-    );
     context.queue.submit([encoder.finish()]);
-    readback.slice(..).map_async(wgpu::MapMode::Read, |_| {});
-    device
-        .poll(wgpu::PollType::Wait {
-            submission_index: None,
-            timeout: None,
-        })
-        .unwrap();
-    let bytes = readback.slice(..).get_mapped_range().unwrap().to_vec();
+    let bytes = context.read_texture(&target).unwrap();
     let pixel = |x: u32, y: u32| &bytes[((y * width + x) * 4) as usize..][..3];
     for y in 0..settings.height {
         for x in 0..settings.width {

@@ -63,6 +63,69 @@ impl GpuContext {
         }))
     }
 
+    /// A texture's level 0 read back, rows tightly packed: for the offscreen frames, and for an
+    /// editor's screenshots. Waits for the GPU.
+    pub fn read_texture(&self, texture: &wgpu::Texture) -> Result<Vec<u8>> {
+        let size = texture.size();
+        let pixel_bytes = texture.format().block_copy_size(None).ok_or_else(|| {
+            Error::parameter(
+                "texture to read back",
+                format!("{:?}", texture.format()),
+                "a colour format",
+            )
+        })?;
+        let (row_bytes, padded) = (
+            size.width * pixel_bytes,
+            padded_row(size.width * pixel_bytes),
+        );
+        let readback = self.device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("readback"),
+            size: padded as u64 * size.height as u64,
+            usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let mut encoder = self
+            .device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                label: Some("readback"),
+            });
+        encoder.copy_texture_to_buffer(
+            texture.as_image_copy(),
+            wgpu::TexelCopyBufferInfo {
+                buffer: &readback,
+                layout: wgpu::TexelCopyBufferLayout {
+                    offset: 0,
+                    bytes_per_row: Some(padded),
+                    rows_per_image: Some(size.height),
+                },
+            },
+            wgpu::Extent3d {
+                depth_or_array_layers: 1,
+                ..size
+            },
+        );
+        self.queue.submit([encoder.finish()]);
+        let slice = readback.slice(..);
+        slice.map_async(wgpu::MapMode::Read, |_| {});
+        self.device
+            .poll(wgpu::PollType::Wait {
+                submission_index: None,
+                timeout: None,
+            })
+            .map_err(|e| Error::parameter("GPU readback", e, "the GPU to finish the copy"))?;
+        let mapped = slice
+            .get_mapped_range()
+            .map_err(|e| Error::parameter("GPU readback", e, "a mapped readback buffer"))?;
+        let bytes = mapped
+            .chunks_exact(padded as usize)
+            .flat_map(|row| &row[..row_bytes as usize])
+            .copied()
+            .collect();
+        drop(mapped);
+        readback.unmap();
+        Ok(bytes)
+    }
+
     /// "name (backend, device type)", as the CLI prints it.
     pub fn describe(&self) -> String {
         format!(
@@ -269,12 +332,10 @@ pub struct PreparedFrame {
     bind_group: wgpu::BindGroup,
 }
 
-/// An offscreen frame: the prepared draw, its target and the target's readback buffer.
+/// An offscreen frame: the prepared draw and its target.
 struct Frame {
     target_view: wgpu::TextureView,
     target: wgpu::Texture,
-    readback: wgpu::Buffer,
-    row_bytes: u32,
     prepared: PreparedFrame,
 }
 
@@ -543,7 +604,7 @@ impl<'a> GpuRenderer<'a> {
         pass.draw(0..3, 0..1);
     }
 
-    /// A prepared frame and an offscreen target of `output`'s format with its readback buffer.
+    /// A prepared frame and an offscreen target of `output`'s format.
     fn frame(
         &self,
         material: &GpuMaterial,
@@ -564,19 +625,9 @@ impl<'a> GpuRenderer<'a> {
             usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
             view_formats: &[],
         });
-        let pixel_bytes = format.block_copy_size(None).unwrap_or(4);
-        let row_bytes = padded_row(settings.width * pixel_bytes);
-        let readback = device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("readback"),
-            size: row_bytes as u64 * settings.height as u64,
-            usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
-            mapped_at_creation: false,
-        });
         Ok(Frame {
             target_view: target.create_view(&wgpu::TextureViewDescriptor::default()),
             target,
-            readback,
-            row_bytes,
             prepared,
         })
     }
@@ -609,15 +660,14 @@ impl<'a> GpuRenderer<'a> {
             .map_err(|e| Error::parameter("GPU frame", e, "the GPU to finish the frame"))
     }
 
-    /// Draws one offscreen frame and reads it back: the rows of the target, each
-    /// `row_bytes` long (padded to wgpu's copy alignment).
+    /// Draws one offscreen frame and reads it back, rows tightly packed.
     fn draw_and_read(
         &self,
         material: &GpuMaterial,
         settings: &RenderSettings,
         output: Output,
         tone: &ToneMapping,
-    ) -> Result<(Vec<u8>, usize)> {
+    ) -> Result<Vec<u8>> {
         let device = &self.context.device;
         let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
         let frame = self.frame(material, settings, output, tone);
@@ -634,47 +684,18 @@ impl<'a> GpuRenderer<'a> {
             label: Some("preview"),
         });
         self.draw(&frame, &mut encoder);
-        encoder.copy_texture_to_buffer(
-            wgpu::TexelCopyTextureInfo {
-                texture: &frame.target,
-                mip_level: 0,
-                origin: wgpu::Origin3d::ZERO,
-                aspect: wgpu::TextureAspect::All,
-            },
-            wgpu::TexelCopyBufferInfo {
-                buffer: &frame.readback,
-                layout: wgpu::TexelCopyBufferLayout {
-                    offset: 0,
-                    bytes_per_row: Some(frame.row_bytes),
-                    rows_per_image: Some(settings.height),
-                },
-            },
-            extent(settings),
-        );
         self.context.queue.submit([encoder.finish()]);
-        let slice = frame.readback.slice(..);
-        slice.map_async(wgpu::MapMode::Read, |_| {});
-        self.wait()?;
-        let bytes = slice
-            .get_mapped_range()
-            .map_err(|e| Error::parameter("GPU readback", e, "a mapped readback buffer"))?
-            .to_vec();
-        frame.readback.unmap();
-        Ok((bytes, frame.row_bytes as usize))
+        self.context.read_texture(&frame.target)
     }
 
     /// Renders linear radiance with the same settings the CPU renderer takes.
     pub fn render(&self, material: &GpuMaterial, settings: &RenderSettings) -> Result<LinearImage> {
-        let (bytes, row_bytes) =
+        let bytes =
             self.draw_and_read(material, settings, Output::Linear, &ToneMapping::default())?;
         let floats: &[f32] = bytemuck::cast_slice(&bytes);
-        let stride = row_bytes / 4;
         let mut image = LinearImage::new(settings.width, settings.height);
-        for (y, row) in image.pixels.chunks_mut(settings.width as usize).enumerate() {
-            for (x, pixel) in row.iter_mut().enumerate() {
-                let at = y * stride + x * 4;
-                *pixel = Vec3::new(floats[at], floats[at + 1], floats[at + 2]);
-            }
+        for (pixel, rgba) in image.pixels.iter_mut().zip(floats.chunks_exact(4)) {
+            *pixel = Vec3::new(rgba[0], rgba[1], rgba[2]);
         }
         Ok(image)
     }
@@ -699,15 +720,11 @@ impl<'a> GpuRenderer<'a> {
                 "Rgba8UnormSrgb or Rgba8Unorm",
             ));
         }
-        let (bytes, row_bytes) =
-            self.draw_and_read(material, settings, Output::Display(format), tone)?;
-        let mut rgb = Vec::with_capacity(settings.width as usize * settings.height as usize * 3);
-        for row in bytes.chunks_exact(row_bytes) {
-            for pixel in row[..settings.width as usize * 4].chunks_exact(4) {
-                rgb.extend_from_slice(&pixel[..3]);
-            }
-        }
-        Ok(rgb)
+        let bytes = self.draw_and_read(material, settings, Output::Display(format), tone)?;
+        Ok(bytes
+            .chunks_exact(4)
+            .flat_map(|rgba| [rgba[0], rgba[1], rgba[2]])
+            .collect())
     }
 
     /// Seconds per frame for `frames` redraws after `warm_up` (each submitted and waited for;
