@@ -151,43 +151,65 @@ fn the_fast_fit_matches_or_beats_the_paper_on_every_texel_of_the_sample() {
 /// depend on its neighbours and the AVX2 kernel is the portable one, faster.
 #[test]
 fn every_kernel_and_every_lane_gives_the_same_fit() {
+    use rand::{Rng, SeedableRng};
     let map = sample_map(32);
-    let mut curves: Vec<Vec<f64>> = (0..32 * 32 * 3)
-        .map(|item| {
-            map.slices
-                .iter()
-                .map(|s| s.pixels[item / 3][item % 3] as f64)
-                .collect()
-        })
-        .collect();
-    curves.extend(
-        hard_curves(map.slice_count())
-            .into_iter()
-            .map(|c| c.into_iter().map(f64::from).collect()),
-    );
-    let n = map.slice_count();
-    let tables = PowerTables::new(n);
     let mut kernels = vec![Kernel::Portable];
     if Kernel::detect() != Kernel::Portable {
         kernels.push(Kernel::detect());
     } else {
         eprintln!("only the portable kernel runs on this CPU");
     }
-    let singles: Vec<_> = curves.iter().map(|c| fit_power(&tables, c)).collect();
-    for kernel in kernels {
-        let mut batch = PowerBatch::with_kernel(n, kernel);
-        for (chunk, expected) in curves.chunks(LANES).zip(singles.chunks(LANES)) {
-            let rows: Vec<[f64; LANES]> = (0..n)
-                .map(|slice| std::array::from_fn(|lane| chunk[lane % chunk.len()][slice]))
-                .collect();
-            let fits = batch.fit(&tables, &rows);
-            for (fit, single) in fits.iter().zip(expected) {
-                assert_eq!(fit.k.to_bits(), single.k.to_bits(), "{kernel:?}");
-                assert_eq!(
-                    fit.exponent.to_bits(),
-                    single.exponent.to_bits(),
-                    "{kernel:?}: {fit:?} vs {single:?}"
-                );
+    let mut random = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+    // N = 8 from the sample; every N, the short and the long series, from random curves (some
+    // non-monotone, at scales from 1e-6 to 1e5) and the hard cases.
+    for n in [2, 3, 8, 9, 64, 256] {
+        let mut curves: Vec<Vec<f64>> = if n == map.slice_count() {
+            (0..32 * 32 * 3)
+                .map(|item| {
+                    map.slices
+                        .iter()
+                        .map(|s| s.pixels[item / 3][item % 3] as f64)
+                        .collect()
+                })
+                .collect()
+        } else {
+            Vec::new()
+        };
+        for _ in 0..200 {
+            let scale = 10f64.powi(random.random_range(-6..=5));
+            let exponent = random.random_range(0.2..8.0);
+            let noise = random.random_range(0.0..0.5);
+            curves.push(
+                (0..n)
+                    .map(|i| {
+                        let r = i as f64 / (n - 1) as f64;
+                        scale * (r.powf(exponent) + noise * random.random_range(0.0..1.0) * r)
+                    })
+                    .collect(),
+            );
+        }
+        curves.extend(
+            hard_curves(n)
+                .into_iter()
+                .map(|c| c.into_iter().map(f64::from).collect()),
+        );
+        let tables = PowerTables::new(n);
+        let singles: Vec<_> = curves.iter().map(|c| fit_power(&tables, c)).collect();
+        for &kernel in &kernels {
+            let mut batch = PowerBatch::with_kernel(n, kernel);
+            for (chunk, expected) in curves.chunks(LANES).zip(singles.chunks(LANES)) {
+                let rows: Vec<[f64; LANES]> = (0..n)
+                    .map(|slice| std::array::from_fn(|lane| chunk[lane % chunk.len()][slice]))
+                    .collect();
+                let fits = batch.fit(&tables, &rows);
+                for (fit, single) in fits.iter().zip(expected) {
+                    assert_eq!(fit.k.to_bits(), single.k.to_bits(), "{kernel:?}, N = {n}");
+                    assert_eq!(
+                        fit.exponent.to_bits(),
+                        single.exponent.to_bits(),
+                        "{kernel:?}, N = {n}: {fit:?} vs {single:?}"
+                    );
+                }
             }
         }
     }
