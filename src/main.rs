@@ -75,6 +75,10 @@ struct SynthArgs {
     overlap: u32,
     #[arg(long, default_value_t = 1)]
     seed: u64,
+    /// How patches are cut into each other: dp (minimum-error paths by dynamic programming)
+    /// or graph-cut (a minimum cut through the whole overlap).
+    #[arg(long, default_value = "dp")]
+    seams: shadingmap::synth::SeamCut,
     /// Source mask: an image (white = use) or a JSON list of polygons
     /// [{"points": [[x, y], ...], "include": true|false}].
     #[arg(long)]
@@ -696,6 +700,7 @@ fn synth(args: SynthArgs) -> Result<()> {
         patch: args.patch,
         overlap: args.overlap,
         seed: args.seed,
+        seams: args.seams,
         ..SynthesisOptions::new(width, height)
     };
     let started = Instant::now();

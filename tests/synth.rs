@@ -7,7 +7,9 @@ use glam::Vec3;
 use shadingmap::pipeline::{make_shading_map, BuildOptions};
 use shadingmap::shading_map::{ShadingMap, ShadingMapMetadata};
 use shadingmap::synth::metrics::measure;
-use shadingmap::synth::{synthesize, CancelToken, MaskPolygon, SourceMask, SynthesisOptions};
+use shadingmap::synth::{
+    synthesize, CancelToken, MaskPolygon, SeamCut, SourceMask, SynthesisOptions,
+};
 use shadingmap::{Error, LinearImage};
 
 fn built(folder: &std::path::Path, size: u32, slices: usize) -> ShadingMap {
@@ -74,6 +76,33 @@ fn the_sample_becomes_a_larger_tileable_map() {
             ..SynthesisOptions::new(128, 128)
         },
     );
+    // Graph-cut seams, at an odd non-square size: as tileable, and deterministic.
+    let graph_cut = SynthesisOptions {
+        patch: 48,
+        overlap: 12,
+        seams: SeamCut::GraphCut,
+        ..SynthesisOptions::new(250, 190)
+    };
+    assert_tileable(&input, &graph_cut);
+    let once = run(&input, &graph_cut, None).unwrap().source;
+    let on_one_thread = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .unwrap()
+        .install(|| run(&input, &graph_cut, None).unwrap().source);
+    assert_eq!(once, on_one_thread);
+    // Graph cuts and paths cut differently.
+    let paths = run(
+        &input,
+        &SynthesisOptions {
+            seams: SeamCut::DynamicProgramming,
+            ..graph_cut.clone()
+        },
+        None,
+    )
+    .unwrap()
+    .source;
+    assert_ne!(once, paths);
 }
 
 #[test]

@@ -16,7 +16,7 @@ use crate::export::png_image::write_png_rgb8;
 use crate::linear_image::LinearImage;
 use crate::shading_map::ShadingMap;
 use crate::synth::metrics::{measure, seam_score};
-use crate::synth::{synthesize, CancelToken, SynthesisOptions};
+use crate::synth::{synthesize, CancelToken, SeamCut, SynthesisOptions};
 
 /// One measured case.
 #[derive(Debug, Clone, Serialize)]
@@ -299,6 +299,16 @@ pub fn bench_synth(
             "quilt",
             map,
             &SynthesisOptions::new(2 * w, 2 * h),
+            runs,
+        )?);
+        push(ours(
+            &input.name,
+            "quilt, graph-cut seams",
+            map,
+            &SynthesisOptions {
+                seams: SeamCut::GraphCut,
+                ..SynthesisOptions::new(2 * w, 2 * h)
+            },
             runs,
         )?);
         push(ours(

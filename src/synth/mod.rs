@@ -6,6 +6,7 @@
 
 pub mod appearance;
 pub mod border;
+pub mod graph_cut;
 pub mod mask;
 pub mod metrics;
 pub mod quilting;
@@ -33,6 +34,35 @@ pub struct SynthesisOptions {
     /// Width of the overlap between neighbouring patches, where boundary cuts run.
     pub overlap: u32,
     pub seed: u64,
+    /// How each patch is cut into what is written.
+    pub seams: SeamCut,
+}
+
+/// How a new patch's overlap is cut.
+///
+/// Dynamic programming is the default: on the bench's inputs graph cuts took 25 to 70% longer
+/// and did not lower the coherence energy consistently (better on some inputs, worse on
+/// others), so they do not pay off there; they stay an option for exemplars where the corner
+/// of the L-shaped overlap matters.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum SeamCut {
+    /// Minimum-error boundary paths by dynamic programming, one per overlap strip (image
+    /// quilting).
+    #[default]
+    DynamicProgramming,
+    /// A minimum s-t cut through the whole overlap (graph-cut textures).
+    GraphCut,
+}
+
+impl std::str::FromStr for SeamCut {
+    type Err = Error;
+    fn from_str(text: &str) -> Result<Self> {
+        match text {
+            "dp" | "dynamic-programming" => Ok(Self::DynamicProgramming),
+            "graph-cut" => Ok(Self::GraphCut),
+            _ => Err(Error::parameter("seam cut", text, "dp or graph-cut")),
+        }
+    }
 }
 
 impl SynthesisOptions {
@@ -44,6 +74,7 @@ impl SynthesisOptions {
             patch: 64,
             overlap: 16,
             seed: 1,
+            seams: SeamCut::default(),
         }
     }
 }

@@ -9,8 +9,9 @@ use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
 
 use super::appearance::AppearanceImage;
+use super::graph_cut::graph_cut_mask;
 use super::seam::{horizontal_cut, vertical_cut};
-use super::SynthesisOptions;
+use super::{SeamCut, SynthesisOptions};
 use crate::error::{Error, Result};
 
 /// Most candidate positions scored per patch, taken from the origins on a grid of stride 2
@@ -286,17 +287,20 @@ pub fn quilt(
                     .sum();
                 written[v * fw + u] = true;
             }
-            let take = new_texel_mask(
-                &errors,
-                &written,
-                fw,
-                fh,
-                margin_x as usize,
-                margin_y as usize,
-                last_column,
-                last_row,
-                overlap as usize,
-            );
+            let take = match options.seams {
+                SeamCut::DynamicProgramming => new_texel_mask(
+                    &errors,
+                    &written,
+                    fw,
+                    fh,
+                    margin_x as usize,
+                    margin_y as usize,
+                    last_column,
+                    last_row,
+                    overlap as usize,
+                ),
+                SeamCut::GraphCut => graph_cut_mask(&errors, &written, fw, fh),
+            };
             for v in 0..fh {
                 for u in 0..fw {
                     if take[v * fw + u] {
