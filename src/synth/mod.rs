@@ -40,10 +40,9 @@ pub struct SynthesisOptions {
 
 /// How a new patch's overlap is cut.
 ///
-/// Dynamic programming is the default: on the bench's inputs graph cuts took 25 to 70% longer
-/// and did not lower the coherence energy consistently (better on some inputs, worse on
-/// others), so they do not pay off there; they stay an option for exemplars where the corner
-/// of the L-shaped overlap matters.
+/// Dynamic programming is the default: on the bench's four inputs graph cuts took up to 65%
+/// longer and gave an equal or higher coherence energy (`bench synth`), so they do not pay off
+/// there; they stay an option for exemplars where the corner of the L-shaped overlap matters.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum SeamCut {
     /// Minimum-error boundary paths by dynamic programming, one per overlap strip (image
