@@ -9,6 +9,7 @@ use super::{median_seconds, BenchInput};
 use crate::compress::{CompressionModel, Precision};
 use crate::error::Result;
 use crate::lookup::Technique;
+use crate::render::texture_memory::{compressed_map_bytes, full_map_bytes};
 use crate::render::{render, RenderSettings};
 
 /// One measured configuration.
@@ -74,35 +75,24 @@ pub fn bench_render(
     rows.push(row);
     gpu_rows(input, frames, &mut rows, &mut notes, progress)?;
 
-    let texels = map.width() as u64 * map.height() as u64;
-    // Every mip level down to 1x1, as the renderer makes them.
-    let (mut width, mut height, mut chain) = (map.width() as u64, map.height() as u64, 0);
-    loop {
-        chain += width * height;
-        if width == 1 && height == 1 {
-            break;
-        }
-        (width, height) = ((width / 2).max(1), (height / 2).max(1));
-    }
+    let (width, height) = (map.width(), map.height());
     let mut texture_memory = vec![TextureMemory {
         material: format!(
             "full map: {} RGBA16F layers with mip chains",
             map.slice_count()
         ),
-        bytes: chain * map.slice_count() as u64 * 8,
+        bytes: full_map_bytes(width, height, map.slice_count()),
     }];
     for model in CompressionModel::all() {
-        let parameters = model.parameters_per_channel() as u64;
-        // As the renderer uploads them: a layer per parameter, RGB in a four-channel texel of
-        // the precision's format (render/gpu/compressed.rs).
-        for (precision, format, texel_bytes) in [
-            (Precision::F32, "RGBA32F", 16),
-            (Precision::F16, "RGBA16F", 8),
-            (Precision::U8, "RGBA8", 4),
+        let parameters = model.parameters_per_channel();
+        for (precision, format) in [
+            (Precision::F32, "RGBA32F"),
+            (Precision::F16, "RGBA16F"),
+            (Precision::U8, "RGBA8"),
         ] {
             texture_memory.push(TextureMemory {
                 material: format!("{model} {precision}: {parameters} {format} layers"),
-                bytes: texels * parameters * texel_bytes,
+                bytes: compressed_map_bytes(width, height, parameters, precision),
             });
         }
     }

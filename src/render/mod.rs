@@ -5,6 +5,7 @@ pub mod cpu;
 #[cfg(feature = "gpu")]
 pub mod gpu;
 pub mod scene;
+pub mod texture_memory;
 pub mod tone_map;
 
 pub use cpu::render;

@@ -10,6 +10,7 @@ use super::{array_view, GpuMaterial, GpuRenderer, BASIS_VECTORS, MAX_PARAMETERS}
 use crate::compress::quantize::stored_code;
 use crate::compress::{CompressedMap, CompressionModel, Precision};
 use crate::error::{Error, Result};
+use crate::render::texture_memory::compressed_map_bytes;
 
 impl GpuRenderer<'_> {
     /// Uploads a compressed map, decoded in the shader.
@@ -32,15 +33,17 @@ impl GpuRenderer<'_> {
             ));
         }
         let precision = metadata.precision;
-        let (format, texel_bytes) = match precision {
-            Precision::F32 => (wgpu::TextureFormat::Rgba32Float, 16),
-            Precision::F16 => (wgpu::TextureFormat::Rgba16Float, 8),
-            Precision::U8 => (wgpu::TextureFormat::Rgba8Unorm, 4),
+        // Four channels of parameter_texel_bytes(precision) in all.
+        let format = match precision {
+            Precision::F32 => wgpu::TextureFormat::Rgba32Float,
+            Precision::F16 => wgpu::TextureFormat::Rgba16Float,
+            Precision::U8 => wgpu::TextureFormat::Rgba8Unorm,
         };
         let texels = map.texel_count();
         let mut parameter_scale = [[0.0f32; 4]; MAX_PARAMETERS];
         let mut parameter_offset = [[0.0f32; 4]; MAX_PARAMETERS];
-        let mut data = Vec::with_capacity(per_channel * texels * texel_bytes);
+        let bytes = compressed_map_bytes(metadata.width, metadata.height, per_channel, precision);
+        let mut data = Vec::with_capacity(bytes as usize);
         for parameter in 0..per_channel {
             let planes: Vec<_> = (0..3).map(|c| parameter * 3 + c).collect();
             for (channel, &plane) in planes.iter().enumerate() {
@@ -72,6 +75,7 @@ impl GpuRenderer<'_> {
             CompressionModel::Quadratic => 2.0,
             CompressionModel::Pca { .. } => 3.0,
         };
+        debug_assert_eq!(data.len() as u64, bytes);
         let parameters = self.parameter_layers(
             (metadata.width, metadata.height, per_channel as u32),
             format,
@@ -91,7 +95,7 @@ impl GpuRenderer<'_> {
             basis,
             parameter_scale,
             parameter_offset,
-            bytes: data.len() as u64,
+            bytes,
             a_max: metadata.a_max as f32,
             rho: metadata.rho,
             slice_count: metadata.slice_count,

@@ -4,11 +4,6 @@
 
 use super::GpuContext;
 
-/// The number of levels down to 1x1.
-pub fn level_count(width: u32, height: u32) -> u32 {
-    32 - width.max(height).max(1).leading_zeros()
-}
-
 /// Fills levels 1.. of every layer of `texture` (Rgba16Float, RENDER_ATTACHMENT) from level 0.
 pub fn generate_mipmaps(context: &GpuContext, texture: &wgpu::Texture) {
     let device = &context.device;
@@ -75,19 +70,7 @@ pub fn generate_mipmaps(context: &GpuContext, texture: &wgpu::Texture) {
                     },
                 ],
             });
-            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-                label: Some("mipmap"),
-                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                    view: &target,
-                    depth_slice: None,
-                    resolve_target: None,
-                    ops: wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
-                        store: wgpu::StoreOp::Store,
-                    },
-                })],
-                ..Default::default()
-            });
+            let mut pass = super::clear_pass(&mut encoder, &target, "mipmap");
             pass.set_pipeline(&pipeline);
             pass.set_bind_group(0, &bind_group, &[]);
             pass.draw(0..3, 0..1);

@@ -11,13 +11,13 @@ mod pipelines;
 use glam::Vec3;
 use wgpu::util::DeviceExt;
 
-use crate::brdf::BrdfModel;
 use crate::error::{Error, Result};
 use crate::linear_image::LinearImage;
-use crate::lookup::{AboveMax, ShadingSource, Technique};
+use crate::lookup::{AboveMax, ShadingSource};
 use crate::material::Material;
 use crate::render::cpu::{sample_offsets, CameraFrame};
-use crate::render::scene::{Light, RenderSettings, SceneKind};
+use crate::render::scene::{Light, RenderSettings};
+use crate::render::texture_memory;
 use crate::render::tone_map::{ToneCurve, ToneMapping};
 use crate::shading_map::ShadingMap;
 pub use pipelines::Output;
@@ -143,16 +143,14 @@ struct Params {
     forward: [f32; 4],
     right: [f32; 4],
     up: [f32; 4],
-    image: [f32; 4],
     material: [f32; 4],
-    mode: [f32; 4],
+    above_max: [f32; 4],
     brdf: [f32; 4],
     background: [f32; 4],
     lights: [[f32; 12]; MAX_LIGHTS],
     offsets: [[f32; 4]; MAX_SAMPLES as usize],
     compressed: [f32; 4],
     basis: [[f32; 4]; BASIS_VECTORS],
-    filtering: [f32; 4],
     display: [f32; 4],
     parameter_scale: [[f32; 4]; MAX_PARAMETERS],
     parameter_offset: [[f32; 4]; MAX_PARAMETERS],
@@ -201,39 +199,20 @@ fn params(map: &GpuMaterial, settings: &RenderSettings) -> Params {
         forward: with_w(camera.forward, camera.pixel_size),
         right: with_w(camera.right, camera.centre.x),
         up: with_w(camera.up, camera.centre.y),
-        image: [
-            settings.width as f32,
-            settings.height as f32,
-            settings.samples_per_pixel as f32,
-            match settings.scene {
-                SceneKind::Sphere => 0.0,
-                SceneKind::Plane => 1.0,
-            },
-        ],
         material: [
             map.a_max,
             map.slice_count as f32,
             settings.rho.unwrap_or(map.rho),
             settings.uv_repeat,
         ],
-        mode: [
-            match settings.technique {
-                Technique::LitTexture => 0.0,
-                Technique::LookupWithLi => 1.0,
-                Technique::Angular => 2.0,
-                Technique::LookupWithR => 3.0,
-            },
+        above_max: [
             match settings.above_max {
                 AboveMax::Clamp => 0.0,
                 AboveMax::Scale => 1.0,
             },
-            match settings.brdf {
-                BrdfModel::Lambert(_) => 0.0,
-                BrdfModel::ModifiedPhong(_) => 1.0,
-                BrdfModel::BlinnPhong(_) => 2.0,
-                BrdfModel::Ggx(_) => 3.0,
-            },
-            settings.lights.len() as f32,
+            0.0,
+            0.0,
+            0.0,
         ],
         brdf,
         background: with_w(settings.background, 1.0),
@@ -241,7 +220,6 @@ fn params(map: &GpuMaterial, settings: &RenderSettings) -> Params {
         offsets,
         compressed: map.compressed,
         basis: map.basis,
-        filtering: [if settings.mipmaps { 1.0 } else { 0.0 }, 0.0, 0.0, 0.0],
         display: [1.0, 0.0, 0.0, 0.0],
         parameter_scale: map.parameter_scale,
         parameter_offset: map.parameter_offset,
@@ -269,7 +247,7 @@ fn upload_slices(context: &GpuContext, map: &ShadingMap) -> wgpu::Texture {
     let texture = context.device.create_texture(&wgpu::TextureDescriptor {
         label: Some("shading map"),
         size,
-        mip_level_count: mipmaps::level_count(map.width(), map.height()),
+        mip_level_count: texture_memory::mip_level_count(map.width(), map.height()),
         sample_count: 1,
         dimension: wgpu::TextureDimension::D2,
         format: wgpu::TextureFormat::Rgba16Float,
@@ -437,15 +415,7 @@ impl<'a> GpuRenderer<'a> {
             basis: [[0.0; 4]; BASIS_VECTORS],
             parameter_scale: [[0.0; 4]; MAX_PARAMETERS],
             parameter_offset: [[0.0; 4]; MAX_PARAMETERS],
-            bytes: (0..mipmaps::level_count(map.width(), map.height()))
-                .map(|level| {
-                    let (w, h) = (
-                        (map.width() >> level).max(1),
-                        (map.height() >> level).max(1),
-                    );
-                    w as u64 * h as u64 * map.slice_count() as u64 * 8
-                })
-                .sum(),
+            bytes: texture_memory::full_map_bytes(map.width(), map.height(), map.slice_count()),
             a_max: map.a_max(),
             rho: map.rho(),
             slice_count: map.slice_count(),
@@ -633,19 +603,7 @@ impl<'a> GpuRenderer<'a> {
     }
 
     fn draw(&self, frame: &Frame, encoder: &mut wgpu::CommandEncoder) {
-        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-            label: Some("preview"),
-            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                view: &frame.target_view,
-                depth_slice: None,
-                resolve_target: None,
-                ops: wgpu::Operations {
-                    load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
-                    store: wgpu::StoreOp::Store,
-                },
-            })],
-            ..Default::default()
-        });
+        let mut pass = clear_pass(encoder, &frame.target_view, "preview");
         self.paint(&frame.prepared, &mut pass);
     }
 
@@ -756,6 +714,27 @@ impl<'a> GpuRenderer<'a> {
         }
         Ok(times)
     }
+}
+
+/// A render pass into `view` that first clears it to black: the preview's and the mip chains'.
+fn clear_pass<'e>(
+    encoder: &'e mut wgpu::CommandEncoder,
+    view: &wgpu::TextureView,
+    label: &str,
+) -> wgpu::RenderPass<'e> {
+    encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+        label: Some(label),
+        color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+            view,
+            depth_slice: None,
+            resolve_target: None,
+            ops: wgpu::Operations {
+                load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
+                store: wgpu::StoreOp::Store,
+            },
+        })],
+        ..Default::default()
+    })
 }
 
 fn array_view(texture: &wgpu::Texture) -> wgpu::TextureView {

@@ -16,11 +16,10 @@ struct Params {
     forward: vec4<f32>,    // xyz; w: pixel size
     right: vec4<f32>,      // xyz; w: film centre x
     up: vec4<f32>,         // xyz; w: film centre y
-    image: vec4<f32>,      // width, height, samples per pixel, scene (0 sphere, 1 plane)
     material: vec4<f32>,   // a_max, slice count, rho, uv repeat
-    mode: vec4<f32>,       // technique (0 lit, 1 L_i, 2 angular, 3 r), above a_max (0 clamp,
-                           // 1 scale), BRDF (0 Lambert, 1 modified Phong, 2 Blinn-Phong, 3 GGX),
-                           // light count
+    // x: above a_max, 0 clamp, 1 scale. (The technique, BRDF model, scene, samples and light
+    // count are override constants: pipelines.rs.)
+    above_max: vec4<f32>,
     brdf: vec4<f32>,       // the model's parameters, in BrdfModel::parameters() order
     background: vec4<f32>,
     lights: array<Light, 4>,
@@ -30,8 +29,6 @@ struct Params {
     compressed: vec4<f32>,
     // PCA basis curves, component-major, N samples each, packed four to a vec4.
     basis: array<vec4<f32>, 64>,
-    // x: 1 with mipmaps (as MIPMAPS); unused otherwise.
-    filtering: vec4<f32>,
     // For display output: x: the exposure's factor 2^stops, y: the tone curve (0 filmic,
     // 1 clamp); zw: where the preview's pixel (0, 0) lies in the target (a viewport's origin).
     display: vec4<f32>,
@@ -243,7 +240,7 @@ fn lookup(uv: vec2<f32>, r: f32) -> vec3<f32> {
     let top = params.material.y - 1.0;
     let layer = r / a_max * top;
     let value = sample_layer(uv, min(layer, top));
-    let scale = select(1.0, r / a_max, layer >= top && params.mode.y >= 0.5);
+    let scale = select(1.0, r / a_max, layer >= top && params.above_max.x >= 0.5);
     return select(vec3<f32>(0.0), value * scale, r > 0.0);
 }
 
