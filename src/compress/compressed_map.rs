@@ -194,7 +194,8 @@ fn fit_power_chunk(
     }
 }
 
-/// One texel channel's parameters under any model but the batched power fit.
+/// One texel channel's parameters under any model but the batched power fit (`fit` sends
+/// power to `fit_power_chunk`).
 fn fit_texel_channel(
     model: CompressionModel,
     tables: &PowerTables,
@@ -209,7 +210,7 @@ fn fit_texel_channel(
     };
     match model {
         CompressionModel::Paper => power(fit_paper(samples), out),
-        CompressionModel::Power => power(super::fast_power::fit_power(tables, samples), out),
+        CompressionModel::Power => unreachable!("power fits run in batches: fit_power_chunk"),
         CompressionModel::PowerFree => power(fit_power_free(tables, samples), out),
         CompressionModel::Quadratic => {
             for (p, value) in out.iter_mut().enumerate() {

@@ -90,8 +90,14 @@ impl PowerBatch {
         Self::with_kernel(slice_count, Kernel::detect())
     }
 
-    /// A batch that runs `kernel` (which must run on this CPU: see [`Kernel::detect`]).
+    /// A batch that runs `kernel`, which must run on this CPU: the portable one, or what
+    /// [`Kernel::detect`] finds. (Checked: the AVX2 kernel's intrinsics on a CPU without them
+    /// would be undefined behaviour, so asking for it there is a panic.)
     pub fn with_kernel(slice_count: usize, kernel: Kernel) -> Self {
+        assert!(
+            kernel == Kernel::Portable || kernel == Kernel::detect(),
+            "the {kernel:?} kernel does not run on this CPU"
+        );
         let varying = slice_count.saturating_sub(2);
         Self {
             kernel,
