@@ -15,6 +15,31 @@ pub struct Mesostructure {
 }
 
 impl Mesostructure {
+    /// A `size` x `size` surface from each texel's (height, albedo, gloss), row by row.
+    pub fn from_texels(size: u32, texel: impl Fn(u32, u32) -> (f32, Vec3, f32)) -> Self {
+        let count = size as usize * size as usize;
+        let (mut heights, mut albedo, mut gloss) = (
+            Vec::with_capacity(count),
+            Vec::with_capacity(count),
+            Vec::with_capacity(count),
+        );
+        for y in 0..size {
+            for x in 0..size {
+                let (h, a, g) = texel(x, y);
+                heights.push(h);
+                albedo.push(a);
+                gloss.push(g);
+            }
+        }
+        Self {
+            width: size,
+            height: size,
+            heights,
+            albedo,
+            gloss,
+        }
+    }
+
     /// Height at integer coordinates, wrapping around.
     pub fn height_at(&self, x: i64, y: i64) -> f32 {
         let x = x.rem_euclid(self.width as i64) as usize;

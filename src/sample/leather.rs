@@ -60,48 +60,34 @@ pub fn leather(size: u32) -> Mesostructure {
     };
     let base = Vec3::new(0.32, 0.17, 0.09);
     let cell_texels = SPACING as f32 * size as f32;
-    let count = size as usize * size as usize;
-    let (mut heights, mut albedo, mut gloss) = (
-        Vec::with_capacity(count),
-        Vec::with_capacity(count),
-        Vec::with_capacity(count),
-    );
-    for y in 0..size {
-        for x in 0..size {
-            let query = Point2::new(
-                (x as f64 + 0.5) / size as f64,
-                (y as f64 + 0.5) / size as f64,
-            );
-            let nearest = triangulation
-                .nearest_neighbor(query)
-                .expect("a non-empty triangulation");
-            let distance =
-                |p: Point2<f64>| ((p.x - query.x).powi(2) + (p.y - query.y).powi(2)).sqrt();
-            let first = distance(nearest.position());
-            let second = nearest
-                .out_edges()
-                .map(|edge| distance(edge.to().position()))
-                .fold(f64::INFINITY, f64::min);
-            // Distance to the cell border, in texels.
-            let border = ((second - first) * 0.5 * size as f64) as f32;
-            let cell = nearest.fix().index() / 9;
-            let groove = (border / (0.18 * cell_texels)).clamp(0.0, 1.0);
-            let dome = (1.0 - (first as f32 * size as f32 / cell_texels).min(1.0)).powf(0.5);
-            let grain = 0.5
-                + 0.5
-                    * (2.0 * PI * (x as f32 * 0.37 + y as f32 * 0.23)).sin()
-                    * (2.0 * PI * (y as f32 * 0.31 - x as f32 * 0.17)).sin();
-            let smooth = groove * groove * (3.0 - 2.0 * groove);
-            heights.push(cell_texels * (0.22 * smooth + 0.08 * dome * smooth + 0.004 * grain));
-            albedo.push(base * tints[cell] * (0.55 + 0.45 * smooth));
-            gloss.push(0.10 * smooth);
-        }
-    }
-    Mesostructure {
-        width: size,
-        height: size,
-        heights,
-        albedo,
-        gloss,
-    }
+    Mesostructure::from_texels(size, |x, y| {
+        let query = Point2::new(
+            (x as f64 + 0.5) / size as f64,
+            (y as f64 + 0.5) / size as f64,
+        );
+        let nearest = triangulation
+            .nearest_neighbor(query)
+            .expect("a non-empty triangulation");
+        let distance = |p: Point2<f64>| ((p.x - query.x).powi(2) + (p.y - query.y).powi(2)).sqrt();
+        let first = distance(nearest.position());
+        let second = nearest
+            .out_edges()
+            .map(|edge| distance(edge.to().position()))
+            .fold(f64::INFINITY, f64::min);
+        // Distance to the cell border, in texels.
+        let border = ((second - first) * 0.5 * size as f64) as f32;
+        let cell = nearest.fix().index() / 9;
+        let groove = (border / (0.18 * cell_texels)).clamp(0.0, 1.0);
+        let dome = (1.0 - (first as f32 * size as f32 / cell_texels).min(1.0)).powf(0.5);
+        let grain = 0.5
+            + 0.5
+                * (2.0 * PI * (x as f32 * 0.37 + y as f32 * 0.23)).sin()
+                * (2.0 * PI * (y as f32 * 0.31 - x as f32 * 0.17)).sin();
+        let smooth = groove * groove * (3.0 - 2.0 * groove);
+        (
+            cell_texels * (0.22 * smooth + 0.08 * dome * smooth + 0.004 * grain),
+            base * tints[cell] * (0.55 + 0.45 * smooth),
+            0.10 * smooth,
+        )
+    })
 }

@@ -16,50 +16,39 @@ pub fn weave(size: u32) -> Mesostructure {
     let warp_colour = Vec3::new(0.42, 0.22, 0.12);
     let weft_colour = Vec3::new(0.70, 0.64, 0.52);
     let gap_colour = Vec3::splat(0.03);
-    let count = size as usize * size as usize;
-    let mut heights = Vec::with_capacity(count);
-    let mut albedo = Vec::with_capacity(count);
-    let mut gloss = Vec::with_capacity(count);
-    for y in 0..size {
-        for x in 0..size {
-            let (cx, cy) = ((x as f32 + 0.5) / cell, (y as f32 + 0.5) / cell);
-            let (warp_index, weft_index) = (cx.floor(), cy.floor());
-            // Signed distance from the thread's axis: 0 on the axis, +-1 at the cell's edges.
-            let warp_across = ((cx - warp_index) - 0.5) * 2.0;
-            let weft_across = ((cy - weft_index) - 0.5) * 2.0;
-            // Where warp i crosses weft j, the warp lies on top when i + j is even.
-            let warp_lift = (PI * (cy - 0.5) + PI * warp_index).cos();
-            let weft_lift = -(PI * (cx - 0.5) + PI * weft_index).cos();
-            let thread = |across: f32, lift: f32, along: f32| -> Option<(f32, f32)> {
-                let width = 0.82;
-                let offset = across.abs();
-                if offset >= width {
-                    return None;
-                }
-                let round = (1.0 - (offset / width).powi(2)).sqrt();
-                // Twisted fibres: diagonal ridges along the thread.
-                let fibre = (2.0 * PI * (along * 3.0 + across * 0.6)).sin();
-                let height = cell * (0.18 * (1.0 + lift) + 0.16 * round + 0.012 * fibre);
-                Some((height, fibre))
-            };
-            let warp = thread(warp_across, warp_lift, cy);
-            let weft = thread(weft_across, weft_lift, cx);
-            let (height, colour, fibre) = match (warp, weft) {
-                (Some((hw, fw)), Some((he, _))) if hw >= he => (hw, warp_colour, fw),
-                (Some((hw, fw)), None) => (hw, warp_colour, fw),
-                (_, Some((he, fe))) => (he, weft_colour, fe),
-                (None, None) => (0.0, gap_colour, 0.0),
-            };
-            heights.push(height);
-            albedo.push(colour * (0.88 + 0.12 * fibre));
-            gloss.push(if height > 0.0 { 0.06 } else { 0.0 });
-        }
-    }
-    Mesostructure {
-        width: size,
-        height: size,
-        heights,
-        albedo,
-        gloss,
-    }
+    Mesostructure::from_texels(size, |x, y| {
+        let (cx, cy) = ((x as f32 + 0.5) / cell, (y as f32 + 0.5) / cell);
+        let (warp_index, weft_index) = (cx.floor(), cy.floor());
+        // Signed distance from the thread's axis: 0 on the axis, +-1 at the cell's edges.
+        let warp_across = ((cx - warp_index) - 0.5) * 2.0;
+        let weft_across = ((cy - weft_index) - 0.5) * 2.0;
+        // Where warp i crosses weft j, the warp lies on top when i + j is even.
+        let warp_lift = (PI * (cy - 0.5) + PI * warp_index).cos();
+        let weft_lift = -(PI * (cx - 0.5) + PI * weft_index).cos();
+        let thread = |across: f32, lift: f32, along: f32| -> Option<(f32, f32)> {
+            let width = 0.82;
+            let offset = across.abs();
+            if offset >= width {
+                return None;
+            }
+            let round = (1.0 - (offset / width).powi(2)).sqrt();
+            // Twisted fibres: diagonal ridges along the thread.
+            let fibre = (2.0 * PI * (along * 3.0 + across * 0.6)).sin();
+            let height = cell * (0.18 * (1.0 + lift) + 0.16 * round + 0.012 * fibre);
+            Some((height, fibre))
+        };
+        let warp = thread(warp_across, warp_lift, cy);
+        let weft = thread(weft_across, weft_lift, cx);
+        let (height, colour, fibre) = match (warp, weft) {
+            (Some((hw, fw)), Some((he, _))) if hw >= he => (hw, warp_colour, fw),
+            (Some((hw, fw)), None) => (hw, warp_colour, fw),
+            (_, Some((he, fe))) => (he, weft_colour, fe),
+            (None, None) => (0.0, gap_colour, 0.0),
+        };
+        (
+            height,
+            colour * (0.88 + 0.12 * fibre),
+            if height > 0.0 { 0.06 } else { 0.0 },
+        )
+    })
 }
