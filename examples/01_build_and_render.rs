@@ -4,7 +4,7 @@
 use std::path::Path;
 
 use shadingmap::brdf::BrdfModel;
-use shadingmap::export::png_image::write_png_rgb8;
+use shadingmap::io::png_image::write_png_rgb8;
 use shadingmap::pipeline::{make_shading_map, BuildOptions};
 use shadingmap::{render, RenderSettings, ToneMapping};
 

@@ -85,6 +85,15 @@ pub enum Error {
     #[error("shading map file {path}: {message}")]
     MapFile { path: PathBuf, message: String },
 
+    #[error(
+        "project{}: {message}",
+        path.as_ref().map(|p| format!(" {}", p.display())).unwrap_or_default()
+    )]
+    Project {
+        path: Option<PathBuf>,
+        message: String,
+    },
+
     #[error("cancelled")]
     Cancelled,
 }

@@ -3,29 +3,19 @@
 //!
 //! S reads the shading map at (s, t, layer = r / a_max * (N - 1)): bilinear in (s, t) with
 //! wrap-around, linear between the two layers around `layer`. Renderers read every kind of map
-//! (full or, later, compressed) through [`ShadingSource`].
+//! (full or compressed) through [`ShadingSource`].
 
 use glam::{Vec2, Vec3};
 use serde::{Deserialize, Serialize};
 
 use crate::brdf::BrdfModel;
-use crate::linear_image::{LinearImage, LUMINANCE_WEIGHTS};
-use crate::shading_map::ShadingMap;
-
-/// Anything a renderer can look shading up in: a full shading map or a compressed one.
-pub trait ShadingSource: Sync {
-    fn slice_count(&self) -> usize;
-    /// The top slice's average radiance.
-    fn a_max(&self) -> f32;
-    /// The default shade factor rho of Eq. 2.
-    fn rho(&self) -> f32;
-    /// The map at (u, v) (wrapping, bilinear) and fractional `layer` in [0, N - 1].
-    fn sample_layer(&self, uv: Vec2, layer: f32) -> Vec3;
-}
+use crate::linear_image::LUMINANCE_WEIGHTS;
+use crate::shading_map::ShadingSource;
 
 /// What to do where r exceeds a_max (paper section 4, "one special case").
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
+#[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
 pub enum AboveMax {
     /// Use the brightest slice as it is.
     Clamp,
@@ -56,18 +46,23 @@ pub fn lookup(source: &dyn ShadingSource, uv: Vec2, r: f32, above: AboveMax) -> 
 /// The four techniques of the paper's Figure 6.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
+#[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
 pub enum Technique {
     /// One slice used as a texture (the top slice divided by a_max, so its mean is 1), times
     /// r * L_i: plain texture mapping with a BRDF.
+    #[cfg_attr(feature = "cli", value(name = "lit"))]
     LitTexture,
     /// The lookup done with the final radiance r * L_i instead of r, outside the integral of
     /// Eq. 3: depends on the light's intensity.
+    #[cfg_attr(feature = "cli", value(name = "li"))]
     LookupWithLi,
     /// The layer chosen by the angle between light and normal (layer = (N-1) cos theta_i), the
     /// slice normalized by its own average radiance, then times r * L_i.
+    #[cfg_attr(feature = "cli", value(name = "angular"))]
     Angular,
     /// The paper's method: S(r) times the light's intensity.
     #[default]
+    #[cfg_attr(feature = "cli", value(name = "r"))]
     LookupWithR,
 }
 
@@ -143,53 +138,4 @@ pub fn shade(
             texture * r * point.incident
         }
     }
-}
-
-impl ShadingSource for ShadingMap {
-    fn slice_count(&self) -> usize {
-        self.slices.len()
-    }
-
-    fn a_max(&self) -> f32 {
-        self.metadata.a_max as f32
-    }
-
-    fn rho(&self) -> f32 {
-        self.metadata.rho
-    }
-
-    fn sample_layer(&self, uv: Vec2, layer: f32) -> Vec3 {
-        let top = self.slices.len() - 1;
-        let layer = layer.clamp(0.0, top as f32);
-        let lower = (layer.floor() as usize).min(top);
-        let weight = layer - lower as f32;
-        let below = sample_bilinear_wrapped(&self.slices[lower], uv);
-        if weight <= 0.0 || lower == top {
-            return below;
-        }
-        let above = sample_bilinear_wrapped(&self.slices[lower + 1], uv);
-        below + (above - below) * weight
-    }
-}
-
-/// Bilinear sample with texel centres at (i + 0.5) / width and wrap-around at every edge.
-pub fn sample_bilinear_wrapped(image: &LinearImage, uv: Vec2) -> Vec3 {
-    bilinear_wrapped(image.width, image.height, uv, |texel| image.pixels[texel])
-}
-
-/// Bilinear filtering of any texel source: `fetch` returns the value of a row-major texel index.
-pub fn bilinear_wrapped(width: u32, height: u32, uv: Vec2, fetch: impl Fn(usize) -> Vec3) -> Vec3 {
-    let x = uv.x * width as f32 - 0.5;
-    let y = uv.y * height as f32 - 0.5;
-    let (x0, y0) = (x.floor(), y.floor());
-    let (fx, fy) = (x - x0, y - y0);
-    // NaN coordinates cast to 0: a defined texel rather than a panic.
-    let wrap = |value: f32, size: u32| (value as i64).rem_euclid(size as i64) as usize;
-    let (column0, row0) = (wrap(x0, width), wrap(y0, height));
-    let column1 = (column0 + 1) % width as usize;
-    let row1 = (row0 + 1) % height as usize;
-    let stride = width as usize;
-    let top = fetch(row0 * stride + column0).lerp(fetch(row0 * stride + column1), fx);
-    let bottom = fetch(row1 * stride + column0).lerp(fetch(row1 * stride + column1), fx);
-    top.lerp(bottom, fy)
 }

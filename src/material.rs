@@ -7,8 +7,7 @@ use glam::{Vec2, Vec3};
 use crate::compress::file::{is_compressed_map, read_compressed_map};
 use crate::compress::CompressedMap;
 use crate::error::Result;
-use crate::lookup::ShadingSource;
-use crate::shading_map::{read_shading_map, ShadingMap};
+use crate::shading_map::{read_shading_map, ShadingMap, ShadingSource};
 
 /// Either kind of map.
 #[derive(Debug, Clone)]

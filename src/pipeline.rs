@@ -1,29 +1,41 @@
-//! The whole job, capture to material folder: load, crop, resample, linearize, write the map,
-//! its record, its slices and a preview. The CLI and (later) the editor call this.
+//! The build, capture to material folder, as the stages of DESIGN section 3: load, crop and
+//! resample, linearize (Eq. 1), make tileable, then write the map, its record, its slices and a
+//! preview. Each stage is a function of its own, so `build_material` runs them in one go and a
+//! project (`crate::project`) runs them one by one, keeping each result until a setting it
+//! depends on changes.
 
 use std::path::{Path, PathBuf};
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use crate::capture::crop::{crop, resample, CropRect};
-use crate::capture::{load_capture, CaptureOptions, CapturedImage, SelectionSummary};
+use crate::capture::{
+    load_capture, Capture, CaptureOptions, CapturedImage, Encoding, SelectionSummary,
+};
 use crate::error::{Error, Result};
-use crate::export::atomic::write_bytes_atomically;
-use crate::export::png_image::write_png_rgb8;
+use crate::io::atomic::write_bytes_atomically;
+use crate::io::png_image::write_png_rgb8;
+use crate::linear_image::LinearImage;
+use crate::render::scene::MAX_IMAGE_SIDE;
 use crate::render::{render, RenderSettings, ToneMapping};
-use crate::shading_map::linearize::{linearize, SliceSource};
+use crate::shading_map::linearize::{
+    linearize, Linearization, SliceSource, MAX_SLICES, MIN_SLICES,
+};
 use crate::shading_map::slice_images::write_slice_pngs;
 use crate::shading_map::{write_shading_map, SamplePrecision, ShadingMap};
-use crate::synth::metrics::seam_score;
-use crate::synth::{synthesize, CancelToken, SynthesisOptions};
+use crate::synth::metrics::seam_scores;
+use crate::synth::{synthesize, CancelToken, MaskSource, SynthesisOptions};
 
 /// The default working size, as the paper downscales to 512x512.
 pub const DEFAULT_SIZE: u32 = 512;
 /// The default slice count, as the paper resamples ten images to eight slices.
 pub const DEFAULT_SLICES: usize = 8;
+/// The widest map a build makes.
+pub const MAX_SIZE: u32 = 8192;
 
 /// How to build a material.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct BuildOptions {
     pub capture: CaptureOptions,
     /// `None`: the largest centred square.
@@ -36,6 +48,8 @@ pub struct BuildOptions {
     pub preview_size: u32,
     /// Make the map tileable by synthesis, at this size (None: leave it as captured).
     pub tile: Option<SynthesisOptions>,
+    /// Where the synthesis may take patches from (None: anywhere).
+    pub tile_mask: Option<MaskSource>,
 }
 
 impl Default for BuildOptions {
@@ -48,7 +62,53 @@ impl Default for BuildOptions {
             precision: SamplePrecision::Half,
             preview_size: 384,
             tile: None,
+            tile_mask: None,
         }
+    }
+}
+
+impl BuildOptions {
+    /// Checks every setting once, where the options are built or read; the error names the
+    /// setting and the range that works.
+    pub fn validate(&self) -> Result<()> {
+        if let Some(size) = self.size {
+            if !(2..=MAX_SIZE).contains(&size) {
+                return Err(Error::parameter(
+                    "size",
+                    size,
+                    format!("2 to {MAX_SIZE} texels"),
+                ));
+            }
+        }
+        if !(MIN_SLICES..=MAX_SLICES).contains(&self.slices) {
+            return Err(Error::parameter(
+                "slice count",
+                self.slices,
+                format!(
+                    "{MIN_SLICES} to {MAX_SLICES} (slice 0 is black, so 1 slice holds nothing)"
+                ),
+            ));
+        }
+        if let Some(rect) = self.crop {
+            if rect.width == 0 || rect.height == 0 {
+                return Err(Error::parameter(
+                    "crop",
+                    format!("{},{},{},{}", rect.x, rect.y, rect.width, rect.height),
+                    "a width and height above 0",
+                ));
+            }
+        }
+        if self.preview_size > MAX_IMAGE_SIDE {
+            return Err(Error::parameter(
+                "preview size",
+                self.preview_size,
+                format!("0 (none) to {MAX_IMAGE_SIDE}"),
+            ));
+        }
+        if let Some(tile) = &self.tile {
+            tile.validate()?;
+        }
+        Ok(())
     }
 }
 
@@ -63,6 +123,20 @@ pub enum BuildStage {
     Tiling,
 }
 
+impl BuildStage {
+    /// What the stage does, for a progress line.
+    pub fn describe(self) -> &'static str {
+        match self {
+            BuildStage::Loading => "loading capture",
+            BuildStage::Resampling => "cropping and resampling",
+            BuildStage::Linearizing => "linearizing",
+            BuildStage::Previewing => "rendering preview",
+            BuildStage::Writing => "writing",
+            BuildStage::Tiling => "making it tile",
+        }
+    }
+}
+
 /// What `material.json` records: what was done, with which parameters, from which images.
 #[derive(Debug, Clone, Serialize)]
 pub struct BuildReport {
@@ -70,12 +144,12 @@ pub struct BuildReport {
     pub capture: PathBuf,
     pub light_source: PathBuf,
     pub selection: SelectionSummary,
-    pub encoding: String,
+    pub encoding: Encoding,
     pub source_size: [u32; 2],
     pub crop: CropRect,
     pub size: [u32; 2],
     pub slices: usize,
-    pub precision: String,
+    pub precision: SamplePrecision,
     pub a_max: f64,
     pub rho: f32,
     pub slice_radiances: Vec<f64>,
@@ -98,6 +172,21 @@ pub struct TileRecord {
     pub seam_scores: Vec<f64>,
 }
 
+impl TileRecord {
+    /// One line for the terminal.
+    pub fn describe(&self) -> String {
+        let scores: Vec<String> = self.seam_scores.iter().map(|s| format!("{s:.2}")).collect();
+        format!(
+            "made tileable at {}x{} (patch {}, overlap {}); wrap seam scores {}",
+            self.size[0],
+            self.size[1],
+            self.patch,
+            self.overlap,
+            scores.join(" ")
+        )
+    }
+}
+
 /// One source image as the record lists it.
 #[derive(Debug, Clone, Serialize)]
 pub struct SourceImage {
@@ -107,32 +196,37 @@ pub struct SourceImage {
     pub average_radiance: f64,
 }
 
-/// Loads, crops, resamples and linearizes a capture: everything but the writing.
-pub fn make_shading_map(
-    capture_folder: &Path,
-    options: &BuildOptions,
-    progress: &dyn Fn(BuildStage),
-) -> Result<(ShadingMap, BuildReport)> {
-    progress(BuildStage::Loading);
-    let capture = load_capture(capture_folder, &options.capture)?;
+/// A capture's images cropped and resampled to the working size.
+#[derive(Debug, Clone)]
+pub struct Resampled {
+    pub images: Vec<CapturedImage>,
+    pub crop: CropRect,
+    pub size: [u32; 2],
+}
+
+/// Crops every image of a capture to `crop_rect` (default: the largest centred square) and
+/// resamples it to `size` texels wide (default [`DEFAULT_SIZE`]); the height follows the crop.
+pub fn resample_capture(
+    capture: &Capture,
+    crop_rect: Option<CropRect>,
+    size: Option<u32>,
+) -> Result<Resampled> {
     let (source_width, source_height) = capture.size();
-    let crop_rect = options
-        .crop
-        .unwrap_or_else(|| CropRect::centered_square(source_width, source_height));
+    let crop_rect =
+        crop_rect.unwrap_or_else(|| CropRect::centered_square(source_width, source_height));
     crop_rect.check_inside(source_width, source_height)?;
-    let width = match options.size {
-        Some(size) if !(2..=8192).contains(&size) => {
-            return Err(Error::parameter("size", size, "2 to 8192 texels"))
-        }
-        Some(size) => size,
-        None => DEFAULT_SIZE,
-    };
+    let width = size.unwrap_or(DEFAULT_SIZE);
+    if !(2..=MAX_SIZE).contains(&width) {
+        return Err(Error::parameter(
+            "size",
+            width,
+            format!("2 to {MAX_SIZE} texels"),
+        ));
+    }
     let height = ((width as u64 * crop_rect.height as u64) as f64 / crop_rect.width as f64)
         .round()
         .max(1.0) as u32;
-
-    progress(BuildStage::Resampling);
-    let images: Vec<CapturedImage> = capture
+    let images = capture
         .images
         .iter()
         .map(|captured| CapturedImage {
@@ -141,43 +235,56 @@ pub fn make_shading_map(
             image: resample(&crop(&captured.image, crop_rect), width, height),
         })
         .collect();
+    Ok(Resampled {
+        images,
+        crop: crop_rect,
+        size: [width, height],
+    })
+}
 
-    progress(BuildStage::Linearizing);
-    let linearization = linearize(&images, options.slices)?;
-    let mut map = linearization.map;
-    let tile = match &options.tile {
-        Some(tile_options) => {
-            progress(BuildStage::Tiling);
-            let synthesis = synthesize(
-                &map,
-                tile_options,
-                None,
-                &|_, _| {},
-                &CancelToken::default(),
-            )?;
-            let record = TileRecord {
-                size: [tile_options.width, tile_options.height],
-                patch: synthesis.patch,
-                overlap: synthesis.overlap,
-                seed: tile_options.seed,
-                seam_scores: (1..synthesis.map.slice_count())
-                    .map(|s| seam_score(&synthesis.map, s))
-                    .collect(),
-            };
-            map = synthesis.map;
-            Some(record)
-        }
-        None => None,
+/// Makes a map tileable, and records how well its wrap seams came out.
+pub fn tile_shading_map(
+    map: &ShadingMap,
+    options: &SynthesisOptions,
+    mask: Option<&MaskSource>,
+    cancel: &CancelToken,
+) -> Result<(ShadingMap, TileRecord)> {
+    let mask = mask
+        .map(|source| source.load(map.width(), map.height()))
+        .transpose()?;
+    let synthesis = synthesize(map, options, mask.as_ref(), &|_, _| {}, cancel)?;
+    let record = TileRecord {
+        size: [options.width, options.height],
+        patch: synthesis.patch,
+        overlap: synthesis.overlap,
+        seed: options.seed,
+        seam_scores: seam_scores(&synthesis.map),
     };
+    Ok((synthesis.map, record))
+}
+
+/// The record of a build from its stages' results; `map` is the final (possibly tiled) map,
+/// `linearization` gives the slices' sources and its warnings (its map is not read).
+pub fn build_report(
+    capture: &Capture,
+    options: &BuildOptions,
+    resampled: &Resampled,
+    linearization: (&[SliceSource], &[String]),
+    map: &ShadingMap,
+    tile: Option<TileRecord>,
+) -> BuildReport {
+    let (slice_sources, linearization_warnings) = linearization;
+    let (source_width, source_height) = capture.size();
     let mut warnings = capture.warnings.clone();
-    warnings.extend(linearization.warnings);
-    let source_images = images
+    warnings.extend(linearization_warnings.iter().cloned());
+    let source_images = resampled
+        .images
         .iter()
         .zip(&map.metadata.source_radiances)
         .map(|(image, &average_radiance)| SourceImage {
             file: image
                 .path
-                .strip_prefix(capture_folder)
+                .strip_prefix(&capture.folder)
                 .unwrap_or(&image.path)
                 .to_path_buf(),
             elevation_deg: image.light.elevation_deg,
@@ -185,27 +292,108 @@ pub fn make_shading_map(
             average_radiance,
         })
         .collect();
-    let report = BuildReport {
+    BuildReport {
         tool: format!("shadingmap {}", env!("CARGO_PKG_VERSION")),
-        capture: capture_folder.to_path_buf(),
+        capture: capture.folder.clone(),
         light_source: capture.light_source.clone(),
         selection: capture.selection.clone(),
-        encoding: format!("{:?}", options.capture.encoding).to_lowercase(),
+        encoding: options.capture.encoding,
         source_size: [source_width, source_height],
-        crop: crop_rect,
-        size: [width, height],
+        crop: resampled.crop,
+        size: resampled.size,
         slices: map.slice_count(),
-        precision: format!("{:?}", options.precision).to_lowercase(),
+        precision: options.precision,
         a_max: map.metadata.a_max,
         rho: map.metadata.rho,
         slice_radiances: map.metadata.slice_radiances.clone(),
-        slice_sources: linearization.slice_sources,
+        slice_sources: slice_sources.to_vec(),
         source_images,
         warnings,
         tile,
         files: Vec::new(),
+    }
+}
+
+/// Loads, crops, resamples, linearizes and (where asked) tiles a capture: everything but the
+/// writing.
+pub fn make_shading_map(
+    capture_folder: &Path,
+    options: &BuildOptions,
+    progress: &dyn Fn(BuildStage),
+) -> Result<(ShadingMap, BuildReport)> {
+    options.validate()?;
+    progress(BuildStage::Loading);
+    let capture = load_capture(capture_folder, &options.capture)?;
+    progress(BuildStage::Resampling);
+    let resampled = resample_capture(&capture, options.crop, options.size)?;
+    progress(BuildStage::Linearizing);
+    let Linearization {
+        map,
+        slice_sources,
+        warnings,
+    } = linearize(&resampled.images, options.slices)?;
+    let (map, tile) = match &options.tile {
+        Some(tile_options) => {
+            progress(BuildStage::Tiling);
+            let (map, record) = tile_shading_map(
+                &map,
+                tile_options,
+                options.tile_mask.as_ref(),
+                &CancelToken::default(),
+            )?;
+            (map, Some(record))
+        }
+        None => (map, None),
     };
+    let linearization = (slice_sources.as_slice(), warnings.as_slice());
+    let report = build_report(&capture, options, &resampled, linearization, &map, tile);
     Ok((map, report))
+}
+
+/// The material folder's preview: the map on a sphere, modified Phong, light from 45 degrees;
+/// `None` where `size` is 0.
+pub fn render_preview(map: &ShadingMap, size: u32) -> Result<Option<LinearImage>> {
+    if size == 0 {
+        return Ok(None);
+    }
+    let settings = RenderSettings {
+        width: size,
+        height: size,
+        ..RenderSettings::default()
+    };
+    Ok(Some(render(map, &settings)?))
+}
+
+/// Writes a material folder: `shading_map.exr`, `slices/*.png`, `preview.png` and
+/// `material.json` (last, listing the others in `report.files`). Each file is written
+/// atomically.
+pub fn write_material_folder(
+    output_folder: &Path,
+    map: &ShadingMap,
+    precision: SamplePrecision,
+    preview: Option<&LinearImage>,
+    report: &mut BuildReport,
+) -> Result<()> {
+    std::fs::create_dir_all(output_folder).map_err(|e| Error::Write {
+        path: output_folder.to_path_buf(),
+        message: e.to_string(),
+    })?;
+    let map_path = output_folder.join("shading_map.exr");
+    write_shading_map(&map_path, map, precision)?;
+    report.files.push(map_path);
+    report
+        .files
+        .extend(write_slice_pngs(map, &output_folder.join("slices"), 1.0)?);
+    if let Some(preview) = preview {
+        let path = output_folder.join("preview.png");
+        let bytes = ToneMapping::default().to_srgb8(preview);
+        write_png_rgb8(&path, preview.width, preview.height, &bytes)?;
+        report.files.push(path);
+    }
+    let record_path = output_folder.join("material.json");
+    report.files.push(record_path.clone());
+    let json = serde_json::to_string_pretty(&report).expect("plain data serializes");
+    write_bytes_atomically(&record_path, json.as_bytes())
 }
 
 /// Builds a material folder: `shading_map.exr`, `material.json`, `slices/*.png`, `preview.png`.
@@ -217,38 +405,17 @@ pub fn build_material(
     progress: &dyn Fn(BuildStage),
 ) -> Result<BuildReport> {
     let (map, mut report) = make_shading_map(capture_folder, options, progress)?;
-    let preview = if options.preview_size > 0 {
+    if options.preview_size > 0 {
         progress(BuildStage::Previewing);
-        let settings = RenderSettings {
-            width: options.preview_size,
-            height: options.preview_size,
-            ..RenderSettings::default()
-        };
-        Some(render(&map, &settings)?)
-    } else {
-        None
-    };
-
-    progress(BuildStage::Writing);
-    std::fs::create_dir_all(output_folder).map_err(|e| Error::Write {
-        path: output_folder.to_path_buf(),
-        message: e.to_string(),
-    })?;
-    let map_path = output_folder.join("shading_map.exr");
-    write_shading_map(&map_path, &map, options.precision)?;
-    report.files.push(map_path);
-    report
-        .files
-        .extend(write_slice_pngs(&map, &output_folder.join("slices"), 1.0)?);
-    if let Some(preview) = preview {
-        let path = output_folder.join("preview.png");
-        let bytes = ToneMapping::default().to_srgb8(&preview);
-        write_png_rgb8(&path, preview.width, preview.height, &bytes)?;
-        report.files.push(path);
     }
-    let record_path = output_folder.join("material.json");
-    report.files.push(record_path.clone());
-    let json = serde_json::to_string_pretty(&report).expect("plain data serializes");
-    write_bytes_atomically(&record_path, json.as_bytes())?;
+    let preview = render_preview(&map, options.preview_size)?;
+    progress(BuildStage::Writing);
+    write_material_folder(
+        output_folder,
+        &map,
+        options.precision,
+        preview.as_ref(),
+        &mut report,
+    )?;
     Ok(report)
 }

@@ -5,9 +5,9 @@ mod common;
 
 use std::path::Path;
 
-use shadingmap::capture::image_file::{read_linear_image, Encoding};
-use shadingmap::capture::srgb::srgb_to_linear;
 use shadingmap::capture::{load_capture, CaptureOptions, LightSelection};
+use shadingmap::color::srgb_to_linear;
+use shadingmap::io::image_file::{read_linear_image, Encoding};
 
 fn save(path: &Path, buffer: image::DynamicImage) {
     buffer.save(path).unwrap();

@@ -112,8 +112,7 @@ fn generate_build_info_and_render_work_together() {
         assert!(stdout.contains("rendered"), "{stdout}");
         assert!(output.is_file());
     }
-    let exr =
-        shadingmap::export::exr_image::read_exr_rgb(&folder.path().join("sphere.exr")).unwrap();
+    let exr = shadingmap::io::exr_image::read_exr_rgb(&folder.path().join("sphere.exr")).unwrap();
     assert_eq!((exr.width, exr.height), (40, 24));
 
     // Compress, with a heat map, and render the compressed map.

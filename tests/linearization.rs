@@ -73,7 +73,10 @@ fn a_real_dome_capture_linearizes_along_one_arc() {
         ..BuildOptions::default()
     };
     let (map, report) = make_shading_map(&folder, &options, &|_| {}).unwrap();
-    assert_eq!(report.selection.mode, "arc");
+    assert_eq!(
+        report.selection.mode,
+        shadingmap::capture::SelectionMode::Arc
+    );
     assert!(report.source_images.len() >= 5 && report.source_images.len() < 60);
     assert_linear(&map);
     for slices in [2, 5, 16] {

@@ -2,9 +2,10 @@
 
 use glam::{Vec2, Vec3};
 use shadingmap::brdf::{BrdfModel, Lambert, ModifiedPhong};
-use shadingmap::lookup::{lookup, shade, AboveMax, ShadingPoint, ShadingSource, Technique};
+use shadingmap::lookup::{lookup, shade, AboveMax, ShadingPoint, Technique};
 use shadingmap::shading_map::{ShadingMap, ShadingMapMetadata};
 use shadingmap::LinearImage;
+use shadingmap::ShadingSource;
 
 /// A 4x3 map of 5 slices; slice i texel (x, y) holds i^2 * (1 + x + 10 y) * (1, 2, 3) / 1000:
 /// not linear in i, as real texels are not.

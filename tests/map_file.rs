@@ -57,7 +57,7 @@ fn files_that_are_not_shading_maps_are_refused_with_a_reason() {
     // A plain RGB EXR has no metadata.
     let plain = folder.path().join("plain.exr");
     let map = sample_map();
-    shadingmap::export::exr_image::write_exr_rgb(&plain, &map.slices[3]).unwrap();
+    shadingmap::io::exr_image::write_exr_rgb(&plain, &map.slices[3]).unwrap();
     let message = read_shading_map(&plain).unwrap_err().to_string();
     assert!(message.contains("no shadingmap metadata"), "{message}");
 

@@ -37,7 +37,7 @@ fn assert_matches_golden(name: &str, width: u32, height: u32, actual: &[u8]) {
         .join("tests/golden")
         .join(format!("{name}.png"));
     if std::env::var_os("SHADINGMAP_UPDATE_GOLDEN").is_some() {
-        shadingmap::export::png_image::write_png_rgb8(&golden, width, height, actual).unwrap();
+        shadingmap::io::png_image::write_png_rgb8(&golden, width, height, actual).unwrap();
         eprintln!("updated {}", golden.display());
         return;
     }
@@ -58,7 +58,7 @@ fn assert_matches_golden(name: &str, width: u32, height: u32, actual: &[u8]) {
         std::fs::create_dir_all(&folder).unwrap();
         let write = |suffix: &str, bytes: &[u8]| {
             let path = folder.join(format!("{name}-{suffix}.png"));
-            shadingmap::export::png_image::write_png_rgb8(&path, width, height, bytes).unwrap();
+            shadingmap::io::png_image::write_png_rgb8(&path, width, height, bytes).unwrap();
             path
         };
         let actual_path = write("actual", actual);

@@ -25,6 +25,31 @@ pub struct CompressRow {
     pub bytes_per_texel: usize,
 }
 
+impl CompressRow {
+    /// The terminal table's header, aligned with [`console_line`](Self::console_line).
+    pub fn console_header() -> String {
+        format!(
+            "{:<16} {:<11} {:<4} {:>9} {:>10} {:>10} {:>8} {:>6}",
+            "input", "model", "prec", "seconds", "rms", "max err", "PSNR dB", "B/tex"
+        )
+    }
+
+    /// The row as the terminal table shows it while the bench runs.
+    pub fn console_line(&self) -> String {
+        format!(
+            "{:<16} {:<11} {:<4} {:>9.4} {:>10.6} {:>10.6} {:>8.2} {:>6}",
+            self.input,
+            self.model,
+            self.precision,
+            self.seconds,
+            self.rms,
+            self.max_error,
+            self.psnr_db,
+            self.bytes_per_texel
+        )
+    }
+}
+
 /// The most accurate model at one storage size for one input.
 #[derive(Debug, Clone, Serialize)]
 pub struct BestAtSize {
@@ -41,6 +66,28 @@ pub struct ReadOnce {
     pub input: String,
     pub bytes: usize,
     pub seconds: f64,
+}
+
+impl BestAtSize {
+    /// One line for the terminal.
+    pub fn describe(&self) -> String {
+        format!(
+            "{}: at {} bytes per texel, {} {} is most accurate (rms {:.6})",
+            self.input, self.bytes_per_texel, self.model, self.precision, self.rms
+        )
+    }
+}
+
+impl ReadOnce {
+    /// One line for the terminal.
+    pub fn describe(&self) -> String {
+        format!(
+            "{}: reading the map once ({} MB) takes {:.4} s",
+            self.input,
+            self.bytes / 1_000_000,
+            self.seconds
+        )
+    }
 }
 
 /// The whole report, as `--json` writes it.

@@ -6,7 +6,7 @@ use plotters::prelude::*;
 
 use super::compress::CompressRow;
 use crate::error::{Error, Result};
-use crate::export::atomic::write_atomically;
+use crate::io::atomic::write_atomically;
 
 /// Where the plot's font is read from (Debian's fonts-dejavu-core).
 pub const FONT_PATH: &str = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";

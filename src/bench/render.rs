@@ -26,6 +26,22 @@ pub struct RenderRow {
     pub frames: usize,
 }
 
+impl RenderRow {
+    /// The row as the terminal shows it while the bench runs.
+    pub fn console_line(&self) -> String {
+        format!(
+            "{:<4} {:<48} {:>5}x{:<5} {:>3} spp  {:>9.5} s  ({} runs)",
+            self.renderer,
+            self.adapter,
+            self.width,
+            self.height,
+            self.spp,
+            self.seconds,
+            self.frames
+        )
+    }
+}
+
 /// Texture memory of one way of storing the material.
 #[derive(Debug, Clone, Serialize)]
 pub struct TextureMemory {

@@ -9,10 +9,10 @@ use std::time::Instant;
 use serde::Serialize;
 
 use super::{median_seconds, BenchInput};
-use crate::capture::image_file::{read_linear_image, Encoding};
-use crate::capture::srgb::encode_srgb_u8;
+use crate::color::encode_srgb_u8;
 use crate::error::{Error, Result};
-use crate::export::png_image::write_png_rgb8;
+use crate::io::image_file::{read_linear_image, Encoding};
+use crate::io::png_image::write_png_rgb8;
 use crate::linear_image::LinearImage;
 use crate::shading_map::ShadingMap;
 use crate::synth::metrics::{measure, seam_score};
@@ -35,6 +35,31 @@ pub struct SynthRow {
     pub coherence: f64,
 }
 
+impl SynthRow {
+    /// The terminal table's header, aligned with [`console_line`](Self::console_line).
+    pub fn console_header() -> String {
+        format!(
+            "{:<16} {:<31} {:>9} {:>8} {:>6} {:>7} {:>9} {:>9}",
+            "input", "method", "size", "seconds", "seam", "exact", "radiance", "coherence"
+        )
+    }
+
+    /// The row as the terminal table shows it while the bench runs.
+    pub fn console_line(&self) -> String {
+        format!(
+            "{:<16} {:<31} {:>9} {:>8.3} {:>6.3} {:>7.4} {:>9.5} {:>9.3}",
+            self.input,
+            self.method,
+            format!("{}x{}", self.out_width, self.out_height),
+            self.seconds,
+            self.seam_score,
+            self.exact_texels,
+            self.radiance_error,
+            self.coherence
+        )
+    }
+}
+
 /// The report, as `--json` writes it.
 #[derive(Debug, Clone, Serialize)]
 pub struct SynthReport {
@@ -54,7 +79,7 @@ fn quantized(map: &ShadingMap) -> ShadingMap {
                 .iter()
                 .map(|p| {
                     p.to_array()
-                        .map(|c| crate::capture::srgb::decode_srgb_u8(encode_srgb_u8(c)))
+                        .map(|c| crate::color::decode_srgb_u8(encode_srgb_u8(c)))
                         .into()
                 })
                 .collect(),

@@ -10,6 +10,7 @@ use super::light::{azimuth_difference_deg, LightDirection};
 
 /// Which lights to use.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case", deny_unknown_fields)]
 pub enum LightSelection {
     /// Lights within `tolerance_deg` of one azimuth; `None` finds the azimuth holding the most.
     Arc {
@@ -29,11 +30,20 @@ impl Default for LightSelection {
     }
 }
 
+/// Which kind of selection was made.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum SelectionMode {
+    /// One arc of elevations at one azimuth.
+    Arc,
+    /// Every light above the horizon.
+    All,
+}
+
 /// What a selection chose, for the user and `material.json`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct SelectionSummary {
-    /// "arc" or "all".
-    pub mode: String,
+    pub mode: SelectionMode,
     pub azimuth_deg: Option<f32>,
     pub tolerance_deg: Option<f32>,
     /// Indices into the light list, sorted by elevation.
@@ -65,7 +75,7 @@ pub fn select_lights(lights: &[LightDirection], selection: LightSelection) -> Se
     let above_horizon = |light: &LightDirection| light.elevation_deg > 0.0;
     let mut summary = match selection {
         LightSelection::All => SelectionSummary {
-            mode: "all".into(),
+            mode: SelectionMode::All,
             azimuth_deg: None,
             tolerance_deg: None,
             chosen: (0..lights.len())
@@ -79,7 +89,7 @@ pub fn select_lights(lights: &[LightDirection], selection: LightSelection) -> Se
         } => {
             let azimuth = azimuth_deg.unwrap_or_else(|| best_arc_azimuth(lights, tolerance_deg));
             SelectionSummary {
-                mode: "arc".into(),
+                mode: SelectionMode::Arc,
                 azimuth_deg: Some(azimuth),
                 tolerance_deg: Some(tolerance_deg),
                 chosen: (0..lights.len())

@@ -17,6 +17,22 @@ pub struct CropRect {
     pub height: u32,
 }
 
+/// Parses an image or map size, `W` (square) or `WxH`, in pixels; each side must be above 0.
+pub fn parse_size(text: &str) -> Result<(u32, u32)> {
+    let invalid = || Error::parameter("size", text, "W or WxH in pixels, each above 0");
+    let side = |part: &str| {
+        part.trim()
+            .parse::<u32>()
+            .ok()
+            .filter(|&v| v > 0)
+            .ok_or_else(invalid)
+    };
+    match text.split_once(['x', 'X']) {
+        Some((width, height)) => Ok((side(width)?, side(height)?)),
+        None => side(text).map(|s| (s, s)),
+    }
+}
+
 impl CropRect {
     /// The largest centred square that fits an image.
     pub fn centered_square(image_width: u32, image_height: u32) -> Self {

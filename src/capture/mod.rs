@@ -5,10 +5,8 @@
 pub mod arc;
 pub mod crop;
 pub mod description;
-pub mod image_file;
 pub mod light;
 pub mod light_file;
-pub mod srgb;
 
 use std::path::{Path, PathBuf};
 
@@ -16,16 +14,34 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result};
+pub use crate::io::image_file::Encoding;
 use crate::linear_image::LinearImage;
-pub use arc::{LightSelection, SelectionSummary};
-pub use image_file::Encoding;
+pub use arc::{LightSelection, SelectionMode, SelectionSummary};
 pub use light::LightDirection;
 
 /// How to read a capture.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct CaptureOptions {
     pub encoding: Encoding,
     pub selection: LightSelection,
+    /// Corrections to single images of the light file: leave one out, or give its light's true
+    /// angles (a mis-measured dome position, say). Applied before the lights are selected.
+    pub overrides: Vec<ImageOverride>,
+}
+
+/// A correction to one image of a capture, named by its file as the light file names it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ImageOverride {
+    pub file: PathBuf,
+    /// Leave the image out.
+    #[serde(default)]
+    pub exclude: bool,
+    #[serde(default)]
+    pub elevation_deg: Option<f32>,
+    #[serde(default)]
+    pub azimuth_deg: Option<f32>,
 }
 
 /// One image of a capture with its light, decoded to linear radiance.
@@ -73,13 +89,15 @@ pub fn load_capture(folder: &Path, options: &CaptureOptions) -> Result<Capture> 
             "not a folder: expected a folder holding images and a dirs.lp or capture.json".into(),
         ));
     }
-    let (light_source, files, lights, mut warnings, encoding) = read_lights(folder, options)?;
+    let (light_source, mut files, mut lights, mut warnings, encoding) =
+        read_lights(folder, options)?;
+    apply_overrides(&light_source, &options.overrides, &mut files, &mut lights)?;
     let selection = arc::select_lights(&lights, options.selection);
     if selection.chosen.len() < 2 {
         return Err(capture_error(format!(
             "{}; a shading map needs at least 2 images{}",
             selection.describe(),
-            if selection.mode == "arc" {
+            if selection.mode == SelectionMode::Arc {
                 " (use all images, or widen the arc's tolerance)"
             } else {
                 ""
@@ -100,7 +118,7 @@ pub fn load_capture(folder: &Path, options: &CaptureOptions) -> Result<Capture> 
                 )));
             }
             Ok(CapturedImage {
-                image: image_file::read_linear_image(&path, encoding)?,
+                image: crate::io::image_file::read_linear_image(&path, encoding)?,
                 path,
                 light: lights[index],
             })
@@ -121,7 +139,7 @@ pub fn load_capture(folder: &Path, options: &CaptureOptions) -> Result<Capture> 
         }
     }
     let unused = files.len() - images.len();
-    if unused > 0 && selection.mode == "arc" {
+    if unused > 0 && selection.mode == SelectionMode::Arc {
         warnings.push(format!(
             "{unused} images lie off the chosen arc and are not used"
         ));
@@ -133,6 +151,61 @@ pub fn load_capture(folder: &Path, options: &CaptureOptions) -> Result<Capture> 
         selection,
         warnings,
     })
+}
+
+/// Applies the per-image overrides to the light list: each must name a listed image and hold
+/// angles a light can have.
+fn apply_overrides(
+    light_source: &Path,
+    overrides: &[ImageOverride],
+    files: &mut Vec<PathBuf>,
+    lights: &mut Vec<LightDirection>,
+) -> Result<()> {
+    let mut excluded = vec![false; files.len()];
+    for correction in overrides {
+        let index = files
+            .iter()
+            .position(|file| *file == correction.file)
+            .ok_or_else(|| {
+                Error::parameter(
+                    "image override",
+                    correction.file.display(),
+                    format!("an image that {} lists", light_source.display()),
+                )
+            })?;
+        if let Some(elevation) = correction.elevation_deg {
+            if !(elevation.is_finite() && (-90.0..=90.0).contains(&elevation)) {
+                return Err(Error::parameter(
+                    "image override elevation_deg",
+                    elevation,
+                    "-90 to 90 degrees",
+                ));
+            }
+            lights[index].elevation_deg = elevation;
+        }
+        if let Some(azimuth) = correction.azimuth_deg {
+            if !azimuth.is_finite() {
+                return Err(Error::parameter(
+                    "image override azimuth_deg",
+                    azimuth,
+                    "a finite angle in degrees",
+                ));
+            }
+            lights[index].azimuth_deg = azimuth;
+        }
+        excluded[index] |= correction.exclude;
+    }
+    let mut index = 0;
+    files.retain(|_| {
+        index += 1;
+        !excluded[index - 1]
+    });
+    let mut index = 0;
+    lights.retain(|_| {
+        index += 1;
+        !excluded[index - 1]
+    });
+    Ok(())
 }
 
 type LightList = (

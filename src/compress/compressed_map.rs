@@ -6,13 +6,13 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use super::fast_power::{PowerBatch, LANES};
-use super::linear_fit::{leading_eigenvectors, quadratic_projection, second_moment};
+use super::linear_fit::quadratic_projection;
 use super::model::{CompressionModel, Precision};
 use super::power_fit::{fit_paper, fit_power_free, PowerFit, PowerTables};
 use super::quantize::{quantize_plane, PlaneScale};
 use crate::error::{Error, Result};
-use crate::lookup::{bilinear_wrapped, ShadingSource};
-use crate::shading_map::ShadingMap;
+use crate::principal_components::{leading_eigenvectors, second_moment};
+use crate::shading_map::{bilinear_wrapped, ShadingMap, ShadingSource};
 
 /// What a compressed map's file stores beside its parameter planes.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

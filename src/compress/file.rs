@@ -10,7 +10,7 @@ use super::compressed_map::{CompressedMap, CompressedMetadata};
 use super::model::Precision;
 use super::quantize::{decode_code, stored_code};
 use crate::error::{Error, Result as LibResult};
-use crate::export::exr_image::{read_layered_exr, text_attribute, write_layered_exr};
+use crate::io::exr_image::{read_layered_exr, text_attribute, write_layered_exr};
 
 pub const COMPRESSED_ATTRIBUTE: &str = "shadingmap-compressed";
 

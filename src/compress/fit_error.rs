@@ -60,6 +60,22 @@ pub fn fit_errors(map: &ShadingMap, compressed: &CompressedMap) -> (FitError, Ve
     )
 }
 
+/// The error heat map's white point: the 99.9th percentile of the per-texel errors, so a few
+/// outliers do not turn the rest black.
+pub const HEAT_MAP_PERCENTILE: f64 = 0.999;
+
+/// Per-texel errors as a heat map (8-bit RGB) and the error at which it turns white: the
+/// [`HEAT_MAP_PERCENTILE`] of `errors`.
+pub fn error_heat_map(errors: &[f32]) -> (Vec<u8>, f32) {
+    let mut sorted = errors.to_vec();
+    sorted.sort_by(f32::total_cmp);
+    let scale = match sorted.len() {
+        0 => f32::MIN_POSITIVE,
+        n => sorted[((n - 1) as f64 * HEAT_MAP_PERCENTILE) as usize].max(f32::MIN_POSITIVE),
+    };
+    (heat_map_rgb8(errors, scale), scale)
+}
+
 /// Colours per-texel errors black -> red -> yellow -> white, white at `scale`; 8-bit RGB.
 pub fn heat_map_rgb8(errors: &[f32], scale: f32) -> Vec<u8> {
     errors

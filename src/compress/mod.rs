@@ -12,5 +12,5 @@ pub mod quantize;
 
 pub use compressed_map::{compress, fit, CompressedMap, CompressedMetadata, FittedMap};
 pub use file::{read_compressed_map, write_compressed_map};
-pub use fit_error::{fit_errors, FitError};
+pub use fit_error::{error_heat_map, fit_errors, FitError};
 pub use model::{CompressionModel, Precision};

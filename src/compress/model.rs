@@ -93,6 +93,7 @@ impl FromStr for CompressionModel {
 /// How parameters are stored.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
+#[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
 pub enum Precision {
     F32,
     F16,

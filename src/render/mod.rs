@@ -1,6 +1,7 @@
 //! Rendering with a shading map (paper section 4): the scene description shared by the
 //! renderers, the CPU reference renderer, tone mapping.
 
+pub mod camera;
 pub mod cpu;
 #[cfg(feature = "gpu")]
 pub mod gpu;

@@ -11,6 +11,7 @@ use crate::lookup::{AboveMax, Technique};
 /// The object the material is put on.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
+#[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
 pub enum SceneKind {
     /// A unit sphere at the origin, seen from the front.
     #[default]
@@ -88,6 +89,26 @@ impl Light {
         }
     }
 
+    /// A white distant light of `intensity` from the given angles; the angles and the intensity
+    /// must be finite, the intensity non-negative.
+    pub fn directional_with_intensity(
+        elevation_deg: f32,
+        azimuth_deg: f32,
+        intensity: f32,
+    ) -> Result<Self> {
+        if !(elevation_deg.is_finite() && azimuth_deg.is_finite()) {
+            return Err(Error::parameter(
+                "light angles",
+                format!("{elevation_deg}, {azimuth_deg}"),
+                "finite elevation and azimuth in degrees",
+            ));
+        }
+        Ok(Light::Directional {
+            direction: direction_from_angles(elevation_deg, azimuth_deg),
+            radiance: light_intensity(intensity)?,
+        })
+    }
+
     /// Direction toward the light and the radiance arriving at `position`.
     pub fn arriving_at(&self, position: Vec3) -> (Vec3, Vec3) {
         match *self {
@@ -126,29 +147,35 @@ impl std::str::FromStr for Light {
             .map(|n| n.trim().parse::<f32>().ok().filter(|v| v.is_finite()))
             .collect::<Option<_>>()
             .ok_or_else(invalid)?;
-        let intensity = |index: usize| -> Result<Vec3> {
-            let value = numbers.get(index).copied().unwrap_or(1.0);
-            if value < 0.0 {
-                return Err(Error::parameter("light intensity", value, "a number >= 0"));
-            }
-            Ok(Vec3::splat(value))
-        };
+        let intensity = |index: usize| numbers.get(index).copied().unwrap_or(1.0);
         match (kind.trim(), numbers.len()) {
-            ("directional", 2 | 3) => Ok(Light::Directional {
-                direction: direction_from_angles(numbers[0], numbers[1]),
-                radiance: intensity(2)?,
-            }),
+            ("directional", 2 | 3) => {
+                Light::directional_with_intensity(numbers[0], numbers[1], intensity(2))
+            }
             ("point", 3 | 4) => Ok(Light::Point {
                 position: Vec3::new(numbers[0], numbers[1], numbers[2]),
-                intensity: intensity(3)?,
+                intensity: light_intensity(intensity(3))?,
             }),
             _ => Err(invalid()),
         }
     }
 }
 
+/// A white light's colour from its intensity, which must be finite and non-negative.
+fn light_intensity(value: f32) -> Result<Vec3> {
+    if !(value.is_finite() && value >= 0.0) {
+        return Err(Error::parameter(
+            "light intensity",
+            value,
+            "a finite number >= 0",
+        ));
+    }
+    Ok(Vec3::splat(value))
+}
+
 /// Everything a renderer needs besides the material.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct RenderSettings {
     pub width: u32,
     pub height: u32,
@@ -156,7 +183,7 @@ pub struct RenderSettings {
     pub scene: SceneKind,
     pub camera: Camera,
     pub lights: Vec<Light>,
-    #[serde(skip)]
+    #[serde(with = "crate::serde_text")]
     pub brdf: BrdfModel,
     pub technique: Technique,
     pub above_max: AboveMax,

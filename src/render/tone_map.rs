@@ -3,12 +3,13 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::capture::srgb::encode_srgb_u8;
+use crate::color::encode_srgb_u8;
 use crate::linear_image::LinearImage;
 
 /// The tone curve applied after exposure.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
+#[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
 pub enum ToneCurve {
     /// Narkowicz's fit of the ACES filmic curve (2015): a soft shoulder for highlights.
     #[default]
@@ -19,6 +20,7 @@ pub enum ToneCurve {
 
 /// Exposure in stops and the curve.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct ToneMapping {
     pub exposure_stops: f32,
     pub curve: ToneCurve,
@@ -33,7 +35,23 @@ impl Default for ToneMapping {
     }
 }
 
+/// The exposures a preview takes, in stops: far beyond what any capture needs, and within
+/// f32's range after `exp2`.
+pub const MAX_EXPOSURE_STOPS: f32 = 40.0;
+
 impl ToneMapping {
+    /// Checks the exposure once, where the settings are built or read.
+    pub fn validate(&self) -> crate::error::Result<()> {
+        if !(self.exposure_stops.is_finite() && self.exposure_stops.abs() <= MAX_EXPOSURE_STOPS) {
+            return Err(crate::error::Error::parameter(
+                "exposure",
+                self.exposure_stops,
+                format!("a number of stops from -{MAX_EXPOSURE_STOPS} to {MAX_EXPOSURE_STOPS}"),
+            ));
+        }
+        Ok(())
+    }
+
     /// One linear value to a display value in [0, 1] (before sRGB encoding).
     pub fn apply(&self, linear: f32) -> f32 {
         let x = (linear * self.exposure_stops.exp2()).max(0.0);

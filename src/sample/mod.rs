@@ -10,11 +10,11 @@ use std::path::{Path, PathBuf};
 use std::str::FromStr;
 
 use crate::capture::description::{CaptureDescription, DescribedImage};
-use crate::capture::srgb::encode_srgb_u8;
 use crate::capture::LightDirection;
+use crate::color::encode_srgb_u8;
 use crate::error::{Error, Result};
-use crate::export::atomic::write_bytes_atomically;
-use crate::export::png_image::write_png_rgb8;
+use crate::io::atomic::write_bytes_atomically;
+use crate::io::png_image::write_png_rgb8;
 pub use height_field::Mesostructure;
 
 /// The procedural materials.

@@ -8,11 +8,12 @@ use glam::Vec3;
 
 use super::map::{ShadingMap, ShadingMapMetadata};
 use crate::error::{Error, Result as LibResult};
-use crate::export::exr_image::{read_layered_exr, text_attribute, write_layered_exr};
+use crate::io::exr_image::{read_layered_exr, text_attribute, write_layered_exr};
 use crate::linear_image::LinearImage;
 
 /// Sample precision of a shading-map file.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
 pub enum SamplePrecision {
     /// 16-bit half floats: what the GPU samples; about 3 decimal digits. A map with values
     /// beyond the half range (65504) is written as float instead.
@@ -24,22 +25,56 @@ pub enum SamplePrecision {
 
 const METADATA_ATTRIBUTE: &str = "shadingmap";
 
+/// The precision a map is written at when `precision` is asked for: half, unless a sample
+/// lies beyond the half range, where float keeps it finite.
+pub fn stored_precision(map: &ShadingMap, precision: SamplePrecision) -> SamplePrecision {
+    let largest = map
+        .slices
+        .iter()
+        .flat_map(|s| s.pixels.iter())
+        .fold(0.0f32, |m, p| m.max(p.max_element()));
+    if largest > f16::MAX.to_f32() {
+        SamplePrecision::Float
+    } else {
+        precision
+    }
+}
+
+/// The map as its file at `precision` holds it: what reading it back gives, without the file.
+/// Stages after the map (compression, rendering) read this, so a project's run gives the same
+/// results as the commands that read the written map.
+pub fn as_stored(map: &ShadingMap, precision: SamplePrecision) -> ShadingMap {
+    match stored_precision(map, precision) {
+        SamplePrecision::Float => map.clone(),
+        SamplePrecision::Half => {
+            let round = |v: f32| f16::from_f32(v).to_f32();
+            ShadingMap {
+                slices: map
+                    .slices
+                    .iter()
+                    .map(|slice| LinearImage {
+                        width: slice.width,
+                        height: slice.height,
+                        pixels: slice
+                            .pixels
+                            .iter()
+                            .map(|p| glam::Vec3::new(round(p.x), round(p.y), round(p.z)))
+                            .collect(),
+                    })
+                    .collect(),
+                metadata: map.metadata.clone(),
+            }
+        }
+    }
+}
+
 /// Writes a shading map, atomically.
 pub fn write_shading_map(
     path: &Path,
     map: &ShadingMap,
     precision: SamplePrecision,
 ) -> LibResult<()> {
-    let largest = map
-        .slices
-        .iter()
-        .flat_map(|s| s.pixels.iter())
-        .fold(0.0f32, |m, p| m.max(p.max_element()));
-    let precision = if largest > f16::MAX.to_f32() {
-        SamplePrecision::Float
-    } else {
-        precision
-    };
+    let precision = stored_precision(map, precision);
     let layers = map
         .slices
         .iter()
@@ -123,7 +158,7 @@ pub fn read_shading_map(path: &Path) -> LibResult<ShadingMap> {
             height: layer.size.height() as u32,
             pixels: (0..r.len()).map(|i| Vec3::new(r[i], g[i], b[i])).collect(),
         };
-        crate::capture::image_file::check_radiance(&slice, path)?;
+        crate::io::image_file::check_radiance(&slice, path)?;
         let mismatched = slices.first().is_some_and(|first: &LinearImage| {
             (first.width, first.height) != (slice.width, slice.height)
         });

@@ -4,7 +4,11 @@ pub mod exr_file;
 pub mod linearize;
 pub mod map;
 pub mod slice_images;
+pub mod source;
+pub mod summary;
 
-pub use exr_file::{read_shading_map, write_shading_map, SamplePrecision};
+pub use exr_file::{as_stored, read_shading_map, write_shading_map, SamplePrecision};
 pub use linearize::{linearize, Linearization, SliceSource};
 pub use map::{ShadingMap, ShadingMapMetadata};
+pub use source::{bilinear_wrapped, sample_bilinear_wrapped, ShadingSource};
+pub use summary::MapSummary;

@@ -3,9 +3,9 @@
 use std::path::{Path, PathBuf};
 
 use super::map::ShadingMap;
-use crate::capture::srgb::encode_srgb_u8;
+use crate::color::encode_srgb_u8;
 use crate::error::{Error, Result};
-use crate::export::png_image::write_png_rgb8;
+use crate::io::png_image::write_png_rgb8;
 
 /// Writes `slice_00.png` ... into `folder` (created if needed); returns the paths written.
 /// `exposure` multiplies radiance before encoding: 1 shows an LDR capture as it was shot.

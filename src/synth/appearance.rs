@@ -4,7 +4,7 @@
 
 use rayon::prelude::*;
 
-use crate::compress::linear_fit::{leading_eigenvectors, second_moment};
+use crate::principal_components::{leading_eigenvectors, second_moment};
 use crate::shading_map::ShadingMap;
 
 /// A few principal-component coordinates per texel, texel-major.

@@ -2,7 +2,7 @@
 //! region, or regions to avoid such as dust or a label) are triangulated with spade's
 //! constrained Delaunay triangulation and rasterized; a PNG mask works too.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 use spade::{ConstrainedDelaunayTriangulation, Point2, Triangulation};
@@ -15,6 +15,26 @@ pub struct SourceMask {
     pub width: u32,
     pub height: u32,
     pub allowed: Vec<bool>,
+}
+
+/// Where a synthesis's mask comes from, as a build or a project names it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case", deny_unknown_fields)]
+pub enum MaskSource {
+    /// A mask file: an image (white = use) or a `.json` list of polygons.
+    File(PathBuf),
+    /// Polygons in the exemplar's texels.
+    Polygons(Vec<MaskPolygon>),
+}
+
+impl MaskSource {
+    /// The mask for an exemplar of `width` x `height` texels.
+    pub fn load(&self, width: u32, height: u32) -> Result<SourceMask> {
+        match self {
+            MaskSource::File(path) => SourceMask::read(path, width, height),
+            MaskSource::Polygons(polygons) => SourceMask::from_polygons(width, height, polygons),
+        }
+    }
 }
 
 /// A polygon in texel coordinates (x right, y down), and whether it adds or removes texels.

@@ -40,6 +40,11 @@ fn luminance(map: &ShadingMap, slice: usize, x: u32, y: u32) -> f64 {
     map.slices[slice].pixel(x, y).dot(LUMINANCE_WEIGHTS) as f64
 }
 
+/// The wrap seam score of every lit slice (1 to N - 1; slice 0 is black).
+pub fn seam_scores(map: &ShadingMap) -> Vec<f64> {
+    (1..map.slice_count()).map(|s| seam_score(map, s)).collect()
+}
+
 /// The wrap seam score of one slice (see [`SynthesisMetrics::seam_scores`]).
 pub fn seam_score(map: &ShadingMap, slice: usize) -> f64 {
     let (w, h) = (map.width(), map.height());

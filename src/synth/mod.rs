@@ -17,7 +17,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use crate::error::{Error, Result};
 use crate::linear_image::LinearImage;
 use crate::shading_map::ShadingMap;
-pub use mask::{MaskPolygon, SourceMask};
+pub use mask::{MaskPolygon, MaskSource, SourceMask};
 pub use metrics::SynthesisMetrics;
 
 /// Principal components used for matching: enough for the ~10 degrees of freedom of a stack
@@ -25,7 +25,8 @@ pub use metrics::SynthesisMetrics;
 pub const APPEARANCE_DIMENSIONS: usize = 6;
 
 /// What to synthesize.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct SynthesisOptions {
     pub width: u32,
     pub height: u32,
@@ -43,25 +44,18 @@ pub struct SynthesisOptions {
 /// Dynamic programming is the default: on the bench's four inputs graph cuts took up to 65%
 /// longer and gave an equal or higher coherence energy (`bench synth`), so they do not pay off
 /// there; they stay an option for exemplars where the corner of the L-shaped overlap matters.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+#[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
 pub enum SeamCut {
     /// Minimum-error boundary paths by dynamic programming, one per overlap strip (image
     /// quilting).
     #[default]
+    #[serde(rename = "dp", alias = "dynamic-programming")]
+    #[cfg_attr(feature = "cli", value(name = "dp", alias = "dynamic-programming"))]
     DynamicProgramming,
     /// A minimum s-t cut through the whole overlap (graph-cut textures).
     GraphCut,
-}
-
-impl std::str::FromStr for SeamCut {
-    type Err = Error;
-    fn from_str(text: &str) -> Result<Self> {
-        match text {
-            "dp" | "dynamic-programming" => Ok(Self::DynamicProgramming),
-            "graph-cut" => Ok(Self::GraphCut),
-            _ => Err(Error::parameter("seam cut", text, "dp or graph-cut")),
-        }
-    }
 }
 
 impl SynthesisOptions {
@@ -75,6 +69,32 @@ impl SynthesisOptions {
             seed: 1,
             seams: SeamCut::default(),
         }
+    }
+
+    /// Checks the sizes, patch and overlap once, where the options are built or read.
+    pub fn validate(&self) -> Result<()> {
+        if !(8..=16384).contains(&self.width) || !(8..=16384).contains(&self.height) {
+            return Err(Error::parameter(
+                "output size",
+                format!("{}x{}", self.width, self.height),
+                "each side in 8..=16384",
+            ));
+        }
+        if self.patch < 4 || self.overlap == 0 || self.overlap * 2 > self.patch {
+            return Err(Error::parameter(
+                "patch and overlap",
+                format!("{} and {}", self.patch, self.overlap),
+                "a patch of at least 4 texels and an overlap from 1 to half the patch",
+            ));
+        }
+        Ok(())
+    }
+}
+
+impl Default for SynthesisOptions {
+    /// A 512x512 tile, the paper's working size.
+    fn default() -> Self {
+        Self::new(512, 512)
     }
 }
 
@@ -110,20 +130,7 @@ pub fn synthesize(
     progress: &dyn Fn(usize, usize),
     cancel: &CancelToken,
 ) -> Result<Synthesis> {
-    if !(8..=16384).contains(&options.width) || !(8..=16384).contains(&options.height) {
-        return Err(Error::parameter(
-            "output size",
-            format!("{}x{}", options.width, options.height),
-            "each side in 8..=16384",
-        ));
-    }
-    if options.patch < 4 || options.overlap == 0 || options.overlap * 2 > options.patch {
-        return Err(Error::parameter(
-            "patch and overlap",
-            format!("{} and {}", options.patch, options.overlap),
-            "a patch of at least 4 texels and an overlap from 1 to half the patch",
-        ));
-    }
+    options.validate()?;
     let (src_w, src_h) = (exemplar.width(), exemplar.height());
     // An exemplar smaller than the patch: shrink the patch (and the overlap with it).
     let smallest_side = src_w

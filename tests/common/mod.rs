@@ -5,8 +5,8 @@
 use std::path::{Path, PathBuf};
 
 use glam::Vec3;
-use shadingmap::capture::srgb::encode_srgb_u8;
-use shadingmap::export::png_image::write_png_rgb8;
+use shadingmap::color::encode_srgb_u8;
+use shadingmap::io::png_image::write_png_rgb8;
 use shadingmap::LinearImage;
 
 /// The repository's root.

@@ -13,13 +13,14 @@ use wgpu::util::DeviceExt;
 
 use crate::error::{Error, Result};
 use crate::linear_image::LinearImage;
-use crate::lookup::{AboveMax, ShadingSource};
+use crate::lookup::AboveMax;
 use crate::material::Material;
-use crate::render::cpu::{sample_offsets, CameraFrame};
+use crate::render::camera::{sample_offsets, CameraFrame};
 use crate::render::scene::{Light, RenderSettings};
 use crate::render::texture_memory;
 use crate::render::tone_map::{ToneCurve, ToneMapping};
 use crate::shading_map::ShadingMap;
+use crate::shading_map::ShadingSource;
 pub use pipelines::Output;
 use pipelines::{PipelineCache, PipelineKey};
 
@@ -750,6 +751,21 @@ fn extent(settings: &RenderSettings) -> wgpu::Extent3d {
         height: settings.height,
         depth_or_array_layers: 1,
     }
+}
+
+/// Renders a material once on the best adapter there is, headless: the image and the
+/// adapter's description ("name (backend, device type)"); `Ok(None)` where there is no adapter.
+pub fn render_material_headless(
+    material: &Material,
+    settings: &RenderSettings,
+) -> Result<Option<(LinearImage, String)>> {
+    let Some(context) = GpuContext::headless()? else {
+        return Ok(None);
+    };
+    let renderer = GpuRenderer::new(&context)?;
+    let uploaded = renderer.upload_material(material)?;
+    let image = renderer.render(&uploaded, settings)?;
+    Ok(Some((image, context.describe())))
 }
 
 /// Renders once: compiles the pipeline, uploads the map, renders, reads back.

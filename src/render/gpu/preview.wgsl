@@ -193,7 +193,7 @@ fn decode(texel: vec2<i32>, layer: f32) -> vec3<f32> {
     return max(value, vec3<f32>(0.0));
 }
 
-// lookup::bilinear_wrapped over decoded texels: texel centres at (i + 0.5) / width, wrapping.
+// shading_map::bilinear_wrapped over decoded texels: texel centres at (i + 0.5) / width, wrapping.
 fn sample_compressed(uv: vec2<f32>, layer: f32) -> vec3<f32> {
     let size = vec2<i32>(i32(params.compressed.z), i32(params.compressed.w));
     let position = uv * vec2<f32>(size) - 0.5;

@@ -4,12 +4,14 @@ use std::path::Path;
 
 use glam::Vec3;
 
-use super::srgb::{decode_srgb_u16, decode_srgb_u8};
+use crate::color::{decode_srgb_u16, decode_srgb_u8};
 use crate::error::{Error, Result};
 use crate::linear_image::LinearImage;
 
 /// How 8/16-bit codes map to radiance.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+#[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
 pub enum Encoding {
     /// sRGB-encoded (cameras, image editors): decoded with the sRGB curve.
     #[default]
@@ -26,7 +28,7 @@ pub fn read_linear_image(path: &Path, encoding: Encoding) -> Result<LinearImage>
         .and_then(|e| e.to_str())
         .is_some_and(|e| e.eq_ignore_ascii_case("exr"));
     let image = if is_exr {
-        crate::export::exr_image::read_exr_rgb(path)?
+        crate::io::exr_image::read_exr_rgb(path)?
     } else {
         read_integer_image(path, encoding)?
     };

@@ -1,0 +1,268 @@
+//! The command line's arguments (clap); the library's own types parse them where it has one.
+
+use std::path::PathBuf;
+
+use clap::{Parser, Subcommand, ValueEnum};
+
+use shadingmap::brdf::{BrdfModel, BRDF_SYNTAX};
+use shadingmap::compress::{CompressionModel, Precision};
+use shadingmap::lookup::{AboveMax, Technique};
+use shadingmap::pipeline::DEFAULT_SLICES;
+use shadingmap::render::scene::LIGHT_SYNTAX;
+use shadingmap::render::{SceneKind, ToneCurve};
+use shadingmap::sample::SampleKind;
+use shadingmap::synth::SeamCut;
+
+#[derive(Parser)]
+#[command(
+    name = "shadingmap",
+    version,
+    about = "Turn photos of a flat material into a relightable shading map (Kautz et al., GI 2004)"
+)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(Subcommand)]
+pub enum Command {
+    /// Build a shading map from a capture folder (images + dirs.lp or capture.json).
+    Build(BuildArgs),
+    /// Run a saved project: build, tile, compress and render as it says.
+    Run(RunArgs),
+    /// Render a shading map on a sphere or a plane with any BRDF.
+    Render(RenderArgs),
+    /// Print a shading map's size, slices, a_max and slice radiances.
+    Info(InfoArgs),
+    /// Generate a procedural capture (8-bit sRGB PNGs and capture.json).
+    Generate(GenerateArgs),
+    /// Compress a shading map into a few parameters per texel and channel (paper section 5).
+    Compress(CompressArgs),
+    /// Measure speed against error: `bench compress`.
+    Bench(BenchArgs),
+    /// Make a shading map tile seamlessly, at any size, by joint patch-based synthesis.
+    Synth(SynthArgs),
+}
+
+#[derive(clap::Args)]
+pub struct RunArgs {
+    /// A project file (JSON, from `build --save-project` or the editor).
+    pub project: PathBuf,
+    /// Output folder: the material folder, compressed.exr and render.png.
+    #[arg(short, long)]
+    pub output: PathBuf,
+}
+
+#[derive(clap::Args)]
+pub struct SynthArgs {
+    /// A shading map (.exr written by `shadingmap build`): the exemplar.
+    pub map: PathBuf,
+    /// Output shading map (.exr).
+    #[arg(short, long)]
+    pub output: PathBuf,
+    /// Output size W or WxH (default: the exemplar's size).
+    #[arg(long, conflicts_with = "same_size")]
+    pub size: Option<String>,
+    /// Keep the exemplar's size: make it tile without resizing.
+    #[arg(long)]
+    pub same_size: bool,
+    /// Patch side in texels.
+    #[arg(long, default_value_t = 64)]
+    pub patch: u32,
+    /// Overlap between patches in texels.
+    #[arg(long, default_value_t = 16)]
+    pub overlap: u32,
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// How patches are cut into each other: dp (minimum-error paths by dynamic programming)
+    /// or graph-cut (a minimum cut through the whole overlap).
+    #[arg(long, value_enum, default_value = "dp")]
+    pub seams: SeamCut,
+    /// Source mask: an image (white = use) or a JSON list of polygons
+    /// [{"points": [[x, y], ...], "include": true|false}].
+    #[arg(long)]
+    pub mask: Option<PathBuf>,
+    /// Also write the slices tiled 2x2 as PNGs into this folder, to look for seams.
+    #[arg(long)]
+    pub tiled_preview: Option<PathBuf>,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+pub enum Suite {
+    /// Every compression model and precision on each input (maps of 512x512).
+    Compress,
+    /// Tileable synthesis on each input (maps of 256x256), beside texture-synthesis if found.
+    Synth,
+    /// CPU render time (800x800, 4 spp) and GPU frame times (512 and 1024) on the sample.
+    Render,
+}
+
+#[derive(clap::Args)]
+pub struct BenchArgs {
+    #[arg(value_enum)]
+    pub suite: Suite,
+    /// Write the report as JSON.
+    #[arg(long)]
+    pub json: Option<PathBuf>,
+    /// Measure this shading map only (default: the bundled sample and the shared captures).
+    #[arg(long)]
+    pub map: Option<PathBuf>,
+    /// Write a plot of error against time (PNG).
+    #[arg(long)]
+    pub plot: Option<PathBuf>,
+    /// Write the tables as Markdown.
+    #[arg(long)]
+    pub markdown: Option<PathBuf>,
+    /// Runs per measurement (the median is reported).
+    #[arg(long, default_value_t = 3)]
+    pub runs: usize,
+    /// Comma-separated models (default: all).
+    #[arg(long, value_delimiter = ',')]
+    pub models: Option<Vec<CompressionModel>>,
+    /// Where the shared real captures are.
+    #[arg(long, default_value = "../shared/data")]
+    pub data: PathBuf,
+    /// The texture-synthesis command line for `bench synth` (default: found on the PATH).
+    #[arg(long)]
+    pub peer: Option<PathBuf>,
+}
+
+#[derive(clap::Args)]
+pub struct CompressArgs {
+    /// A shading map (.exr written by `shadingmap build`).
+    pub map: PathBuf,
+    /// Output: an EXR of parameter maps, readable by `shadingmap render`.
+    #[arg(short, long)]
+    pub output: PathBuf,
+    /// paper | power | power-free | quadratic | pca:K
+    #[arg(long, default_value = "power")]
+    pub model: CompressionModel,
+    #[arg(long, value_enum, default_value = "f16")]
+    pub precision: Precision,
+    /// Also write a per-texel RMS heat map (PNG; white at the 99.9th percentile).
+    #[arg(long)]
+    pub error_map: Option<PathBuf>,
+}
+
+#[derive(clap::Args)]
+pub struct BuildArgs {
+    /// Capture folder.
+    pub capture: PathBuf,
+    /// Output folder: shading_map.exr, material.json, slices/, preview.png.
+    #[arg(short, long)]
+    pub output: PathBuf,
+    /// Width of the map in texels; the height follows the crop's aspect [default: 512].
+    #[arg(long)]
+    pub size: Option<u32>,
+    /// Number of slices N (slice 0 is black).
+    #[arg(long, default_value_t = DEFAULT_SLICES)]
+    pub slices: usize,
+    /// Crop rectangle X,Y,W,H in source pixels (default: the largest centred square).
+    #[arg(long)]
+    pub crop: Option<String>,
+    /// 8/16-bit images hold linear values, not sRGB.
+    #[arg(long)]
+    pub linear: bool,
+    /// Use every image above the horizon instead of one arc of a dome.
+    #[arg(long, conflicts_with = "azimuth")]
+    pub all_lights: bool,
+    /// Azimuth of the arc in degrees (default: the arc holding the most lights).
+    #[arg(long, allow_hyphen_values = true)]
+    pub azimuth: Option<f32>,
+    /// Half-width of the arc in degrees.
+    #[arg(long, default_value_t = 15.0)]
+    pub arc_tolerance: f32,
+    /// Store slices as 32-bit floats instead of half floats.
+    #[arg(long)]
+    pub float: bool,
+    /// Make the map tileable by joint synthesis (see `shadingmap synth`).
+    #[arg(long)]
+    pub tile: bool,
+    /// Size of the tileable map, W or WxH (default: the map's own size).
+    #[arg(long, requires = "tile")]
+    pub tile_size: Option<String>,
+    /// Also save these settings as a project file (for `shadingmap run` and the editor).
+    #[arg(long)]
+    pub save_project: Option<PathBuf>,
+}
+
+#[derive(clap::Args)]
+pub struct RenderArgs {
+    /// A shading map (from `shadingmap build`) or a compressed one (from `shadingmap compress`).
+    pub map: PathBuf,
+    /// Output image: .exr for linear radiance, otherwise a tone-mapped sRGB PNG.
+    #[arg(short, long)]
+    pub output: PathBuf,
+    #[arg(long, value_enum, default_value = "sphere")]
+    pub scene: SceneKind,
+    /// BRDF model and parameters.
+    #[arg(long, default_value = "phong", help = format!("BRDF: {BRDF_SYNTAX}"))]
+    pub brdf: BrdfModel,
+    #[arg(long, value_enum, default_value = "r")]
+    pub technique: Technique,
+    /// Light elevation in degrees above the horizontal.
+    #[arg(long, default_value_t = 45.0, allow_hyphen_values = true)]
+    pub light_elevation: f32,
+    /// Light azimuth in degrees around the vertical axis (0: from the camera's side).
+    #[arg(long, default_value_t = 30.0, allow_hyphen_values = true)]
+    pub light_azimuth: f32,
+    /// Light intensity.
+    #[arg(long, default_value_t = 1.0)]
+    pub light_intensity: f32,
+    /// One or more lights, replacing the one above (repeat the option for more).
+    #[arg(long = "light", help = format!("A light: {LIGHT_SYNTAX}; repeat for more (replaces --light-elevation/--light-azimuth)"))]
+    pub lights: Vec<shadingmap::render::Light>,
+    /// Image size W or WxH.
+    #[arg(long, default_value = "512")]
+    pub size: String,
+    /// Samples per pixel.
+    #[arg(long, default_value_t = 4)]
+    pub spp: u32,
+    /// Exposure in stops.
+    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
+    pub exposure: f32,
+    #[arg(long, value_enum, default_value = "filmic")]
+    pub tone: ToneCurve,
+    /// Shade factor rho of r = rho f_r cos (default: the map's own).
+    #[arg(long)]
+    pub rho: Option<f32>,
+    /// Above a_max: clamp at the brightest slice, or scale it by r / a_max.
+    #[arg(long, value_enum, default_value = "scale")]
+    pub above: AboveMax,
+    /// How often the material repeats around the sphere (or across the plane).
+    #[arg(long, default_value_t = 2.0)]
+    pub repeat: f32,
+    /// Perspective camera with this vertical field of view in degrees (default: orthographic).
+    #[arg(long)]
+    pub fov: Option<f32>,
+    /// Camera elevation in degrees (default: 0 for the sphere, 35 for the plane).
+    #[arg(long, allow_hyphen_values = true)]
+    pub view_elevation: Option<f32>,
+    /// Render on the GPU (wgpu; needs the `gpu` feature); prints the adapter used.
+    #[arg(long)]
+    pub gpu: bool,
+    /// With --gpu: filter each pixel's texture footprint through the layers' mip chains.
+    #[arg(long, requires = "gpu")]
+    pub mipmaps: bool,
+}
+
+#[derive(clap::Args)]
+pub struct InfoArgs {
+    /// A shading map (.exr).
+    pub map: PathBuf,
+    /// Print JSON instead of text.
+    #[arg(long)]
+    pub json: bool,
+}
+
+#[derive(clap::Args)]
+pub struct GenerateArgs {
+    /// Which procedural material: weave or leather.
+    pub sample: SampleKind,
+    /// Output folder.
+    #[arg(short, long)]
+    pub output: PathBuf,
+    /// Image size in pixels (square).
+    #[arg(long, default_value_t = 512)]
+    pub size: u32,
+}

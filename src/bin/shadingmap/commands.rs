@@ -1,0 +1,344 @@
+//! The commands but `bench`: each turns its arguments into the library's settings, calls the
+//! library and prints what it did.
+
+use std::path::Path;
+use std::time::Instant;
+
+use anyhow::{Context, Result};
+use indicatif::{ProgressBar, ProgressStyle};
+
+use shadingmap::capture::crop::{parse_size, CropRect};
+use shadingmap::capture::{CaptureOptions, Encoding, LightSelection};
+use shadingmap::compress::{error_heat_map, fit_errors, write_compressed_map};
+use shadingmap::io::exr_image::write_exr_rgb;
+use shadingmap::io::png_image::write_png_rgb8;
+use shadingmap::pipeline::{build_material, BuildOptions, BuildReport, DEFAULT_SIZE};
+use shadingmap::project::{Project, ProjectRun};
+use shadingmap::render::scene::{Camera, Light, Projection};
+use shadingmap::render::{RenderSettings, ToneMapping};
+use shadingmap::sample::write_sample_capture;
+use shadingmap::shading_map::slice_images::write_slice_pngs;
+use shadingmap::shading_map::{read_shading_map, write_shading_map, MapSummary, SamplePrecision};
+use shadingmap::synth::metrics::seam_scores;
+use shadingmap::synth::{synthesize, tile_map, CancelToken, SourceMask, SynthesisOptions};
+use shadingmap::{read_material, Material};
+
+use crate::args::{
+    BuildArgs, CompressArgs, GenerateArgs, InfoArgs, RenderArgs, RunArgs, SynthArgs,
+};
+use crate::spinner;
+
+fn build_options(args: &BuildArgs) -> Result<BuildOptions> {
+    let tile = match (args.tile, &args.tile_size) {
+        (false, _) => None,
+        (true, Some(size)) => {
+            let (width, height) = parse_size(size)?;
+            Some(SynthesisOptions::new(width, height))
+        }
+        (true, None) => {
+            let width = args.size.unwrap_or(DEFAULT_SIZE);
+            Some(SynthesisOptions::new(width, width))
+        }
+    };
+    Ok(BuildOptions {
+        capture: CaptureOptions {
+            encoding: if args.linear {
+                Encoding::Linear
+            } else {
+                Encoding::Srgb
+            },
+            selection: if args.all_lights {
+                LightSelection::All
+            } else {
+                LightSelection::Arc {
+                    azimuth_deg: args.azimuth,
+                    tolerance_deg: args.arc_tolerance,
+                }
+            },
+            ..CaptureOptions::default()
+        },
+        crop: args.crop.as_deref().map(CropRect::parse).transpose()?,
+        size: args.size,
+        slices: args.slices,
+        precision: if args.float {
+            SamplePrecision::Float
+        } else {
+            SamplePrecision::Half
+        },
+        tile,
+        ..BuildOptions::default()
+    })
+}
+
+pub fn build(args: BuildArgs) -> Result<()> {
+    let options = build_options(&args)?;
+    let started = Instant::now();
+    let bar = spinner("loading capture");
+    let progress = |stage: shadingmap::pipeline::BuildStage| bar.set_message(stage.describe());
+    let outcome = build_material(&args.capture, &args.output, &options, &progress);
+    bar.finish_and_clear();
+    let report = outcome.with_context(|| format!("cannot build {}", args.capture.display()))?;
+    print_build(&report, &args.output, started);
+    if let Some(path) = &args.save_project {
+        let project = Project {
+            capture: args.capture.clone(),
+            build: options,
+            ..Project::default()
+        };
+        project.write(path)?;
+        println!("wrote {}", path.display());
+    }
+    Ok(())
+}
+
+/// What a build did: warnings, the tiling, the lights, the map and the files.
+fn print_build(report: &BuildReport, output: &Path, started: Instant) {
+    for warning in &report.warnings {
+        eprintln!("warning: {warning}");
+    }
+    if let Some(tile) = &report.tile {
+        println!("{}", tile.describe());
+    }
+    println!("{}", report.selection.describe());
+    println!(
+        "{}x{} texels, {} slices, a_max {:.5}, rho {:.4}, in {:.2} s",
+        report.size[0],
+        report.size[1],
+        report.slices,
+        report.a_max,
+        report.rho,
+        started.elapsed().as_secs_f64()
+    );
+    let slices = output.join("slices");
+    for file in report.files.iter().filter(|f| !f.starts_with(&slices)) {
+        println!("wrote {}", file.display());
+    }
+    println!("wrote {} slice PNGs in {}", report.slices, slices.display());
+}
+
+pub fn run(args: RunArgs) -> Result<()> {
+    let project = Project::read(&args.project)?;
+    let started = Instant::now();
+    let bar = spinner("loading capture");
+    let mut run = ProjectRun::new();
+    let outcome = run.run(
+        &project,
+        &|stage| bar.set_message(stage.describe()),
+        &CancelToken::default(),
+    );
+    bar.finish_and_clear();
+    outcome.with_context(|| format!("cannot run {}", args.project.display()))?;
+    let outputs = run.write(&project, &args.output)?;
+    print_build(&outputs.report, &args.output, started);
+    for file in &outputs.files[outputs.report.files.len()..] {
+        println!("wrote {}", file.display());
+    }
+    Ok(())
+}
+
+fn render_settings(args: &RenderArgs) -> Result<RenderSettings> {
+    let (width, height) = parse_size(&args.size)?;
+    let mut camera = Camera::for_scene(args.scene);
+    if let Some(fov) = args.fov {
+        camera.projection = Projection::Perspective {
+            vertical_fov_deg: fov,
+        };
+    }
+    if let Some(elevation) = args.view_elevation {
+        camera.elevation_deg = elevation;
+    }
+    let lights = if args.lights.is_empty() {
+        vec![Light::directional_with_intensity(
+            args.light_elevation,
+            args.light_azimuth,
+            args.light_intensity,
+        )?]
+    } else {
+        args.lights.clone()
+    };
+    Ok(RenderSettings {
+        width,
+        height,
+        samples_per_pixel: args.spp,
+        scene: args.scene,
+        camera,
+        lights,
+        brdf: args.brdf,
+        technique: args.technique,
+        above_max: args.above,
+        rho: args.rho,
+        uv_repeat: args.repeat,
+        mipmaps: args.mipmaps,
+        ..RenderSettings::default()
+    })
+}
+
+pub fn render(args: RenderArgs) -> Result<()> {
+    let map = read_material(&args.map)?;
+    let settings = render_settings(&args)?;
+    let tone = ToneMapping {
+        exposure_stops: args.exposure,
+        curve: args.tone,
+    };
+    tone.validate()?;
+    let started = Instant::now();
+    let bar = spinner("rendering");
+    let rendered = if args.gpu {
+        render_gpu(&map, &settings)
+    } else {
+        shadingmap::render(&map, &settings)
+            .map(|image| (image, "the CPU".to_string()))
+            .map_err(Into::into)
+    };
+    bar.finish_and_clear();
+    let (image, renderer) = rendered?;
+    let seconds = started.elapsed().as_secs_f64();
+    let is_exr = args
+        .output
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("exr"));
+    if is_exr {
+        write_exr_rgb(&args.output, &image)?;
+    } else {
+        write_png_rgb8(
+            &args.output,
+            image.width,
+            image.height,
+            &tone.to_srgb8(&image),
+        )?;
+    }
+    println!(
+        "rendered {}x{} at {} spp with {} on {renderer} in {seconds:.3} s; wrote {}",
+        image.width,
+        image.height,
+        args.spp,
+        settings.brdf,
+        args.output.display()
+    );
+    Ok(())
+}
+
+#[cfg(feature = "gpu")]
+fn render_gpu(
+    map: &Material,
+    settings: &RenderSettings,
+) -> Result<(shadingmap::LinearImage, String)> {
+    shadingmap::render::gpu::render_material_headless(map, settings)?.context(
+        "no GPU adapter found: install a Vulkan driver (Mesa's lavapipe: apt-get install \
+         mesa-vulkan-drivers) or render without --gpu",
+    )
+}
+
+#[cfg(not(feature = "gpu"))]
+fn render_gpu(_: &Material, _: &RenderSettings) -> Result<(shadingmap::LinearImage, String)> {
+    anyhow::bail!("this build has no GPU renderer: build with `--features gpu`")
+}
+
+pub fn info(args: InfoArgs) -> Result<()> {
+    let summary = MapSummary::of(&read_shading_map(&args.map)?);
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(&summary)?);
+    } else {
+        println!("{}", summary.describe());
+    }
+    Ok(())
+}
+
+pub fn generate(args: GenerateArgs) -> Result<()> {
+    let files = write_sample_capture(args.sample, args.size, &args.output)?;
+    println!("wrote {} files into {}", files.len(), args.output.display());
+    Ok(())
+}
+
+pub fn compress(args: CompressArgs) -> Result<()> {
+    let (model, precision) = (args.model, args.precision);
+    let map = read_shading_map(&args.map)?;
+    let started = Instant::now();
+    let bar = spinner(&format!("fitting {model}"));
+    let compressed = shadingmap::compress(&map, model, precision);
+    bar.finish_and_clear();
+    let compressed = compressed?;
+    let seconds = started.elapsed().as_secs_f64();
+    let (error, per_texel) = fit_errors(&map, &compressed);
+    if let Some(path) = &args.error_map {
+        let (heat, scale) = error_heat_map(&per_texel);
+        write_png_rgb8(path, map.width(), map.height(), &heat)?;
+        println!("wrote {} (white at RMS {scale:.5})", path.display());
+    }
+    write_compressed_map(&args.output, &compressed)?;
+    println!(
+        "{model} at {precision}: {} bytes per texel (full map at f16: {}), rms {:.6}, max error {:.6}, \
+         PSNR {:.2} dB, fitted in {seconds:.3} s; wrote {}",
+        compressed.bytes_per_texel(),
+        map.slice_count() * 3 * 2,
+        error.rms,
+        error.max_error,
+        error.psnr_db,
+        args.output.display()
+    );
+    Ok(())
+}
+
+pub fn synth(args: SynthArgs) -> Result<()> {
+    let exemplar = read_shading_map(&args.map)?;
+    let (width, height) = match (&args.size, args.same_size) {
+        (Some(size), _) => parse_size(size)?,
+        _ => (exemplar.width(), exemplar.height()),
+    };
+    let mask = args
+        .mask
+        .as_deref()
+        .map(|path| SourceMask::read(path, exemplar.width(), exemplar.height()))
+        .transpose()?;
+    let options = SynthesisOptions {
+        patch: args.patch,
+        overlap: args.overlap,
+        seed: args.seed,
+        seams: args.seams,
+        ..SynthesisOptions::new(width, height)
+    };
+    let started = Instant::now();
+    let bar = ProgressBar::new(1);
+    bar.set_style(
+        ProgressStyle::with_template("{bar:40} {pos}/{len} patches {elapsed}")
+            .expect("static template"),
+    );
+    let progress = |done: usize, total: usize| {
+        bar.set_length(total as u64);
+        bar.set_position(done as u64);
+    };
+    let outcome = synthesize(
+        &exemplar,
+        &options,
+        mask.as_ref(),
+        &progress,
+        &CancelToken::default(),
+    );
+    bar.finish_and_clear();
+    let synthesis = outcome?;
+    let seconds = started.elapsed().as_secs_f64();
+    write_shading_map(&args.output, &synthesis.map, SamplePrecision::Half)?;
+    let seams: Vec<String> = seam_scores(&synthesis.map)
+        .iter()
+        .map(|s| format!("{s:.2}"))
+        .collect();
+    println!(
+        "synthesized {width}x{height} from {}x{} (patch {}, overlap {}) in {seconds:.2} s; wrap seam \
+         scores per slice {}; wrote {}",
+        exemplar.width(),
+        exemplar.height(),
+        synthesis.patch,
+        synthesis.overlap,
+        seams.join(" "),
+        args.output.display()
+    );
+    if let Some(folder) = &args.tiled_preview {
+        let files = write_slice_pngs(&tile_map(&synthesis.map, 2, 2), folder, 1.0)?;
+        println!(
+            "wrote {} tiled slices into {}",
+            files.len(),
+            folder.display()
+        );
+    }
+    Ok(())
+}

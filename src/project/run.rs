@@ -1,0 +1,315 @@
+//! Running a project: its stages in the data flow's order (capture -> resample -> linearize ->
+//! tile -> compress -> render), each result kept and reused until a setting it depends on, or
+//! an earlier stage's result, changes. Changing the BRDF re-renders only; changing the crop
+//! resamples, relinearizes, retiles, recompresses and re-renders. This is what the editor holds
+//! between edits, and what `shadingmap run` runs once.
+
+use std::path::{Path, PathBuf};
+
+use crate::capture::crop::CropRect;
+use crate::capture::{load_capture, Capture, CaptureOptions};
+use crate::compress::{compress, write_compressed_map, CompressedMap};
+use crate::error::{Error, Result};
+use crate::io::png_image::write_png_rgb8;
+use crate::linear_image::LinearImage;
+use crate::pipeline::{
+    build_report, render_preview, resample_capture, tile_shading_map, write_material_folder,
+    BuildReport, Resampled, TileRecord,
+};
+use crate::render::{render, RenderSettings};
+use crate::shading_map::linearize::{linearize, Linearization};
+use crate::shading_map::{as_stored, ShadingMap, ShadingSource};
+use crate::synth::{CancelToken, MaskSource, SynthesisOptions};
+
+use super::document::{CompressionSettings, Project};
+
+/// The stages of a project, in the order they run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum ProjectStage {
+    /// Reading the light file and decoding the chosen images.
+    Capture,
+    /// Cropping and resampling to the working size.
+    Resample,
+    /// Linearization (Eq. 1) into the shading map.
+    Linearize,
+    /// Making it tileable (where the project asks).
+    Tile,
+    /// The material folder's preview sphere.
+    Preview,
+    /// Fitting the compressed map (where the project asks).
+    Compress,
+    /// Rendering the project's scene.
+    Render,
+}
+
+impl ProjectStage {
+    /// What the stage does, for a progress line.
+    pub fn describe(self) -> &'static str {
+        match self {
+            ProjectStage::Capture => "loading capture",
+            ProjectStage::Resample => "cropping and resampling",
+            ProjectStage::Linearize => "linearizing",
+            ProjectStage::Tile => "making it tile",
+            ProjectStage::Preview => "rendering preview",
+            ProjectStage::Compress => "compressing",
+            ProjectStage::Render => "rendering",
+        }
+    }
+}
+
+/// A stage's result and the settings it was made with.
+#[derive(Debug, Clone)]
+struct Kept<K, V> {
+    settings: K,
+    value: V,
+}
+
+/// Remakes a kept result where there is none, its settings changed or an earlier stage was
+/// remade; returns whether it was remade.
+fn refresh<K: PartialEq + Clone, V>(
+    slot: &mut Option<Kept<K, V>>,
+    settings: &K,
+    earlier_remade: bool,
+    make: impl FnOnce() -> Result<V>,
+) -> Result<bool> {
+    let current = slot.as_ref().is_some_and(|kept| kept.settings == *settings);
+    if current && !earlier_remade {
+        return Ok(false);
+    }
+    // A failed stage leaves nothing behind, so the next run tries it again.
+    *slot = None;
+    *slot = Some(Kept {
+        settings: settings.clone(),
+        value: make()?,
+    });
+    Ok(true)
+}
+
+/// The settings tiling depends on: the synthesis and its mask.
+type TileSettings = (Option<SynthesisOptions>, Option<MaskSource>);
+/// The settings resampling depends on: the crop and the width.
+type ResampleSettings = (Option<CropRect>, Option<u32>);
+
+/// The results of a project's stages, kept between runs.
+#[derive(Debug, Default)]
+pub struct ProjectRun {
+    capture: Option<Kept<(PathBuf, CaptureOptions), Capture>>,
+    resampled: Option<Kept<ResampleSettings, Resampled>>,
+    linearization: Option<Kept<usize, Linearization>>,
+    tiled: Option<Kept<TileSettings, Option<(ShadingMap, TileRecord)>>>,
+    /// The final map as its file stores it, and the record of the build.
+    stored: Option<Kept<crate::shading_map::SamplePrecision, (ShadingMap, BuildReport)>>,
+    preview: Option<Kept<u32, Option<LinearImage>>>,
+    compressed: Option<Kept<Option<CompressionSettings>, Option<CompressedMap>>>,
+    rendered: Option<Kept<RenderSettings, LinearImage>>,
+}
+
+/// What went into a material folder and beside it.
+#[derive(Debug, Clone)]
+pub struct ProjectOutputs {
+    pub report: BuildReport,
+    /// Every file written, the material folder's and the compressed map and render.
+    pub files: Vec<PathBuf>,
+}
+
+impl ProjectRun {
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Runs every stage whose result is missing or out of date for `project`, in order;
+    /// `progress` hears each stage that runs, and the stages that ran are returned. A cancelled
+    /// or failed stage keeps the results before it.
+    pub fn run(
+        &mut self,
+        project: &Project,
+        progress: &dyn Fn(ProjectStage),
+        cancel: &CancelToken,
+    ) -> Result<Vec<ProjectStage>> {
+        project.validate()?;
+        let build = &project.build;
+        let mut ran = Vec::new();
+        // Records a stage that did its work (a stage the project skips, such as tiling when it
+        // does not tile, is remade empty and not listed) and stops where the user cancelled.
+        let mut step = |stage: ProjectStage, remade: bool, worked: bool| -> Result<bool> {
+            if remade && worked {
+                ran.push(stage);
+            }
+            if cancel.is_cancelled() {
+                return Err(Error::Cancelled);
+            }
+            Ok(remade)
+        };
+        let announce = |stage: ProjectStage| {
+            progress(stage);
+        };
+
+        let settings = (project.capture.clone(), build.capture.clone());
+        let remade = refresh(&mut self.capture, &settings, false, || {
+            announce(ProjectStage::Capture);
+            load_capture(&project.capture, &build.capture)
+        })?;
+        let remade = step(ProjectStage::Capture, remade, true)?;
+        let capture = &self.capture.as_ref().expect("just made").value;
+
+        let remade = refresh(
+            &mut self.resampled,
+            &(build.crop, build.size),
+            remade,
+            || {
+                announce(ProjectStage::Resample);
+                resample_capture(capture, build.crop, build.size)
+            },
+        )?;
+        let remade = step(ProjectStage::Resample, remade, true)?;
+        let resampled = &self.resampled.as_ref().expect("just made").value;
+
+        let remade = refresh(&mut self.linearization, &build.slices, remade, || {
+            announce(ProjectStage::Linearize);
+            linearize(&resampled.images, build.slices)
+        })?;
+        let remade = step(ProjectStage::Linearize, remade, true)?;
+        let linearization = &self.linearization.as_ref().expect("just made").value;
+
+        let tile_settings = (build.tile.clone(), build.tile_mask.clone());
+        let remade = refresh(&mut self.tiled, &tile_settings, remade, || {
+            let Some(options) = &build.tile else {
+                return Ok(None);
+            };
+            announce(ProjectStage::Tile);
+            let mask = build.tile_mask.as_ref();
+            tile_shading_map(&linearization.map, options, mask, cancel).map(Some)
+        })?;
+        let remade = step(ProjectStage::Tile, remade, build.tile.is_some())?;
+        let tiled = &self.tiled.as_ref().expect("just made").value;
+        let (map, tile) = match tiled {
+            Some((map, record)) => (map, Some(record.clone())),
+            None => (&linearization.map, None),
+        };
+
+        let remade_map = refresh(&mut self.stored, &build.precision, remade, || {
+            let linearized = (
+                linearization.slice_sources.as_slice(),
+                linearization.warnings.as_slice(),
+            );
+            let report = build_report(capture, build, resampled, linearized, map, tile);
+            Ok((as_stored(map, build.precision), report))
+        })?;
+        let stored = &self.stored.as_ref().expect("just made").value.0;
+
+        // The preview reads the map as built, as `build` renders it before writing.
+        let remade_preview = refresh(&mut self.preview, &build.preview_size, remade, || {
+            if build.preview_size > 0 {
+                announce(ProjectStage::Preview);
+            }
+            render_preview(map, build.preview_size)
+        })?;
+        step(
+            ProjectStage::Preview,
+            remade_preview,
+            build.preview_size > 0,
+        )?;
+
+        let remade = refresh(
+            &mut self.compressed,
+            &project.compression,
+            remade_map,
+            || {
+                let Some(settings) = project.compression else {
+                    return Ok(None);
+                };
+                announce(ProjectStage::Compress);
+                compress(stored, settings.model, settings.precision).map(Some)
+            },
+        )?;
+        let remade = step(
+            ProjectStage::Compress,
+            remade,
+            project.compression.is_some(),
+        )?;
+        let compressed = &self.compressed.as_ref().expect("just made").value;
+
+        let remade = refresh(&mut self.rendered, &project.render, remade, || {
+            announce(ProjectStage::Render);
+            let source: &dyn ShadingSource = match compressed {
+                Some(compressed) => compressed,
+                None => stored,
+            };
+            render(source, &project.render)
+        })?;
+        step(ProjectStage::Render, remade, true)?;
+        Ok(ran)
+    }
+
+    /// The final shading map as its file stores it (after the last [`run`](Self::run)).
+    pub fn shading_map(&self) -> Option<&ShadingMap> {
+        self.stored.as_ref().map(|kept| &kept.value.0)
+    }
+
+    /// The build's record (without the files, which writing adds).
+    pub fn report(&self) -> Option<&BuildReport> {
+        self.stored.as_ref().map(|kept| &kept.value.1)
+    }
+
+    /// The compressed map, where the project compresses.
+    pub fn compressed(&self) -> Option<&CompressedMap> {
+        self.compressed
+            .as_ref()
+            .and_then(|kept| kept.value.as_ref())
+    }
+
+    /// The project's render in linear radiance.
+    pub fn rendered(&self) -> Option<&LinearImage> {
+        self.rendered.as_ref().map(|kept| &kept.value)
+    }
+
+    /// Writes what the last run made: the material folder (`shading_map.exr`, `slices/`,
+    /// `preview.png`, `material.json`), `compressed.exr` where the project compresses, and
+    /// `render.png` through the project's tone mapping. The same files as `build`, `compress`
+    /// and `render` with the same settings.
+    pub fn write(&self, project: &Project, output_folder: &Path) -> Result<ProjectOutputs> {
+        let (Some(report), Some(preview), Some(image)) =
+            (self.report(), self.preview.as_ref(), self.rendered())
+        else {
+            return Err(Error::parameter(
+                "project output",
+                output_folder.display(),
+                "a project that has run (nothing to write yet)",
+            ));
+        };
+        let mut report = report.clone();
+        write_material_folder(
+            output_folder,
+            self.built_map(),
+            project.build.precision,
+            preview.value.as_ref(),
+            &mut report,
+        )?;
+        let mut files = report.files.clone();
+        if let Some(compressed) = self.compressed() {
+            let path = output_folder.join("compressed.exr");
+            write_compressed_map(&path, compressed)?;
+            files.push(path);
+        }
+        let path = output_folder.join("render.png");
+        write_png_rgb8(
+            &path,
+            image.width,
+            image.height,
+            &project.tone.to_srgb8(image),
+        )?;
+        files.push(path);
+        Ok(ProjectOutputs { report, files })
+    }
+
+    /// The final map as built (before storage rounding): what the material folder writes.
+    fn built_map(&self) -> &ShadingMap {
+        match &self.tiled {
+            Some(Kept {
+                value: Some((tiled, _)),
+                ..
+            }) => tiled,
+            _ => &self.linearization.as_ref().expect("ran").value.map,
+        }
+    }
+}
