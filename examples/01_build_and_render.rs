@@ -3,10 +3,9 @@
 
 use std::path::Path;
 
-use shadingmap::brdf::BrdfModel;
-use shadingmap::io::png_image::write_png_rgb8;
-use shadingmap::pipeline::{make_shading_map, BuildOptions};
-use shadingmap::{render, RenderSettings, ToneMapping};
+use shadingmap::{
+    make_shading_map, render, write_png_rgb8, BrdfModel, BuildOptions, RenderSettings, ToneMapping,
+};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let capture = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/captures/weave");

@@ -94,6 +94,14 @@ pub enum Error {
         message: String,
     },
 
+    #[error("GPU {operation} failed on {adapter}: {message}")]
+    Gpu {
+        /// The adapter and its backend, e.g. "llvmpipe (Vulkan, Cpu)".
+        adapter: String,
+        operation: &'static str,
+        message: String,
+    },
+
     #[error("cancelled")]
     Cancelled,
 }

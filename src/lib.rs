@@ -4,7 +4,13 @@
 //! A few photos of a flat material under a light at several elevations become a *shading map*:
 //! slices whose average radiance rises linearly. Any BRDF then picks the slice per pixel through
 //! r = rho * f_r * cos(theta_i). Data flows one way: [`capture`] -> [`shading_map`] ->
-//! [`compress`] -> [`lookup`] -> [`render`]; [`pipeline`] runs the stages end to end.
+//! [`synth`] -> [`compress`] -> [`lookup`] -> [`render`], over the low layers [`io`],
+//! [`color`], [`linear_image`] and [`principal_components`]; no module imports one later in
+//! the flow. [`pipeline`] runs the build's stages end to end and [`project`] runs a whole
+//! project, keeping each stage's result; the CLI and the editor are thin shells over both.
+//!
+//! Everything a user of the library needs is re-exported here, so `use shadingmap::{...}`
+//! with flat names is enough.
 
 pub mod bench;
 pub mod brdf;
@@ -25,13 +31,38 @@ pub mod serde_text;
 pub mod shading_map;
 pub mod synth;
 
-pub use brdf::BrdfModel;
-pub use capture::{load_capture, Capture, CaptureOptions, LightSelection};
-pub use compress::{compress, CompressedMap, CompressionModel, Precision};
+pub use brdf::{BlinnPhong, BrdfModel, Ggx, Lambert, ModifiedPhong};
+pub use capture::crop::{parse_size, CropRect};
+pub use capture::{
+    load_capture, Capture, CaptureOptions, Encoding, ImageOverride, LightSelection, SelectionMode,
+    SelectionSummary,
+};
+pub use compress::{
+    compress, error_heat_map, fit_errors, read_compressed_map, write_compressed_map, CompressedMap,
+    CompressionModel, FitError, Precision,
+};
 pub use error::{Error, Result};
+pub use io::exr_image::write_exr_rgb;
+pub use io::png_image::write_png_rgb8;
 pub use linear_image::LinearImage;
 pub use lookup::{lookup, AboveMax, Technique};
 pub use material::{read_material, Material};
-pub use pipeline::{build_material, BuildOptions, BuildReport};
-pub use render::{render, RenderSettings, SceneKind, ToneMapping};
-pub use shading_map::{linearize, read_shading_map, write_shading_map, ShadingMap, ShadingSource};
+pub use pipeline::{
+    build_material, make_shading_map, BuildOptions, BuildReport, BuildStage, TileRecord,
+    DEFAULT_SIZE, DEFAULT_SLICES,
+};
+pub use project::{CompressionSettings, Project, ProjectOutputs, ProjectRun, ProjectStage};
+#[cfg(feature = "gpu")]
+pub use render::gpu::{GpuContext, GpuMaterial, GpuRenderer};
+pub use render::{
+    render, Camera, Light, Projection, RenderSettings, SceneKind, ToneCurve, ToneMapping,
+};
+pub use sample::{write_sample_capture, SampleKind};
+pub use shading_map::{
+    linearize, read_shading_map, write_shading_map, MapSummary, SamplePrecision, ShadingMap,
+    ShadingSource,
+};
+pub use synth::{
+    synthesize, tile_map, CancelToken, MaskPolygon, MaskSource, SeamCut, SourceMask,
+    SynthesisOptions,
+};

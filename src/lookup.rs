@@ -44,7 +44,7 @@ pub fn lookup(source: &dyn ShadingSource, uv: Vec2, r: f32, above: AboveMax) -> 
 }
 
 /// The four techniques of the paper's Figure 6.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 #[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
 pub enum Technique {

@@ -31,6 +31,15 @@ pub enum BrdfModel {
     Ggx(Ggx),
 }
 
+/// A model without its parameters: what a shader pipeline is specialized for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum BrdfKind {
+    Lambert,
+    ModifiedPhong,
+    BlinnPhong,
+    Ggx,
+}
+
 impl Default for BrdfModel {
     fn default() -> Self {
         BrdfModel::ModifiedPhong(ModifiedPhong::default())
@@ -48,6 +57,16 @@ impl BrdfModel {
             BrdfModel::ModifiedPhong(model) => model.evaluate(view, light),
             BrdfModel::BlinnPhong(model) => model.evaluate(view, light),
             BrdfModel::Ggx(model) => model.evaluate(view, light),
+        }
+    }
+
+    /// Which model it is.
+    pub fn kind(&self) -> BrdfKind {
+        match self {
+            BrdfModel::Lambert(_) => BrdfKind::Lambert,
+            BrdfModel::ModifiedPhong(_) => BrdfKind::ModifiedPhong,
+            BrdfModel::BlinnPhong(_) => BrdfKind::BlinnPhong,
+            BrdfModel::Ggx(_) => BrdfKind::Ggx,
         }
     }
 

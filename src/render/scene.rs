@@ -9,7 +9,7 @@ use crate::error::{Error, Result};
 use crate::lookup::{AboveMax, Technique};
 
 /// The object the material is put on.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 #[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
 pub enum SceneKind {

@@ -4,14 +4,12 @@ use std::path::PathBuf;
 
 use clap::{Parser, Subcommand, ValueEnum};
 
-use shadingmap::brdf::{BrdfModel, BRDF_SYNTAX};
-use shadingmap::compress::{CompressionModel, Precision};
-use shadingmap::lookup::{AboveMax, Technique};
-use shadingmap::pipeline::DEFAULT_SLICES;
+use shadingmap::brdf::BRDF_SYNTAX;
 use shadingmap::render::scene::LIGHT_SYNTAX;
-use shadingmap::render::{SceneKind, ToneCurve};
-use shadingmap::sample::SampleKind;
-use shadingmap::synth::SeamCut;
+use shadingmap::{
+    AboveMax, BrdfModel, CompressionModel, Light, Precision, SampleKind, SceneKind, SeamCut,
+    Technique, ToneCurve, DEFAULT_SLICES,
+};
 
 #[derive(Parser)]
 #[command(
@@ -211,7 +209,7 @@ pub struct RenderArgs {
     pub light_intensity: f32,
     /// One or more lights, replacing the one above (repeat the option for more).
     #[arg(long = "light", help = format!("A light: {LIGHT_SYNTAX}; repeat for more (replaces --light-elevation/--light-azimuth)"))]
-    pub lights: Vec<shadingmap::render::Light>,
+    pub lights: Vec<Light>,
     /// Image size W or WxH.
     #[arg(long, default_value = "512")]
     pub size: String,

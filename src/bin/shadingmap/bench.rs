@@ -7,8 +7,7 @@ use anyhow::Result;
 use shadingmap::bench::compress::{bench_compress, CompressRow};
 use shadingmap::bench::synth::{bench_synth, find_peer, SynthRow};
 use shadingmap::bench::{default_inputs, BenchInput};
-use shadingmap::compress::CompressionModel;
-use shadingmap::sample::SampleKind;
+use shadingmap::{CompressionModel, SampleKind};
 
 use crate::args::{BenchArgs, Suite};
 use crate::{spinner, write_json};

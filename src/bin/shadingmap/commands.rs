@@ -7,21 +7,16 @@ use std::time::Instant;
 use anyhow::{Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
 
-use shadingmap::capture::crop::{parse_size, CropRect};
-use shadingmap::capture::{CaptureOptions, Encoding, LightSelection};
-use shadingmap::compress::{error_heat_map, fit_errors, write_compressed_map};
-use shadingmap::io::exr_image::write_exr_rgb;
-use shadingmap::io::png_image::write_png_rgb8;
-use shadingmap::pipeline::{build_material, BuildOptions, BuildReport, DEFAULT_SIZE};
-use shadingmap::project::{Project, ProjectRun};
-use shadingmap::render::scene::{Camera, Light, Projection};
-use shadingmap::render::{RenderSettings, ToneMapping};
-use shadingmap::sample::write_sample_capture;
 use shadingmap::shading_map::slice_images::write_slice_pngs;
-use shadingmap::shading_map::{read_shading_map, write_shading_map, MapSummary, SamplePrecision};
 use shadingmap::synth::metrics::seam_scores;
-use shadingmap::synth::{synthesize, tile_map, CancelToken, SourceMask, SynthesisOptions};
-use shadingmap::{read_material, Material};
+use shadingmap::{
+    build_material, error_heat_map, fit_errors, parse_size, read_material, read_shading_map,
+    synthesize, tile_map, write_compressed_map, write_exr_rgb, write_png_rgb8,
+    write_sample_capture, write_shading_map, BuildOptions, BuildReport, BuildStage, Camera,
+    CancelToken, CaptureOptions, CropRect, Encoding, Light, LightSelection, MapSummary, Material,
+    Project, ProjectRun, Projection, RenderSettings, SamplePrecision, SourceMask, SynthesisOptions,
+    ToneMapping, DEFAULT_SIZE,
+};
 
 use crate::args::{
     BuildArgs, CompressArgs, GenerateArgs, InfoArgs, RenderArgs, RunArgs, SynthArgs,
@@ -74,7 +69,7 @@ pub fn build(args: BuildArgs) -> Result<()> {
     let options = build_options(&args)?;
     let started = Instant::now();
     let bar = spinner("loading capture");
-    let progress = |stage: shadingmap::pipeline::BuildStage| bar.set_message(stage.describe());
+    let progress = |stage: BuildStage| bar.set_message(stage.describe());
     let outcome = build_material(&args.capture, &args.output, &options, &progress);
     bar.finish_and_clear();
     let report = outcome.with_context(|| format!("cannot build {}", args.capture.display()))?;

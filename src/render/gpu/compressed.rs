@@ -6,9 +6,11 @@
 
 use half::f16;
 
-use super::{array_view, GpuMaterial, GpuRenderer, BASIS_VECTORS, MAX_PARAMETERS};
+use super::material::{GpuMaterial, MaterialKind};
+use super::renderer::{array_view, GpuRenderer};
+use super::uniforms::{BASIS_VECTORS, MAX_PARAMETERS};
 use crate::compress::quantize::stored_code;
-use crate::compress::{CompressedMap, CompressionModel, Precision};
+use crate::compress::{CompressedMap, Precision};
 use crate::error::{Error, Result};
 use crate::render::texture_memory::compressed_map_bytes;
 
@@ -70,11 +72,6 @@ impl GpuRenderer<'_> {
         for (index, value) in metadata.basis.iter().flatten().enumerate() {
             basis[index / 4][index % 4] = *value;
         }
-        let kind = match metadata.model {
-            CompressionModel::Paper | CompressionModel::Power | CompressionModel::PowerFree => 1.0,
-            CompressionModel::Quadratic => 2.0,
-            CompressionModel::Pca { .. } => 3.0,
-        };
         debug_assert_eq!(data.len() as u64, bytes);
         let parameters = self.parameter_layers(
             (metadata.width, metadata.height, per_channel as u32),
@@ -86,12 +83,9 @@ impl GpuRenderer<'_> {
             view: array_view(&placeholder),
             view_level0: array_view(&placeholder),
             parameters: array_view(&parameters),
-            compressed: [
-                kind,
-                per_channel as f32,
-                metadata.width as f32,
-                metadata.height as f32,
-            ],
+            kind: MaterialKind::of_model(metadata.model),
+            parameters_per_channel: per_channel,
+            size: [metadata.width, metadata.height],
             basis,
             parameter_scale,
             parameter_offset,

@@ -70,7 +70,7 @@ pub fn generate_mipmaps(context: &GpuContext, texture: &wgpu::Texture) {
                     },
                 ],
             });
-            let mut pass = super::clear_pass(&mut encoder, &target, "mipmap");
+            let mut pass = super::renderer::clear_pass(&mut encoder, &target, "mipmap");
             pass.set_pipeline(&pipeline);
             pass.set_bind_group(0, &bind_group, &[]);
             pass.draw(0..3, 0..1);

@@ -10,8 +10,11 @@
 use std::collections::HashMap;
 use std::sync::Mutex;
 
-use crate::brdf::BrdfModel;
-use crate::error::{Error, Result};
+use super::context::GpuContext;
+use super::material::MaterialKind;
+use super::shader_codes::ShaderCode;
+use crate::brdf::BrdfKind;
+use crate::error::Result;
 use crate::lookup::Technique;
 use crate::render::scene::{RenderSettings, SceneKind};
 
@@ -34,30 +37,22 @@ impl Output {
             Self::Display(format) => format,
         }
     }
-
-    /// preview.wgsl's OUTPUT.
-    fn shader_value(self) -> u32 {
-        match self {
-            Self::Linear => 0,
-            Self::Display(format) if format.is_srgb() => 1,
-            Self::Display(_) => 2,
-        }
-    }
 }
 
-/// What one pipeline is specialized for; the values are those of preview.wgsl's overrides.
+/// What one pipeline is specialized for: the values of preview.wgsl's overrides, as the
+/// library's own types (their numbers come from shader_codes.rs).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub(super) struct PipelineKey {
-    /// MATERIAL_KIND: 0 full map, 1 power, 2 quadratic, 3 PCA.
-    pub material_kind: u32,
+    /// MATERIAL_KIND.
+    pub material_kind: MaterialKind,
     /// MIPMAPS.
     pub mipmaps: bool,
-    /// BRDF_MODEL: 0 Lambert, 1 modified Phong, 2 Blinn-Phong, 3 GGX.
-    pub brdf: u32,
-    /// TECHNIQUE: 0 lit texture, 1 lookup with L_i, 2 angular, 3 lookup with r.
-    pub technique: u32,
-    /// SCENE: 0 sphere, 1 plane.
-    pub scene: u32,
+    /// BRDF_MODEL: the model, whatever its parameters (those are uniforms).
+    pub brdf: BrdfKind,
+    /// TECHNIQUE.
+    pub technique: Technique,
+    /// SCENE.
+    pub scene: SceneKind,
     /// SAMPLES: per pixel.
     pub samples: u32,
     /// LIGHTS: how many.
@@ -67,26 +62,13 @@ pub(super) struct PipelineKey {
 }
 
 impl PipelineKey {
-    pub fn new(material_kind: u32, settings: &RenderSettings, output: Output) -> Self {
+    pub fn new(material_kind: MaterialKind, settings: &RenderSettings, output: Output) -> Self {
         Self {
             material_kind,
             mipmaps: settings.mipmaps,
-            brdf: match settings.brdf {
-                BrdfModel::Lambert(_) => 0,
-                BrdfModel::ModifiedPhong(_) => 1,
-                BrdfModel::BlinnPhong(_) => 2,
-                BrdfModel::Ggx(_) => 3,
-            },
-            technique: match settings.technique {
-                Technique::LitTexture => 0,
-                Technique::LookupWithLi => 1,
-                Technique::Angular => 2,
-                Technique::LookupWithR => 3,
-            },
-            scene: match settings.scene {
-                SceneKind::Sphere => 0,
-                SceneKind::Plane => 1,
-            },
+            brdf: settings.brdf.kind(),
+            technique: settings.technique,
+            scene: settings.scene,
             samples: settings.samples_per_pixel,
             lights: settings.lights.len() as u32,
             output,
@@ -95,14 +77,14 @@ impl PipelineKey {
 
     fn constants(&self) -> [(&'static str, f64); 8] {
         [
-            ("MATERIAL_KIND", self.material_kind as f64),
-            ("MIPMAPS", self.mipmaps as u32 as f64),
-            ("BRDF_MODEL", self.brdf as f64),
-            ("TECHNIQUE", self.technique as f64),
-            ("SCENE", self.scene as f64),
+            ("MATERIAL_KIND", self.material_kind.shader_code() as f64),
+            ("MIPMAPS", self.mipmaps.shader_code() as f64),
+            ("BRDF_MODEL", self.brdf.shader_code() as f64),
+            ("TECHNIQUE", self.technique.shader_code() as f64),
+            ("SCENE", self.scene.shader_code() as f64),
             ("SAMPLES", self.samples as f64),
             ("LIGHTS", self.lights as f64),
-            ("OUTPUT", self.output.shader_value() as f64),
+            ("OUTPUT", self.output.shader_code() as f64),
         ]
     }
 }
@@ -125,7 +107,8 @@ impl PipelineCache {
 
     /// The pipeline for `key`, compiled now if it is the first time; a validation error (a
     /// driver that rejects the shader, say) is returned, not raised as a panic.
-    pub fn get(&self, device: &wgpu::Device, key: PipelineKey) -> Result<wgpu::RenderPipeline> {
+    pub fn get(&self, context: &GpuContext, key: PipelineKey) -> Result<wgpu::RenderPipeline> {
+        let device = &context.device;
         let mut compiled = self
             .compiled
             .lock()
@@ -164,11 +147,7 @@ impl PipelineCache {
             cache: None,
         });
         if let Some(error) = pollster::block_on(scope.pop()) {
-            return Err(Error::parameter(
-                "GPU pipeline",
-                error,
-                "a shader and pipeline the device accepts",
-            ));
+            return Err(context.error("pipeline", error));
         }
         compiled.insert(key, pipeline.clone());
         Ok(pipeline)

@@ -1,0 +1,198 @@
+//! Materials on the GPU: a full shading map as a 2D texture array of half floats, one layer per
+//! slice with its own mip chain (so (s, t) is filtered and the r axis never is); compressed maps
+//! in compressed.rs.
+
+use wgpu::util::DeviceExt;
+
+use super::context::GpuContext;
+use super::mipmaps;
+use super::renderer::{array_view, GpuRenderer};
+use super::uniforms::{BASIS_VECTORS, MAX_PARAMETERS};
+use crate::compress::CompressionModel;
+use crate::error::Result;
+use crate::material::Material;
+use crate::render::texture_memory;
+use crate::shading_map::{ShadingMap, ShadingSource};
+
+/// What a material's texels hold, and so which decoder its pipelines carry.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum MaterialKind {
+    /// The slices themselves.
+    FullMap,
+    /// k r^K per channel (the paper's model and its free-k variant).
+    Power,
+    /// a + b r + c r^2 per channel.
+    Quadratic,
+    /// Weights of the map's PCA basis curves.
+    Pca,
+}
+
+impl MaterialKind {
+    /// The decoder a compressed model needs.
+    pub fn of_model(model: CompressionModel) -> Self {
+        match model {
+            CompressionModel::Paper | CompressionModel::Power | CompressionModel::PowerFree => {
+                MaterialKind::Power
+            }
+            CompressionModel::Quadratic => MaterialKind::Quadratic,
+            CompressionModel::Pca { .. } => MaterialKind::Pca,
+        }
+    }
+}
+
+/// A shading map on the GPU: a full map's slices, or a compressed map's parameters.
+pub struct GpuMaterial {
+    pub kind: MaterialKind,
+    /// Every mip level, for frames with mipmaps.
+    pub(super) view: wgpu::TextureView,
+    /// Level 0 only: a view with one level keeps software rasterizers on their fast path.
+    pub(super) view_level0: wgpu::TextureView,
+    pub(super) parameters: wgpu::TextureView,
+    /// Parameters per channel of a compressed map (0 for a full map).
+    pub(super) parameters_per_channel: usize,
+    /// Width and height in texels.
+    pub size: [u32; 2],
+    pub(super) basis: [[f32; 4]; BASIS_VECTORS],
+    /// Per parameter layer, per channel: value = stored * scale + offset.
+    pub(super) parameter_scale: [[f32; 4]; MAX_PARAMETERS],
+    pub(super) parameter_offset: [[f32; 4]; MAX_PARAMETERS],
+    /// Bytes of texture memory it takes.
+    pub bytes: u64,
+    pub(super) a_max: f32,
+    pub(super) rho: f32,
+    pub(super) slice_count: usize,
+}
+
+/// The shading map as a 2D texture array of half floats, one layer per slice.
+fn upload_slices(context: &GpuContext, map: &ShadingMap) -> wgpu::Texture {
+    let size = wgpu::Extent3d {
+        width: map.width(),
+        height: map.height(),
+        depth_or_array_layers: map.slice_count() as u32,
+    };
+    let mut texels = Vec::with_capacity(map.slices.len() * map.slices[0].pixels.len() * 4);
+    for slice in &map.slices {
+        for p in &slice.pixels {
+            texels.extend([p.x, p.y, p.z, 1.0].map(|c| half::f16::from_f32(c).to_bits()));
+        }
+    }
+    let texture = context.device.create_texture(&wgpu::TextureDescriptor {
+        label: Some("shading map"),
+        size,
+        mip_level_count: texture_memory::mip_level_count(map.width(), map.height()),
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D2,
+        format: wgpu::TextureFormat::Rgba16Float,
+        usage: wgpu::TextureUsages::TEXTURE_BINDING
+            | wgpu::TextureUsages::COPY_DST
+            | wgpu::TextureUsages::RENDER_ATTACHMENT,
+        view_formats: &[],
+    });
+    context.queue.write_texture(
+        wgpu::TexelCopyTextureInfo {
+            texture: &texture,
+            mip_level: 0,
+            origin: wgpu::Origin3d::ZERO,
+            aspect: wgpu::TextureAspect::All,
+        },
+        bytemuck::cast_slice(&texels),
+        wgpu::TexelCopyBufferLayout {
+            offset: 0,
+            bytes_per_row: Some(map.width() * 8),
+            rows_per_image: Some(map.height()),
+        },
+        size,
+    );
+    mipmaps::generate_mipmaps(context, &texture);
+    texture
+}
+
+impl GpuRenderer<'_> {
+    /// Uploads a shading map as a texture array of half floats.
+    pub fn upload(&self, map: &ShadingMap) -> GpuMaterial {
+        let texture = upload_slices(self.context, map);
+        GpuMaterial {
+            view: array_view(&texture),
+            view_level0: texture.create_view(&wgpu::TextureViewDescriptor {
+                dimension: Some(wgpu::TextureViewDimension::D2Array),
+                mip_level_count: Some(1),
+                ..Default::default()
+            }),
+            parameters: array_view(&self.parameter_layers(
+                (1, 1, 1),
+                wgpu::TextureFormat::Rgba32Float,
+                &[0u8; 16],
+            )),
+            kind: MaterialKind::FullMap,
+            parameters_per_channel: 0,
+            size: [map.width(), map.height()],
+            basis: [[0.0; 4]; BASIS_VECTORS],
+            parameter_scale: [[0.0; 4]; MAX_PARAMETERS],
+            parameter_offset: [[0.0; 4]; MAX_PARAMETERS],
+            bytes: texture_memory::full_map_bytes(map.width(), map.height(), map.slice_count()),
+            a_max: map.a_max(),
+            rho: map.rho(),
+            slice_count: map.slice_count(),
+        }
+    }
+
+    /// Uploads either kind of material.
+    pub fn upload_material(&self, material: &Material) -> Result<GpuMaterial> {
+        match material {
+            Material::Full(map) => Ok(self.upload(map)),
+            Material::Compressed(map) => self.upload_compressed(map),
+        }
+    }
+
+    /// A texture array of `layers` layers of `width` x `height` texels of `format`, from
+    /// `data` (layer-major, rows tightly packed).
+    pub(super) fn parameter_layers(
+        &self,
+        (width, height, layers): (u32, u32, u32),
+        format: wgpu::TextureFormat,
+        data: &[u8],
+    ) -> wgpu::Texture {
+        self.context.device.create_texture_with_data(
+            &self.context.queue,
+            &wgpu::TextureDescriptor {
+                label: Some("parameters"),
+                size: wgpu::Extent3d {
+                    width,
+                    height,
+                    depth_or_array_layers: layers,
+                },
+                mip_level_count: 1,
+                sample_count: 1,
+                dimension: wgpu::TextureDimension::D2,
+                format,
+                usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
+                view_formats: &[],
+            },
+            wgpu::util::TextureDataOrder::LayerMajor,
+            data,
+        )
+    }
+
+    /// A 1x1 texture array standing in for the slices of a compressed material.
+    pub(super) fn half_placeholder(&self) -> wgpu::Texture {
+        self.context.device.create_texture_with_data(
+            &self.context.queue,
+            &wgpu::TextureDescriptor {
+                label: Some("no slices"),
+                size: wgpu::Extent3d {
+                    width: 1,
+                    height: 1,
+                    depth_or_array_layers: 2,
+                },
+                mip_level_count: 1,
+                sample_count: 1,
+                dimension: wgpu::TextureDimension::D2,
+                format: wgpu::TextureFormat::Rgba16Float,
+                usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
+                view_formats: &[],
+            },
+            wgpu::util::TextureDataOrder::LayerMajor,
+            &[0u8; 16],
+        )
+    }
+}

@@ -1,0 +1,120 @@
+//! The preview's uniforms, laid out as `Params` in preview.wgsl: the camera frame shared with
+//! the CPU renderer, the material's scalars, the BRDF's parameters, the lights, the sample
+//! pattern, the compressed map's decoding and the display transform. Every mode the shader
+//! reads from them is turned into its number through [`ShaderCode`], in one place.
+
+use glam::Vec3;
+
+use super::material::GpuMaterial;
+use super::shader_codes::ShaderCode;
+use super::{MAX_LIGHTS, MAX_SAMPLES};
+use crate::render::camera::{sample_offsets, CameraFrame};
+use crate::render::scene::{Light, RenderSettings};
+use crate::render::tone_map::ToneMapping;
+
+/// Uniforms, laid out as `Params` in preview.wgsl (every field a vec4 for alignment).
+#[repr(C)]
+#[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
+pub(super) struct Params {
+    eye: [f32; 4],
+    forward: [f32; 4],
+    right: [f32; 4],
+    up: [f32; 4],
+    material: [f32; 4],
+    above_max: [f32; 4],
+    brdf: [f32; 4],
+    background: [f32; 4],
+    lights: [[f32; 12]; MAX_LIGHTS],
+    offsets: [[f32; 4]; MAX_SAMPLES as usize],
+    compressed: [f32; 4],
+    basis: [[f32; 4]; BASIS_VECTORS],
+    display: [f32; 4],
+    parameter_scale: [[f32; 4]; MAX_PARAMETERS],
+    parameter_offset: [[f32; 4]; MAX_PARAMETERS],
+}
+
+/// vec4s of PCA basis in the uniforms: components x slices at most 4 x this.
+pub(super) const BASIS_VECTORS: usize = 64;
+/// The most parameters per channel a compressed material may have on the GPU.
+pub(super) const MAX_PARAMETERS: usize = 16;
+
+fn with_w(v: Vec3, w: f32) -> [f32; 4] {
+    [v.x, v.y, v.z, w]
+}
+
+/// A mode as the float a uniform holds.
+fn code(mode: impl ShaderCode) -> f32 {
+    mode.shader_code() as f32
+}
+
+impl Params {
+    /// The uniforms that draw `map` with `settings`; `tone` and `origin` (where the preview's
+    /// pixel (0, 0) lies in the target) serve display output.
+    pub(super) fn new(
+        map: &GpuMaterial,
+        settings: &RenderSettings,
+        tone: &ToneMapping,
+        origin: [u32; 2],
+    ) -> Self {
+        let camera = CameraFrame::new(settings);
+        let mut brdf = [0.0f32; 4];
+        for (slot, (_, value)) in brdf.iter_mut().zip(settings.brdf.parameters()) {
+            *slot = value;
+        }
+        let mut lights = [[0.0f32; 12]; MAX_LIGHTS];
+        for (slot, light) in lights.iter_mut().zip(&settings.lights) {
+            let (vector, colour) = match *light {
+                Light::Directional {
+                    direction,
+                    radiance,
+                } => (direction, radiance),
+                Light::Point {
+                    position,
+                    intensity,
+                } => (position, intensity),
+            };
+            slot[0] = code(*light);
+            slot[4..8].copy_from_slice(&with_w(vector, 0.0));
+            slot[8..12].copy_from_slice(&with_w(colour, 0.0));
+        }
+        let mut offsets = [[0.0f32; 4]; MAX_SAMPLES as usize];
+        for (slot, offset) in offsets
+            .iter_mut()
+            .zip(sample_offsets(settings.samples_per_pixel))
+        {
+            *slot = [offset.x, offset.y, 0.0, 0.0];
+        }
+        Params {
+            eye: with_w(camera.eye, code(camera.perspective)),
+            forward: with_w(camera.forward, camera.pixel_size),
+            right: with_w(camera.right, camera.centre.x),
+            up: with_w(camera.up, camera.centre.y),
+            material: [
+                map.a_max,
+                map.slice_count as f32,
+                settings.rho.unwrap_or(map.rho),
+                settings.uv_repeat,
+            ],
+            above_max: [code(settings.above_max), 0.0, 0.0, 0.0],
+            brdf,
+            background: with_w(settings.background, 1.0),
+            lights,
+            offsets,
+            compressed: [
+                0.0,
+                map.parameters_per_channel as f32,
+                map.size[0] as f32,
+                map.size[1] as f32,
+            ],
+            basis: map.basis,
+            display: [
+                tone.exposure_stops.exp2(),
+                code(tone.curve),
+                origin[0] as f32,
+                origin[1] as f32,
+            ],
+            parameter_scale: map.parameter_scale,
+            parameter_offset: map.parameter_offset,
+        }
+    }
+}

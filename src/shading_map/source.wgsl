@@ -1,0 +1,29 @@
+// Part of the preview shader (render/gpu/preview.wgsl), joined to it by render/gpu/shader.rs:
+// ShadingSource::sample_layer (source.rs) for a map in the `slices` texture array.
+
+// One slice, bilinear (the sampler wraps): at the footprint's mip level, or at level 0 as a
+// constant, which keeps software rasterizers on their fast path.
+fn sample_slice(uv: vec2<f32>, slice: i32) -> vec3<f32> {
+    if (MIPMAPS == 1u) {
+        return textureSampleLevel(slices, slice_sampler, uv, slice, lod).rgb;
+    }
+    return textureSampleLevel(slices, slice_sampler, uv, slice, 0.0).rgb;
+}
+
+// ShadingSource::sample_layer for ShadingMap: bilinear (the sampler wraps), linear between the
+// two layers around `layer`; for a compressed map, CompressedMap::sample_layer. Both layers are
+// always fetched (the upper one clamped to the top): where the weight is 0 or the lower layer is
+// the top, the blend gives the lower one exactly, as the CPU's early return does, and there is
+// no branch for a software rasterizer to run both sides of.
+fn sample_layer(uv: vec2<f32>, layer: f32) -> vec3<f32> {
+    if (MATERIAL_KIND != 0u) {
+        return sample_compressed(uv, layer);
+    }
+    let top = params.material.y - 1.0;
+    let l = clamp(layer, 0.0, top);
+    let lower = min(floor(l), top);
+    let weight = l - lower;
+    let below = sample_slice(uv, i32(lower));
+    let above = sample_slice(uv, i32(min(lower + 1.0, top)));
+    return below + (above - below) * weight;
+}
