@@ -5,6 +5,7 @@
 //! the slices' average radiances stay linear. The output wraps.
 
 pub mod appearance;
+mod balance;
 pub mod border;
 pub mod graph_cut;
 pub mod mask;

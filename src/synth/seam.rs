@@ -47,6 +47,75 @@ pub fn horizontal_cut(errors: &[f32], width: usize, height: usize) -> Vec<usize>
     vertical_cut(&transposed, height, width)
 }
 
+/// Which texels of the footprint the new patch writes: every unwritten one, and written ones
+/// on the new patch's side of each boundary cut (left and top strips; right and bottom strips
+/// for the last column and row, where the first ones wrap around).
+#[allow(clippy::too_many_arguments)]
+pub fn new_texel_mask(
+    errors: &[f32],
+    written: &[bool],
+    width: usize,
+    height: usize,
+    margin_x: usize,
+    margin_y: usize,
+    last_column: bool,
+    last_row: bool,
+    overlap: usize,
+) -> Vec<bool> {
+    let mut take: Vec<bool> = written.iter().map(|&w| !w).collect();
+    let mut new_side = vec![true; width * height];
+    let strip = |x0: usize, w: usize, y0: usize, h: usize| -> Vec<f32> {
+        let mut values = Vec::with_capacity(w * h);
+        for y in y0..y0 + h {
+            values.extend_from_slice(&errors[y * width + x0..y * width + x0 + w]);
+        }
+        values
+    };
+    let strip_width = |margin: usize, size: usize| margin.min(size);
+    if margin_x > 0 {
+        let w = strip_width(margin_x, width);
+        let cut = vertical_cut(&strip(0, w, 0, height), w, height);
+        for (y, &c) in cut.iter().enumerate() {
+            for x in 0..c {
+                new_side[y * width + x] = false;
+            }
+        }
+    }
+    if margin_y > 0 {
+        let h = strip_width(margin_y, height);
+        let cut = horizontal_cut(&strip(0, width, 0, h), width, h);
+        for (x, &c) in cut.iter().enumerate() {
+            for y in 0..c {
+                new_side[y * width + x] = false;
+            }
+        }
+    }
+    if last_column && width > overlap {
+        let x0 = width - overlap;
+        let cut = vertical_cut(&strip(x0, overlap, 0, height), overlap, height);
+        for (y, &c) in cut.iter().enumerate() {
+            for x in x0 + c + 1..width {
+                new_side[y * width + x] = false;
+            }
+        }
+    }
+    if last_row && height > overlap {
+        let y0 = height - overlap;
+        let cut = horizontal_cut(&strip(0, width, y0, overlap), width, overlap);
+        for (x, &c) in cut.iter().enumerate() {
+            for y in y0 + c + 1..height {
+                new_side[y * width + x] = false;
+            }
+        }
+    }
+    for (t, (&w, &n)) in take.iter_mut().zip(written.iter().zip(&new_side)) {
+        if w && n {
+            *t = true;
+        }
+    }
+    take
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

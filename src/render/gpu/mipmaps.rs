@@ -2,6 +2,7 @@
 //! point: a 2D texture array can be mipmapped per layer where a 3D texture could not, so (s, t)
 //! is filtered at every distance while the r axis keeps all its layers).
 
+use super::full_screen::{clear_pass, full_screen_pipeline};
 use super::GpuContext;
 
 /// Fills levels 1.. of every layer of `texture` (Rgba16Float, RENDER_ATTACHMENT) from level 0.
@@ -11,27 +12,7 @@ pub fn generate_mipmaps(context: &GpuContext, texture: &wgpu::Texture) {
         label: Some("mipmap.wgsl"),
         source: wgpu::ShaderSource::Wgsl(include_str!("mipmap.wgsl").into()),
     });
-    let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-        label: Some("mipmap"),
-        layout: None,
-        vertex: wgpu::VertexState {
-            module: &shader,
-            entry_point: Some("vertex_main"),
-            compilation_options: Default::default(),
-            buffers: &[],
-        },
-        primitive: wgpu::PrimitiveState::default(),
-        depth_stencil: None,
-        multisample: wgpu::MultisampleState::default(),
-        fragment: Some(wgpu::FragmentState {
-            module: &shader,
-            entry_point: Some("fragment_main"),
-            compilation_options: Default::default(),
-            targets: &[Some(texture.format().into())],
-        }),
-        multiview_mask: None,
-        cache: None,
-    });
+    let pipeline = full_screen_pipeline(device, "mipmap", &shader, None, &[], texture.format());
     let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
         label: Some("mipmap"),
         mag_filter: wgpu::FilterMode::Linear,
@@ -70,7 +51,7 @@ pub fn generate_mipmaps(context: &GpuContext, texture: &wgpu::Texture) {
                     },
                 ],
             });
-            let mut pass = super::renderer::clear_pass(&mut encoder, &target, "mipmap");
+            let mut pass = clear_pass(&mut encoder, &target, "mipmap");
             pass.set_pipeline(&pipeline);
             pass.set_bind_group(0, &bind_group, &[]);
             pass.draw(0..3, 0..1);

@@ -10,6 +10,7 @@
 
 mod compressed;
 pub mod context;
+mod full_screen;
 pub mod material;
 pub mod mipmaps;
 mod pipelines;

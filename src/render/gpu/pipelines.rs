@@ -11,6 +11,7 @@ use std::collections::HashMap;
 use std::sync::Mutex;
 
 use super::context::GpuContext;
+use super::full_screen::full_screen_pipeline;
 use super::material::MaterialKind;
 use super::shader_codes::ShaderCode;
 use crate::brdf::BrdfKind;
@@ -118,34 +119,14 @@ impl PipelineCache {
         }
         let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
         let constants = key.constants();
-        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("preview"),
-            layout: Some(&self.layout),
-            vertex: wgpu::VertexState {
-                module: &self.shader,
-                entry_point: Some("vertex_main"),
-                compilation_options: Default::default(),
-                buffers: &[],
-            },
-            primitive: wgpu::PrimitiveState::default(),
-            depth_stencil: None,
-            multisample: wgpu::MultisampleState::default(),
-            fragment: Some(wgpu::FragmentState {
-                module: &self.shader,
-                entry_point: Some("fragment_main"),
-                compilation_options: wgpu::PipelineCompilationOptions {
-                    constants: &constants,
-                    ..Default::default()
-                },
-                targets: &[Some(wgpu::ColorTargetState {
-                    format: key.output.format(),
-                    blend: None,
-                    write_mask: wgpu::ColorWrites::ALL,
-                })],
-            }),
-            multiview_mask: None,
-            cache: None,
-        });
+        let pipeline = full_screen_pipeline(
+            device,
+            "preview",
+            &self.shader,
+            Some(&self.layout),
+            &constants,
+            key.output.format(),
+        );
         if let Some(error) = pollster::block_on(scope.pop()) {
             return Err(context.error("pipeline", error));
         }

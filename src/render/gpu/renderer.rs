@@ -7,6 +7,7 @@ use glam::Vec3;
 use wgpu::util::DeviceExt;
 
 use super::context::GpuContext;
+use super::full_screen::clear_pass;
 use super::material::GpuMaterial;
 use super::pipelines::{Output, PipelineCache, PipelineKey};
 use super::shader::preview_source;
@@ -333,27 +334,6 @@ impl<'a> GpuRenderer<'a> {
         }
         Ok(times)
     }
-}
-
-/// A render pass into `view` that first clears it to black: the preview's and the mip chains'.
-pub(super) fn clear_pass<'e>(
-    encoder: &'e mut wgpu::CommandEncoder,
-    view: &wgpu::TextureView,
-    label: &str,
-) -> wgpu::RenderPass<'e> {
-    encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-        label: Some(label),
-        color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-            view,
-            depth_slice: None,
-            resolve_target: None,
-            ops: wgpu::Operations {
-                load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
-                store: wgpu::StoreOp::Store,
-            },
-        })],
-        ..Default::default()
-    })
 }
 
 pub(super) fn array_view(texture: &wgpu::Texture) -> wgpu::TextureView {
