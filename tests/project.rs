@@ -354,3 +354,25 @@ fn run_reproduces_build_tile_compress_and_render_file_for_file() {
         }
     }
 }
+
+#[test]
+fn the_readme_example_is_a_valid_project() {
+    let readme = std::fs::read_to_string(common::root().join("README.md")).unwrap();
+    let section = &readme[readme.find("## Projects").expect("a Projects section")..];
+    let start = section.find("```json\n").expect("a JSON example") + 8;
+    let example = &section[start..start + section[start..].find("```").unwrap()];
+    let folder = tempfile::tempdir().unwrap();
+    let path = folder.path().join("example.json");
+    std::fs::write(&path, example).unwrap();
+    let project = Project::read(&path).unwrap();
+    assert_eq!(project.build.size, Some(256));
+    assert_eq!(project.build.capture.overrides.len(), 1);
+    assert_eq!(
+        project.render.brdf.to_string(),
+        "phong:exponent=60,diffuse=0.6,specular=0.4"
+    );
+    assert!(matches!(
+        project.build.tile_mask,
+        Some(MaskSource::File(ref mask)) if mask == &folder.path().join("mask.json")
+    ));
+}
