@@ -18,6 +18,8 @@ pub mod capture;
 pub mod color;
 pub mod compress;
 pub mod error;
+#[cfg(feature = "gui")]
+pub mod gui;
 pub mod io;
 pub mod linear_image;
 pub mod lookup;

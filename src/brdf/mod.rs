@@ -102,6 +102,20 @@ impl BrdfModel {
         }
     }
 
+    /// The model with one parameter changed, checked: an editor's slider goes through this.
+    pub fn with_parameter(&self, name: &str, value: f32) -> Result<Self> {
+        let mut changed = *self;
+        if !changed.set_parameter(name, value) {
+            return Err(Error::parameter(
+                "BRDF parameter",
+                name,
+                format!("one of {} for {}", parameter_names(self), self.name()),
+            ));
+        }
+        changed.validate()?;
+        Ok(changed)
+    }
+
     fn set_parameter(&mut self, name: &str, value: f32) -> bool {
         let slot = match (self, name) {
             (BrdfModel::Lambert(m), "albedo") => &mut m.albedo,

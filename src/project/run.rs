@@ -24,7 +24,7 @@ use crate::synth::{CancelToken, MaskSource, SynthesisOptions};
 use super::document::{CompressionSettings, Project};
 
 /// The stages of a project, in the order they run.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum ProjectStage {
     /// Reading the light file and decoding the chosen images.
     Capture,
@@ -85,6 +85,25 @@ fn refresh<K: PartialEq + Clone, V>(
     Ok(true)
 }
 
+/// Records a stage that did its work (a stage the project skips, such as tiling when it does
+/// not tile, is remade empty and not listed) and stops where the user cancelled; returns
+/// whether the stage was remade.
+fn step(
+    ran: &mut Vec<ProjectStage>,
+    cancel: &CancelToken,
+    stage: ProjectStage,
+    remade: bool,
+    worked: bool,
+) -> Result<bool> {
+    if remade && worked {
+        ran.push(stage);
+    }
+    if cancel.is_cancelled() {
+        return Err(Error::Cancelled);
+    }
+    Ok(remade)
+}
+
 /// The settings tiling depends on: the synthesis and its mask.
 type TileSettings = (Option<SynthesisOptions>, Option<MaskSource>);
 /// The settings resampling depends on: the crop and the width.
@@ -126,20 +145,21 @@ impl ProjectRun {
         progress: &dyn Fn(ProjectStage),
         cancel: &CancelToken,
     ) -> Result<Vec<ProjectStage>> {
+        self.run_through(project, ProjectStage::Render, progress, cancel)
+    }
+
+    /// [`run`](Self::run), but only the stages up to `last`: the editor previews on the GPU
+    /// and needs no CPU render.
+    pub fn run_through(
+        &mut self,
+        project: &Project,
+        last: ProjectStage,
+        progress: &dyn Fn(ProjectStage),
+        cancel: &CancelToken,
+    ) -> Result<Vec<ProjectStage>> {
         project.validate()?;
         let build = &project.build;
         let mut ran = Vec::new();
-        // Records a stage that did its work (a stage the project skips, such as tiling when it
-        // does not tile, is remade empty and not listed) and stops where the user cancelled.
-        let mut step = |stage: ProjectStage, remade: bool, worked: bool| -> Result<bool> {
-            if remade && worked {
-                ran.push(stage);
-            }
-            if cancel.is_cancelled() {
-                return Err(Error::Cancelled);
-            }
-            Ok(remade)
-        };
         let announce = |stage: ProjectStage| {
             progress(stage);
         };
@@ -149,8 +169,11 @@ impl ProjectRun {
             announce(ProjectStage::Capture);
             load_capture(&project.capture, &build.capture)
         })?;
-        let remade = step(ProjectStage::Capture, remade, true)?;
+        let remade = step(&mut ran, cancel, ProjectStage::Capture, remade, true)?;
         let capture = &self.capture.as_ref().expect("just made").value;
+        if last <= ProjectStage::Capture {
+            return Ok(ran);
+        }
 
         let remade = refresh(
             &mut self.resampled,
@@ -161,15 +184,21 @@ impl ProjectRun {
                 resample_capture(capture, build.crop, build.size)
             },
         )?;
-        let remade = step(ProjectStage::Resample, remade, true)?;
+        let remade = step(&mut ran, cancel, ProjectStage::Resample, remade, true)?;
         let resampled = &self.resampled.as_ref().expect("just made").value;
+        if last <= ProjectStage::Resample {
+            return Ok(ran);
+        }
 
         let remade = refresh(&mut self.linearization, &build.slices, remade, || {
             announce(ProjectStage::Linearize);
             linearize(&resampled.images, build.slices)
         })?;
-        let remade = step(ProjectStage::Linearize, remade, true)?;
+        let remade = step(&mut ran, cancel, ProjectStage::Linearize, remade, true)?;
         let linearization = &self.linearization.as_ref().expect("just made").value;
+        if last <= ProjectStage::Linearize {
+            return Ok(ran);
+        }
 
         let tile_settings = (build.tile.clone(), build.tile_mask.clone());
         let remade = refresh(&mut self.tiled, &tile_settings, remade, || {
@@ -180,7 +209,13 @@ impl ProjectRun {
             let mask = build.tile_mask.as_ref();
             tile_shading_map(&linearization.map, options, mask, cancel).map(Some)
         })?;
-        let remade = step(ProjectStage::Tile, remade, build.tile.is_some())?;
+        let remade = step(
+            &mut ran,
+            cancel,
+            ProjectStage::Tile,
+            remade,
+            build.tile.is_some(),
+        )?;
         let tiled = &self.tiled.as_ref().expect("just made").value;
         let (map, tile) = match tiled {
             Some((map, record)) => (map, Some(record.clone())),
@@ -196,6 +231,9 @@ impl ProjectRun {
             Ok((as_stored(map, build.precision), report))
         })?;
         let stored = &self.stored.as_ref().expect("just made").value.0;
+        if last <= ProjectStage::Tile {
+            return Ok(ran);
+        }
 
         // The preview reads the map as built, as `build` renders it before writing.
         let remade_preview = refresh(&mut self.preview, &build.preview_size, remade, || {
@@ -205,6 +243,8 @@ impl ProjectRun {
             render_preview(map, build.preview_size)
         })?;
         step(
+            &mut ran,
+            cancel,
             ProjectStage::Preview,
             remade_preview,
             build.preview_size > 0,
@@ -223,11 +263,16 @@ impl ProjectRun {
             },
         )?;
         let remade = step(
+            &mut ran,
+            cancel,
             ProjectStage::Compress,
             remade,
             project.compression.is_some(),
         )?;
         let compressed = &self.compressed.as_ref().expect("just made").value;
+        if last <= ProjectStage::Compress {
+            return Ok(ran);
+        }
 
         let remade = refresh(&mut self.rendered, &project.render, remade, || {
             announce(ProjectStage::Render);
@@ -237,8 +282,13 @@ impl ProjectRun {
             };
             render(source, &project.render)
         })?;
-        step(ProjectStage::Render, remade, true)?;
+        step(&mut ran, cancel, ProjectStage::Render, remade, true)?;
         Ok(ran)
+    }
+
+    /// The loaded capture: its images at full size, their lights, the selection.
+    pub fn capture(&self) -> Option<&Capture> {
+        self.capture.as_ref().map(|kept| &kept.value)
     }
 
     /// The final shading map as its file stores it (after the last [`run`](Self::run)).

@@ -102,3 +102,15 @@ pub fn write_sample_capture(kind: SampleKind, size: u32, folder: &Path) -> Resul
     written.push(description_path);
     Ok(written)
 }
+
+/// The bundled sample capture (`assets/captures/weave`), found from the repository the binary
+/// was built in, or else from the working directory.
+pub fn bundled_sample() -> std::path::PathBuf {
+    let in_repository =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/captures/weave");
+    if in_repository.is_dir() {
+        in_repository
+    } else {
+        "assets/captures/weave".into()
+    }
+}

@@ -18,12 +18,16 @@ use shadingmap::{
     about = "Turn photos of a flat material into a relightable shading map (Kautz et al., GI 2004)"
 )]
 pub struct Cli {
+    /// Without a command: open the editor on the bundled sample (where the build has it).
     #[command(subcommand)]
-    pub command: Command,
+    pub command: Option<Command>,
 }
 
 #[derive(Subcommand)]
 pub enum Command {
+    /// Open the editor on a project file or a capture folder (default: the last project, or
+    /// the bundled sample).
+    Edit(EditArgs),
     /// Build a shading map from a capture folder (images + dirs.lp or capture.json).
     Build(BuildArgs),
     /// Run a saved project: build, tile, compress and render as it says.
@@ -40,6 +44,18 @@ pub enum Command {
     Bench(BenchArgs),
     /// Make a shading map tile seamlessly, at any size, by joint patch-based synthesis.
     Synth(SynthArgs),
+}
+
+#[derive(clap::Args, Default)]
+pub struct EditArgs {
+    /// A project file (.json) or a capture folder.
+    pub open: Option<PathBuf>,
+    /// Close after this many frames (for smoke tests and frame reports).
+    #[arg(long)]
+    pub quit_after_frames: Option<u64>,
+    /// Write frame-time statistics (JSON) here when the editor closes.
+    #[arg(long)]
+    pub frame_report: Option<PathBuf>,
 }
 
 #[derive(clap::Args)]

@@ -4,6 +4,7 @@
 mod args;
 mod bench;
 mod commands;
+mod edit;
 
 use std::path::Path;
 use std::time::Duration;
@@ -16,7 +17,11 @@ use args::{Cli, Command};
 
 fn main() {
     let cli = Cli::parse();
-    let outcome = match cli.command {
+    let outcome = match cli
+        .command
+        .unwrap_or_else(|| Command::Edit(Default::default()))
+    {
+        Command::Edit(args) => edit::edit(args),
         Command::Build(args) => commands::build(args),
         Command::Run(args) => commands::run(args),
         Command::Render(args) => commands::render(args),

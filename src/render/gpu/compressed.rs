@@ -14,7 +14,7 @@ use crate::compress::{CompressedMap, Precision};
 use crate::error::{Error, Result};
 use crate::render::texture_memory::compressed_map_bytes;
 
-impl GpuRenderer<'_> {
+impl GpuRenderer {
     /// Uploads a compressed map, decoded in the shader.
     pub fn upload_compressed(&self, map: &CompressedMap) -> Result<GpuMaterial> {
         let metadata = &map.metadata;

@@ -4,7 +4,8 @@
 
 use crate::error::{Error, Result};
 
-/// A device to render with, and what it is.
+/// A device to render with, and what it is (cheap to clone: wgpu's handles are shared).
+#[derive(Clone)]
 pub struct GpuContext {
     pub device: wgpu::Device,
     pub queue: wgpu::Queue,

@@ -107,10 +107,10 @@ fn upload_slices(context: &GpuContext, map: &ShadingMap) -> wgpu::Texture {
     texture
 }
 
-impl GpuRenderer<'_> {
+impl GpuRenderer {
     /// Uploads a shading map as a texture array of half floats.
     pub fn upload(&self, map: &ShadingMap) -> GpuMaterial {
-        let texture = upload_slices(self.context, map);
+        let texture = upload_slices(&self.context, map);
         GpuMaterial {
             view: array_view(&texture),
             view_level0: texture.create_view(&wgpu::TextureViewDescriptor {

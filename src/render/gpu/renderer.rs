@@ -19,8 +19,8 @@ use crate::render::scene::RenderSettings;
 use crate::render::tone_map::ToneMapping;
 
 /// The compiled preview pipeline, reusable for many frames and materials.
-pub struct GpuRenderer<'a> {
-    pub(super) context: &'a GpuContext,
+pub struct GpuRenderer {
+    pub(super) context: GpuContext,
     layout: wgpu::BindGroupLayout,
     /// The pipelines compiled so far, one per PipelineKey.
     pipelines: PipelineCache,
@@ -41,10 +41,11 @@ struct Frame {
     prepared: PreparedFrame,
 }
 
-impl<'a> GpuRenderer<'a> {
+impl GpuRenderer {
     /// Compiles the shader and the pipeline; a validation error (a driver that rejects the
     /// shader, say) is returned, not raised as a panic.
-    pub fn new(context: &'a GpuContext) -> Result<Self> {
+    /// The renderer keeps a handle on `context`'s device and queue.
+    pub fn new(context: &GpuContext) -> Result<Self> {
         let device = &context.device;
         let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
         let shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
@@ -109,7 +110,7 @@ impl<'a> GpuRenderer<'a> {
             return Err(context.error("shader and pipeline layout", error));
         }
         Ok(Self {
-            context,
+            context: context.clone(),
             layout,
             pipelines,
             sampler,
@@ -149,7 +150,7 @@ impl<'a> GpuRenderer<'a> {
             ));
         }
         let pipeline = self.pipelines.get(
-            self.context,
+            &self.context,
             PipelineKey::new(material.kind, settings, output),
         )?;
         let uniforms = Params::new(material, settings, tone, origin);

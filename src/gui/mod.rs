@@ -1,0 +1,45 @@
+//! The editor (feature `gui`): an eframe application over the same library calls as the CLI,
+//! on the project document. Long work runs on a worker thread; the preview draws with the wgpu
+//! renderer on eframe's device.
+
+pub mod app;
+mod dialogs;
+pub mod pictures;
+pub mod steps;
+pub mod viewport;
+pub mod worker;
+
+pub use app::{EditorApp, EditorOptions};
+
+/// Whether a display is there to open a window on (X11 or Wayland; other systems always have
+/// one).
+pub fn display_available() -> bool {
+    if cfg!(any(target_os = "windows", target_os = "macos")) {
+        return true;
+    }
+    ["DISPLAY", "WAYLAND_DISPLAY"]
+        .iter()
+        .any(|name| std::env::var_os(name).is_some_and(|v| !v.is_empty()))
+}
+
+/// Opens the editor window and runs it until it closes.
+pub fn run_editor(options: EditorOptions) -> crate::Result<()> {
+    let native = eframe::NativeOptions {
+        viewport: egui::ViewportBuilder::default()
+            .with_title("shadingmap")
+            .with_inner_size([1280.0, 800.0])
+            .with_drag_and_drop(true),
+        renderer: eframe::Renderer::Wgpu,
+        ..Default::default()
+    };
+    eframe::run_native(
+        "shadingmap",
+        native,
+        Box::new(move |cc| Ok(Box::new(EditorApp::new(cc, options)))),
+    )
+    .map_err(|e| crate::Error::Gpu {
+        adapter: "the window's".into(),
+        operation: "editor start",
+        message: e.to_string(),
+    })
+}

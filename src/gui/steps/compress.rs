@@ -1,0 +1,88 @@
+//! Compress (paper section 5): the model and the precision of its parameters; the per-texel
+//! error as a heat map, and the error, size and storage against the full map.
+
+use crate::compress::{CompressionModel, Precision};
+use crate::gui::app::EditorApp;
+use crate::project::CompressionSettings;
+
+/// The models offered, by name.
+const MODELS: [(&str, CompressionModel); 7] = [
+    ("paper: k r^K, brute force (slow)", CompressionModel::Paper),
+    ("power: k r^K, fast", CompressionModel::Power),
+    ("power-free: k r^K, k fitted", CompressionModel::PowerFree),
+    ("quadratic", CompressionModel::Quadratic),
+    ("PCA, 2 curves", CompressionModel::Pca { components: 2 }),
+    ("PCA, 3 curves", CompressionModel::Pca { components: 3 }),
+    ("PCA, 4 curves", CompressionModel::Pca { components: 4 }),
+];
+
+pub fn settings(app: &mut EditorApp, ui: &mut egui::Ui) {
+    let mut compressing = app.project.compression.is_some();
+    if ui.checkbox(&mut compressing, "Compress the map").changed() {
+        app.project.compression = compressing.then(CompressionSettings::default);
+    }
+    if let Some(settings) = &mut app.project.compression {
+        let name = MODELS
+            .iter()
+            .find(|(_, model)| *model == settings.model)
+            .map(|(name, _)| name.to_string())
+            .unwrap_or_else(|| settings.model.to_string());
+        egui::ComboBox::from_label("Model")
+            .selected_text(name)
+            .show_ui(ui, |ui| {
+                for (name, model) in MODELS {
+                    ui.selectable_value(&mut settings.model, model, name);
+                }
+            });
+        egui::ComboBox::from_label("Precision")
+            .selected_text(settings.precision.to_string())
+            .show_ui(ui, |ui| {
+                for precision in Precision::ALL {
+                    ui.selectable_value(&mut settings.precision, precision, precision.to_string());
+                }
+            });
+    }
+    let Some((error, _, scale)) = &app.results.fit else {
+        return;
+    };
+    ui.separator();
+    egui::Grid::new("fit").show(ui, |ui| {
+        ui.label("rms");
+        ui.label(format!("{:.6}", error.rms));
+        ui.end_row();
+        ui.label("max error");
+        ui.label(format!("{:.6}", error.max_error));
+        ui.end_row();
+        ui.label("PSNR");
+        ui.label(format!("{:.2} dB", error.psnr_db));
+        ui.end_row();
+        if let (Some(crate::Material::Compressed(map)), Some(report)) =
+            (app.results.compressed.as_deref(), &app.results.report)
+        {
+            ui.label("bytes per texel");
+            ui.label(format!(
+                "{} (full map at f16: {})",
+                map.bytes_per_texel(),
+                report.slices * 3 * 2
+            ));
+            ui.end_row();
+        }
+        ui.label("heat map white at");
+        ui.label(format!("rms {scale:.5}"));
+        ui.end_row();
+    });
+}
+
+pub fn view(app: &mut EditorApp, ui: &mut egui::Ui) {
+    let (Some((_, heat, _)), Some(report)) = (&app.results.fit, &app.results.report) else {
+        ui.label("No compressed map: tick \"Compress the map\".");
+        return;
+    };
+    let [width, height] = report.tile.as_ref().map(|t| t.size).unwrap_or(report.size);
+    let image = egui::ColorImage::from_rgb([width as usize, height as usize], heat);
+    let texture = app
+        .textures
+        .get(ui.ctx(), "heat map", app.results.generation, || image);
+    ui.label("per-texel rms error (black: none, white: the 99.9th percentile)");
+    super::fitted_image(ui, &texture, egui::Sense::hover());
+}

@@ -1,0 +1,91 @@
+//! Import (paper section 3.1): the capture folder, its images with their lights and average
+//! radiances, which arc was chosen, and the warnings.
+
+use crate::gui::app::EditorApp;
+use crate::gui::pictures::color_image;
+use crate::render::ToneMapping;
+use crate::LightSelection;
+
+pub fn settings(app: &mut EditorApp, ui: &mut egui::Ui) {
+    let label = ui.label("Capture folder (or drop one on the window):");
+    let mut folder = app.project.capture.display().to_string();
+    let edit = ui.text_edit_singleline(&mut folder).labelled_by(label.id);
+    if edit.lost_focus() && folder != app.project.capture.display().to_string() {
+        let path = std::path::PathBuf::from(folder.trim());
+        app.open(&path);
+    }
+    if !app.recent_captures.is_empty() {
+        ui.collapsing("Recent captures", |ui| {
+            for path in app.recent_captures.clone() {
+                if ui.link(path.display().to_string()).clicked() {
+                    app.open(&path);
+                }
+            }
+        });
+    }
+    ui.separator();
+    let options = &mut app.project.build.capture;
+    let mut all = matches!(options.selection, LightSelection::All);
+    ui.checkbox(&mut all, "Use every light above the horizon");
+    match (&mut options.selection, all) {
+        (LightSelection::All, false) => options.selection = LightSelection::default(),
+        (LightSelection::Arc { .. }, true) => options.selection = LightSelection::All,
+        (LightSelection::Arc { tolerance_deg, .. }, false) => {
+            ui.add(egui::Slider::new(tolerance_deg, 1.0..=90.0).text("arc half-width (deg)"));
+        }
+        _ => {}
+    }
+    let mut linear = options.encoding == crate::Encoding::Linear;
+    if ui
+        .checkbox(&mut linear, "8/16-bit images are linear (not sRGB)")
+        .changed()
+    {
+        options.encoding = if linear {
+            crate::Encoding::Linear
+        } else {
+            crate::Encoding::Srgb
+        };
+    }
+    if let Some(report) = &app.results.report {
+        ui.separator();
+        ui.label(report.selection.describe());
+        for warning in &report.warnings {
+            ui.colored_label(ui.visuals().warn_fg_color, format!("warning: {warning}"));
+        }
+    }
+}
+
+pub fn view(app: &mut EditorApp, ui: &mut egui::Ui) {
+    let Some(report) = app.results.report.clone() else {
+        ui.label("No capture loaded yet.");
+        return;
+    };
+    let generation = app.results.generation;
+    egui::ScrollArea::vertical().show(ui, |ui| {
+        egui::Grid::new("images").striped(true).show(ui, |ui| {
+            ui.strong("image");
+            ui.strong("file");
+            ui.strong("elevation");
+            ui.strong("azimuth");
+            ui.strong("average radiance");
+            ui.end_row();
+            for (index, image) in report.source_images.iter().enumerate() {
+                if let Some((_, picture)) = app.results.sources.get(index) {
+                    let texture =
+                        app.textures
+                            .get(ui.ctx(), &format!("source {index}"), generation, || {
+                                color_image(picture, &ToneMapping::default())
+                            });
+                    ui.add(egui::Image::new(&texture).fit_to_exact_size(egui::vec2(48.0, 48.0)));
+                } else {
+                    ui.label("");
+                }
+                ui.label(image.file.display().to_string());
+                ui.label(format!("{:.1}°", image.elevation_deg));
+                ui.label(format!("{:.1}°", image.azimuth_deg));
+                ui.label(format!("{:.5}", image.average_radiance));
+                ui.end_row();
+            }
+        });
+    });
+}

@@ -1,0 +1,78 @@
+//! Linearize (Eq. 1): the slice count; the captured images' average radiance against their
+//! light's elevation beside the linear targets r_i = i a_max / (N - 1); the slices one by one.
+
+use egui_plot::{HLine, Legend, Plot, Points};
+
+use crate::gui::app::EditorApp;
+use crate::gui::pictures::color_image;
+use crate::material::Material;
+use crate::render::ToneMapping;
+use crate::shading_map::linearize::{MAX_SLICES, MIN_SLICES};
+
+pub fn settings(app: &mut EditorApp, ui: &mut egui::Ui) {
+    let mut slices = app.project.build.slices as u32;
+    if super::integer_slider(ui, "Slices N", &mut slices, MIN_SLICES as u32..=64).changed() {
+        app.project.build.slices = (slices as usize).clamp(MIN_SLICES, MAX_SLICES);
+    }
+    let top = app.project.build.slices.saturating_sub(1);
+    app.views.slice = app.views.slice.min(top);
+    ui.add(egui::Slider::new(&mut app.views.slice, 0..=top).text("slice shown"));
+    let Some(report) = &app.results.report else {
+        return;
+    };
+    ui.separator();
+    ui.label(format!("a_max {:.5}, rho {:.4}", report.a_max, report.rho));
+    egui::Grid::new("slice sources")
+        .striped(true)
+        .show(ui, |ui| {
+            ui.strong("slice");
+            ui.strong("target r_i");
+            ui.end_row();
+            for (index, target) in report.slice_radiances.iter().enumerate() {
+                ui.label(index.to_string());
+                ui.label(format!("{target:.5}"));
+                ui.end_row();
+            }
+        });
+}
+
+pub fn view(app: &mut EditorApp, ui: &mut egui::Ui) {
+    let Some(report) = app.results.report.clone() else {
+        ui.label("No shading map yet.");
+        return;
+    };
+    let height = ui.available_height() * 0.45;
+    let captured: Vec<[f64; 2]> = report
+        .source_images
+        .iter()
+        .map(|image| [image.elevation_deg as f64, image.average_radiance])
+        .collect();
+    Plot::new("radiance against elevation")
+        .height(height)
+        .legend(Legend::default())
+        .x_axis_label("light elevation (deg)")
+        .y_axis_label("average radiance")
+        .show(ui, |plot| {
+            plot.points(Points::new("captured images", captured).radius(4.0));
+            for (index, target) in report.slice_radiances.iter().enumerate() {
+                plot.hline(HLine::new(format!("r_{index}"), *target).width(0.5));
+            }
+        });
+    let Some(map) = app.results.map.clone() else {
+        return;
+    };
+    let Material::Full(map) = map.as_ref() else {
+        return;
+    };
+    let slice = app.views.slice.min(map.slice_count() - 1);
+    ui.label(format!(
+        "slice {slice}: target {:.5}, measured {:.5}",
+        map.metadata.slice_radiances[slice],
+        map.slices[slice].average_radiance()
+    ));
+    let key = app.results.generation * 1024 + slice as u64;
+    let texture = app.textures.get(ui.ctx(), "slice", key, || {
+        color_image(&map.slices[slice], &ToneMapping::default())
+    });
+    super::fitted_image(ui, &texture, egui::Sense::hover());
+}

@@ -1,0 +1,101 @@
+//! The editor's steps, in the data flow's order (DESIGN section 3): each shows its view in the
+//! middle of the window and its settings on the right, and edits the project document only.
+
+pub mod compress;
+pub mod crop;
+pub mod export;
+pub mod import;
+pub mod layout;
+pub mod linearize;
+pub mod preview;
+pub mod tile;
+
+/// What the views remember that is not part of the project (which image, which slice).
+pub struct Views {
+    /// The capture image the crop is drawn on.
+    pub crop_image: usize,
+    /// Keep the crop square while dragging.
+    pub crop_square: bool,
+    /// Where a crop drag started, in source pixels.
+    pub crop_drag_start: Option<egui::Pos2>,
+    /// The slice the linearize and tile views show.
+    pub slice: usize,
+    pub preview: preview::PreviewState,
+    /// The folder the export step writes to.
+    pub export_folder: String,
+}
+
+impl Default for Views {
+    fn default() -> Self {
+        Self {
+            crop_image: 0,
+            crop_square: true,
+            crop_drag_start: None,
+            slice: 4,
+            preview: preview::PreviewState::default(),
+            export_folder: "out/editor".into(),
+        }
+    }
+}
+
+/// A step of the editor.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Step {
+    Import,
+    Crop,
+    Linearize,
+    Tile,
+    Compress,
+    Preview,
+    Export,
+}
+
+impl Step {
+    pub const ALL: [Step; 7] = [
+        Step::Import,
+        Step::Crop,
+        Step::Linearize,
+        Step::Tile,
+        Step::Compress,
+        Step::Preview,
+        Step::Export,
+    ];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Step::Import => "Import",
+            Step::Crop => "Crop",
+            Step::Linearize => "Linearize",
+            Step::Tile => "Tile",
+            Step::Compress => "Compress",
+            Step::Preview => "Preview",
+            Step::Export => "Export",
+        }
+    }
+}
+
+/// A slider over an integer setting, named by `label`.
+pub(super) fn integer_slider(
+    ui: &mut egui::Ui,
+    label: &str,
+    value: &mut u32,
+    range: std::ops::RangeInclusive<u32>,
+) -> egui::Response {
+    ui.add(egui::Slider::new(value, range).text(label))
+}
+
+/// An image fitted inside the available space, keeping its aspect; returns its rectangle.
+pub(super) fn fitted_image(
+    ui: &mut egui::Ui,
+    texture: &egui::TextureHandle,
+    sense: egui::Sense,
+) -> egui::Response {
+    let available = ui.available_size();
+    let size = texture.size_vec2();
+    let scale = (available.x / size.x).min(available.y / size.y).max(0.01);
+    ui.add(
+        egui::Image::new(texture)
+            .fit_to_exact_size(size * scale)
+            .sense(sense),
+    )
+}

@@ -1,0 +1,233 @@
+//! Preview (paper section 4): the material on the wgpu sphere or plane under any BRDF, lights
+//! and technique; drag to orbit, scroll to zoom; a split view compares two BRDFs side by side
+//! (as the paper's Phong 5 against 60). Every edit here is uniforms for the next frame.
+
+use std::sync::Arc;
+
+use crate::brdf::BrdfModel;
+use crate::gui::app::EditorApp;
+use crate::gui::viewport::PreviewCallback;
+use crate::lookup::Technique;
+use crate::material::Material;
+use crate::render::scene::{direction_from_angles, Light};
+use crate::render::{RenderSettings, SceneKind, ToneCurve};
+
+/// What the preview shows that the project does not hold.
+pub struct PreviewState {
+    /// Show the compressed map (where there is one) instead of the full map.
+    pub compressed: bool,
+    /// Two views side by side, the second with `second_brdf`.
+    pub split: bool,
+    pub second_brdf: BrdfModel,
+    /// Samples per pixel while editing (the project's own are for its render).
+    pub samples: u32,
+    /// Smoothed seconds per frame.
+    pub frame_seconds: f64,
+}
+
+impl Default for PreviewState {
+    fn default() -> Self {
+        Self {
+            compressed: true,
+            split: false,
+            second_brdf: "phong:exponent=60".parse().expect("a valid model"),
+            samples: 1,
+            frame_seconds: 0.0,
+        }
+    }
+}
+
+/// The models offered, with their defaults.
+const MODELS: [&str; 4] = ["lambert", "phong", "blinn-phong", "ggx"];
+
+/// A BRDF's model (a combo box named `label`) and its parameters.
+fn brdf_editor(ui: &mut egui::Ui, label: &str, brdf: &mut BrdfModel) {
+    egui::ComboBox::from_label(label)
+        .selected_text(brdf.name())
+        .show_ui(ui, |ui| {
+            for name in MODELS {
+                if ui.selectable_label(brdf.name() == name, name).clicked() {
+                    *brdf = name.parse().expect("a model name");
+                }
+            }
+        });
+    for (name, value) in brdf.parameters() {
+        let mut edited = value;
+        let range = match name {
+            "exponent" => 0.0..=500.0,
+            "roughness" => crate::brdf::ggx::MIN_ROUGHNESS..=1.0,
+            _ => 0.0..=1.0,
+        };
+        let logarithmic = name == "exponent";
+        let slider = egui::Slider::new(&mut edited, range)
+            .text(name)
+            .logarithmic(logarithmic);
+        if ui.add(slider).changed() {
+            // A value the model refuses (diffuse + specular above 1) is not taken.
+            if let Ok(changed) = brdf.with_parameter(name, edited) {
+                *brdf = changed;
+            }
+        }
+    }
+}
+
+/// The first light as elevation, azimuth and intensity (a point light shows as its direction
+/// from the origin).
+fn light_angles(light: &Light) -> (f32, f32, f32) {
+    let (vector, colour) = match *light {
+        Light::Directional {
+            direction,
+            radiance,
+        } => (direction, radiance),
+        Light::Point {
+            position,
+            intensity,
+        } => (position, intensity),
+    };
+    let unit = vector.normalize_or_zero();
+    let elevation = unit.y.clamp(-1.0, 1.0).asin().to_degrees();
+    let azimuth = unit.x.atan2(unit.z).to_degrees();
+    (elevation, azimuth, colour.max_element())
+}
+
+pub fn settings(app: &mut EditorApp, ui: &mut egui::Ui) {
+    let render = &mut app.project.render;
+    ui.horizontal(|ui| {
+        ui.selectable_value(&mut render.scene, SceneKind::Sphere, "Sphere");
+        ui.selectable_value(&mut render.scene, SceneKind::Plane, "Plane");
+    });
+    brdf_editor(ui, "BRDF model", &mut render.brdf);
+    ui.separator();
+    ui.label("Light");
+    if render.lights.is_empty() {
+        render.lights.push(Light::directional(45.0, 30.0));
+    }
+    let (mut elevation, mut azimuth, mut intensity) = light_angles(&render.lights[0]);
+    let mut changed = ui
+        .add(egui::Slider::new(&mut elevation, 0.0..=90.0).text("elevation (deg)"))
+        .changed();
+    changed |= ui
+        .add(egui::Slider::new(&mut azimuth, -180.0..=180.0).text("azimuth (deg)"))
+        .changed();
+    changed |= ui
+        .add(egui::Slider::new(&mut intensity, 0.0..=10.0).text("intensity"))
+        .changed();
+    if changed {
+        render.lights[0] = Light::Directional {
+            direction: direction_from_angles(elevation, azimuth),
+            radiance: glam::Vec3::splat(intensity),
+        };
+    }
+    ui.separator();
+    egui::ComboBox::from_label("Technique")
+        .selected_text(render.technique.name())
+        .show_ui(ui, |ui| {
+            for technique in Technique::ALL {
+                ui.selectable_value(&mut render.technique, technique, technique.name());
+            }
+        });
+    let mut own_rho = render.rho.is_none();
+    ui.checkbox(&mut own_rho, "The map's own rho");
+    if own_rho {
+        render.rho = None;
+    } else {
+        let rho = render.rho.get_or_insert(1.0);
+        ui.add(
+            egui::Slider::new(rho, 0.01..=100.0)
+                .logarithmic(true)
+                .text("rho"),
+        );
+    }
+    ui.add(egui::Slider::new(&mut render.uv_repeat, 0.25..=16.0).text("repeat"));
+    let tone = &mut app.project.tone;
+    ui.add(egui::Slider::new(&mut tone.exposure_stops, -8.0..=8.0).text("exposure (stops)"));
+    ui.horizontal(|ui| {
+        ui.selectable_value(&mut tone.curve, ToneCurve::Filmic, "filmic");
+        ui.selectable_value(&mut tone.curve, ToneCurve::Clamp, "clamp");
+    });
+    ui.separator();
+    let state = &mut app.views.preview;
+    ui.checkbox(&mut state.compressed, "Show the compressed map");
+    ui.add(egui::Slider::new(&mut state.samples, 1..=16).text("samples per pixel"));
+    ui.checkbox(&mut state.split, "Split view: compare a second BRDF");
+    if state.split {
+        brdf_editor(ui, "second BRDF model", &mut state.second_brdf);
+    }
+    ui.separator();
+    ui.label(format!("frame {:.1} ms", state.frame_seconds * 1000.0));
+    if let Some(adapter) = &app.adapter {
+        ui.label(adapter.as_str());
+    }
+}
+
+pub fn view(app: &mut EditorApp, ui: &mut egui::Ui) {
+    let dt = ui.ctx().input(|i| i.unstable_dt) as f64;
+    let state = &mut app.views.preview;
+    state.frame_seconds = if state.frame_seconds == 0.0 {
+        dt
+    } else {
+        state.frame_seconds * 0.9 + dt * 0.1
+    };
+    let material = match (&app.results.compressed, &app.results.map) {
+        (Some(compressed), _) if state.compressed => Arc::clone(compressed),
+        (_, Some(map)) => Arc::clone(map),
+        _ => {
+            ui.label("No shading map yet.");
+            return;
+        }
+    };
+    if let Err(error) = &app.gpu {
+        ui.label(format!("No GPU preview: {error}"));
+        return;
+    }
+    let key = app.results.generation * 2 + matches!(*material, Material::Compressed(_)) as u64;
+    let available = ui.available_rect_before_wrap();
+    let response = ui.allocate_rect(available, egui::Sense::drag());
+    let camera = &mut app.project.render.camera;
+    if response.dragged() {
+        let delta = response.drag_delta();
+        camera.azimuth_deg = (camera.azimuth_deg - delta.x * 0.4 + 540.0) % 360.0 - 180.0;
+        camera.elevation_deg = (camera.elevation_deg + delta.y * 0.4).clamp(-89.0, 89.0);
+    }
+    if response.hovered() {
+        let scroll = ui.ctx().input(|i| i.smooth_scroll_delta.y);
+        if scroll != 0.0 {
+            camera.half_extent = (camera.half_extent * (1.0 - scroll * 0.002)).clamp(0.2, 5.0);
+        }
+    }
+    let views: Vec<(egui::Rect, BrdfModel)> = if app.views.preview.split {
+        let (left, right) = available.split_left_right_at_fraction(0.5);
+        vec![
+            (left, app.project.render.brdf),
+            (right, app.views.preview.second_brdf),
+        ]
+    } else {
+        vec![(available, app.project.render.brdf)]
+    };
+    let pixels_per_point = ui.ctx().pixels_per_point();
+    for (index, (rect, brdf)) in views.into_iter().enumerate() {
+        let min = (rect.min.to_vec2() * pixels_per_point).round();
+        let size = (rect.size() * pixels_per_point).round();
+        if size.x < 1.0 || size.y < 1.0 {
+            continue;
+        }
+        let settings = RenderSettings {
+            width: size.x as u32,
+            height: size.y as u32,
+            samples_per_pixel: app.views.preview.samples,
+            brdf,
+            ..app.project.render.clone()
+        };
+        let callback = PreviewCallback {
+            view: index,
+            material: Arc::clone(&material),
+            material_key: key,
+            settings,
+            tone: app.project.tone,
+            origin: [min.x.max(0.0) as u32, min.y.max(0.0) as u32],
+            target_format: app.target_format,
+        };
+        ui.painter()
+            .add(egui_wgpu::Callback::new_paint_callback(rect, callback));
+    }
+}

@@ -1,0 +1,96 @@
+//! Tile (DESIGN section 2): joint synthesis of the whole stack into a tileable map, on the
+//! worker with progress and Cancel; the result tiled 2x2, so a seam would show, beside its
+//! seam scores and slice radiances.
+
+use crate::gui::app::EditorApp;
+use crate::gui::pictures::color_image;
+use crate::linear_image::LinearImage;
+use crate::material::Material;
+use crate::render::ToneMapping;
+use crate::synth::{SeamCut, SynthesisOptions};
+
+pub fn settings(app: &mut EditorApp, ui: &mut egui::Ui) {
+    let build = &mut app.project.build;
+    let mut tiling = build.tile.is_some();
+    if ui.checkbox(&mut tiling, "Make it tileable").changed() {
+        build.tile = tiling.then(|| {
+            let side = build.size.unwrap_or(crate::DEFAULT_SIZE);
+            SynthesisOptions::new(side, side)
+        });
+    }
+    if let Some(options) = &mut build.tile {
+        super::integer_slider(ui, "Width", &mut options.width, 8..=4096);
+        super::integer_slider(ui, "Height", &mut options.height, 8..=4096);
+        super::integer_slider(ui, "Patch", &mut options.patch, 8..=256);
+        let most = (options.patch / 2).max(1);
+        super::integer_slider(ui, "Overlap", &mut options.overlap, 1..=most);
+        ui.horizontal(|ui| {
+            let label = ui.label("Seed");
+            ui.add(egui::DragValue::new(&mut options.seed))
+                .labelled_by(label.id);
+        });
+        egui::ComboBox::from_label("Seams")
+            .selected_text(match options.seams {
+                SeamCut::DynamicProgramming => "minimum-error paths",
+                SeamCut::GraphCut => "graph cut",
+            })
+            .show_ui(ui, |ui| {
+                ui.selectable_value(
+                    &mut options.seams,
+                    SeamCut::DynamicProgramming,
+                    "minimum-error paths",
+                );
+                ui.selectable_value(&mut options.seams, SeamCut::GraphCut, "graph cut");
+            });
+    }
+    if app.worker.is_busy() && ui.button("Cancel").clicked() {
+        app.worker.cancel();
+    }
+    if let Some(tile) = app.results.report.as_ref().and_then(|r| r.tile.as_ref()) {
+        ui.separator();
+        ui.label(tile.describe());
+        let worst = tile.seam_scores.iter().copied().fold(0.0f64, f64::max);
+        ui.label(format!(
+            "worst seam {worst:.2} (1.0: like any other pair of neighbours)"
+        ));
+    }
+    if let Some(Material::Full(map)) = app.results.map.as_deref() {
+        let worst = map
+            .metadata
+            .slice_radiances
+            .iter()
+            .zip(map.measured_slice_radiances())
+            .skip(1)
+            .map(|(target, measured)| ((measured - target) / target).abs())
+            .fold(0.0f64, f64::max);
+        ui.label(format!("slice radiance error: {:.2}%", worst * 100.0));
+    }
+}
+
+pub fn view(app: &mut EditorApp, ui: &mut egui::Ui) {
+    let Some(map) = app.results.map.clone() else {
+        ui.label("No shading map yet.");
+        return;
+    };
+    let Material::Full(map) = map.as_ref() else {
+        return;
+    };
+    let slice = app.views.slice.clamp(1, map.slice_count() - 1);
+    ui.label(format!("slice {slice}, tiled 2x2"));
+    let key = app.results.generation * 1024 + slice as u64;
+    let texture = app.textures.get(ui.ctx(), "tiled", key, || {
+        color_image(&tiled_twice(&map.slices[slice]), &ToneMapping::default())
+    });
+    super::fitted_image(ui, &texture, egui::Sense::hover());
+}
+
+/// One slice repeated 2x2.
+fn tiled_twice(slice: &LinearImage) -> LinearImage {
+    let (width, height) = (slice.width * 2, slice.height * 2);
+    let mut tiled = LinearImage::new(width, height);
+    for (index, pixel) in tiled.pixels.iter_mut().enumerate() {
+        let (x, y) = (index as u32 % width, index as u32 / width);
+        *pixel = slice.pixel(x % slice.width, y % slice.height);
+    }
+    tiled
+}

@@ -1,0 +1,149 @@
+//! The editor's worker thread (DESIGN section 4, after egui's demo: long jobs on a named thread
+//! that reports over a channel and asks for a repaint): it owns the project's staged run, so the
+//! UI thread never waits for a build, a synthesis or a fit, and each job can be cancelled.
+
+use std::path::PathBuf;
+use std::sync::mpsc::{channel, Receiver, Sender};
+use std::sync::{Arc, Mutex, MutexGuard};
+use std::thread::JoinHandle;
+
+use crate::project::{Project, ProjectRun, ProjectStage};
+use crate::synth::CancelToken;
+
+/// What the UI asks of the worker.
+enum Job {
+    /// Run the project's stages through compression (the preview draws on the GPU).
+    Run(Project),
+    /// Run it and write every output into a folder.
+    Export(Project, PathBuf),
+}
+
+/// What the worker reports.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Report {
+    /// A stage started.
+    Stage(ProjectStage),
+    /// The run finished; these stages were remade.
+    Finished(Vec<ProjectStage>),
+    /// The files an export wrote.
+    Exported(Vec<PathBuf>),
+    /// The job failed (or was cancelled); the message says why.
+    Failed(String),
+}
+
+/// The thread, its channels and the run it holds.
+pub struct Worker {
+    run: Arc<Mutex<ProjectRun>>,
+    jobs: Option<Sender<(Job, Arc<CancelToken>)>>,
+    reports: Receiver<Report>,
+    cancel: Arc<CancelToken>,
+    busy: bool,
+    thread: Option<JoinHandle<()>>,
+}
+
+impl Worker {
+    /// Starts the thread; `wake` is called after every report (egui's `request_repaint`).
+    pub fn start(wake: impl Fn() + Send + 'static) -> Self {
+        let run = Arc::new(Mutex::new(ProjectRun::new()));
+        let (job_sender, jobs) = channel::<(Job, Arc<CancelToken>)>();
+        let (report_sender, reports) = channel();
+        let shared = Arc::clone(&run);
+        let thread = std::thread::Builder::new()
+            .name("shadingmap worker".into())
+            .spawn(move || {
+                for (job, cancel) in jobs {
+                    let send = |report: Report| {
+                        let _ = report_sender.send(report);
+                        wake();
+                    };
+                    let mut run = shared.lock().unwrap_or_else(|p| p.into_inner());
+                    let (project, folder) = match &job {
+                        Job::Run(project) => (project, None),
+                        Job::Export(project, folder) => (project, Some(folder)),
+                    };
+                    let last = match folder {
+                        Some(_) => ProjectStage::Render,
+                        None => ProjectStage::Compress,
+                    };
+                    let outcome = run.run_through(
+                        project,
+                        last,
+                        &|stage| send(Report::Stage(stage)),
+                        &cancel,
+                    );
+                    let report = match (outcome, folder) {
+                        (Err(error), _) => Report::Failed(error.to_string()),
+                        (Ok(ran), None) => Report::Finished(ran),
+                        (Ok(_), Some(folder)) => match run.write(project, folder) {
+                            Ok(outputs) => Report::Exported(outputs.files),
+                            Err(error) => Report::Failed(error.to_string()),
+                        },
+                    };
+                    drop(run);
+                    send(report);
+                }
+            })
+            .expect("the OS starts a thread");
+        Self {
+            run,
+            jobs: Some(job_sender),
+            reports,
+            cancel: Arc::new(CancelToken::default()),
+            busy: false,
+            thread: Some(thread),
+        }
+    }
+
+    fn send(&mut self, job: Job) {
+        self.cancel = Arc::new(CancelToken::default());
+        self.busy = true;
+        if let Some(jobs) = &self.jobs {
+            let _ = jobs.send((job, Arc::clone(&self.cancel)));
+        }
+    }
+
+    /// Runs the project's stages that its settings put out of date.
+    pub fn run(&mut self, project: Project) {
+        self.send(Job::Run(project));
+    }
+
+    /// Runs the project and writes its outputs into `folder`.
+    pub fn export(&mut self, project: Project, folder: PathBuf) {
+        self.send(Job::Export(project, folder));
+    }
+
+    /// Stops the job in flight between stages (or between patches of a synthesis).
+    pub fn cancel(&self) {
+        self.cancel.cancel();
+    }
+
+    /// Whether a job is in flight.
+    pub fn is_busy(&self) -> bool {
+        self.busy
+    }
+
+    /// The reports that arrived since the last call.
+    pub fn poll(&mut self) -> Vec<Report> {
+        let reports: Vec<Report> = self.reports.try_iter().collect();
+        if reports.iter().any(|r| !matches!(r, Report::Stage(_))) {
+            self.busy = false;
+        }
+        reports
+    }
+
+    /// The run's results, while no job holds them (`None` while one does).
+    pub fn results(&self) -> Option<MutexGuard<'_, ProjectRun>> {
+        self.run.try_lock().ok()
+    }
+}
+
+impl Drop for Worker {
+    /// Cancels what runs and waits for the thread, so the process exits cleanly.
+    fn drop(&mut self) {
+        self.cancel();
+        self.jobs = None;
+        if let Some(thread) = self.thread.take() {
+            let _ = thread.join();
+        }
+    }
+}

@@ -1,0 +1,308 @@
+//! The editor, driven as a user drives it, rendered headless by egui_kittest with wgpu (Mesa's
+//! lavapipe in CI): a snapshot of every step with the bundled sample, and interactions that
+//! build, tile, compress, change the BRDF, undo, save and export.
+
+#![cfg(feature = "gui")]
+
+mod common;
+
+use std::path::Path;
+use std::time::{Duration, Instant};
+
+use egui_kittest::kittest::Queryable;
+use egui_kittest::Harness;
+use shadingmap::gui::steps::Step;
+use shadingmap::gui::{EditorApp, EditorOptions};
+use shadingmap::{Project, SynthesisOptions};
+
+/// The editor on `project`, 1280x800, or None (with a message) where no adapter exists.
+fn editor(project: Project) -> Option<Harness<'static, EditorApp>> {
+    if shadingmap::GpuContext::headless().unwrap().is_none() {
+        if std::env::var_os("SHADINGMAP_CI").is_some() {
+            panic!("no GPU adapter: CI installs Mesa's lavapipe, so one must exist");
+        }
+        eprintln!("SKIPPED: no GPU adapter (install mesa-vulkan-drivers for lavapipe)");
+        return None;
+    }
+    let folder = tempfile::tempdir().unwrap().keep();
+    let path = folder.join("project.json");
+    project.write(&path).unwrap();
+    let mut harness = Harness::builder()
+        .with_size(egui::vec2(1280.0, 800.0))
+        .wgpu()
+        .build_eframe(move |cc| {
+            EditorApp::new(
+                cc,
+                EditorOptions {
+                    open: Some(path),
+                    ..EditorOptions::default()
+                },
+            )
+        });
+    settle(&mut harness);
+    Some(harness)
+}
+
+/// A small project on the bundled sample, so every stage runs in well under a second.
+fn small_project() -> Project {
+    let mut project = Project::for_capture(common::bundled_sample());
+    project.build.size = Some(96);
+    project.build.slices = 6;
+    project.build.preview_size = 48;
+    project
+}
+
+/// Steps the app until the worker is idle and the results match the settings.
+fn settle(harness: &mut Harness<'_, EditorApp>) {
+    let started = Instant::now();
+    loop {
+        harness.step();
+        if harness.state().is_settled() {
+            harness.run_steps(3);
+            return;
+        }
+        assert!(
+            started.elapsed() < Duration::from_secs(120),
+            "the editor's worker did not finish"
+        );
+        std::thread::sleep(Duration::from_millis(20));
+    }
+}
+
+fn go_to(harness: &mut Harness<'_, EditorApp>, step: Step) {
+    // The first widget with the step's name is its entry in the steps panel.
+    harness
+        .get_all_by_label(step.name())
+        .next()
+        .expect("the step is listed")
+        .click();
+    harness.run_steps(2);
+    assert_eq!(harness.state().step, step);
+}
+
+/// The mean absolute difference of two renders' RGB bytes.
+fn difference(a: &image::RgbaImage, b: &image::RgbaImage) -> f64 {
+    let total: u64 = a
+        .pixels()
+        .zip(b.pixels())
+        .map(|(p, q)| (0..3).map(|c| p[c].abs_diff(q[c]) as u64).sum::<u64>())
+        .sum();
+    total as f64 / (a.width() * a.height() * 3) as f64
+}
+
+#[test]
+fn every_step_shows_the_sample() {
+    let mut project = small_project();
+    project.build.tile = Some(SynthesisOptions {
+        patch: 32,
+        overlap: 8,
+        ..SynthesisOptions::new(128, 128)
+    });
+    let Some(mut harness) = editor(project) else {
+        return;
+    };
+    let report = harness
+        .state()
+        .results
+        .report
+        .clone()
+        .expect("the sample built");
+    assert_eq!(report.source_images.len(), 10);
+    assert!(harness.state().results.compressed.is_some());
+    let mut failures = Vec::new();
+    for step in Step::ALL {
+        go_to(&mut harness, step);
+        harness.run_steps(2);
+        if let Err(error) = harness.try_snapshot(format!("editor-{}", step.name().to_lowercase())) {
+            failures.push(error.to_string());
+        }
+    }
+    assert!(failures.is_empty(), "{failures:#?}");
+}
+
+#[test]
+fn a_new_brdf_changes_the_preview_and_undo_brings_the_old_one_back() {
+    let Some(mut harness) = editor(small_project()) else {
+        return;
+    };
+    go_to(&mut harness, Step::Preview);
+    let before = harness.render().unwrap();
+    let original = harness.state().project.render.brdf;
+
+    harness.state_mut().project.render.brdf = "phong:exponent=400".parse().unwrap();
+    harness.run_steps(3);
+    let after = harness.render().unwrap();
+    assert!(
+        difference(&before, &after) > 0.05,
+        "the preview did not change: {}",
+        difference(&before, &after)
+    );
+    // Undo waits for the edit to settle (egui's undoer), as a user's pause does.
+    std::thread::sleep(Duration::from_millis(1100));
+    harness.run_steps(3);
+    harness.state_mut().undo();
+    harness.run_steps(3);
+    assert_eq!(harness.state().project.render.brdf, original);
+}
+
+#[test]
+fn cropping_rebuilds_and_tiling_runs_on_the_worker() {
+    let Some(mut harness) = editor(small_project()) else {
+        return;
+    };
+    go_to(&mut harness, Step::Crop);
+    // A drag across the image draws a square crop.
+    let image = harness
+        .state()
+        .results
+        .sources
+        .first()
+        .map(|(_, image)| (image.width, image.height))
+        .unwrap();
+    assert_eq!(image, (512, 512));
+    harness.state_mut().project.build.crop = Some(shadingmap::CropRect {
+        x: 40,
+        y: 60,
+        width: 300,
+        height: 300,
+    });
+    settle(&mut harness);
+    let report = harness.state().results.report.clone().unwrap();
+    assert_eq!(report.crop.x, 40);
+    assert_eq!(report.size, [96, 96]);
+
+    go_to(&mut harness, Step::Tile);
+    harness.get_by_label("Make it tileable").click();
+    harness.run_steps(2);
+    assert!(harness.state().project.build.tile.is_some());
+    settle(&mut harness);
+    let tile = harness
+        .state()
+        .results
+        .report
+        .as_ref()
+        .and_then(|r| r.tile.clone())
+        .expect("the map was made tileable");
+    assert_eq!(tile.size, [96, 96]);
+    assert!(tile.seam_scores.iter().all(|s| s.is_finite()));
+}
+
+#[test]
+fn saving_writes_a_project_that_run_turns_into_the_export_files() {
+    let Some(mut harness) = editor(small_project()) else {
+        return;
+    };
+    let folder = tempfile::tempdir().unwrap();
+    let project_path = folder.path().join("saved.json");
+    harness.state_mut().project.render.brdf = "ggx:roughness=0.3".parse().unwrap();
+    harness.state_mut().save(Some(project_path.clone()));
+    assert!(!harness.state().has_unsaved_changes());
+
+    let exported = folder.path().join("exported");
+    go_to(&mut harness, Step::Export);
+    harness.state_mut().views.export_folder = exported.display().to_string();
+    harness.get_by_label("Export files").click();
+    let started = Instant::now();
+    while harness.state().results.exported.is_empty() {
+        harness.step();
+        assert!(started.elapsed() < Duration::from_secs(120), "no export");
+        std::thread::sleep(Duration::from_millis(20));
+    }
+
+    let by_run = folder.path().join("run");
+    let status = std::process::Command::new(env!("CARGO_BIN_EXE_shadingmap"))
+        .args(["run", project_path.to_str().unwrap(), "-o"])
+        .arg(&by_run)
+        .status()
+        .unwrap();
+    assert!(status.success());
+    for file in [
+        "shading_map.exr",
+        "compressed.exr",
+        "render.png",
+        "preview.png",
+    ] {
+        assert_eq!(
+            std::fs::read(exported.join(file)).unwrap(),
+            std::fs::read(by_run.join(file)).unwrap(),
+            "{file} differs"
+        );
+    }
+}
+
+#[test]
+fn a_corrupt_light_file_is_a_message_not_a_crash() {
+    let Some(mut harness) = editor(small_project()) else {
+        return;
+    };
+    let folder = tempfile::tempdir().unwrap();
+    common::write_png(
+        &folder.path().join("a.png"),
+        &common::patterned_image(8, 8, 0.5),
+    );
+    std::fs::write(folder.path().join("dirs.lp"), "2\na.png 0.1 nonsense 0.9\n").unwrap();
+    harness.state_mut().open(folder.path());
+    settle_or_fail(&mut harness);
+    let error = harness
+        .state()
+        .status
+        .error
+        .clone()
+        .expect("an error is shown");
+    assert!(error.contains("dirs.lp"), "{error}");
+    assert!(harness
+        .query_all_by_label_contains("dirs.lp")
+        .next()
+        .is_some());
+}
+
+/// Steps until the worker is idle (its run may fail).
+fn settle_or_fail(harness: &mut Harness<'_, EditorApp>) {
+    let started = Instant::now();
+    harness.run_steps(2);
+    while harness.state().worker.is_busy() {
+        harness.step();
+        assert!(started.elapsed() < Duration::from_secs(60));
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    harness.run_steps(2);
+}
+
+#[test]
+fn a_dropped_folder_opens_it() {
+    let Some(mut harness) = editor(small_project()) else {
+        return;
+    };
+    let leather = common::root().join("assets/captures/leather");
+    harness
+        .input_mut()
+        .dropped_files
+        .push(std::sync::Arc::new(DroppedPath(leather.clone())));
+    harness.run_steps(2);
+    assert_eq!(harness.state().project.capture, leather);
+    settle(&mut harness);
+    assert_eq!(
+        harness
+            .state()
+            .results
+            .report
+            .as_ref()
+            .unwrap()
+            .source_images
+            .len(),
+        10
+    );
+}
+
+/// A file or folder dropped on the window, as the windowing system hands it over.
+#[derive(Debug)]
+struct DroppedPath(std::path::PathBuf);
+
+impl egui::DroppedFile for DroppedPath {
+    fn path(&self) -> &Path {
+        &self.0
+    }
+    fn bytes(&self) -> Result<Vec<u8>, String> {
+        std::fs::read(&self.0).map_err(|e| e.to_string())
+    }
+}
