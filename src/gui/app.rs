@@ -27,6 +27,8 @@ pub struct EditorOptions {
     pub quit_after_frames: Option<u64>,
     /// Write frame-time statistics here at exit.
     pub frame_report: Option<PathBuf>,
+    /// The step to show first.
+    pub step: Option<Step>,
 }
 
 /// What the worker's last run made, as the views show it.
@@ -96,6 +98,8 @@ pub struct EditorApp {
     pub target_format: wgpu::TextureFormat,
     frames: u64,
     frame_seconds: Vec<f64>,
+    /// Seconds spent building each frame's UI (the rest of a frame is drawing and presenting).
+    ui_seconds: Vec<f64>,
     options: EditorOptions,
     allowed_to_close: bool,
 }
@@ -120,7 +124,7 @@ impl EditorApp {
             project: Project::for_capture(bundled_sample()),
             project_path: None,
             saved: Project::for_capture(bundled_sample()),
-            step: Step::Import,
+            step: options.step.unwrap_or(Step::Import),
             worker,
             requested: None,
             results: Results::default(),
@@ -135,6 +139,7 @@ impl EditorApp {
             target_format,
             frames: 0,
             frame_seconds: Vec::new(),
+            ui_seconds: Vec::new(),
             options: options.clone(),
             allowed_to_close: false,
         };
@@ -379,19 +384,27 @@ impl EditorApp {
 
     /// Frame-time statistics: frames, median and worst seconds, as `--frame-report` writes.
     pub fn frame_statistics(&self) -> serde_json::Value {
-        let mut sorted = self.frame_seconds.clone();
-        sorted.sort_by(f64::total_cmp);
-        let at = |q: f64| {
-            sorted
-                .get(((sorted.len().max(1) - 1) as f64 * q) as usize)
-                .copied()
-                .unwrap_or(0.0)
+        let statistics = |seconds: &[f64]| {
+            let mut sorted = seconds.to_vec();
+            sorted.sort_by(f64::total_cmp);
+            let at = |q: f64| {
+                sorted
+                    .get(((sorted.len().max(1) - 1) as f64 * q) as usize)
+                    .copied()
+                    .unwrap_or(0.0)
+                    * 1000.0
+            };
+            serde_json::json!({
+                "median_ms": at(0.5),
+                "p95_ms": at(0.95),
+                "max_ms": at(1.0),
+            })
         };
         serde_json::json!({
-            "frames": sorted.len(),
-            "median_ms": at(0.5) * 1000.0,
-            "p95_ms": at(0.95) * 1000.0,
-            "max_ms": sorted.last().copied().unwrap_or(0.0) * 1000.0,
+            "frames": self.frame_seconds.len(),
+            "step": self.step.name(),
+            "frame": statistics(&self.frame_seconds),
+            "ui": statistics(&self.ui_seconds),
         })
     }
 }
@@ -404,6 +417,7 @@ fn same_build(a: &Project, b: &Project) -> bool {
 impl eframe::App for EditorApp {
     fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
         let ctx = ui.ctx().clone();
+        let started = std::time::Instant::now();
         self.frames += 1;
         if self.options.quit_after_frames.is_some() || self.options.frame_report.is_some() {
             // Measured runs draw continuously: the time between frames is the frame time.
@@ -424,6 +438,7 @@ impl eframe::App for EditorApp {
         if self.worker.is_busy() {
             ctx.request_repaint_after(std::time::Duration::from_millis(100));
         }
+        self.ui_seconds.push(started.elapsed().as_secs_f64());
     }
 
     fn save(&mut self, storage: &mut dyn eframe::Storage) {

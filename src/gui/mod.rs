@@ -24,7 +24,13 @@ pub fn display_available() -> bool {
 
 /// Opens the editor window and runs it until it closes.
 pub fn run_editor(options: EditorOptions) -> crate::Result<()> {
+    let mut wgpu_options = egui_wgpu::WgpuConfiguration::default();
+    if options.frame_report.is_some() {
+        // A frame report measures the frame, not the wait for the display's refresh.
+        wgpu_options.surface.present_mode = wgpu::PresentMode::AutoNoVsync;
+    }
     let native = eframe::NativeOptions {
+        wgpu_options,
         viewport: egui::ViewportBuilder::default()
             .with_title("shadingmap")
             .with_inner_size([1280.0, 800.0])

@@ -56,6 +56,9 @@ pub struct EditArgs {
     /// Write frame-time statistics (JSON) here when the editor closes.
     #[arg(long)]
     pub frame_report: Option<PathBuf>,
+    /// The step to show first: import, crop, linearize, tile, compress, preview or export.
+    #[arg(long)]
+    pub step: Option<String>,
 }
 
 #[derive(clap::Args)]

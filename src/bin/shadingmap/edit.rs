@@ -9,7 +9,7 @@ use crate::args::{BuildArgs, EditArgs};
 const FALLBACK_OUTPUT: &str = "out/weave";
 
 pub fn edit(args: EditArgs) -> Result<()> {
-    match editor(&args) {
+    match editor(&args)? {
         Ok(()) => Ok(()),
         Err(why) => {
             eprintln!("{why}: building the bundled sample headless into {FALLBACK_OUTPUT} instead");
@@ -36,20 +36,43 @@ fn sample_build() -> BuildArgs {
     }
 }
 
+/// Runs the editor; the inner error says why there is none here (no display, no `gui`
+/// feature), the outer one is a bad argument.
 #[cfg(feature = "gui")]
-fn editor(args: &EditArgs) -> std::result::Result<(), String> {
+fn editor(args: &EditArgs) -> Result<std::result::Result<(), String>> {
+    use shadingmap::gui::steps::Step;
+    let step = match &args.step {
+        None => None,
+        Some(name) => Some(
+            Step::ALL
+                .into_iter()
+                .find(|s| s.name().eq_ignore_ascii_case(name))
+                .ok_or_else(|| {
+                    anyhow::anyhow!(
+                        "no step {name:?}: expected import, crop, linearize, tile, compress, \
+                         preview or export"
+                    )
+                })?,
+        ),
+    };
     if !shadingmap::gui::display_available() {
-        return Err("no display (neither DISPLAY nor WAYLAND_DISPLAY is set)".into());
+        return Ok(Err(
+            "no display (neither DISPLAY nor WAYLAND_DISPLAY is set)".into(),
+        ));
     }
-    shadingmap::gui::run_editor(shadingmap::gui::EditorOptions {
+    let options = shadingmap::gui::EditorOptions {
         open: args.open.clone(),
         quit_after_frames: args.quit_after_frames,
         frame_report: args.frame_report.clone(),
-    })
-    .map_err(|e| format!("the editor could not start ({e})"))
+        step,
+    };
+    Ok(shadingmap::gui::run_editor(options)
+        .map_err(|e| format!("the editor could not start ({e})")))
 }
 
 #[cfg(not(feature = "gui"))]
-fn editor(_: &EditArgs) -> std::result::Result<(), String> {
-    Err("this build has no editor (build with the `gui` feature)".into())
+fn editor(_: &EditArgs) -> Result<std::result::Result<(), String>> {
+    Ok(Err(
+        "this build has no editor (build with the `gui` feature)".into(),
+    ))
 }

@@ -6,11 +6,24 @@ use crate::gui::pictures::color_image;
 use crate::render::ToneMapping;
 use crate::LightSelection;
 
+/// A path as the user reads it: from the working directory where it lies below it.
+fn shown_path(path: &std::path::Path) -> String {
+    std::env::current_dir()
+        .ok()
+        .and_then(|here| {
+            path.strip_prefix(here)
+                .ok()
+                .map(|p| p.display().to_string())
+        })
+        .unwrap_or_else(|| path.display().to_string())
+}
+
 pub fn settings(app: &mut EditorApp, ui: &mut egui::Ui) {
     let label = ui.label("Capture folder (or drop one on the window):");
-    let mut folder = app.project.capture.display().to_string();
+    let shown = shown_path(&app.project.capture);
+    let mut folder = shown.clone();
     let edit = ui.text_edit_singleline(&mut folder).labelled_by(label.id);
-    if edit.lost_focus() && folder != app.project.capture.display().to_string() {
+    if edit.lost_focus() && folder != shown {
         let path = std::path::PathBuf::from(folder.trim());
         app.open(&path);
     }
