@@ -195,16 +195,10 @@ fn apply_overrides(
         }
         excluded[index] |= correction.exclude;
     }
-    let mut index = 0;
-    files.retain(|_| {
-        index += 1;
-        !excluded[index - 1]
-    });
-    let mut index = 0;
-    lights.retain(|_| {
-        index += 1;
-        !excluded[index - 1]
-    });
+    let mut kept = excluded.iter().map(|&out| !out);
+    files.retain(|_| kept.next().unwrap_or(true));
+    let mut kept = excluded.iter().map(|&out| !out);
+    lights.retain(|_| kept.next().unwrap_or(true));
     Ok(())
 }
 

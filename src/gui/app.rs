@@ -231,7 +231,9 @@ impl EditorApp {
             self.worker.cancel();
             return;
         }
-        if self.project.validate().is_err() {
+        if let Err(error) = self.project.validate() {
+            // Nothing runs on settings that cannot work; the status line says why.
+            self.status.error = Some(error.to_string());
             return;
         }
         self.requested = Some(self.project.clone());

@@ -14,7 +14,6 @@ use crate::error::{Error, Result};
 use crate::io::atomic::write_bytes_atomically;
 use crate::pipeline::BuildOptions;
 use crate::render::{RenderSettings, ToneMapping};
-use crate::shading_map::linearize::MAX_SLICES;
 use crate::synth::MaskSource;
 
 /// The version this library writes and reads.
@@ -112,13 +111,13 @@ impl Project {
             .map_err(|e| setting_error("build", e))?;
         if let Some(compression) = self.compression {
             if let CompressionModel::Pca { components } = compression.model {
-                if components > MAX_SLICES {
+                if components > self.build.slices {
                     return Err(setting_error(
                         "compression.model",
                         Error::parameter(
                             "PCA components",
                             components,
-                            format!("1 to the slice count (at most {MAX_SLICES})"),
+                            format!("1 to the slice count ({})", self.build.slices),
                         ),
                     ));
                 }
