@@ -306,3 +306,35 @@ impl egui::DroppedFile for DroppedPath {
         std::fs::read(&self.0).map_err(|e| e.to_string())
     }
 }
+
+#[test]
+fn an_image_left_out_in_the_table_is_left_out_of_the_map_and_comes_back() {
+    let Some(mut harness) = editor(small_project()) else {
+        return;
+    };
+    go_to(&mut harness, Step::Import);
+    harness
+        .get_by_role_and_label(egui::accesskit::Role::CheckBox, "light_03.png")
+        .click();
+    settle(&mut harness);
+    let report = harness.state().results.report.clone().unwrap();
+    assert_eq!(report.source_images.len(), 9);
+    assert!(report
+        .source_images
+        .iter()
+        .all(|image| image.file != Path::new("light_03.png")));
+    harness.get_by_label("Use again").click();
+    settle(&mut harness);
+    assert_eq!(
+        harness
+            .state()
+            .results
+            .report
+            .as_ref()
+            .unwrap()
+            .source_images
+            .len(),
+        10
+    );
+    assert!(harness.state().project.build.capture.overrides.is_empty());
+}

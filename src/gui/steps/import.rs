@@ -4,7 +4,7 @@
 use crate::gui::app::EditorApp;
 use crate::gui::pictures::color_image;
 use crate::render::ToneMapping;
-use crate::LightSelection;
+use crate::{ImageOverride, LightSelection};
 
 /// A path as the user reads it: from the working directory where it lies below it.
 fn shown_path(path: &std::path::Path) -> String {
@@ -75,6 +75,7 @@ pub fn view(app: &mut EditorApp, ui: &mut egui::Ui) {
     };
     let generation = app.results.generation;
     egui::ScrollArea::vertical().show(ui, |ui| {
+        ui.label("Untick an image to leave it out; drag an angle to correct a light.");
         egui::Grid::new("images").striped(true).show(ui, |ui| {
             ui.strong("image");
             ui.strong("file");
@@ -93,12 +94,68 @@ pub fn view(app: &mut EditorApp, ui: &mut egui::Ui) {
                 } else {
                     ui.label("");
                 }
-                ui.label(image.file.display().to_string());
-                ui.label(format!("{:.1}°", image.elevation_deg));
-                ui.label(format!("{:.1}°", image.azimuth_deg));
+                let overrides = &mut app.project.build.capture.overrides;
+                let mut used = true;
+                let file = ui
+                    .checkbox(&mut used, image.file.display().to_string())
+                    .on_hover_text("use this image");
+                if !used {
+                    override_for(overrides, &image.file).exclude = true;
+                }
+                let mut elevation = image.elevation_deg;
+                let drag = egui::DragValue::new(&mut elevation)
+                    .range(-90.0..=90.0)
+                    .speed(0.1)
+                    .suffix("°");
+                if ui.add(drag).labelled_by(file.id).changed() {
+                    override_for(overrides, &image.file).elevation_deg = Some(elevation);
+                }
+                let mut azimuth = image.azimuth_deg;
+                let drag = egui::DragValue::new(&mut azimuth).speed(0.1).suffix("°");
+                if ui.add(drag).labelled_by(file.id).changed() {
+                    override_for(overrides, &image.file).azimuth_deg = Some(azimuth);
+                }
                 ui.label(format!("{:.5}", image.average_radiance));
                 ui.end_row();
             }
         });
+        let overrides = &mut app.project.build.capture.overrides;
+        if overrides.iter().any(|o| o.exclude) {
+            ui.separator();
+            ui.label("Left out:");
+            let mut restore = None;
+            for (index, correction) in overrides.iter().enumerate().filter(|(_, o)| o.exclude) {
+                ui.horizontal(|ui| {
+                    ui.label(correction.file.display().to_string());
+                    if ui.button("Use again").clicked() {
+                        restore = Some(index);
+                    }
+                });
+            }
+            if let Some(index) = restore {
+                overrides[index].exclude = false;
+            }
+        }
+        overrides.retain(|o| o.exclude || o.elevation_deg.is_some() || o.azimuth_deg.is_some());
     });
+}
+
+/// The override for `file`, made where there is none.
+fn override_for<'a>(
+    overrides: &'a mut Vec<ImageOverride>,
+    file: &std::path::Path,
+) -> &'a mut ImageOverride {
+    let index = match overrides.iter().position(|o| o.file == file) {
+        Some(index) => index,
+        None => {
+            overrides.push(ImageOverride {
+                file: file.to_path_buf(),
+                exclude: false,
+                elevation_deg: None,
+                azimuth_deg: None,
+            });
+            overrides.len() - 1
+        }
+    };
+    &mut overrides[index]
 }
