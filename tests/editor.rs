@@ -338,3 +338,38 @@ fn an_image_left_out_in_the_table_is_left_out_of_the_map_and_comes_back() {
     );
     assert!(harness.state().project.build.capture.overrides.is_empty());
 }
+
+#[test]
+fn the_compress_step_compares_the_models_in_a_table() {
+    let Some(mut harness) = editor(small_project()) else {
+        return;
+    };
+    go_to(&mut harness, Step::Compress);
+    harness.get_by_label("Compare models").click();
+    let started = Instant::now();
+    while harness.state().results.comparison.is_empty() {
+        harness.step();
+        assert!(
+            started.elapsed() < Duration::from_secs(120),
+            "no comparison"
+        );
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    harness.run_steps(2);
+    let rows = harness.state().results.comparison.clone();
+    assert_eq!(rows.len(), 6);
+    assert!(rows
+        .iter()
+        .all(|row| row.rms.is_finite() && row.bytes_per_texel > 0));
+    let rms = |name: &str| {
+        rows.iter()
+            .find(|r| r.model.to_string() == name)
+            .unwrap()
+            .rms
+    };
+    assert!(rms("pca:4") < rms("pca:2"), "{rows:?}");
+    assert!(
+        harness.query_by_label("pca:4").is_some(),
+        "the table shows the rows"
+    );
+}

@@ -48,6 +48,8 @@ pub struct Results {
     pub source_size: [u32; 2],
     /// Files the last export wrote.
     pub exported: Vec<PathBuf>,
+    /// The last model comparison.
+    pub comparison: Vec<super::worker::ModelComparison>,
 }
 
 /// The status line's state.
@@ -253,6 +255,10 @@ impl EditorApp {
                     self.status.running = None;
                     self.status.message = Some(format!("exported {} files", files.len()));
                     self.results.exported = files;
+                }
+                Report::Compared(rows) => {
+                    self.status.running = None;
+                    self.results.comparison = rows;
                 }
                 Report::Failed(message) => {
                     self.status.running = None;

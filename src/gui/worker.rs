@@ -7,7 +7,9 @@ use std::sync::mpsc::{channel, Receiver, Sender};
 use std::sync::{Arc, Mutex, MutexGuard};
 use std::thread::JoinHandle;
 
+use crate::compress::{compress, fit_errors, CompressionModel, Precision};
 use crate::project::{Project, ProjectRun, ProjectStage};
+use crate::shading_map::ShadingMap;
 use crate::synth::CancelToken;
 
 /// What the UI asks of the worker.
@@ -16,6 +18,52 @@ enum Job {
     Run(Project),
     /// Run it and write every output into a folder.
     Export(Project, PathBuf),
+    /// Fit every fast model to a map at one precision.
+    Compare(Arc<ShadingMap>, Precision),
+}
+
+/// One model fitted to the map, for the comparison table.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ModelComparison {
+    pub model: CompressionModel,
+    pub rms: f64,
+    pub bytes_per_texel: usize,
+    pub seconds: f64,
+}
+
+/// The models the comparison fits: all but the paper's brute force, which gives `power`'s
+/// errors several hundred times slower (`bench compress`).
+const COMPARED: [CompressionModel; 6] = [
+    CompressionModel::Power,
+    CompressionModel::PowerFree,
+    CompressionModel::Quadratic,
+    CompressionModel::Pca { components: 2 },
+    CompressionModel::Pca { components: 3 },
+    CompressionModel::Pca { components: 4 },
+];
+
+/// Fits each compared model to `map` (models the map cannot take, such as more PCA curves
+/// than slices, are left out).
+fn compare(map: &ShadingMap, precision: Precision, cancel: &CancelToken) -> Report {
+    let mut rows = Vec::new();
+    for model in COMPARED {
+        if cancel.is_cancelled() {
+            return Report::Failed(crate::Error::Cancelled.to_string());
+        }
+        let started = std::time::Instant::now();
+        let Ok(compressed) = compress(map, model, precision) else {
+            continue;
+        };
+        let seconds = started.elapsed().as_secs_f64();
+        let (error, _) = fit_errors(map, &compressed);
+        rows.push(ModelComparison {
+            model,
+            rms: error.rms,
+            bytes_per_texel: compressed.bytes_per_texel(),
+            seconds,
+        });
+    }
+    Report::Compared(rows)
 }
 
 /// What the worker reports.
@@ -27,6 +75,8 @@ pub enum Report {
     Finished(Vec<ProjectStage>),
     /// The files an export wrote.
     Exported(Vec<PathBuf>),
+    /// The fitted models, fastest first as listed.
+    Compared(Vec<ModelComparison>),
     /// The job failed (or was cancelled); the message says why.
     Failed(String),
 }
@@ -56,10 +106,15 @@ impl Worker {
                         let _ = report_sender.send(report);
                         wake();
                     };
+                    if let Job::Compare(map, precision) = &job {
+                        send(compare(map, *precision, &cancel));
+                        continue;
+                    }
                     let mut run = shared.lock().unwrap_or_else(|p| p.into_inner());
                     let (project, folder) = match &job {
                         Job::Run(project) => (project, None),
                         Job::Export(project, folder) => (project, Some(folder)),
+                        Job::Compare(..) => unreachable!("answered above"),
                     };
                     let last = match folder {
                         Some(_) => ProjectStage::Render,
@@ -110,6 +165,11 @@ impl Worker {
     /// Runs the project and writes its outputs into `folder`.
     pub fn export(&mut self, project: Project, folder: PathBuf) {
         self.send(Job::Export(project, folder));
+    }
+
+    /// Fits every fast model to `map` at `precision`, for the comparison table.
+    pub fn compare(&mut self, map: Arc<ShadingMap>, precision: Precision) {
+        self.send(Job::Compare(map, precision));
     }
 
     /// Stops the job in flight between stages (or between patches of a synthesis).

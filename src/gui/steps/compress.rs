@@ -42,6 +42,7 @@ pub fn settings(app: &mut EditorApp, ui: &mut egui::Ui) {
                 }
             });
     }
+    comparison(app, ui);
     let Some((error, _, scale)) = &app.results.fit else {
         return;
     };
@@ -70,6 +71,46 @@ pub fn settings(app: &mut EditorApp, ui: &mut egui::Ui) {
         ui.label("heat map white at");
         ui.label(format!("rms {scale:.5}"));
         ui.end_row();
+    });
+}
+
+/// Every fast model fitted to the map at the chosen precision, on the worker: the speed
+/// against error trade-off in a table.
+fn comparison(app: &mut EditorApp, ui: &mut egui::Ui) {
+    let precision = app
+        .project
+        .compression
+        .map(|c| c.precision)
+        .unwrap_or(Precision::F16);
+    let map = match app.results.map.as_deref() {
+        Some(crate::Material::Full(map)) => Some(map.clone()),
+        _ => None,
+    };
+    let ready = map.is_some() && !app.worker.is_busy();
+    if ui
+        .add_enabled(ready, egui::Button::new("Compare models"))
+        .clicked()
+    {
+        if let Some(map) = map {
+            app.worker.compare(std::sync::Arc::new(map), precision);
+        }
+    }
+    if app.results.comparison.is_empty() {
+        return;
+    }
+    egui::Grid::new("models").striped(true).show(ui, |ui| {
+        ui.strong("model");
+        ui.strong("rms");
+        ui.strong("bytes");
+        ui.strong("seconds");
+        ui.end_row();
+        for row in &app.results.comparison {
+            ui.label(row.model.to_string());
+            ui.label(format!("{:.5}", row.rms));
+            ui.label(row.bytes_per_texel.to_string());
+            ui.label(format!("{:.3}", row.seconds));
+            ui.end_row();
+        }
     });
 }
 
