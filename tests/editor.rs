@@ -256,6 +256,12 @@ fn a_corrupt_light_file_is_a_message_not_a_crash() {
         .is_some());
 }
 
+/// How many capture images the last run used.
+fn source_image_count(harness: &Harness<'_, EditorApp>) -> usize {
+    let report = harness.state().results.report.as_ref();
+    report.map_or(0, |r| r.source_images.len())
+}
+
 /// Steps until the worker is idle (its run may fail).
 fn settle_or_fail(harness: &mut Harness<'_, EditorApp>) {
     let started = Instant::now();
@@ -281,17 +287,7 @@ fn a_dropped_folder_opens_it() {
     harness.run_steps(2);
     assert_eq!(harness.state().project.capture, leather);
     settle(&mut harness);
-    assert_eq!(
-        harness
-            .state()
-            .results
-            .report
-            .as_ref()
-            .unwrap()
-            .source_images
-            .len(),
-        10
-    );
+    assert_eq!(source_image_count(&harness), 10);
 }
 
 /// A file or folder dropped on the window, as the windowing system hands it over.
@@ -325,17 +321,7 @@ fn an_image_left_out_in_the_table_is_left_out_of_the_map_and_comes_back() {
         .all(|image| image.file != Path::new("light_03.png")));
     harness.get_by_label("Use again").click();
     settle(&mut harness);
-    assert_eq!(
-        harness
-            .state()
-            .results
-            .report
-            .as_ref()
-            .unwrap()
-            .source_images
-            .len(),
-        10
-    );
+    assert_eq!(source_image_count(&harness), 10);
     assert!(harness.state().project.build.capture.overrides.is_empty());
 }
 

@@ -31,22 +31,13 @@ pub struct ModelComparison {
     pub seconds: f64,
 }
 
-/// The models the comparison fits: all but the paper's brute force, which gives `power`'s
-/// errors several hundred times slower (`bench compress`).
-const COMPARED: [CompressionModel; 6] = [
-    CompressionModel::Power,
-    CompressionModel::PowerFree,
-    CompressionModel::Quadratic,
-    CompressionModel::Pca { components: 2 },
-    CompressionModel::Pca { components: 3 },
-    CompressionModel::Pca { components: 4 },
-];
-
-/// Fits each compared model to `map` (models the map cannot take, such as more PCA curves
-/// than slices, are left out).
+/// Fits the bench's models to `map`, all but the paper's brute force, which gives `power`'s
+/// errors several hundred times slower (`bench compress`); models the map cannot take, such as
+/// more PCA curves than slices, are left out.
 fn compare(map: &ShadingMap, precision: Precision, cancel: &CancelToken) -> Report {
     let mut rows = Vec::new();
-    for model in COMPARED {
+    let models = CompressionModel::all();
+    for model in models.into_iter().filter(|m| *m != CompressionModel::Paper) {
         if cancel.is_cancelled() {
             return Report::Failed(crate::Error::Cancelled.to_string());
         }

@@ -109,6 +109,21 @@ impl Light {
         })
     }
 
+    /// The light's vector (a distant light's direction, a point light's position) and its
+    /// colour (radiance or intensity).
+    pub fn vector_and_colour(&self) -> (Vec3, Vec3) {
+        match *self {
+            Light::Directional {
+                direction,
+                radiance,
+            } => (direction, radiance),
+            Light::Point {
+                position,
+                intensity,
+            } => (position, intensity),
+        }
+    }
+
     /// Direction toward the light and the radiance arriving at `position`.
     pub fn arriving_at(&self, position: Vec3) -> (Vec3, Vec3) {
         match *self {

@@ -74,16 +74,7 @@ fn brdf_editor(ui: &mut egui::Ui, label: &str, brdf: &mut BrdfModel) {
 /// The first light as elevation, azimuth and intensity (a point light shows as its direction
 /// from the origin).
 fn light_angles(light: &Light) -> (f32, f32, f32) {
-    let (vector, colour) = match *light {
-        Light::Directional {
-            direction,
-            radiance,
-        } => (direction, radiance),
-        Light::Point {
-            position,
-            intensity,
-        } => (position, intensity),
-    };
+    let (vector, colour) = light.vector_and_colour();
     let unit = vector.normalize_or_zero();
     let elevation = unit.y.clamp(-1.0, 1.0).asin().to_degrees();
     let azimuth = unit.x.atan2(unit.z).to_degrees();

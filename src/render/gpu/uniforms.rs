@@ -9,7 +9,7 @@ use super::material::GpuMaterial;
 use super::shader_codes::ShaderCode;
 use super::{MAX_LIGHTS, MAX_SAMPLES};
 use crate::render::camera::{sample_offsets, CameraFrame};
-use crate::render::scene::{Light, RenderSettings};
+use crate::render::scene::RenderSettings;
 use crate::render::tone_map::ToneMapping;
 
 /// Uniforms, laid out as `Params` in preview.wgsl (every field a vec4 for alignment).
@@ -63,16 +63,7 @@ impl Params {
         }
         let mut lights = [[0.0f32; 12]; MAX_LIGHTS];
         for (slot, light) in lights.iter_mut().zip(&settings.lights) {
-            let (vector, colour) = match *light {
-                Light::Directional {
-                    direction,
-                    radiance,
-                } => (direction, radiance),
-                Light::Point {
-                    position,
-                    intensity,
-                } => (position, intensity),
-            };
+            let (vector, colour) = light.vector_and_colour();
             slot[0] = code(*light);
             slot[4..8].copy_from_slice(&with_w(vector, 0.0));
             slot[8..12].copy_from_slice(&with_w(colour, 0.0));
