@@ -30,6 +30,19 @@ impl LinearImage {
 
     /// Mean luminance over all pixels, accumulated in f64 so a 4k image of small values loses
     /// no precision.
+    /// The image repeated `across` x `down` times: to look at a tileable image's seams.
+    pub fn repeated(&self, across: u32, down: u32) -> LinearImage {
+        let (w, h) = (self.width, self.height);
+        LinearImage {
+            width: w * across,
+            height: h * down,
+            pixels: (0..h * down)
+                .flat_map(|y| (0..w * across).map(move |x| (x % w, y % h)))
+                .map(|(x, y)| self.pixel(x, y))
+                .collect(),
+        }
+    }
+
     pub fn average_radiance(&self) -> f64 {
         if self.pixels.is_empty() {
             return 0.0;

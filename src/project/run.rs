@@ -160,13 +160,10 @@ impl ProjectRun {
         project.validate()?;
         let build = &project.build;
         let mut ran = Vec::new();
-        let announce = |stage: ProjectStage| {
-            progress(stage);
-        };
 
         let settings = (project.capture.clone(), build.capture.clone());
         let remade = refresh(&mut self.capture, &settings, false, || {
-            announce(ProjectStage::Capture);
+            progress(ProjectStage::Capture);
             load_capture(&project.capture, &build.capture)
         })?;
         let remade = step(&mut ran, cancel, ProjectStage::Capture, remade, true)?;
@@ -180,7 +177,7 @@ impl ProjectRun {
             &(build.crop, build.size),
             remade,
             || {
-                announce(ProjectStage::Resample);
+                progress(ProjectStage::Resample);
                 resample_capture(capture, build.crop, build.size)
             },
         )?;
@@ -191,7 +188,7 @@ impl ProjectRun {
         }
 
         let remade = refresh(&mut self.linearization, &build.slices, remade, || {
-            announce(ProjectStage::Linearize);
+            progress(ProjectStage::Linearize);
             linearize(&resampled.images, build.slices)
         })?;
         let remade = step(&mut ran, cancel, ProjectStage::Linearize, remade, true)?;
@@ -205,7 +202,7 @@ impl ProjectRun {
             let Some(options) = &build.tile else {
                 return Ok(None);
             };
-            announce(ProjectStage::Tile);
+            progress(ProjectStage::Tile);
             let mask = build.tile_mask.as_ref();
             tile_shading_map(&linearization.map, options, mask, cancel).map(Some)
         })?;
@@ -238,7 +235,7 @@ impl ProjectRun {
         // The preview reads the map as built, as `build` renders it before writing.
         let remade_preview = refresh(&mut self.preview, &build.preview_size, remade, || {
             if build.preview_size > 0 {
-                announce(ProjectStage::Preview);
+                progress(ProjectStage::Preview);
             }
             render_preview(map, build.preview_size)
         })?;
@@ -258,7 +255,7 @@ impl ProjectRun {
                 let Some(settings) = project.compression else {
                     return Ok(None);
                 };
-                announce(ProjectStage::Compress);
+                progress(ProjectStage::Compress);
                 compress(stored, settings.model, settings.precision).map(Some)
             },
         )?;
@@ -275,7 +272,7 @@ impl ProjectRun {
         }
 
         let remade = refresh(&mut self.rendered, &project.render, remade, || {
-            announce(ProjectStage::Render);
+            progress(ProjectStage::Render);
             let source: &dyn ShadingSource = match compressed {
                 Some(compressed) => compressed,
                 None => stored,

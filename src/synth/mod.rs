@@ -213,21 +213,12 @@ pub fn synthesize(
 
 /// The map repeated `across` x `down` times: to look at a tileable map's seams.
 pub fn tile_map(map: &ShadingMap, across: u32, down: u32) -> ShadingMap {
-    let (w, h) = (map.width(), map.height());
-    let slices = map
-        .slices
-        .iter()
-        .map(|slice| LinearImage {
-            width: w * across,
-            height: h * down,
-            pixels: (0..h * down)
-                .flat_map(|y| (0..w * across).map(move |x| (x % w, y % h)))
-                .map(|(x, y)| slice.pixel(x, y))
-                .collect(),
-        })
-        .collect();
     ShadingMap {
-        slices,
+        slices: map
+            .slices
+            .iter()
+            .map(|slice| slice.repeated(across, down))
+            .collect(),
         metadata: map.metadata.clone(),
     }
 }

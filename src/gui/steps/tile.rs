@@ -4,7 +4,6 @@
 
 use crate::gui::app::EditorApp;
 use crate::gui::pictures::color_image;
-use crate::linear_image::LinearImage;
 use crate::material::Material;
 use crate::render::ToneMapping;
 use crate::synth::{SeamCut, SynthesisOptions};
@@ -79,18 +78,7 @@ pub fn view(app: &mut EditorApp, ui: &mut egui::Ui) {
     ui.label(format!("slice {slice}, tiled 2x2"));
     let key = app.results.generation * 1024 + slice as u64;
     let texture = app.textures.get(ui.ctx(), "tiled", key, || {
-        color_image(&tiled_twice(&map.slices[slice]), &ToneMapping::default())
+        color_image(&map.slices[slice].repeated(2, 2), &ToneMapping::default())
     });
     super::fitted_image(ui, &texture, egui::Sense::hover());
-}
-
-/// One slice repeated 2x2.
-fn tiled_twice(slice: &LinearImage) -> LinearImage {
-    let (width, height) = (slice.width * 2, slice.height * 2);
-    let mut tiled = LinearImage::new(width, height);
-    for (index, pixel) in tiled.pixels.iter_mut().enumerate() {
-        let (x, y) = (index as u32 % width, index as u32 / width);
-        *pixel = slice.pixel(x % slice.width, y % slice.height);
-    }
-    tiled
 }
