@@ -102,6 +102,16 @@ pub enum Error {
         message: String,
     },
 
+    #[error(
+        "{what} would need {needed} of memory, but {available} is available: choose a smaller \
+         size"
+    )]
+    TooLarge {
+        what: String,
+        needed: String,
+        available: String,
+    },
+
     #[error("cancelled")]
     Cancelled,
 }

@@ -24,6 +24,7 @@ pub mod io;
 pub mod linear_image;
 pub mod lookup;
 pub mod material;
+pub mod memory_budget;
 pub mod pipeline;
 pub mod principal_components;
 pub mod project;

@@ -8,10 +8,8 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
-use crate::capture::crop::{crop, resample, CropRect};
-use crate::capture::{
-    load_capture, Capture, CaptureOptions, CapturedImage, Encoding, SelectionSummary,
-};
+use crate::capture::crop::CropRect;
+use crate::capture::{load_capture, Capture, CaptureOptions, Encoding, SelectionSummary};
 use crate::error::{Error, Result};
 use crate::io::atomic::write_bytes_atomically;
 use crate::io::png_image::write_png_rgb8;
@@ -26,12 +24,10 @@ use crate::shading_map::{write_shading_map, SamplePrecision, ShadingMap};
 use crate::synth::metrics::seam_scores;
 use crate::synth::{synthesize, CancelToken, MaskSource, SynthesisOptions};
 
-/// The default working size, as the paper downscales to 512x512.
-pub const DEFAULT_SIZE: u32 = 512;
+pub use crate::capture::stack::{resample_capture, Resampled, DEFAULT_SIZE, MAX_SIZE};
+
 /// The default slice count, as the paper resamples ten images to eight slices.
 pub const DEFAULT_SLICES: usize = 8;
-/// The widest map a build makes.
-pub const MAX_SIZE: u32 = 8192;
 
 /// How to build a material.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -196,52 +192,6 @@ pub struct SourceImage {
     pub average_radiance: f64,
 }
 
-/// A capture's images cropped and resampled to the working size.
-#[derive(Debug, Clone)]
-pub struct Resampled {
-    pub images: Vec<CapturedImage>,
-    pub crop: CropRect,
-    pub size: [u32; 2],
-}
-
-/// Crops every image of a capture to `crop_rect` (default: the largest centred square) and
-/// resamples it to `size` texels wide (default [`DEFAULT_SIZE`]); the height follows the crop.
-pub fn resample_capture(
-    capture: &Capture,
-    crop_rect: Option<CropRect>,
-    size: Option<u32>,
-) -> Result<Resampled> {
-    let (source_width, source_height) = capture.size();
-    let crop_rect =
-        crop_rect.unwrap_or_else(|| CropRect::centered_square(source_width, source_height));
-    crop_rect.check_inside(source_width, source_height)?;
-    let width = size.unwrap_or(DEFAULT_SIZE);
-    if !(2..=MAX_SIZE).contains(&width) {
-        return Err(Error::parameter(
-            "size",
-            width,
-            format!("2 to {MAX_SIZE} texels"),
-        ));
-    }
-    let height = ((width as u64 * crop_rect.height as u64) as f64 / crop_rect.width as f64)
-        .round()
-        .max(1.0) as u32;
-    let images = capture
-        .images
-        .iter()
-        .map(|captured| CapturedImage {
-            path: captured.path.clone(),
-            light: captured.light,
-            image: resample(&crop(&captured.image, crop_rect), width, height),
-        })
-        .collect();
-    Ok(Resampled {
-        images,
-        crop: crop_rect,
-        size: [width, height],
-    })
-}
-
 /// Makes a map tileable, and records how well its wrap seams came out.
 pub fn tile_shading_map(
     map: &ShadingMap,
@@ -276,6 +226,7 @@ pub fn build_report(
     let (slice_sources, linearization_warnings) = linearization;
     let (source_width, source_height) = capture.size();
     let mut warnings = capture.warnings.clone();
+    warnings.extend(resampled.warnings.iter().cloned());
     warnings.extend(linearization_warnings.iter().cloned());
     let source_images = resampled
         .images

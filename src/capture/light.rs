@@ -16,12 +16,15 @@ pub struct LightDirection {
 impl LightDirection {
     /// From a direction vector (need not be unit length): elevation = asin(z), azimuth =
     /// atan2(y, x), as the RTI light-file convention defines them.
+    /// Any finite non-zero vector works: it is first divided by its largest component, so a
+    /// length that overflows f32 (components near 1e38) or underflows it cannot reach the
+    /// normalization.
     pub fn from_vector(direction: Vec3) -> Option<Self> {
-        let length = direction.length();
-        if !length.is_finite() || length <= 0.0 {
+        let largest = direction.abs().max_element();
+        if !largest.is_finite() || largest <= 0.0 {
             return None;
         }
-        let unit = direction / length;
+        let unit = (direction / largest).normalize();
         Some(Self {
             elevation_deg: unit.z.clamp(-1.0, 1.0).asin().to_degrees(),
             azimuth_deg: unit.y.atan2(unit.x).to_degrees(),

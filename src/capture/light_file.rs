@@ -7,6 +7,7 @@ use std::path::{Path, PathBuf};
 
 use glam::Vec3;
 
+use super::LightDirection;
 use crate::error::{Error, Result};
 
 /// One row of a light file.
@@ -14,8 +15,10 @@ use crate::error::{Error, Result};
 pub struct LightFileEntry {
     /// The image's path as written in the file, relative to the file's folder.
     pub file: PathBuf,
-    /// Direction toward the light (unit length in well-formed files).
+    /// Direction toward the light as written (unit length in well-formed files).
     pub direction: Vec3,
+    /// That direction as angles.
+    pub light: LightDirection,
 }
 
 /// A parsed light file and what it noticed on the way.
@@ -41,6 +44,8 @@ pub fn parse_light_file(text: &str, path: &Path) -> Result<LightFile> {
         line,
         message,
     };
+    // Editors on Windows start UTF-8 files with a byte-order mark; it is not part of the count.
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     let mut lines = text
         .lines()
         .enumerate()
@@ -83,15 +88,18 @@ pub fn parse_light_file(text: &str, path: &Path) -> Result<LightFile> {
                 })?;
         }
         let direction = Vec3::from(direction);
-        if direction.length() < 1e-6 {
-            return Err(error(
-                line,
-                "the light direction is the zero vector: expected a unit vector".into(),
-            ));
-        }
+        let light = LightDirection::from_vector(direction)
+            .filter(|_| direction.abs().max_element() >= 1e-6)
+            .ok_or_else(|| {
+                error(
+                    line,
+                    "the light direction is the zero vector: expected a unit vector".into(),
+                )
+            })?;
         entries.push(LightFileEntry {
             file: PathBuf::from(fields[0]),
             direction,
+            light,
         });
     }
 
@@ -126,6 +134,16 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(message.contains("line 3"), "{message}");
+    }
+
+    #[test]
+    fn reads_a_byte_order_mark_and_vectors_whose_length_overflows() {
+        let text = "\u{feff}2\na.jpg 3e38 0 3e38\nb.jpg 0.001 0 0.001\n";
+        let parsed = parse_light_file(text, Path::new("dirs.lp")).unwrap();
+        assert!(parsed.warnings.is_empty(), "{:?}", parsed.warnings);
+        for entry in &parsed.entries {
+            assert!((entry.light.elevation_deg - 45.0).abs() < 1e-3, "{entry:?}");
+        }
     }
 
     #[test]

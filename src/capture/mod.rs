@@ -7,10 +7,10 @@ pub mod crop;
 pub mod description;
 pub mod light;
 pub mod light_file;
+pub mod stack;
 
 use std::path::{Path, PathBuf};
 
-use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result};
@@ -44,6 +44,14 @@ pub struct ImageOverride {
     pub azimuth_deg: Option<f32>,
 }
 
+/// One image of a capture, as its light description names it: the file and its light. Its
+/// pixels are decoded only when the stack is cropped and resampled ([`stack`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct CaptureImage {
+    pub path: PathBuf,
+    pub light: LightDirection,
+}
+
 /// One image of a capture with its light, decoded to linear radiance.
 #[derive(Debug, Clone)]
 pub struct CapturedImage {
@@ -52,13 +60,18 @@ pub struct CapturedImage {
     pub image: LinearImage,
 }
 
-/// A loaded capture: the chosen images sorted by light elevation, all of one size.
+/// A loaded capture: the chosen images sorted by light elevation, all of one size (read from
+/// their headers; no pixels are held).
 #[derive(Debug, Clone)]
 pub struct Capture {
     pub folder: PathBuf,
     /// `dirs.lp` or `capture.json`.
     pub light_source: PathBuf,
-    pub images: Vec<CapturedImage>,
+    pub images: Vec<CaptureImage>,
+    /// How the images' codes map to radiance.
+    pub encoding: Encoding,
+    /// Width and height shared by every image.
+    pub image_size: (u32, u32),
     pub selection: SelectionSummary,
     pub warnings: Vec<String>,
 }
@@ -66,7 +79,7 @@ pub struct Capture {
 impl Capture {
     /// Width and height shared by every image.
     pub fn size(&self) -> (u32, u32) {
-        (self.images[0].image.width, self.images[0].image.height)
+        self.image_size
     }
 }
 
@@ -105,39 +118,38 @@ pub fn load_capture(folder: &Path, options: &CaptureOptions) -> Result<Capture> 
         )));
     }
 
-    let images: Vec<CapturedImage> = selection
-        .chosen
-        .par_iter()
-        .map(|&index| {
-            let path = folder.join(&files[index]);
-            if !path.is_file() {
-                return Err(capture_error(format!(
-                    "{} names {}, which does not exist",
-                    light_source.display(),
-                    files[index].display()
-                )));
-            }
-            Ok(CapturedImage {
-                image: crate::io::image_file::read_linear_image(&path, encoding)?,
-                path,
-                light: lights[index],
-            })
-        })
-        .collect::<Result<_>>()?;
-
-    let first = &images[0];
-    for other in &images[1..] {
-        if (other.image.width, other.image.height) != (first.image.width, first.image.height) {
-            return Err(Error::SizeMismatch {
-                path: other.path.clone(),
-                found_width: other.image.width,
-                found_height: other.image.height,
-                first_path: first.path.clone(),
-                expected_width: first.image.width,
-                expected_height: first.image.height,
-            });
+    let mut images = Vec::with_capacity(selection.chosen.len());
+    let mut first: Option<(PathBuf, (u32, u32))> = None;
+    for &index in &selection.chosen {
+        let path = folder.join(&files[index]);
+        if !path.exists() {
+            return Err(capture_error(format!(
+                "{} names {}, which does not exist",
+                light_source.display(),
+                files[index].display()
+            )));
         }
+        let size = crate::io::image_file::image_dimensions(&path)?;
+        match &first {
+            None => first = Some((path.clone(), size)),
+            Some((first_path, first_size)) if size != *first_size => {
+                return Err(Error::SizeMismatch {
+                    path,
+                    found_width: size.0,
+                    found_height: size.1,
+                    first_path: first_path.clone(),
+                    expected_width: first_size.0,
+                    expected_height: first_size.1,
+                })
+            }
+            Some(_) => {}
+        }
+        images.push(CaptureImage {
+            path,
+            light: lights[index],
+        });
     }
+    let image_size = first.map(|(_, size)| size).unwrap_or((0, 0));
     let unused = files.len() - images.len();
     if unused > 0 && selection.mode == SelectionMode::Arc {
         warnings.push(format!(
@@ -148,6 +160,8 @@ pub fn load_capture(folder: &Path, options: &CaptureOptions) -> Result<Capture> 
         folder: folder.to_path_buf(),
         light_source,
         images,
+        encoding,
+        image_size,
         selection,
         warnings,
     })
@@ -240,11 +254,7 @@ fn read_lights(folder: &Path, options: &CaptureOptions) -> Result<LightList> {
         let (files, lights) = light_file
             .entries
             .iter()
-            .map(|entry| {
-                let light = LightDirection::from_vector(entry.direction)
-                    .expect("light file rows are checked to be non-zero");
-                (entry.file.clone(), light)
-            })
+            .map(|entry| (entry.file.clone(), entry.light))
             .unzip();
         Ok((
             light_file_path,

@@ -297,7 +297,7 @@ impl EditorApp {
             }
             _ => None,
         };
-        if let Some(capture) = run.capture() {
+        if let (Some(capture), Some(resampled)) = (run.capture(), run.resampled()) {
             results.source_size = {
                 let (w, h) = capture.size();
                 [w, h]
@@ -305,13 +305,14 @@ impl EditorApp {
             results.sources = capture
                 .images
                 .iter()
-                .map(|image| {
+                .zip(&resampled.previews)
+                .map(|(image, preview)| {
                     let name = image
                         .path
                         .file_name()
                         .map(|n| n.to_string_lossy().into_owned())
                         .unwrap_or_default();
-                    (name, super::pictures::shrunk(&image.image, 768))
+                    (name, preview.clone())
                 })
                 .collect();
         }

@@ -55,6 +55,21 @@ pub fn read_exr_rgb(path: &Path) -> LibResult<LinearImage> {
     })
 }
 
+/// Width and height of an EXR file's first layer, from its header alone.
+pub fn exr_dimensions(path: &Path) -> LibResult<(u32, u32)> {
+    let meta =
+        exr::meta::MetaData::read_from_file(path, false).map_err(|e| Error::ImageDecode {
+            path: path.to_path_buf(),
+            message: format!("{e}; expected an OpenEXR file"),
+        })?;
+    let header = meta.headers.first().ok_or_else(|| Error::ImageDecode {
+        path: path.to_path_buf(),
+        message: "the file has no layers: expected an OpenEXR image".into(),
+    })?;
+    let size = header.layer_size;
+    Ok((size.width() as u32, size.height() as u32))
+}
+
 /// Every layer of an EXR file with all channels and attributes: what the map files are read
 /// with. `expected` names the file kind for the message on failure.
 pub fn read_layered_exr(

@@ -23,20 +23,143 @@ pub enum Encoding {
 /// Reads an image file into linear radiance. EXR is always linear; its pixels must be finite
 /// and non-negative.
 pub fn read_linear_image(path: &Path, encoding: Encoding) -> Result<LinearImage> {
-    let is_exr = path
-        .extension()
-        .and_then(|e| e.to_str())
-        .is_some_and(|e| e.eq_ignore_ascii_case("exr"));
-    let image = if is_exr {
-        crate::io::exr_image::read_exr_rgb(path)?
-    } else {
-        read_integer_image(path, encoding)?
-    };
-    check_radiance(&image, path)?;
-    Ok(image)
+    let decoded = DecodedImage::read(path)?;
+    let (width, height) = decoded.dimensions();
+    Ok(decoded.linear_region(encoding, [0, 0, width, height]))
 }
 
-fn read_integer_image(path: &Path, encoding: Encoding) -> Result<LinearImage> {
+/// An image as its file holds it: 8 or 16-bit codes, or linear floats (checked finite and
+/// non-negative). Captures are cropped in this form, so a 24-megapixel photograph never exists
+/// as 32-bit floats at full size.
+pub enum DecodedImage {
+    Codes8(image::RgbImage),
+    Codes16(image::ImageBuffer<image::Rgb<u16>, Vec<u16>>),
+    Linear(LinearImage),
+}
+
+impl DecodedImage {
+    /// Decodes a PNG, JPEG or EXR file (by its extension for EXR, by its content otherwise).
+    /// A truncated file is an error: decoders that would fill the missing rows with grey are
+    /// checked against the format's end marker.
+    pub fn read(path: &Path) -> Result<Self> {
+        if path.is_dir() {
+            return Err(Error::ImageDecode {
+                path: path.to_path_buf(),
+                message: "this is a folder: expected an image file".into(),
+            });
+        }
+        if has_exr_extension(path) {
+            let image = crate::io::exr_image::read_exr_rgb(path)?;
+            check_radiance(&image, path)?;
+            return Ok(Self::Linear(image));
+        }
+        read_integer_image(path)
+    }
+
+    /// Width and height in pixels.
+    pub fn dimensions(&self) -> (u32, u32) {
+        match self {
+            Self::Codes8(image) => image.dimensions(),
+            Self::Codes16(image) => image.dimensions(),
+            Self::Linear(image) => (image.width, image.height),
+        }
+    }
+
+    /// The rectangle `[x, y, width, height]` (inside the image) as linear radiance.
+    pub fn linear_region(
+        &self,
+        encoding: Encoding,
+        [x0, y0, width, height]: [u32; 4],
+    ) -> LinearImage {
+        let mut pixels = Vec::with_capacity(width as usize * height as usize);
+        for y in y0..y0 + height {
+            for x in x0..x0 + width {
+                pixels.push(self.linear_pixel(encoding, x, y));
+            }
+        }
+        LinearImage {
+            width,
+            height,
+            pixels,
+        }
+    }
+
+    /// One pixel as linear radiance; `x`, `y` must be inside the image.
+    pub fn linear_pixel(&self, encoding: Encoding, x: u32, y: u32) -> Vec3 {
+        match self {
+            Self::Codes8(image) => {
+                let p = image.get_pixel(x, y);
+                let decode = |code: u8| match encoding {
+                    Encoding::Srgb => decode_srgb_u8(code),
+                    Encoding::Linear => code as f32 / 255.0,
+                };
+                Vec3::new(decode(p[0]), decode(p[1]), decode(p[2]))
+            }
+            Self::Codes16(image) => {
+                let p = image.get_pixel(x, y);
+                let decode = |code: u16| match encoding {
+                    Encoding::Srgb => decode_srgb_u16(code),
+                    Encoding::Linear => code as f32 / 65535.0,
+                };
+                Vec3::new(decode(p[0]), decode(p[1]), decode(p[2]))
+            }
+            Self::Linear(image) => image.pixel(x, y),
+        }
+    }
+
+    /// The fraction of pixels in `[x, y, width, height]` with a channel at the format's
+    /// largest code: clipped highlights, which no linearization can bring back. Zero for
+    /// floating-point images, which do not clip.
+    pub fn saturated_fraction(&self, [x0, y0, width, height]: [u32; 4]) -> f64 {
+        let count_in = |is_saturated: &dyn Fn(u32, u32) -> bool| {
+            let mut count = 0u64;
+            for y in y0..y0 + height {
+                for x in x0..x0 + width {
+                    count += is_saturated(x, y) as u64;
+                }
+            }
+            count as f64 / (width as f64 * height as f64).max(1.0)
+        };
+        match self {
+            Self::Codes8(image) => count_in(&|x, y| image.get_pixel(x, y).0.contains(&u8::MAX)),
+            Self::Codes16(image) => count_in(&|x, y| image.get_pixel(x, y).0.contains(&u16::MAX)),
+            Self::Linear(_) => 0.0,
+        }
+    }
+}
+
+fn has_exr_extension(path: &Path) -> bool {
+    path.extension()
+        .and_then(|e| e.to_str())
+        .is_some_and(|e| e.eq_ignore_ascii_case("exr"))
+}
+
+/// Width and height from the file's header alone, without decoding its pixels.
+pub fn image_dimensions(path: &Path) -> Result<(u32, u32)> {
+    let decode_error = |message: String| Error::ImageDecode {
+        path: path.to_path_buf(),
+        message,
+    };
+    if path.is_dir() {
+        return Err(decode_error(
+            "this is a folder: expected an image file".into(),
+        ));
+    }
+    if has_exr_extension(path) {
+        return crate::io::exr_image::exr_dimensions(path);
+    }
+    image::ImageReader::open(path)
+        .map_err(|source| Error::Read {
+            path: path.to_path_buf(),
+            source,
+        })?
+        .with_guessed_format()
+        .map_err(|e| decode_error(e.to_string()))?
+        .into_dimensions()
+        .map_err(|e| decode_error(format!("{e}; expected a PNG, JPEG or EXR file")))
+}
+
+fn read_integer_image(path: &Path) -> Result<DecodedImage> {
     let decode_error = |message: String| Error::ImageDecode {
         path: path.to_path_buf(),
         message,
@@ -45,12 +168,18 @@ fn read_integer_image(path: &Path, encoding: Encoding) -> Result<LinearImage> {
         path: path.to_path_buf(),
         source,
     })?;
-    let decoded = image::ImageReader::new(std::io::Cursor::new(bytes))
+    let reader = image::ImageReader::new(std::io::Cursor::new(&bytes))
         .with_guessed_format()
-        .map_err(|e| decode_error(e.to_string()))?
+        .map_err(|e| decode_error(e.to_string()))?;
+    if reader.format() == Some(image::ImageFormat::Jpeg) && !jpeg_is_complete(&bytes) {
+        return Err(decode_error(
+            "the JPEG file ends before its end-of-image marker: it is truncated (copy it again)"
+                .into(),
+        ));
+    }
+    let decoded = reader
         .decode()
         .map_err(|e| decode_error(format!("{e}; expected a PNG, JPEG or EXR file")))?;
-    let (width, height) = (decoded.width(), decoded.height());
     let sixteen_bit = matches!(
         decoded.color(),
         image::ColorType::L16
@@ -58,32 +187,18 @@ fn read_integer_image(path: &Path, encoding: Encoding) -> Result<LinearImage> {
             | image::ColorType::Rgb16
             | image::ColorType::Rgba16
     );
-    let pixels: Vec<Vec3> = if sixteen_bit {
-        let decode = |code: u16| match encoding {
-            Encoding::Srgb => decode_srgb_u16(code),
-            Encoding::Linear => code as f32 / 65535.0,
-        };
-        decoded
-            .to_rgb16()
-            .pixels()
-            .map(|p| Vec3::new(decode(p[0]), decode(p[1]), decode(p[2])))
-            .collect()
+    Ok(if sixteen_bit {
+        DecodedImage::Codes16(decoded.into_rgb16())
     } else {
-        let decode = |code: u8| match encoding {
-            Encoding::Srgb => decode_srgb_u8(code),
-            Encoding::Linear => code as f32 / 255.0,
-        };
-        decoded
-            .to_rgb8()
-            .pixels()
-            .map(|p| Vec3::new(decode(p[0]), decode(p[1]), decode(p[2])))
-            .collect()
-    };
-    Ok(LinearImage {
-        width,
-        height,
-        pixels,
+        DecodedImage::Codes8(decoded.into_rgb8())
     })
+}
+
+/// JPEG decoders fill a truncated scan with grey and report success, so the file must end in
+/// the end-of-image marker (FF D9), allowing for padding some cameras append after it.
+fn jpeg_is_complete(bytes: &[u8]) -> bool {
+    let tail = &bytes[bytes.len().saturating_sub(4096)..];
+    tail.windows(2).any(|pair| pair == [0xFF, 0xD9])
 }
 
 /// Radiance is finite and non-negative; anything else (NaN from a broken HDR merge, negative

@@ -283,9 +283,14 @@ impl ProjectRun {
         Ok(ran)
     }
 
-    /// The loaded capture: its images at full size, their lights, the selection.
+    /// The loaded capture: its images' files and lights, their size, the selection.
     pub fn capture(&self) -> Option<&Capture> {
         self.capture.as_ref().map(|kept| &kept.value)
+    }
+
+    /// The images cropped and resampled, with previews of the whole images.
+    pub fn resampled(&self) -> Option<&Resampled> {
+        self.resampled.as_ref().map(|kept| &kept.value)
     }
 
     /// The final shading map as its file stores it (after the last [`run`](Self::run)).
