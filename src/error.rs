@@ -45,8 +45,8 @@ pub enum Error {
     },
 
     #[error(
-        "{path}: pixel ({x}, {y}) channel {channel} is {value}; radiance must be finite and \
-         non-negative"
+        "{path}: pixel ({x}, {y}) channel {channel} is {value}; radiance must be finite, \
+         non-negative and at most 1e9 (scale an HDR capture's exposure down)"
     )]
     InvalidPixel {
         path: PathBuf,
@@ -110,6 +110,15 @@ pub enum Error {
         what: String,
         needed: String,
         available: String,
+    },
+
+    #[error("{what} holds a non-finite value ({value} at texel {x}, {y}): {advice}")]
+    NonFinite {
+        what: String,
+        x: u32,
+        y: u32,
+        value: f32,
+        advice: String,
     },
 
     #[error("cancelled")]

@@ -43,6 +43,26 @@ impl LinearImage {
         }
     }
 
+    /// Refuses an image with a NaN or infinite value: `what` names it and `advice` says what
+    /// to change, for the message. Every render is checked so before it is returned.
+    pub fn check_finite(&self, what: &str, advice: &str) -> crate::error::Result<()> {
+        let Some(index) = self.pixels.iter().position(|p| !p.is_finite()) else {
+            return Ok(());
+        };
+        let pixel = self.pixels[index];
+        Err(crate::error::Error::NonFinite {
+            what: what.to_string(),
+            x: index as u32 % self.width.max(1),
+            y: index as u32 / self.width.max(1),
+            value: pixel
+                .to_array()
+                .into_iter()
+                .find(|v| !v.is_finite())
+                .unwrap_or(f32::NAN),
+            advice: advice.to_string(),
+        })
+    }
+
     pub fn average_radiance(&self) -> f64 {
         if self.pixels.is_empty() {
             return 0.0;

@@ -11,7 +11,9 @@ use serde::{Deserialize, Serialize};
 use crate::capture::crop::CropRect;
 use crate::capture::{load_capture, Capture, CaptureOptions, Encoding, SelectionSummary};
 use crate::error::{Error, Result};
-use crate::io::atomic::write_bytes_atomically;
+use crate::io::atomic::{
+    refuse_folder_holding_input, replace_folder_atomically, write_bytes_atomically,
+};
 use crate::io::png_image::write_png_rgb8;
 use crate::linear_image::LinearImage;
 use crate::render::scene::MAX_IMAGE_SIDE;
@@ -67,6 +69,7 @@ impl BuildOptions {
     /// Checks every setting once, where the options are built or read; the error names the
     /// setting and the range that works.
     pub fn validate(&self) -> Result<()> {
+        self.capture.validate()?;
         if let Some(size) = self.size {
             if !(2..=MAX_SIZE).contains(&size) {
                 return Err(Error::parameter(
@@ -315,9 +318,57 @@ pub fn render_preview(map: &ShadingMap, size: u32) -> Result<Option<LinearImage>
     Ok(Some(render(map, &settings)?))
 }
 
-/// Writes a material folder: `shading_map.exr`, `slices/*.png`, `preview.png` and
-/// `material.json` (last, listing the others in `report.files`). Each file is written
-/// atomically.
+/// The file that marks a folder as a material folder this tool wrote (and may replace).
+pub const MATERIAL_RECORD: &str = "material.json";
+
+/// Whether `folder` is a material folder: what [`replace_material_folder`] may replace.
+pub fn is_material_folder(folder: &Path) -> bool {
+    folder.join(MATERIAL_RECORD).is_file()
+}
+
+/// Makes `output_folder` as a whole or not at all (see
+/// [`replace_folder_atomically`](crate::io::atomic::replace_folder_atomically)): `fill` writes
+/// into a fresh temporary folder that then replaces it, stale files and all.
+pub fn replace_material_folder<T>(
+    output_folder: &Path,
+    fill: impl FnOnce(&Path) -> Result<T>,
+) -> Result<T> {
+    replace_folder_atomically(
+        output_folder,
+        (&is_material_folder, "a material (material.json)"),
+        fill,
+    )
+}
+
+/// Fills a material folder: `shading_map.exr`, `slices/*.png`, `preview.png` and
+/// `material.json` (last, listing the others, relative to the folder, in `report.files`).
+pub fn fill_material_folder(
+    folder: &Path,
+    map: &ShadingMap,
+    precision: SamplePrecision,
+    preview: Option<&LinearImage>,
+    report: &mut BuildReport,
+) -> Result<()> {
+    let relative = |path: &Path| path.strip_prefix(folder).unwrap_or(path).to_path_buf();
+    let map_path = folder.join("shading_map.exr");
+    write_shading_map(&map_path, map, precision)?;
+    report.files.push(relative(&map_path));
+    let slices = write_slice_pngs(map, &folder.join("slices"), 1.0)?;
+    report.files.extend(slices.iter().map(|p| relative(p)));
+    if let Some(preview) = preview {
+        let path = folder.join("preview.png");
+        let bytes = ToneMapping::default().to_srgb8(preview);
+        write_png_rgb8(&path, preview.width, preview.height, &bytes)?;
+        report.files.push(relative(&path));
+    }
+    let record_path = folder.join(MATERIAL_RECORD);
+    report.files.push(relative(&record_path));
+    let json = serde_json::to_string_pretty(&report).expect("plain data serializes");
+    write_bytes_atomically(&record_path, json.as_bytes())
+}
+
+/// Writes a material folder as a whole (see [`fill_material_folder`]); the folder must not
+/// hold the capture it was built from.
 pub fn write_material_folder(
     output_folder: &Path,
     map: &ShadingMap,
@@ -325,36 +376,21 @@ pub fn write_material_folder(
     preview: Option<&LinearImage>,
     report: &mut BuildReport,
 ) -> Result<()> {
-    std::fs::create_dir_all(output_folder).map_err(|e| Error::Write {
-        path: output_folder.to_path_buf(),
-        message: e.to_string(),
-    })?;
-    let map_path = output_folder.join("shading_map.exr");
-    write_shading_map(&map_path, map, precision)?;
-    report.files.push(map_path);
-    report
-        .files
-        .extend(write_slice_pngs(map, &output_folder.join("slices"), 1.0)?);
-    if let Some(preview) = preview {
-        let path = output_folder.join("preview.png");
-        let bytes = ToneMapping::default().to_srgb8(preview);
-        write_png_rgb8(&path, preview.width, preview.height, &bytes)?;
-        report.files.push(path);
-    }
-    let record_path = output_folder.join("material.json");
-    report.files.push(record_path.clone());
-    let json = serde_json::to_string_pretty(&report).expect("plain data serializes");
-    write_bytes_atomically(&record_path, json.as_bytes())
+    refuse_folder_holding_input(&report.capture, output_folder)?;
+    replace_material_folder(output_folder, |folder| {
+        fill_material_folder(folder, map, precision, preview, report)
+    })
 }
 
 /// Builds a material folder: `shading_map.exr`, `material.json`, `slices/*.png`, `preview.png`.
-/// Nothing is written unless the capture loads and linearizes; each file is written atomically.
+/// Nothing is written unless every stage succeeds, and the folder changes as a whole.
 pub fn build_material(
     capture_folder: &Path,
     output_folder: &Path,
     options: &BuildOptions,
     progress: &dyn Fn(BuildStage),
 ) -> Result<BuildReport> {
+    refuse_folder_holding_input(capture_folder, output_folder)?;
     let (map, mut report) = make_shading_map(capture_folder, options, progress)?;
     if options.preview_size > 0 {
         progress(BuildStage::Previewing);

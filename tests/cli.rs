@@ -153,7 +153,7 @@ fn generate_build_info_and_render_work_together() {
         "-o",
         text(&folder.path().join("x.exr")),
         "--model",
-        "pca:99",
+        "pca:12",
     ]);
     assert!(
         !success && stderr.contains("at most the slice count"),

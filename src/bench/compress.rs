@@ -98,6 +98,8 @@ pub struct CompressReport {
     pub best: Vec<BestAtSize>,
     pub read_once: Vec<ReadOnce>,
     pub threads: usize,
+    /// The models that could not run on an input, and why.
+    pub skipped: Vec<String>,
 }
 
 /// Runs the suite; `progress` hears each row as it is measured.
@@ -109,6 +111,7 @@ pub fn bench_compress(
 ) -> Result<CompressReport> {
     let mut rows = Vec::new();
     let mut read_once = Vec::new();
+    let mut skipped = Vec::new();
     for input in inputs {
         let map = &input.map;
         let bytes = map.slices.len() * map.slices[0].pixels.len() * 12;
@@ -126,6 +129,12 @@ pub fn bench_compress(
         for &model in models {
             if let CompressionModel::Pca { components } = model {
                 if components > map.slice_count() {
+                    skipped.push(format!(
+                        "{model} cannot run on {}: it needs at least {components} slices, the \
+                         map has {}",
+                        input.name,
+                        map.slice_count()
+                    ));
                     continue;
                 }
             }
@@ -153,6 +162,20 @@ pub fn bench_compress(
             }
         }
     }
+    if rows.is_empty() {
+        return Err(crate::error::Error::parameter(
+            "bench models",
+            models
+                .iter()
+                .map(|m| m.to_string())
+                .collect::<Vec<_>>()
+                .join(","),
+            format!(
+                "a model that can run on the inputs ({})",
+                skipped.join("; ")
+            ),
+        ));
+    }
     let best = best_at_each_size(&rows);
     Ok(CompressReport {
         suite: "compress".into(),
@@ -160,6 +183,7 @@ pub fn bench_compress(
         best,
         read_once,
         threads: rayon::current_num_threads(),
+        skipped,
     })
 }
 

@@ -30,6 +30,56 @@ pub struct CaptureOptions {
     pub overrides: Vec<ImageOverride>,
 }
 
+impl CaptureOptions {
+    /// Checks the arc's azimuth and tolerance and the overrides' angles, where the options are
+    /// built or read.
+    pub fn validate(&self) -> Result<()> {
+        if let LightSelection::Arc {
+            azimuth_deg,
+            tolerance_deg,
+        } = self.selection
+        {
+            if let Some(azimuth) = azimuth_deg {
+                if !azimuth.is_finite() {
+                    return Err(Error::parameter(
+                        "arc azimuth",
+                        azimuth,
+                        "a finite angle in degrees",
+                    ));
+                }
+            }
+            if !(tolerance_deg.is_finite() && tolerance_deg > 0.0 && tolerance_deg <= 180.0) {
+                return Err(Error::parameter(
+                    "arc tolerance",
+                    tolerance_deg,
+                    "above 0 and at most 180 degrees",
+                ));
+            }
+        }
+        for correction in &self.overrides {
+            if let Some(elevation) = correction.elevation_deg {
+                if !(elevation.is_finite() && (-90.0..=90.0).contains(&elevation)) {
+                    return Err(Error::parameter(
+                        "image override elevation_deg",
+                        elevation,
+                        "-90 to 90 degrees",
+                    ));
+                }
+            }
+            if let Some(azimuth) = correction.azimuth_deg {
+                if !azimuth.is_finite() {
+                    return Err(Error::parameter(
+                        "image override azimuth_deg",
+                        azimuth,
+                        "a finite angle in degrees",
+                    ));
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
 /// A correction to one image of a capture, named by its file as the light file names it.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -102,6 +152,7 @@ pub fn load_capture(folder: &Path, options: &CaptureOptions) -> Result<Capture> 
             "not a folder: expected a folder holding images and a dirs.lp or capture.json".into(),
         ));
     }
+    options.validate()?;
     let (light_source, mut files, mut lights, mut warnings, encoding) =
         read_lights(folder, options)?;
     apply_overrides(&light_source, &options.overrides, &mut files, &mut lights)?;
@@ -167,8 +218,8 @@ pub fn load_capture(folder: &Path, options: &CaptureOptions) -> Result<Capture> 
     })
 }
 
-/// Applies the per-image overrides to the light list: each must name a listed image and hold
-/// angles a light can have.
+/// Applies the per-image overrides (validated with the options) to the light list: each must
+/// name a listed image.
 fn apply_overrides(
     light_source: &Path,
     overrides: &[ImageOverride],
@@ -188,23 +239,9 @@ fn apply_overrides(
                 )
             })?;
         if let Some(elevation) = correction.elevation_deg {
-            if !(elevation.is_finite() && (-90.0..=90.0).contains(&elevation)) {
-                return Err(Error::parameter(
-                    "image override elevation_deg",
-                    elevation,
-                    "-90 to 90 degrees",
-                ));
-            }
             lights[index].elevation_deg = elevation;
         }
         if let Some(azimuth) = correction.azimuth_deg {
-            if !azimuth.is_finite() {
-                return Err(Error::parameter(
-                    "image override azimuth_deg",
-                    azimuth,
-                    "a finite angle in degrees",
-                ));
-            }
             lights[index].azimuth_deg = azimuth;
         }
         excluded[index] |= correction.exclude;

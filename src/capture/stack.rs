@@ -19,7 +19,7 @@ pub const MAX_SIZE: u32 = 8192;
 /// Longest side of the whole-image previews kept for the editor's crop view.
 pub const PREVIEW_SIDE: u32 = 768;
 /// Above this share of clipped texels an image earns a warning.
-const SATURATION_WARNING: f64 = 0.02;
+const SATURATION_WARNING: f64 = 0.05;
 /// A crop this many times smaller than the map is upscaled so far it will look blurred.
 const UPSCALE_WARNING: f64 = 2.0;
 

@@ -30,6 +30,74 @@ pub struct CompressedMetadata {
     pub basis: Vec<Vec<f32>>,
 }
 
+impl CompressedMetadata {
+    /// Checks metadata read from a file before anything indexes with it: a size, 2 to
+    /// `MAX_SLICES` slices, a_max and rho as a shading map's, one scale per plane (finite, with a
+    /// non-zero scale), and for PCA one basis curve of `slice_count` finite samples per
+    /// component. The message says what disagrees.
+    pub fn check(&self) -> std::result::Result<(), String> {
+        let max_slices = crate::shading_map::linearize::MAX_SLICES;
+        if self.width == 0 || self.height == 0 {
+            return Err(format!(
+                "size {}x{}: expected both sides above 0",
+                self.width, self.height
+            ));
+        }
+        if !(2..=max_slices).contains(&self.slice_count) {
+            return Err(format!(
+                "{} slices: expected 2 to {max_slices}",
+                self.slice_count
+            ));
+        }
+        let min_a_max = crate::shading_map::map::MIN_A_MAX;
+        if !(self.a_max.is_finite() && self.a_max >= min_a_max && self.a_max <= f32::MAX as f64) {
+            return Err(format!(
+                "a_max {}: expected a finite value from {min_a_max:e}",
+                self.a_max
+            ));
+        }
+        if !(self.rho.is_finite() && self.rho > 0.0) {
+            return Err(format!("rho {}: expected a positive number", self.rho));
+        }
+        let planes = self.model.parameters_per_channel() * 3;
+        if self.plane_scales.len() != planes {
+            return Err(format!(
+                "{} plane scales for {} ({planes} planes): expected one per plane",
+                self.plane_scales.len(),
+                self.model
+            ));
+        }
+        if self
+            .plane_scales
+            .iter()
+            .any(|s| !(s.offset.is_finite() && s.scale.is_finite() && s.scale != 0.0))
+        {
+            return Err("a plane scale is not finite or is zero".into());
+        }
+        let expected_curves = match self.model {
+            CompressionModel::Pca { components } => components,
+            _ => 0,
+        };
+        if self.basis.len() != expected_curves {
+            return Err(format!(
+                "{} basis curves for {}: expected {expected_curves}",
+                self.basis.len(),
+                self.model
+            ));
+        }
+        for (index, curve) in self.basis.iter().enumerate() {
+            if curve.len() != self.slice_count || curve.iter().any(|v| !v.is_finite()) {
+                return Err(format!(
+                    "basis curve {index} has {} samples: expected {} finite ones (one per slice)",
+                    curve.len(),
+                    self.slice_count
+                ));
+            }
+        }
+        Ok(())
+    }
+}
+
 /// Parameter planes and their metadata. Plane `p * 3 + c` holds parameter `p` of channel `c`
 /// for every texel (row-major), already rounded to the precision.
 #[derive(Debug, Clone, PartialEq)]
@@ -44,7 +112,23 @@ pub fn compress(
     model: CompressionModel,
     precision: Precision,
 ) -> Result<CompressedMap> {
-    Ok(fit(map, model)?.quantize(precision))
+    let compressed = fit(map, model)?.quantize(precision);
+    if let Some(plane) = compressed
+        .planes
+        .iter()
+        .position(|plane| plane.iter().any(|v| !v.is_finite()))
+    {
+        return Err(Error::parameter(
+            "compression",
+            format!("{model} at {precision}"),
+            format!(
+                "parameters that fit the precision, but parameter {} overflows it: choose a \
+                 wider precision (f32) or another model",
+                plane / 3
+            ),
+        ));
+    }
+    Ok(compressed)
 }
 
 /// Fitted parameters before quantization: `compress` is `fit` then `quantize`, split so one fit

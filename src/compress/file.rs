@@ -75,13 +75,11 @@ pub fn read_compressed_map(path: &Path) -> LibResult<CompressedMap> {
     })?;
     let metadata: CompressedMetadata =
         serde_json::from_str(&json).map_err(|e| error(format!("corrupt metadata: {e}")))?;
+    metadata
+        .check()
+        .map_err(|message| error(format!("metadata disagrees with itself: {message}")))?;
     let per_channel = metadata.model.parameters_per_channel();
     let texels = metadata.width as usize * metadata.height as usize;
-    if metadata.slice_count < 2 || metadata.plane_scales.len() != per_channel * 3 || texels == 0 {
-        return Err(error(
-            "inconsistent metadata: slice count, planes or size".into(),
-        ));
-    }
     let mut planes = vec![Vec::new(); per_channel * 3];
     for parameter in 0..per_channel {
         let name = format!("param_{parameter}");
@@ -90,6 +88,13 @@ pub fn read_compressed_map(path: &Path) -> LibResult<CompressedMap> {
             .iter()
             .find(|l| l.attributes.layer_name.as_ref().map(|n| n.to_string()) == Some(name.clone()))
             .ok_or_else(|| error(format!("layer {name} is missing")))?;
+        let size = (layer.size.width(), layer.size.height());
+        if size != (metadata.width as usize, metadata.height as usize) {
+            return Err(error(format!(
+                "layer {name} is {}x{} but the metadata says {}x{}",
+                size.0, size.1, metadata.width, metadata.height
+            )));
+        }
         for (channel, channel_name) in ["R", "G", "B"].iter().enumerate() {
             let plane = parameter * 3 + channel;
             let scale = metadata.plane_scales[plane];

@@ -68,7 +68,7 @@ impl fmt::Display for CompressionModel {
 }
 
 /// The syntax the command line takes.
-pub const MODEL_SYNTAX: &str = "paper | power | power-free | quadratic | pca:K (K >= 1)";
+pub const MODEL_SYNTAX: &str = "paper | power | power-free | quadratic | pca:K (K from 1 to 16)";
 
 impl FromStr for CompressionModel {
     type Err = Error;
@@ -82,13 +82,16 @@ impl FromStr for CompressionModel {
                 let components = other
                     .strip_prefix("pca:")
                     .and_then(|k| k.parse::<usize>().ok())
-                    .filter(|&k| k >= 1)
+                    .filter(|k| (1..=MAX_PCA_COMPONENTS).contains(k))
                     .ok_or_else(|| Error::parameter("compression model", text, MODEL_SYNTAX))?;
                 Ok(CompressionModel::Pca { components })
             }
         }
     }
 }
+
+/// The most PCA components: as many parameter planes as the GPU preview binds.
+pub const MAX_PCA_COMPONENTS: usize = 16;
 
 /// How parameters are stored.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]

@@ -28,11 +28,7 @@ pub fn install(render_state: Option<&egui_wgpu::RenderState>) -> Result<(), Stri
     let Some(state) = render_state else {
         return Err("no wgpu device: the preview needs eframe's wgpu renderer".into());
     };
-    let context = GpuContext {
-        device: state.device.clone(),
-        queue: state.queue.clone(),
-        adapter: state.adapter.get_info(),
-    };
+    let context = GpuContext::new(state.device.clone(), state.queue.clone(), &state.adapter);
     let renderer = GpuRenderer::new(&context).map_err(|e| e.to_string())?;
     state
         .renderer

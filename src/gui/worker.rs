@@ -121,7 +121,9 @@ impl Worker {
                         (Err(error), _) => Report::Failed(error.to_string()),
                         (Ok(ran), None) => Report::Finished(ran),
                         (Ok(_), Some(folder)) => match run.write(project, folder) {
-                            Ok(outputs) => Report::Exported(outputs.files),
+                            Ok(outputs) => Report::Exported(
+                                outputs.files.iter().map(|file| folder.join(file)).collect(),
+                            ),
                             Err(error) => Report::Failed(error.to_string()),
                         },
                     };

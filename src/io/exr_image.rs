@@ -116,6 +116,23 @@ pub fn write_layered_exr(
         path: path.to_path_buf(),
         message,
     };
+    // The last guard of "every output is finite": earlier checks refuse the inputs that would
+    // overflow, with the range that works; this one makes sure no file says otherwise.
+    for (name, channels) in &layers {
+        for (channel, samples) in ["R", "G", "B"].iter().zip(channels) {
+            let finite = match samples {
+                FlatSamples::F16(values) => values.iter().all(|v| v.is_finite()),
+                FlatSamples::F32(values) => values.iter().all(|v| v.is_finite()),
+                FlatSamples::U32(_) => true,
+            };
+            if !finite {
+                return Err(error(format!(
+                    "layer {name} channel {channel} holds a non-finite value: refusing to write \
+                     it (expected finite samples within the precision's range)"
+                )));
+            }
+        }
+    }
     let json = serde_json::to_string(metadata).map_err(|e| error(e.to_string()))?;
     let text = Text::new_or_none(&json)
         .ok_or_else(|| error("the metadata holds characters EXR text cannot store".into()))?;
@@ -155,6 +172,10 @@ pub fn write_layered_exr(
 
 /// Writes a linear RGB image as a 32-bit float EXR, atomically.
 pub fn write_exr_rgb(path: &Path, image: &LinearImage) -> LibResult<()> {
+    image.check_finite(
+        &format!("the image for {}", path.display()),
+        "refusing to write it",
+    )?;
     let pixels = &image.pixels;
     let width = image.width as usize;
     write_atomically(path, |temporary| {

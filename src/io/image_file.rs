@@ -201,12 +201,17 @@ fn jpeg_is_complete(bytes: &[u8]) -> bool {
     tail.windows(2).any(|pair| pair == [0xFF, 0xD9])
 }
 
-/// Radiance is finite and non-negative; anything else (NaN from a broken HDR merge, negative
+/// The brightest radiance a capture may hold: far above any exposure (HDR merges in absolute
+/// units stay below 1e6), and far enough below f32's range that sums, fits and renders of it
+/// cannot overflow.
+pub const MAX_RADIANCE: f32 = 1e9;
+
+/// Radiance is finite, non-negative and at most [`MAX_RADIANCE`]; anything else (NaN from a broken HDR merge, negative
 /// values from a bad black-level subtraction) would poison every average downstream.
 pub fn check_radiance(image: &LinearImage, path: &Path) -> Result<()> {
     for (index, pixel) in image.pixels.iter().enumerate() {
         for (channel, value) in ["R", "G", "B"].into_iter().zip(pixel.to_array()) {
-            if !value.is_finite() || value < 0.0 {
+            if !value.is_finite() || !(0.0..=MAX_RADIANCE).contains(&value) {
                 return Err(Error::InvalidPixel {
                     path: path.to_path_buf(),
                     x: index as u32 % image.width,

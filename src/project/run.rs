@@ -10,11 +10,12 @@ use crate::capture::crop::CropRect;
 use crate::capture::{load_capture, Capture, CaptureOptions};
 use crate::compress::{compress, write_compressed_map, CompressedMap};
 use crate::error::{Error, Result};
+use crate::io::atomic::refuse_folder_holding_input;
 use crate::io::png_image::write_png_rgb8;
 use crate::linear_image::LinearImage;
 use crate::pipeline::{
-    build_report, render_preview, resample_capture, tile_shading_map, write_material_folder,
-    BuildReport, Resampled, TileRecord,
+    build_report, fill_material_folder, render_preview, replace_material_folder, resample_capture,
+    tile_shading_map, BuildReport, Resampled, TileRecord,
 };
 use crate::render::{render, RenderSettings};
 use crate::shading_map::linearize::{linearize, Linearization};
@@ -127,7 +128,8 @@ pub struct ProjectRun {
 #[derive(Debug, Clone)]
 pub struct ProjectOutputs {
     pub report: BuildReport,
-    /// Every file written, the material folder's and the compressed map and render.
+    /// Every file written, relative to the output folder: the material folder's, the
+    /// compressed map and the render.
     pub files: Vec<PathBuf>,
 }
 
@@ -330,27 +332,30 @@ impl ProjectRun {
             ));
         };
         let mut report = report.clone();
-        write_material_folder(
-            output_folder,
-            self.built_map(),
-            project.build.precision,
-            preview.value.as_ref(),
-            &mut report,
-        )?;
-        let mut files = report.files.clone();
-        if let Some(compressed) = self.compressed() {
-            let path = output_folder.join("compressed.exr");
-            write_compressed_map(&path, compressed)?;
-            files.push(path);
-        }
-        let path = output_folder.join("render.png");
-        write_png_rgb8(
-            &path,
-            image.width,
-            image.height,
-            &project.tone.to_srgb8(image),
-        )?;
-        files.push(path);
+        refuse_folder_holding_input(&project.capture, output_folder)?;
+        let files = replace_material_folder(output_folder, |folder| {
+            fill_material_folder(
+                folder,
+                self.built_map(),
+                project.build.precision,
+                preview.value.as_ref(),
+                &mut report,
+            )?;
+            let mut files = report.files.clone();
+            if let Some(compressed) = self.compressed() {
+                write_compressed_map(&folder.join("compressed.exr"), compressed)?;
+                files.push("compressed.exr".into());
+            }
+            let bytes = project.tone.to_srgb8(image);
+            write_png_rgb8(
+                &folder.join("render.png"),
+                image.width,
+                image.height,
+                &bytes,
+            )?;
+            files.push("render.png".into());
+            Ok(files)
+        })?;
         Ok(ProjectOutputs { report, files })
     }
 

@@ -176,16 +176,55 @@ impl std::str::FromStr for Light {
     }
 }
 
+/// The brightest light (radiance or intensity per channel) a render accepts: far beyond any
+/// exposure a preview needs, and far enough below f32's range that no shading overflows it.
+pub const MAX_LIGHT_INTENSITY: f32 = 1e6;
+/// The largest shade factor rho a render accepts, for the same reason.
+pub const MAX_RHO: f32 = 1e6;
+
 /// A white light's colour from its intensity, which must be finite and non-negative.
 fn light_intensity(value: f32) -> Result<Vec3> {
-    if !(value.is_finite() && value >= 0.0) {
+    if !(value.is_finite() && (0.0..=MAX_LIGHT_INTENSITY).contains(&value)) {
         return Err(Error::parameter(
             "light intensity",
             value,
-            "a finite number >= 0",
+            format!("0 to {MAX_LIGHT_INTENSITY:e}"),
         ));
     }
     Ok(Vec3::splat(value))
+}
+
+impl Light {
+    /// Checks a light read from a file or built by hand: a finite, non-zero vector and a colour
+    /// in 0..=[`MAX_LIGHT_INTENSITY`].
+    pub fn validate(&self) -> Result<()> {
+        let (vector, colour) = self.vector_and_colour();
+        if !vector.is_finite() || vector.abs().max_element() > 1e6 {
+            return Err(Error::parameter(
+                "light direction or position",
+                vector,
+                "finite coordinates within 1e6",
+            ));
+        }
+        if matches!(self, Light::Directional { .. }) && vector.length() < 1e-6 {
+            return Err(Error::parameter(
+                "light direction",
+                vector,
+                "a non-zero vector",
+            ));
+        }
+        if !(colour.is_finite()
+            && colour.min_element() >= 0.0
+            && colour.max_element() <= MAX_LIGHT_INTENSITY)
+        {
+            return Err(Error::parameter(
+                "light colour",
+                colour,
+                format!("each channel from 0 to {MAX_LIGHT_INTENSITY:e}"),
+            ));
+        }
+        Ok(())
+    }
 }
 
 /// Everything a renderer needs besides the material.
@@ -251,6 +290,11 @@ impl RenderSettings {
                 format!("each side in 1..={MAX_IMAGE_SIDE}"),
             ));
         }
+        // The image and a read-back copy of it.
+        crate::memory_budget::check_fits(
+            format_args!("a {}x{} render", self.width, self.height),
+            crate::memory_budget::grid_bytes(self.width, self.height, 2, 16),
+        )?;
         if !(1..=MAX_SAMPLES_PER_PIXEL).contains(&self.samples_per_pixel) {
             return Err(Error::parameter(
                 "samples per pixel",
@@ -266,9 +310,48 @@ impl RenderSettings {
             ));
         }
         if let Some(rho) = self.rho {
-            if !(rho.is_finite() && rho > 0.0) {
-                return Err(Error::parameter("rho", rho, "a positive number"));
+            if !(rho.is_finite() && rho > 0.0 && rho <= MAX_RHO) {
+                return Err(Error::parameter(
+                    "rho",
+                    rho,
+                    format!("a number above 0, at most {MAX_RHO:e}"),
+                ));
             }
+        }
+        let camera = &self.camera;
+        if !(camera.elevation_deg.is_finite() && (-90.0..=90.0).contains(&camera.elevation_deg)) {
+            return Err(Error::parameter(
+                "view elevation",
+                camera.elevation_deg,
+                "-90 to 90 degrees",
+            ));
+        }
+        if !camera.azimuth_deg.is_finite() {
+            return Err(Error::parameter(
+                "view azimuth",
+                camera.azimuth_deg,
+                "a finite angle in degrees",
+            ));
+        }
+        if !(camera.half_extent.is_finite()
+            && camera.half_extent > 1e-3
+            && camera.half_extent < 1e3)
+        {
+            return Err(Error::parameter(
+                "camera extent",
+                camera.half_extent,
+                "between 0.001 and 1000 units",
+            ));
+        }
+        if !(self.background.is_finite() && self.background.min_element() >= 0.0) {
+            return Err(Error::parameter(
+                "background",
+                self.background,
+                "finite non-negative radiance",
+            ));
+        }
+        for light in &self.lights {
+            light.validate()?;
         }
         if let Projection::Perspective { vertical_fov_deg } = self.camera.projection {
             if !(1.0..=150.0).contains(&vertical_fov_deg) {

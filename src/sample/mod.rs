@@ -13,7 +13,7 @@ use crate::capture::description::{CaptureDescription, DescribedImage};
 use crate::capture::LightDirection;
 use crate::color::encode_srgb_u8;
 use crate::error::{Error, Result};
-use crate::io::atomic::write_bytes_atomically;
+use crate::io::atomic::{replace_folder_atomically, write_bytes_atomically};
 use crate::io::png_image::write_png_rgb8;
 pub use height_field::Mesostructure;
 
@@ -56,15 +56,38 @@ pub fn capture_elevations_deg() -> Vec<f32> {
     (0..10).map(|i| 10.0 + i as f32 * 80.0 / 9.0).collect()
 }
 
-/// Writes a capture of the sample into `folder`: 8-bit sRGB PNGs and `capture.json`.
+/// Whether every entry of `folder` is a file a generated sample holds (`light_NN.png`,
+/// `capture.json`): a folder [`write_sample_capture`] may replace. A real capture, with its
+/// photographs, is never one.
+fn holds_only_a_generated_sample(folder: &Path) -> bool {
+    std::fs::read_dir(folder).is_ok_and(|entries| {
+        entries.flatten().all(|entry| {
+            let name = entry.file_name().to_string_lossy().into_owned();
+            name == "capture.json"
+                || name
+                    .strip_prefix("light_")
+                    .and_then(|rest| rest.strip_suffix(".png"))
+                    .is_some_and(|index| index.bytes().all(|b| b.is_ascii_digit()))
+        })
+    })
+}
+
+/// Writes a capture of the sample into `folder`, as a whole or not at all: 8-bit sRGB PNGs and
+/// `capture.json`. Returns the files' paths.
 pub fn write_sample_capture(kind: SampleKind, size: u32, folder: &Path) -> Result<Vec<PathBuf>> {
     if !(8..=4096).contains(&size) {
         return Err(Error::parameter("sample size", size, "8 to 4096 texels"));
     }
-    std::fs::create_dir_all(folder).map_err(|e| Error::Write {
-        path: folder.to_path_buf(),
-        message: e.to_string(),
-    })?;
+    let names = replace_folder_atomically(
+        folder,
+        (&holds_only_a_generated_sample, "a generated sample"),
+        |temporary| fill_sample_capture(kind, size, temporary),
+    )?;
+    Ok(names.iter().map(|name| folder.join(name)).collect())
+}
+
+/// Writes the sample's files into `folder`; returns their names.
+fn fill_sample_capture(kind: SampleKind, size: u32, folder: &Path) -> Result<Vec<PathBuf>> {
     let surface = kind.mesostructure(size);
     // A white Lambertian texel under normal light would read 0.9: bright, rarely clipped.
     let intensity = 0.9 * std::f32::consts::PI;
@@ -82,9 +105,8 @@ pub fn write_sample_capture(kind: SampleKind, size: u32, folder: &Path) -> Resul
             .flat_map(|p| p.to_array().map(encode_srgb_u8))
             .collect();
         let file = PathBuf::from(format!("light_{index:02}.png"));
-        let path = folder.join(&file);
-        write_png_rgb8(&path, size, size, &bytes)?;
-        written.push(path);
+        write_png_rgb8(&folder.join(&file), size, size, &bytes)?;
+        written.push(file.clone());
         images.push(DescribedImage {
             file,
             elevation_deg,
@@ -97,9 +119,8 @@ pub fn write_sample_capture(kind: SampleKind, size: u32, folder: &Path) -> Resul
         images,
     };
     let json = serde_json::to_string_pretty(&description).expect("plain data serializes");
-    let description_path = folder.join("capture.json");
-    write_bytes_atomically(&description_path, json.as_bytes())?;
-    written.push(description_path);
+    write_bytes_atomically(&folder.join("capture.json"), json.as_bytes())?;
+    written.push("capture.json".into());
     Ok(written)
 }
 

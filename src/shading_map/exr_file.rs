@@ -119,13 +119,24 @@ pub fn read_shading_map(path: &Path) -> LibResult<ShadingMap> {
     })?;
     let metadata: ShadingMapMetadata = serde_json::from_str(&metadata_text)
         .map_err(|e| error(format!("corrupt metadata: {e}")))?;
+    metadata
+        .check()
+        .map_err(|message| error(format!("metadata disagrees with itself: {message}")))?;
     let slice_count = metadata.slice_radiances.len();
-    let a_max_valid = metadata.a_max.is_finite() && metadata.a_max > 0.0;
-    if slice_count < 2 || !a_max_valid || !metadata.rho.is_finite() {
+    let slice_layers = image
+        .layer_data
+        .iter()
+        .filter(|layer| {
+            layer
+                .attributes
+                .layer_name
+                .as_ref()
+                .is_some_and(|n| n.to_string().starts_with("slice_"))
+        })
+        .count();
+    if slice_layers != slice_count {
         return Err(error(format!(
-            "metadata says {slice_count} slices, a_max {}, rho {}: expected at least 2 slices, \
-             a positive a_max and a finite rho",
-            metadata.a_max, metadata.rho
+            "the file holds {slice_layers} slice layers but its metadata names {slice_count}"
         )));
     }
 

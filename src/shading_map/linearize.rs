@@ -50,7 +50,7 @@ pub fn linearize(images: &[CapturedImage], slice_count: usize) -> Result<Lineari
         .collect();
     let a_max = radiances.iter().cloned().fold(0.0, f64::max);
     // Below this a capture is black up to 8-bit rounding noise; dividing by it would blow up.
-    if a_max <= 1e-12 {
+    if a_max < crate::shading_map::map::MIN_A_MAX {
         return Err(Error::BlackCapture { a_max });
     }
 

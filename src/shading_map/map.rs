@@ -22,6 +22,58 @@ pub struct ShadingMapMetadata {
     pub rho: f32,
 }
 
+/// The dimmest a_max a map may have: below it a capture is black (see `linearize`), and
+/// dividing by it (the lookup's r / a_max) would overflow.
+pub const MIN_A_MAX: f64 = 1e-12;
+
+impl ShadingMapMetadata {
+    /// Checks metadata read from a file before anything indexes with it: at least 2 slices
+    /// (at most `MAX_SLICES`), a_max in [MIN_A_MAX, f32's range], a positive finite rho, slice
+    /// radiances rising from 0 to a_max as Eq. 1 places them, and one source radiance per
+    /// source elevation. The message says what disagrees.
+    pub fn check(&self) -> Result<(), String> {
+        let count = self.slice_radiances.len();
+        let max_slices = crate::shading_map::linearize::MAX_SLICES;
+        if !(2..=max_slices).contains(&count) {
+            return Err(format!(
+                "{count} slice radiances: expected 2 to {max_slices} slices"
+            ));
+        }
+        if !(self.a_max.is_finite() && self.a_max >= MIN_A_MAX && self.a_max <= f32::MAX as f64) {
+            return Err(format!(
+                "a_max {}: expected a finite average radiance from {MIN_A_MAX:e}",
+                self.a_max
+            ));
+        }
+        if !(self.rho.is_finite() && self.rho > 0.0) {
+            return Err(format!("rho {}: expected a positive number", self.rho));
+        }
+        for (index, &radiance) in self.slice_radiances.iter().enumerate() {
+            let target = index as f64 * self.a_max / (count - 1) as f64;
+            if !radiance.is_finite() || (radiance - target).abs() > 1e-3 * self.a_max {
+                return Err(format!(
+                    "slice {index} radiance {radiance}: expected {target} (slice radiances rise \
+                     linearly from 0 to a_max {})",
+                    self.a_max
+                ));
+            }
+        }
+        if self.source_elevations_deg.len() != self.source_radiances.len() {
+            return Err(format!(
+                "{} source elevations but {} source radiances: expected one of each per image",
+                self.source_elevations_deg.len(),
+                self.source_radiances.len()
+            ));
+        }
+        let finite_sources = self.source_elevations_deg.iter().all(|e| e.is_finite())
+            && self.source_radiances.iter().all(|r| r.is_finite());
+        if !finite_sources {
+            return Err("a source elevation or radiance is not finite".into());
+        }
+        Ok(())
+    }
+}
+
 /// A shading map: slices of one size, with their metadata.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ShadingMap {

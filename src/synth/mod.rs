@@ -132,6 +132,22 @@ pub fn synthesize(
     cancel: &CancelToken,
 ) -> Result<Synthesis> {
     options.validate()?;
+    // The output map and the source index per texel.
+    crate::memory_budget::check_fits(
+        format_args!(
+            "a {}x{} synthesis of {} slices",
+            options.width,
+            options.height,
+            exemplar.slice_count()
+        ),
+        crate::memory_budget::grid_bytes(options.width, options.height, exemplar.slice_count(), 12)
+            .saturating_add(crate::memory_budget::grid_bytes(
+                options.width,
+                options.height,
+                1,
+                4,
+            )),
+    )?;
     let (src_w, src_h) = (exemplar.width(), exemplar.height());
     // An exemplar smaller than the patch: shrink the patch (and the overlap with it).
     let smallest_side = src_w

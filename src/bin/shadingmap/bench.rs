@@ -4,6 +4,8 @@ use std::path::Path;
 
 use anyhow::Result;
 
+use crate::output::{say, tell};
+
 use shadingmap::bench::compress::{bench_compress, CompressRow};
 use shadingmap::bench::synth::{bench_synth, find_peer, SynthRow};
 use shadingmap::bench::{default_inputs, BenchInput};
@@ -13,6 +15,9 @@ use crate::args::{BenchArgs, Suite};
 use crate::{spinner, write_json};
 
 pub fn bench(args: BenchArgs) -> Result<()> {
+    if args.runs == 0 {
+        anyhow::bail!("invalid --runs 0: expected at least 1 run per measurement");
+    }
     match args.suite {
         Suite::Compress => compress(args),
         Suite::Synth => synth(args),
@@ -35,37 +40,41 @@ fn inputs(args: &BenchArgs, size: u32, samples: &[SampleKind]) -> Result<Vec<Ben
     bar.finish_and_clear();
     let (inputs, notes) = outcome?;
     for note in &notes {
-        eprintln!("note: {note}");
+        tell!("note: {note}");
     }
     Ok(inputs)
 }
 
 fn compress(args: BenchArgs) -> Result<()> {
     if args.runs < 3 {
-        eprintln!("warning: medians of fewer than 3 runs are noisy");
+        tell!("warning: medians of fewer than 3 runs are noisy");
     }
     let models = args.models.clone().unwrap_or_else(CompressionModel::all);
     let inputs = inputs(&args, 512, &[SampleKind::Weave])?;
-    println!("{}", CompressRow::console_header());
+    say!("{}", CompressRow::console_header());
     let report = bench_compress(&inputs, &models, args.runs, &|row| {
-        println!("{}", row.console_line())
+        // A progress row; a closed output shows at the next line outside the bench.
+        let _ = crate::output::stdout_line(format_args!("{}", row.console_line()));
     })?;
+    for note in &report.skipped {
+        tell!("note: {note}");
+    }
     for read in &report.read_once {
-        println!("{}", read.describe());
+        say!("{}", read.describe());
     }
     for best in &report.best {
-        println!("{}", best.describe());
+        say!("{}", best.describe());
     }
     if let Some(path) = &args.json {
         write_json(path, &report)?;
     }
     if let Some(path) = &args.markdown {
         shadingmap::io::atomic::write_bytes_atomically(path, report.markdown().as_bytes())?;
-        println!("wrote {}", path.display());
+        say!("wrote {}", path.display());
     }
     if let Some(path) = &args.plot {
         shadingmap::bench::plot::plot_error_against_time(&report.rows, path)?;
-        println!("wrote {}", path.display());
+        say!("wrote {}", path.display());
     }
     Ok(())
 }
@@ -73,12 +82,13 @@ fn compress(args: BenchArgs) -> Result<()> {
 fn synth(args: BenchArgs) -> Result<()> {
     let inputs = inputs(&args, 256, &[SampleKind::Weave, SampleKind::Leather])?;
     let peer = find_peer(args.peer.as_deref());
-    println!("{}", SynthRow::console_header());
+    say!("{}", SynthRow::console_header());
     let report = bench_synth(&inputs, args.runs, peer.as_deref(), &|row| {
-        println!("{}", row.console_line())
+        // A progress row; a closed output shows at the next line outside the bench.
+        let _ = crate::output::stdout_line(format_args!("{}", row.console_line()));
     })?;
     for note in &report.notes {
-        println!("note: {note}");
+        say!("note: {note}");
     }
     if let Some(path) = &args.json {
         write_json(path, &report)?;
@@ -89,13 +99,14 @@ fn synth(args: BenchArgs) -> Result<()> {
 fn render(args: BenchArgs) -> Result<()> {
     let inputs = inputs(&args, 512, &[SampleKind::Weave])?;
     let report = shadingmap::bench::render::bench_render(&inputs[0], 100, &|row| {
-        println!("{}", row.console_line())
+        // A progress row; a closed output shows at the next line outside the bench.
+        let _ = crate::output::stdout_line(format_args!("{}", row.console_line()));
     })?;
     for memory in &report.texture_memory {
-        println!("{:<44} {:>10} bytes", memory.material, memory.bytes);
+        say!("{:<44} {:>10} bytes", memory.material, memory.bytes);
     }
     for note in &report.notes {
-        println!("note: {note}");
+        say!("note: {note}");
     }
     if let Some(path) = &args.json {
         write_json(path, &report)?;

@@ -7,7 +7,10 @@ use std::time::Instant;
 use anyhow::{Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
 
-use shadingmap::shading_map::slice_images::write_slice_pngs;
+use shadingmap::io::atomic::{
+    refuse_folder_holding_input, refuse_overwriting_input, replace_folder_atomically,
+};
+use shadingmap::shading_map::slice_images::{holds_only_slice_pngs, write_slice_pngs};
 use shadingmap::synth::metrics::seam_scores;
 use shadingmap::{
     build_material, error_heat_map, fit_errors, parse_size, read_material, read_shading_map,
@@ -21,6 +24,7 @@ use shadingmap::{
 use crate::args::{
     BuildArgs, CompressArgs, GenerateArgs, InfoArgs, RenderArgs, RunArgs, SynthArgs,
 };
+use crate::output::{say, tell};
 use crate::spinner;
 
 fn build_options(args: &BuildArgs) -> Result<BuildOptions> {
@@ -73,7 +77,7 @@ pub fn build(args: BuildArgs) -> Result<()> {
     let outcome = build_material(&args.capture, &args.output, &options, &progress);
     bar.finish_and_clear();
     let report = outcome.with_context(|| format!("cannot build {}", args.capture.display()))?;
-    print_build(&report, &args.output, started);
+    print_build(&report, &args.output, started)?;
     if let Some(path) = &args.save_project {
         let project = Project {
             capture: args.capture.clone(),
@@ -81,21 +85,21 @@ pub fn build(args: BuildArgs) -> Result<()> {
             ..Project::default()
         };
         project.write(path)?;
-        println!("wrote {}", path.display());
+        say!("wrote {}", path.display());
     }
     Ok(())
 }
 
 /// What a build did: warnings, the tiling, the lights, the map and the files.
-fn print_build(report: &BuildReport, output: &Path, started: Instant) {
+fn print_build(report: &BuildReport, output: &Path, started: Instant) -> Result<()> {
     for warning in &report.warnings {
-        eprintln!("warning: {warning}");
+        tell!("warning: {warning}");
     }
     if let Some(tile) = &report.tile {
-        println!("{}", tile.describe());
+        say!("{}", tile.describe());
     }
-    println!("{}", report.selection.describe());
-    println!(
+    say!("{}", report.selection.describe());
+    say!(
         "{}x{} texels, {} slices, a_max {:.5}, rho {:.4}, in {:.2} s",
         report.size[0],
         report.size[1],
@@ -104,11 +108,12 @@ fn print_build(report: &BuildReport, output: &Path, started: Instant) {
         report.rho,
         started.elapsed().as_secs_f64()
     );
-    let slices = output.join("slices");
-    for file in report.files.iter().filter(|f| !f.starts_with(&slices)) {
-        println!("wrote {}", file.display());
+    for file in report.files.iter().filter(|f| !f.starts_with("slices")) {
+        say!("wrote {}", output.join(file).display());
     }
-    println!("wrote {} slice PNGs in {}", report.slices, slices.display());
+    let slices = output.join("slices");
+    say!("wrote {} slice PNGs in {}", report.slices, slices.display());
+    Ok(())
 }
 
 pub fn run(args: RunArgs) -> Result<()> {
@@ -124,9 +129,9 @@ pub fn run(args: RunArgs) -> Result<()> {
     bar.finish_and_clear();
     outcome.with_context(|| format!("cannot run {}", args.project.display()))?;
     let outputs = run.write(&project, &args.output)?;
-    print_build(&outputs.report, &args.output, started);
+    print_build(&outputs.report, &args.output, started)?;
     for file in &outputs.files[outputs.report.files.len()..] {
-        println!("wrote {}", file.display());
+        say!("wrote {}", args.output.join(file).display());
     }
     Ok(())
 }
@@ -169,6 +174,7 @@ fn render_settings(args: &RenderArgs) -> Result<RenderSettings> {
 }
 
 pub fn render(args: RenderArgs) -> Result<()> {
+    refuse_overwriting_input(&args.map, &args.output)?;
     let map = read_material(&args.map)?;
     let settings = render_settings(&args)?;
     let tone = ToneMapping {
@@ -202,7 +208,7 @@ pub fn render(args: RenderArgs) -> Result<()> {
             &tone.to_srgb8(&image),
         )?;
     }
-    println!(
+    say!(
         "rendered {}x{} at {} spp with {} on {renderer} in {seconds:.3} s; wrote {}",
         image.width,
         image.height,
@@ -232,21 +238,26 @@ fn render_gpu(_: &Material, _: &RenderSettings) -> Result<(shadingmap::LinearIma
 pub fn info(args: InfoArgs) -> Result<()> {
     let summary = MapSummary::of(&read_shading_map(&args.map)?);
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&summary)?);
+        say!("{}", serde_json::to_string_pretty(&summary)?);
     } else {
-        println!("{}", summary.describe());
+        say!("{}", summary.describe());
     }
     Ok(())
 }
 
 pub fn generate(args: GenerateArgs) -> Result<()> {
     let files = write_sample_capture(args.sample, args.size, &args.output)?;
-    println!("wrote {} files into {}", files.len(), args.output.display());
+    say!("wrote {} files into {}", files.len(), args.output.display());
     Ok(())
 }
 
 pub fn compress(args: CompressArgs) -> Result<()> {
     let (model, precision) = (args.model, args.precision);
+    refuse_overwriting_input(&args.map, &args.output)?;
+    if let Some(path) = &args.error_map {
+        refuse_overwriting_input(&args.map, path)?;
+        refuse_overwriting_input(&args.output, path)?;
+    }
     let map = read_shading_map(&args.map)?;
     let started = Instant::now();
     let bar = spinner(&format!("fitting {model}"));
@@ -255,13 +266,14 @@ pub fn compress(args: CompressArgs) -> Result<()> {
     let compressed = compressed?;
     let seconds = started.elapsed().as_secs_f64();
     let (error, per_texel) = fit_errors(&map, &compressed);
+    // The side output only once the main one is in place.
+    write_compressed_map(&args.output, &compressed)?;
     if let Some(path) = &args.error_map {
         let (heat, scale) = error_heat_map(&per_texel);
         write_png_rgb8(path, map.width(), map.height(), &heat)?;
-        println!("wrote {} (white at RMS {scale:.5})", path.display());
+        say!("wrote {} (white at RMS {scale:.5})", path.display());
     }
-    write_compressed_map(&args.output, &compressed)?;
-    println!(
+    say!(
         "{model} at {precision}: {} bytes per texel (full map at f16: {}), rms {:.6}, max error {:.6}, \
          PSNR {:.2} dB, fitted in {seconds:.3} s; wrote {}",
         compressed.bytes_per_texel(),
@@ -275,6 +287,10 @@ pub fn compress(args: CompressArgs) -> Result<()> {
 }
 
 pub fn synth(args: SynthArgs) -> Result<()> {
+    refuse_overwriting_input(&args.map, &args.output)?;
+    if let Some(folder) = &args.tiled_preview {
+        refuse_folder_holding_input(&args.map, folder)?;
+    }
     let exemplar = read_shading_map(&args.map)?;
     let (width, height) = match (&args.size, args.same_size) {
         (Some(size), _) => parse_size(size)?,
@@ -317,7 +333,7 @@ pub fn synth(args: SynthArgs) -> Result<()> {
         .iter()
         .map(|s| format!("{s:.2}"))
         .collect();
-    println!(
+    say!(
         "synthesized {width}x{height} from {}x{} (patch {}, overlap {}) in {seconds:.2} s; wrap seam \
          scores per slice {}; wrote {}",
         exemplar.width(),
@@ -328,8 +344,13 @@ pub fn synth(args: SynthArgs) -> Result<()> {
         args.output.display()
     );
     if let Some(folder) = &args.tiled_preview {
-        let files = write_slice_pngs(&tile_map(&synthesis.map, 2, 2), folder, 1.0)?;
-        println!(
+        let tiled = tile_map(&synthesis.map, 2, 2);
+        let files = replace_folder_atomically(
+            folder,
+            (&holds_only_slice_pngs, "slice PNGs"),
+            |temporary| write_slice_pngs(&tiled, temporary, 1.0),
+        )?;
+        say!(
             "wrote {} tiled slices into {}",
             files.len(),
             folder.display()

@@ -3,6 +3,8 @@
 
 use anyhow::Result;
 
+use crate::output::tell;
+
 use crate::args::{BuildArgs, EditArgs};
 
 /// Where the headless fallback writes the sample's material.
@@ -12,7 +14,7 @@ pub fn edit(args: EditArgs) -> Result<()> {
     match editor(&args)? {
         Ok(()) => Ok(()),
         Err(why) => {
-            eprintln!("{why}: building the bundled sample headless into {FALLBACK_OUTPUT} instead");
+            tell!("{why}: building the bundled sample headless into {FALLBACK_OUTPUT} instead");
             crate::commands::build(sample_build())
         }
     }

@@ -5,6 +5,7 @@ mod args;
 mod bench;
 mod commands;
 mod edit;
+mod output;
 
 use std::path::Path;
 use std::time::Duration;
@@ -14,8 +15,14 @@ use clap::Parser;
 use indicatif::{ProgressBar, ProgressStyle};
 
 use args::{Cli, Command};
+use output::{say, tell, StdoutError};
 
 fn main() {
+    // An interrupted write removes its temporaries (files and whole output folders) first.
+    let _ = ctrlc::set_handler(|| {
+        shadingmap::io::atomic::remove_temporaries();
+        std::process::exit(130);
+    });
     let cli = Cli::parse();
     let outcome = match cli
         .command
@@ -32,9 +39,29 @@ fn main() {
         Command::Synth(args) => commands::synth(args),
     };
     if let Err(error) = outcome {
-        eprintln!("error: {error:#}");
+        if StdoutError::is_closed_pipe(&error) {
+            // As `cat` or `seq` end when their reader goes: quietly, with SIGPIPE's status.
+            std::process::exit(141);
+        }
+        tell!("error: {}", one_line(&error));
         std::process::exit(1);
     }
+}
+
+/// The error and its causes on one line, each said once: a context that already quotes its
+/// cause's text (as a library error wrapped twice would) does not repeat it.
+fn one_line(error: &anyhow::Error) -> String {
+    let mut line = String::new();
+    for cause in error.chain() {
+        let text = cause.to_string();
+        if !line.contains(&text) {
+            if !line.is_empty() {
+                line.push_str(": ");
+            }
+            line.push_str(&text);
+        }
+    }
+    line
 }
 
 /// A spinner with a message and the time elapsed, for work without a known length.
@@ -52,6 +79,6 @@ fn spinner(message: &str) -> ProgressBar {
 fn write_json(path: &Path, report: &impl serde::Serialize) -> Result<()> {
     let json = serde_json::to_string_pretty(report)?;
     shadingmap::io::atomic::write_bytes_atomically(path, json.as_bytes())?;
-    println!("wrote {}", path.display());
+    say!("wrote {}", path.display());
     Ok(())
 }

@@ -16,6 +16,11 @@ use crate::render::scene::RenderSettings;
 use crate::shading_map::ShadingSource;
 
 /// Renders linear radiance.
+/// What to change when a render overflows: the map's range times the light's and rho's.
+pub const RENDER_OVERFLOW_ADVICE: &str =
+    "the map's radiance times rho and the light's intensity overflows f32; lower rho, the light \
+     intensity or the exposure of the capture";
+
 pub fn render(source: &dyn ShadingSource, settings: &RenderSettings) -> Result<LinearImage> {
     settings.validate()?;
     let rho = settings.rho.unwrap_or_else(|| source.rho());
@@ -37,6 +42,7 @@ pub fn render(source: &dyn ShadingSource, settings: &RenderSettings) -> Result<L
                 *pixel = sum * scale;
             }
         });
+    image.check_finite("the render", RENDER_OVERFLOW_ADVICE)?;
     Ok(image)
 }
 

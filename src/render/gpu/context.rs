@@ -10,9 +10,34 @@ pub struct GpuContext {
     pub device: wgpu::Device,
     pub queue: wgpu::Queue,
     pub adapter: wgpu::AdapterInfo,
+    /// The format linear radiance is rendered into for reading back: Rgba32Float where the
+    /// adapter can render to it, else Rgba16Float (OpenGL ES drivers without
+    /// EXT_color_buffer_float, such as Mesa's GL on llvmpipe).
+    pub linear_format: wgpu::TextureFormat,
 }
 
 impl GpuContext {
+    /// A context over a device and queue of `adapter`, with the formats it supports picked.
+    pub fn new(device: wgpu::Device, queue: wgpu::Queue, adapter: &wgpu::Adapter) -> Self {
+        let renders_to = |format: wgpu::TextureFormat| {
+            adapter
+                .get_texture_format_features(format)
+                .allowed_usages
+                .contains(wgpu::TextureUsages::RENDER_ATTACHMENT)
+        };
+        let linear_format = if renders_to(wgpu::TextureFormat::Rgba32Float) {
+            wgpu::TextureFormat::Rgba32Float
+        } else {
+            wgpu::TextureFormat::Rgba16Float
+        };
+        Self {
+            device,
+            queue,
+            adapter: adapter.get_info(),
+            linear_format,
+        }
+    }
+
     /// A GPU failure, naming the adapter and its backend.
     pub fn error(&self, operation: &'static str, message: impl std::fmt::Display) -> Error {
         Error::Gpu {
@@ -46,11 +71,7 @@ impl GpuContext {
             operation: "device request",
             message: format!("{e}; expected a device with the default limits"),
         })?;
-        Ok(Some(Self {
-            device,
-            queue,
-            adapter: adapter.get_info(),
-        }))
+        Ok(Some(Self::new(device, queue, &adapter)))
     }
 
     /// A texture's level 0 read back, rows tightly packed: for the offscreen frames, and for an
@@ -118,7 +139,12 @@ impl GpuContext {
 
     /// "name (backend, device type)", as the CLI prints it.
     pub fn describe(&self) -> String {
-        describe_adapter(&self.adapter)
+        let adapter = describe_adapter(&self.adapter);
+        if self.linear_format == wgpu::TextureFormat::Rgba32Float {
+            adapter
+        } else {
+            format!("{adapter}, which cannot render 32-bit floats: read back at half precision")
+        }
     }
 }
 

@@ -22,7 +22,8 @@ use crate::render::scene::{RenderSettings, SceneKind};
 /// What a frame's pixels hold.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Output {
-    /// Linear radiance in an Rgba32Float target, for reading back (the CLI, the tests).
+    /// Linear radiance in a float target (the context's `linear_format`), for reading back
+    /// (the CLI, the tests).
     Linear,
     /// Exposed, tone-mapped and sRGB-encoded display values in a target of this format: an
     /// sRGB format (the hardware encodes) or a plain 8-bit Unorm one (the shader encodes), such
@@ -31,10 +32,10 @@ pub enum Output {
 }
 
 impl Output {
-    /// The target's format.
-    pub fn format(self) -> wgpu::TextureFormat {
+    /// The target's format on `context`'s adapter.
+    pub fn format(self, context: &GpuContext) -> wgpu::TextureFormat {
         match self {
-            Self::Linear => wgpu::TextureFormat::Rgba32Float,
+            Self::Linear => context.linear_format,
             Self::Display(format) => format,
         }
     }
@@ -125,7 +126,7 @@ impl PipelineCache {
             &self.shader,
             Some(&self.layout),
             &constants,
-            key.output.format(),
+            key.output.format(context),
         );
         if let Some(error) = pollster::block_on(scope.pop()) {
             return Err(context.error("pipeline", error));

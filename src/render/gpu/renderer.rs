@@ -209,7 +209,7 @@ impl GpuRenderer {
     ) -> Result<Frame> {
         let prepared = self.prepare(material, settings, output, tone, [0, 0])?;
         let device = &self.context.device;
-        let format = output.format();
+        let format = output.format(&self.context);
         let target = device.create_texture(&wgpu::TextureDescriptor {
             label: Some("preview target"),
             size: extent(settings),
@@ -271,11 +271,18 @@ impl GpuRenderer {
     pub fn render(&self, material: &GpuMaterial, settings: &RenderSettings) -> Result<LinearImage> {
         let bytes =
             self.draw_and_read(material, settings, Output::Linear, &ToneMapping::default())?;
-        let floats: &[f32] = bytemuck::cast_slice(&bytes);
+        let floats: Vec<f32> = match self.context.linear_format {
+            wgpu::TextureFormat::Rgba16Float => bytes
+                .chunks_exact(2)
+                .map(|pair| half::f16::from_le_bytes([pair[0], pair[1]]).to_f32())
+                .collect(),
+            _ => bytemuck::cast_slice(&bytes).to_vec(),
+        };
         let mut image = LinearImage::new(settings.width, settings.height);
         for (pixel, rgba) in image.pixels.iter_mut().zip(floats.chunks_exact(4)) {
             *pixel = Vec3::new(rgba[0], rgba[1], rgba[2]);
         }
+        image.check_finite("the render", crate::render::cpu::RENDER_OVERFLOW_ADVICE)?;
         Ok(image)
     }
 

@@ -1,0 +1,57 @@
+//! Standard output and error for a command line that cannot be crashed by where they go: a
+//! pipe closed early (`shadingmap info MAP | head -0`) ends the command quietly, as other Unix
+//! tools end; a full disk is an error that says so; a closed standard error loses only the
+//! message.
+
+use std::fmt;
+use std::io::Write;
+
+/// Writing to standard output failed.
+#[derive(Debug)]
+pub struct StdoutError(pub std::io::Error);
+
+impl fmt::Display for StdoutError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "cannot write to standard output: {}", self.0)
+    }
+}
+
+impl std::error::Error for StdoutError {}
+
+impl StdoutError {
+    /// A reader that went away (a closed pipe): not worth a message.
+    pub fn is_closed_pipe(error: &anyhow::Error) -> bool {
+        error
+            .downcast_ref::<StdoutError>()
+            .is_some_and(|e| e.0.kind() == std::io::ErrorKind::BrokenPipe)
+    }
+}
+
+/// One line on standard output.
+pub fn stdout_line(line: fmt::Arguments) -> Result<(), StdoutError> {
+    let mut stdout = std::io::stdout().lock();
+    writeln!(stdout, "{line}")
+        .and_then(|()| stdout.flush())
+        .map_err(StdoutError)
+}
+
+/// One line on standard error, where a failure to write it has nowhere else to go.
+pub fn stderr_line(line: fmt::Arguments) {
+    let _ = writeln!(std::io::stderr(), "{line}");
+}
+
+/// `say!(...)`: a line on standard output, returning from the function when it fails.
+macro_rules! say {
+    ($($argument:tt)*) => {
+        $crate::output::stdout_line(format_args!($($argument)*))?
+    };
+}
+
+/// `tell!(...)`: a line on standard error.
+macro_rules! tell {
+    ($($argument:tt)*) => {
+        $crate::output::stderr_line(format_args!($($argument)*))
+    };
+}
+
+pub(crate) use {say, tell};
