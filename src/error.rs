@@ -28,6 +28,9 @@ pub enum Error {
     #[error("capture description {path}: {message}")]
     CaptureDescription { path: PathBuf, message: String },
 
+    #[error("mask {path}: {message}")]
+    Mask { path: PathBuf, message: String },
+
     #[error("capture {path}: {message}")]
     Capture { path: PathBuf, message: String },
 

@@ -157,6 +157,16 @@ pub fn load_capture(folder: &Path, options: &CaptureOptions) -> Result<Capture> 
         read_lights(folder, options)?;
     apply_overrides(&light_source, &options.overrides, &mut files, &mut lights)?;
     let selection = arc::select_lights(&lights, options.selection);
+    let above_horizon = lights.iter().filter(|l| l.elevation_deg > 0.0).count();
+    if above_horizon < 2 {
+        return Err(capture_error(format!(
+            "only {above_horizon} of {} lights in {} lie above the horizon (elevation above 0): \
+             a shading map needs at least 2 images lit from above; check the light directions \
+             (their z component points toward the camera)",
+            lights.len(),
+            light_source.display()
+        )));
+    }
     if selection.chosen.len() < 2 {
         return Err(capture_error(format!(
             "{}; a shading map needs at least 2 images{}",
@@ -201,10 +211,16 @@ pub fn load_capture(folder: &Path, options: &CaptureOptions) -> Result<Capture> 
         });
     }
     let image_size = first.map(|(_, size)| size).unwrap_or((0, 0));
-    let unused = files.len() - images.len();
-    if unused > 0 && selection.mode == SelectionMode::Arc {
+    let below_horizon = files.len() - above_horizon;
+    if below_horizon > 0 {
         warnings.push(format!(
-            "{unused} images lie off the chosen arc and are not used"
+            "{below_horizon} images are lit from at or below the horizon and are not used"
+        ));
+    }
+    let off_arc = above_horizon - images.len();
+    if off_arc > 0 && selection.mode == SelectionMode::Arc {
+        warnings.push(format!(
+            "{off_arc} images lie off the chosen arc and are not used"
         ));
     }
     Ok(Capture {

@@ -52,7 +52,7 @@ impl CompressedMetadata {
         let min_a_max = crate::shading_map::map::MIN_A_MAX;
         if !(self.a_max.is_finite() && self.a_max >= min_a_max && self.a_max <= f32::MAX as f64) {
             return Err(format!(
-                "a_max {}: expected a finite value from {min_a_max:e}",
+                "a_max {:e}: expected a finite value from {min_a_max:e}",
                 self.a_max
             ));
         }

@@ -41,7 +41,7 @@ impl ShadingMapMetadata {
         }
         if !(self.a_max.is_finite() && self.a_max >= MIN_A_MAX && self.a_max <= f32::MAX as f64) {
             return Err(format!(
-                "a_max {}: expected a finite average radiance from {MIN_A_MAX:e}",
+                "a_max {:e}: expected a finite average radiance from {MIN_A_MAX:e}",
                 self.a_max
             ));
         }

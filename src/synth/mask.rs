@@ -82,13 +82,14 @@ impl SourceMask {
             })?
             .to_luma8();
         if (image.width(), image.height()) != (width, height) {
-            return Err(Error::SizeMismatch {
+            return Err(Error::Mask {
                 path: path.to_path_buf(),
-                found_width: image.width(),
-                found_height: image.height(),
-                first_path: "the shading map".into(),
-                expected_width: width,
-                expected_height: height,
+                message: format!(
+                    "it is {}x{} but the shading map is {width}x{height}: expected a mask of the \
+                     map's size",
+                    image.width(),
+                    image.height()
+                ),
             });
         }
         Ok(Self {
@@ -110,13 +111,12 @@ impl SourceMask {
             path: path.to_path_buf(),
             source,
         })?;
-        let polygons: Vec<MaskPolygon> =
-            serde_json::from_str(&text).map_err(|e| Error::Capture {
-                path: path.to_path_buf(),
-                message: format!(
-                    "{e}; expected [{{\"points\": [[x, y], ...], \"include\": true}}, ...]"
-                ),
-            })?;
+        let polygons: Vec<MaskPolygon> = serde_json::from_str(&text).map_err(|e| Error::Mask {
+            path: path.to_path_buf(),
+            message: format!(
+                "{e}; expected [{{\"points\": [[x, y], ...], \"include\": true}}, ...]"
+            ),
+        })?;
         Self::from_polygons(width, height, &polygons)
     }
 

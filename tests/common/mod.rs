@@ -98,3 +98,57 @@ pub fn files_under(folder: &Path) -> Vec<PathBuf> {
     }
     found
 }
+
+/// Writes a capture of the ten levels as `image00.EXT`... with a `capture.json`: PNG, JPEG
+/// (`jpg`) or EXR.
+pub fn write_capture_as(folder: &Path, extension: &str) {
+    std::fs::create_dir_all(folder).unwrap();
+    let mut images = Vec::new();
+    for (index, (level, elevation)) in ten_levels().into_iter().enumerate() {
+        let name = format!("image{index:02}.{extension}");
+        let image = patterned_image(32, 32, level);
+        let path = folder.join(&name);
+        match extension {
+            "exr" => shadingmap::write_exr_rgb(&path, &image).unwrap(),
+            "png" => write_png(&path, &image),
+            _ => {
+                let bytes: Vec<u8> = image
+                    .pixels
+                    .iter()
+                    .flat_map(|p| p.to_array().map(encode_srgb_u8))
+                    .collect();
+                image::save_buffer_with_format(
+                    &path,
+                    &bytes,
+                    32,
+                    32,
+                    image::ExtendedColorType::Rgb8,
+                    image::ImageFormat::Jpeg,
+                )
+                .unwrap();
+            }
+        }
+        images.push(format!(
+            "{{\"file\": \"{name}\", \"elevation_deg\": {elevation}}}"
+        ));
+    }
+    let description = format!("{{\"images\": [{}]}}", images.join(","));
+    std::fs::write(folder.join("capture.json"), description).unwrap();
+}
+
+/// Writes an HDR capture of three EXR images whose brightest texel is `level`.
+pub fn write_exr_capture(folder: &Path, level: f32) {
+    std::fs::create_dir_all(folder).unwrap();
+    let mut images = Vec::new();
+    for (index, elevation) in [20.0f32, 50.0, 80.0].into_iter().enumerate() {
+        let name = format!("light{index}.exr");
+        let mut image = patterned_image(16, 16, level * (0.2 + 0.4 * index as f32));
+        image.pixels[0] = Vec3::splat(level);
+        shadingmap::write_exr_rgb(&folder.join(&name), &image).unwrap();
+        images.push(format!(
+            "{{\"file\": \"{name}\", \"elevation_deg\": {elevation}}}"
+        ));
+    }
+    let description = format!("{{\"images\": [{}]}}", images.join(","));
+    std::fs::write(folder.join("capture.json"), description).unwrap();
+}
