@@ -9,12 +9,48 @@ use super::atomic::write_atomically;
 use crate::error::{Error, Result as LibResult};
 use crate::linear_image::LinearImage;
 
+/// Reads an EXR file's headers alone and refuses a file whose layers would not fit in memory
+/// as floats: a corrupt or hostile header can claim any size, and the decoder would allocate
+/// it before finding out the data is not there.
+fn check_exr_fits(path: &Path) -> LibResult<()> {
+    let meta =
+        exr::meta::MetaData::read_from_file(path, false).map_err(|e| Error::ImageDecode {
+            path: path.to_path_buf(),
+            message: format!("{e}; expected an OpenEXR file"),
+        })?;
+    let bytes = meta.headers.iter().fold(0u64, |total, header| {
+        let size = header.layer_size;
+        let channels = header.channels.list.len();
+        total.saturating_add(crate::memory_budget::grid_bytes(
+            size.width().min(u32::MAX as usize) as u32,
+            size.height().min(u32::MAX as usize) as u32,
+            channels,
+            8,
+        ))
+    });
+    // The file must also hold at least a byte per ten samples it claims: a header that claims
+    // gigabytes from a few kilobytes is corrupt, whatever the compression.
+    let file_bytes = std::fs::metadata(path).map(|m| m.len()).unwrap_or(0);
+    if bytes / 4 / 10 > file_bytes.saturating_mul(1000) {
+        return Err(Error::ImageDecode {
+            path: path.to_path_buf(),
+            message: format!(
+                "its headers claim {} of samples in a file of {file_bytes} bytes: the file is \
+                 corrupt",
+                crate::memory_budget::describe_bytes(bytes)
+            ),
+        });
+    }
+    crate::memory_budget::check_fits(format_args!("reading {}", path.display()), bytes)
+}
+
 /// Reads the first layer of an EXR file as RGB (a Y-only file is read as grey).
 pub fn read_exr_rgb(path: &Path) -> LibResult<LinearImage> {
     let error = |message: String| Error::ImageDecode {
         path: path.to_path_buf(),
         message,
     };
+    check_exr_fits(path)?;
     let image = read()
         .no_deep_data()
         .largest_resolution_level()
@@ -76,6 +112,13 @@ pub fn read_layered_exr(
     path: &Path,
     expected: &str,
 ) -> LibResult<Image<Layers<AnyChannels<FlatSamples>>>> {
+    check_exr_fits(path).map_err(|e| match e {
+        Error::ImageDecode { path, message } => Error::MapFile {
+            path,
+            message: format!("{message}; expected {expected}"),
+        },
+        other => other,
+    })?;
     read()
         .no_deep_data()
         .largest_resolution_level()
