@@ -2,6 +2,7 @@
 //! what was measured, on which input and size, its median seconds over several runs, and its
 //! error. Ratios are meaningful within one run; absolute times are figures for one machine.
 
+pub mod build;
 pub mod compress;
 pub mod plot;
 pub mod render;

@@ -118,23 +118,44 @@ pub fn resample(image: &LinearImage, width: u32, height: u32) -> LinearImage {
     if image.width == width && image.height == height {
         return image.clone();
     }
-    let horizontal = filter_weights(image.width, width);
-    let vertical = filter_weights(image.height, height);
+    let source_width = image.width as usize;
+    resample_rows(
+        (image.width, image.height),
+        &|y, row| row.extend_from_slice(&image.pixels[y * source_width..(y + 1) * source_width]),
+        width,
+        height,
+    )
+}
+
+/// [`resample`] of an image given row by row: `row(y, out)` appends source row `y` to `out`.
+/// A capture's photographs are fed so straight from their decoded codes, without a float copy
+/// of the whole crop.
+pub fn resample_rows(
+    (source_width, source_height): (u32, u32),
+    row: &(dyn Fn(usize, &mut Vec<Vec3>) + Sync),
+    width: u32,
+    height: u32,
+) -> LinearImage {
+    let horizontal = filter_weights(source_width, width);
+    let vertical = filter_weights(source_height, height);
 
     // Horizontal pass: source rows, target columns.
-    let source_width = image.width as usize;
-    let mut wide = vec![Vec3::ZERO; width as usize * image.height as usize];
+    let mut wide = vec![Vec3::ZERO; width as usize * source_height as usize];
     wide.par_chunks_mut(width as usize)
         .enumerate()
-        .for_each(|(y, row)| {
-            let source = &image.pixels[y * source_width..(y + 1) * source_width];
-            for (target, taps) in row.iter_mut().zip(&horizontal) {
-                *target = taps
-                    .iter()
-                    .map(|&(index, weight)| source[index] * weight)
-                    .sum();
-            }
-        });
+        .for_each_init(
+            || Vec::with_capacity(source_width as usize),
+            |source, (y, targets)| {
+                source.clear();
+                row(y, source);
+                for (target, taps) in targets.iter_mut().zip(&horizontal) {
+                    *target = taps
+                        .iter()
+                        .map(|&(index, weight)| source[index] * weight)
+                        .sum();
+                }
+            },
+        );
 
     // Vertical pass.
     let mut pixels = vec![Vec3::ZERO; width as usize * height as usize];

@@ -5,7 +5,7 @@
 
 use rayon::prelude::*;
 
-use super::crop::{resample, CropRect};
+use super::crop::{resample, resample_rows, CropRect};
 use super::{Capture, CapturedImage};
 use crate::error::{Error, Result};
 use crate::io::image_file::DecodedImage;
@@ -115,10 +115,17 @@ pub fn resample_capture(
                 }
                 let region = [crop_rect.x, crop_rect.y, crop_rect.width, crop_rect.height];
                 let saturated = file.saturated_fraction(region);
-                let cropped = file.linear_region(capture.encoding, region);
                 let preview = preview_of(&file, capture);
+                let (x0, y0) = (crop_rect.x, crop_rect.y);
+                let image = resample_rows(
+                    (crop_rect.width, crop_rect.height),
+                    &|y, row| {
+                        file.linear_row(capture.encoding, y0 + y as u32, x0, crop_rect.width, row)
+                    },
+                    width,
+                    height,
+                );
                 drop(file);
-                let image = resample(&cropped, width, height);
                 let captured = CapturedImage {
                     path: source.path.clone(),
                     light: source.light,

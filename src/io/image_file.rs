@@ -73,14 +73,44 @@ impl DecodedImage {
     ) -> LinearImage {
         let mut pixels = Vec::with_capacity(width as usize * height as usize);
         for y in y0..y0 + height {
-            for x in x0..x0 + width {
-                pixels.push(self.linear_pixel(encoding, x, y));
-            }
+            self.linear_row(encoding, y, x0, width, &mut pixels);
         }
         LinearImage {
             width,
             height,
             pixels,
+        }
+    }
+
+    /// Appends `width` pixels of row `y` from column `x0` (inside the image) to `out`, as
+    /// linear radiance: the hot loop of a capture's crop, one table lookup per code.
+    pub fn linear_row(&self, encoding: Encoding, y: u32, x0: u32, width: u32, out: &mut Vec<Vec3>) {
+        let decode_u8 = |code: u8| match encoding {
+            Encoding::Srgb => decode_srgb_u8(code),
+            Encoding::Linear => code as f32 / 255.0,
+        };
+        let decode_u16 = |code: u16| match encoding {
+            Encoding::Srgb => decode_srgb_u16(code),
+            Encoding::Linear => code as f32 / 65535.0,
+        };
+        let (full_width, _) = self.dimensions();
+        let first = (y as usize * full_width as usize + x0 as usize) * 3;
+        let last = first + width as usize * 3;
+        match self {
+            Self::Codes8(image) => out.extend(
+                image.as_raw()[first..last]
+                    .chunks_exact(3)
+                    .map(|p| Vec3::new(decode_u8(p[0]), decode_u8(p[1]), decode_u8(p[2]))),
+            ),
+            Self::Codes16(image) => out.extend(
+                image.as_raw()[first..last]
+                    .chunks_exact(3)
+                    .map(|p| Vec3::new(decode_u16(p[0]), decode_u16(p[1]), decode_u16(p[2]))),
+            ),
+            Self::Linear(image) => {
+                let row = y as usize * image.width as usize + x0 as usize;
+                out.extend_from_slice(&image.pixels[row..row + width as usize]);
+            }
         }
     }
 
@@ -111,20 +141,31 @@ impl DecodedImage {
     /// largest code: clipped highlights, which no linearization can bring back. Zero for
     /// floating-point images, which do not clip.
     pub fn saturated_fraction(&self, [x0, y0, width, height]: [u32; 4]) -> f64 {
-        let count_in = |is_saturated: &dyn Fn(u32, u32) -> bool| {
-            let mut count = 0u64;
-            for y in y0..y0 + height {
-                for x in x0..x0 + width {
-                    count += is_saturated(x, y) as u64;
-                }
-            }
-            count as f64 / (width as f64 * height as f64).max(1.0)
-        };
-        match self {
-            Self::Codes8(image) => count_in(&|x, y| image.get_pixel(x, y).0.contains(&u8::MAX)),
-            Self::Codes16(image) => count_in(&|x, y| image.get_pixel(x, y).0.contains(&u16::MAX)),
-            Self::Linear(_) => 0.0,
+        fn count<T: Copy + PartialEq + Sync>(
+            codes: &[T],
+            full_width: u32,
+            [x0, y0, width, height]: [u32; 4],
+            top: T,
+        ) -> u64 {
+            use rayon::prelude::*;
+            (y0..y0 + height)
+                .into_par_iter()
+                .map(|y| {
+                    let first = (y as usize * full_width as usize + x0 as usize) * 3;
+                    codes[first..first + width as usize * 3]
+                        .chunks_exact(3)
+                        .filter(|p| p.contains(&top))
+                        .count() as u64
+                })
+                .sum()
         }
+        let region = [x0, y0, width, height];
+        let clipped = match self {
+            Self::Codes8(image) => count(image.as_raw(), image.width(), region, u8::MAX),
+            Self::Codes16(image) => count(image.as_raw(), image.width(), region, u16::MAX),
+            Self::Linear(_) => 0,
+        };
+        clipped as f64 / (width as f64 * height as f64).max(1.0)
     }
 }
 

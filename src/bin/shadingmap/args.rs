@@ -112,6 +112,9 @@ pub enum Suite {
     Synth,
     /// CPU render time (800x800, 4 spp) and GPU frame times (512 and 1024) on the sample.
     Render,
+    /// Builds from generated captures of 10 JPEGs up to 6000x4000: seconds, the decoding
+    /// floor and peak memory against capture size.
+    Build,
 }
 
 #[derive(clap::Args)]

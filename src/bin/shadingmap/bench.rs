@@ -22,7 +22,31 @@ pub fn bench(args: BenchArgs) -> Result<()> {
         Suite::Compress => compress(args),
         Suite::Synth => synth(args),
         Suite::Render => render(args),
+        Suite::Build => build(args),
     }
+}
+
+fn build(args: BenchArgs) -> Result<()> {
+    use shadingmap::bench::build::{bench_build, BuildRow, CAPTURE_SIZES};
+    let scratch = tempfile_folder()?;
+    say!("{}", BuildRow::console_header());
+    let report = bench_build(&scratch, &CAPTURE_SIZES, args.runs, &|row| {
+        // A progress row; a closed output shows at the next line outside the bench.
+        let _ = crate::output::stdout_line(format_args!("{}", row.console_line()));
+    });
+    let _ = std::fs::remove_dir_all(&scratch);
+    let report = report?;
+    if let Some(path) = &args.json {
+        write_json(path, &report)?;
+    }
+    Ok(())
+}
+
+/// A fresh folder under the system's temporary folder for a suite's generated inputs.
+fn tempfile_folder() -> Result<std::path::PathBuf> {
+    let folder = std::env::temp_dir().join(format!("shadingmap-bench-{}", std::process::id()));
+    std::fs::create_dir_all(&folder)?;
+    Ok(folder)
 }
 
 /// The bench's inputs, built at `size` (with a spinner): `--map`, or the bundled `samples` and
