@@ -655,6 +655,17 @@ fn messages_fit_their_cause() {
     assert_refused(&outcome, "only 0 of 10 lights");
     assert!(!outcome.stderr.contains("arc"), "{}", outcome.stderr);
 
+    // An image where a capture folder was expected: said once, with the path once.
+    let image = horizon.join("image00.png");
+    let outcome = shadingmap(&["build", text(&image), "-o", text(&out)]);
+    assert_refused(&outcome, "not a folder");
+    assert_eq!(
+        outcome.stderr.matches(text(&image)).count(),
+        1,
+        "{}",
+        outcome.stderr
+    );
+
     // A folder where an image was named.
     let folder_named = root.path().join("folder-named");
     common::write_lp_capture(&folder_named, &common::ten_levels(), (8, 8));

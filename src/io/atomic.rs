@@ -159,15 +159,41 @@ fn temporary_sibling(path: &Path, kind: &str) -> PathBuf {
     path.with_file_name(format!(".{kind}-{}-{serial}-{name}", std::process::id()))
 }
 
-/// Refuses to write `output` where it is `input` (by any path: a link, `./`, `..`): writing
+/// Whether two paths name one file: by device and inode where both exist (a link, `./`, `..`),
+/// else by their absolute paths (an output not written yet).
+pub fn same_path(a: &Path, b: &Path) -> bool {
+    match same_file::is_same_file(a, b) {
+        Ok(same) => same,
+        Err(_) => match (std::path::absolute(a), std::path::absolute(b)) {
+            (Ok(a), Ok(b)) => a == b,
+            _ => false,
+        },
+    }
+}
+
+/// Refuses to write `output` where it is `input` (by any path: see [`same_path`]): writing
 /// would destroy the input with nothing to show for it.
 pub fn refuse_overwriting_input(input: &Path, output: &Path) -> Result<()> {
-    if same_file::is_same_file(input, output).unwrap_or(false) {
+    if same_path(input, output) {
         return Err(Error::Write {
             path: output.to_path_buf(),
             message: format!(
                 "it is the input {}: refusing to overwrite it; choose another output",
                 input.display()
+            ),
+        });
+    }
+    Ok(())
+}
+
+/// Refuses two outputs of one command on one path: the second would replace the first.
+pub fn refuse_one_path_for_two_outputs(first: &Path, second: &Path) -> Result<()> {
+    if same_path(first, second) {
+        return Err(Error::Write {
+            path: second.to_path_buf(),
+            message: format!(
+                "it is also the output {}: refusing to write both to one file; choose another",
+                first.display()
             ),
         });
     }

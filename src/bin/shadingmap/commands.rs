@@ -8,7 +8,8 @@ use anyhow::{Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
 
 use shadingmap::io::atomic::{
-    refuse_folder_holding_input, refuse_overwriting_input, replace_folder_atomically,
+    refuse_folder_holding_input, refuse_one_path_for_two_outputs, refuse_overwriting_input,
+    replace_folder_atomically,
 };
 use shadingmap::shading_map::slice_images::{holds_only_slice_pngs, write_slice_pngs};
 use shadingmap::synth::metrics::seam_scores;
@@ -71,12 +72,23 @@ fn build_options(args: &BuildArgs) -> Result<BuildOptions> {
 
 pub fn build(args: BuildArgs) -> Result<()> {
     let options = build_options(&args)?;
+    if let Some(project) = &args.save_project {
+        let inside = std::path::absolute(project)?.starts_with(std::path::absolute(&args.output)?);
+        if inside {
+            anyhow::bail!(
+                "invalid --save-project {}: it lies inside the output folder {}, which each \
+                 build replaces as a whole; expected a file outside it",
+                project.display(),
+                args.output.display()
+            );
+        }
+    }
     let started = Instant::now();
     let bar = spinner("loading capture");
     let progress = |stage: BuildStage| bar.set_message(stage.describe());
     let outcome = build_material(&args.capture, &args.output, &options, &progress);
     bar.finish_and_clear();
-    let report = outcome.with_context(|| format!("cannot build {}", args.capture.display()))?;
+    let report = outcome.map_err(|e| naming(e.into(), "cannot build", &args.capture))?;
     print_build(&report, &args.output, started)?;
     if let Some(path) = &args.save_project {
         let project = Project {
@@ -88,6 +100,15 @@ pub fn build(args: BuildArgs) -> Result<()> {
         say!("wrote {}", path.display());
     }
     Ok(())
+}
+
+/// The error, with "VERB PATH" before it unless it already names the path: each clause once.
+fn naming(error: anyhow::Error, verb: &str, path: &Path) -> anyhow::Error {
+    if error.to_string().contains(&path.display().to_string()) {
+        error
+    } else {
+        error.context(format!("{verb} {}", path.display()))
+    }
 }
 
 /// What a build did: warnings, the tiling, the lights, the map and the files.
@@ -127,7 +148,7 @@ pub fn run(args: RunArgs) -> Result<()> {
         &CancelToken::default(),
     );
     bar.finish_and_clear();
-    outcome.with_context(|| format!("cannot run {}", args.project.display()))?;
+    outcome.map_err(|e| naming(e.into(), "cannot run", &args.project))?;
     let outputs = run.write(&project, &args.output)?;
     print_build(&outputs.report, &args.output, started)?;
     for file in &outputs.files[outputs.report.files.len()..] {
@@ -256,7 +277,7 @@ pub fn compress(args: CompressArgs) -> Result<()> {
     refuse_overwriting_input(&args.map, &args.output)?;
     if let Some(path) = &args.error_map {
         refuse_overwriting_input(&args.map, path)?;
-        refuse_overwriting_input(&args.output, path)?;
+        refuse_one_path_for_two_outputs(&args.output, path)?;
     }
     let map = read_shading_map(&args.map)?;
     let started = Instant::now();
