@@ -666,6 +666,14 @@ fn messages_fit_their_cause() {
         outcome.stderr
     );
 
+    // The editor asked to open something where no display is: said so, nothing built instead.
+    let outcome = shadingmap_with(
+        &["edit", text(&horizon)],
+        &[("DISPLAY", ""), ("WAYLAND_DISPLAY", "")],
+    );
+    assert_refused(&outcome, "cannot open");
+    assert!(!Path::new("out/weave").exists() || outcome.stdout.is_empty());
+
     // A folder where an image was named.
     let folder_named = root.path().join("folder-named");
     common::write_lp_capture(&folder_named, &common::ten_levels(), (8, 8));

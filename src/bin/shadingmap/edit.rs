@@ -13,10 +13,18 @@ const FALLBACK_OUTPUT: &str = "out/weave";
 pub fn edit(args: EditArgs) -> Result<()> {
     match editor(&args)? {
         Ok(()) => Ok(()),
-        Err(why) => {
-            tell!("{why}: building the bundled sample headless into {FALLBACK_OUTPUT} instead");
-            crate::commands::build(sample_build())
-        }
+        Err(why) => match &args.open {
+            // Asked for a given capture or project: building the sample instead would surprise.
+            Some(path) => anyhow::bail!(
+                "{why}: cannot open {} in the editor; build it headless with `shadingmap build \
+                 CAPTURE -o OUT` or `shadingmap run PROJECT -o OUT`",
+                path.display()
+            ),
+            None => {
+                tell!("{why}: building the bundled sample headless into {FALLBACK_OUTPUT} instead");
+                crate::commands::build(sample_build())
+            }
+        },
     }
 }
 
