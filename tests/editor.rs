@@ -359,3 +359,37 @@ fn the_compress_step_compares_the_models_in_a_table() {
         "the table shows the rows"
     );
 }
+
+#[test]
+fn a_right_drag_on_the_sphere_moves_the_light_to_the_pointer() {
+    let Some(mut harness) = editor(small_project()) else {
+        return;
+    };
+    go_to(&mut harness, Step::Preview);
+    let camera_before = harness.state().project.render.camera;
+    // The window's middle lies in the 3D view, between the step list and the settings.
+    let (start, end) = (egui::pos2(560.0, 400.0), egui::pos2(480.0, 330.0));
+    let button = |pos, pressed| egui::Event::PointerButton {
+        pos,
+        button: egui::PointerButton::Secondary,
+        pressed,
+        modifiers: egui::Modifiers::NONE,
+    };
+    harness.event(egui::Event::PointerMoved(start));
+    harness.event(button(start, true));
+    harness.run_steps(2);
+    for t in 1..=6 {
+        let pos = start + (end - start) * (t as f32 / 6.0);
+        harness.event(egui::Event::PointerMoved(pos));
+        harness.run_steps(1);
+    }
+    harness.event(button(end, false));
+    harness.run_steps(2);
+
+    let state = harness.state();
+    let (direction, _) = state.project.render.lights[0].vector_and_colour();
+    // Dragged up and to the left of where it began: the light comes from the upper left.
+    assert!(direction.x < 0.0 && direction.y > 0.0, "{direction}");
+    assert!((direction.length() - 1.0).abs() < 1e-4);
+    assert_eq!(state.project.render.camera, camera_before, "a right-drag must not orbit");
+}

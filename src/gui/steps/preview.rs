@@ -71,14 +71,37 @@ fn brdf_editor(ui: &mut egui::Ui, label: &str, brdf: &mut BrdfModel) {
     }
 }
 
-/// The first light as elevation, azimuth and intensity (a point light shows as its direction
-/// from the origin).
-fn light_angles(light: &Light) -> (f32, f32, f32) {
+/// The first light as elevation, azimuth, intensity and colour (its brightest channel 1; a
+/// point light shows as its direction from the origin).
+fn light_angles(light: &Light) -> (f32, f32, f32, [f32; 3]) {
     let (vector, colour) = light.vector_and_colour();
     let unit = vector.normalize_or_zero();
     let elevation = unit.y.clamp(-1.0, 1.0).asin().to_degrees();
     let azimuth = unit.x.atan2(unit.z).to_degrees();
-    (elevation, azimuth, colour.max_element())
+    let intensity = colour.max_element();
+    let tint = if intensity > 0.0 {
+        (colour / intensity).to_array()
+    } else {
+        [1.0; 3]
+    };
+    (elevation, azimuth, intensity, tint)
+}
+
+/// The direction toward a light that puts its highlight where the pointer is on the sphere:
+/// the sphere's normal under the pointer (orthographic camera; outside the silhouette, its
+/// edge), from the camera's frame into the world's.
+fn light_under_pointer(camera: &crate::render::Camera, rect: egui::Rect, pointer: egui::Pos2) -> glam::Vec3 {
+    let scale = camera.half_extent * 2.0 / rect.width().min(rect.height()).max(1.0);
+    let offset = (pointer - rect.center()) * scale;
+    let mut across = glam::Vec2::new(offset.x, -offset.y);
+    if across.length() > 0.999 {
+        across = across.normalize() * 0.999;
+    }
+    let toward_camera = camera.direction();
+    let right = glam::Vec3::Y.cross(toward_camera).normalize_or(glam::Vec3::X);
+    let up = toward_camera.cross(right);
+    let depth = (1.0 - across.length_squared()).max(0.0).sqrt();
+    (right * across.x + up * across.y + toward_camera * depth).normalize()
 }
 
 pub fn settings(app: &mut EditorApp, ui: &mut egui::Ui) {
@@ -93,7 +116,7 @@ pub fn settings(app: &mut EditorApp, ui: &mut egui::Ui) {
     if render.lights.is_empty() {
         render.lights.push(Light::directional(45.0, 30.0));
     }
-    let (mut elevation, mut azimuth, mut intensity) = light_angles(&render.lights[0]);
+    let (mut elevation, mut azimuth, mut intensity, mut tint) = light_angles(&render.lights[0]);
     let mut changed = ui
         .add(egui::Slider::new(&mut elevation, 0.0..=90.0).text("elevation (deg)"))
         .changed();
@@ -103,12 +126,17 @@ pub fn settings(app: &mut EditorApp, ui: &mut egui::Ui) {
     changed |= ui
         .add(egui::Slider::new(&mut intensity, 0.0..=10.0).text("intensity"))
         .changed();
+    ui.horizontal(|ui| {
+        changed |= egui::color_picker::color_edit_button_rgb(ui, &mut tint).changed();
+        ui.label("colour");
+    });
     if changed {
         render.lights[0] = Light::Directional {
             direction: direction_from_angles(elevation, azimuth),
-            radiance: glam::Vec3::splat(intensity),
+            radiance: glam::Vec3::from(tint) * intensity,
         };
     }
+    ui.weak("Drag the view to orbit; right-drag (or Shift+drag) to move the light.");
     ui.separator();
     egui::ComboBox::from_label("Technique")
         .selected_text(render.technique.name())
@@ -174,8 +202,33 @@ pub fn view(app: &mut EditorApp, ui: &mut egui::Ui) {
     let key = app.results.generation * 2 + matches!(*material, Material::Compressed(_)) as u64;
     let available = ui.available_rect_before_wrap();
     let response = ui.allocate_rect(available, egui::Sense::drag());
-    let camera = &mut app.project.render.camera;
-    if response.dragged() {
+    let render = &mut app.project.render;
+    let moves_light = response.dragged_by(egui::PointerButton::Secondary)
+        || (response.dragged() && ui.input(|i| i.modifiers.shift));
+    if let (true, Some(pointer)) = (moves_light, response.interact_pointer_pos()) {
+        let view = if app.views.preview.split {
+            let (left, right) = available.split_left_right_at_fraction(0.5);
+            if right.contains(pointer) { right } else { left }
+        } else {
+            available
+        };
+        let direction = light_under_pointer(&render.camera, view, pointer);
+        let colour = render
+            .lights
+            .first()
+            .map(|light| light.vector_and_colour().1)
+            .unwrap_or(glam::Vec3::ONE);
+        let light = Light::Directional {
+            direction,
+            radiance: colour,
+        };
+        match render.lights.first_mut() {
+            Some(first) => *first = light,
+            None => render.lights.push(light),
+        }
+    }
+    let camera = &mut render.camera;
+    if response.dragged() && !moves_light {
         let delta = response.drag_delta();
         camera.azimuth_deg = (camera.azimuth_deg - delta.x * 0.4 + 540.0) % 360.0 - 180.0;
         camera.elevation_deg = (camera.elevation_deg + delta.y * 0.4).clamp(-89.0, 89.0);
