@@ -104,11 +104,12 @@ fn every_step_shows_the_sample() {
     let report = harness
         .state()
         .results
+        .run
         .report
         .clone()
         .expect("the sample built");
     assert_eq!(report.source_images.len(), 10);
-    assert!(harness.state().results.compressed.is_some());
+    assert!(harness.state().results.run.compressed.is_some());
     let mut failures = Vec::new();
     for step in Step::ALL {
         go_to(&mut harness, step);
@@ -155,6 +156,7 @@ fn cropping_rebuilds_and_tiling_runs_on_the_worker() {
     let image = harness
         .state()
         .results
+        .run
         .sources
         .first()
         .map(|(_, image)| (image.width, image.height))
@@ -167,7 +169,7 @@ fn cropping_rebuilds_and_tiling_runs_on_the_worker() {
         height: 300,
     });
     settle(&mut harness);
-    let report = harness.state().results.report.clone().unwrap();
+    let report = harness.state().results.run.report.clone().unwrap();
     assert_eq!(report.crop.x, 40);
     assert_eq!(report.size, [96, 96]);
 
@@ -179,6 +181,7 @@ fn cropping_rebuilds_and_tiling_runs_on_the_worker() {
     let tile = harness
         .state()
         .results
+        .run
         .report
         .as_ref()
         .and_then(|r| r.tile.clone())
@@ -258,7 +261,7 @@ fn a_corrupt_light_file_is_a_message_not_a_crash() {
 
 /// How many capture images the last run used.
 fn source_image_count(harness: &Harness<'_, EditorApp>) -> usize {
-    let report = harness.state().results.report.as_ref();
+    let report = harness.state().results.run.report.as_ref();
     report.map_or(0, |r| r.source_images.len())
 }
 
@@ -313,7 +316,7 @@ fn an_image_left_out_in_the_table_is_left_out_of_the_map_and_comes_back() {
         .get_by_role_and_label(egui::accesskit::Role::CheckBox, "light_03.png")
         .click();
     settle(&mut harness);
-    let report = harness.state().results.report.clone().unwrap();
+    let report = harness.state().results.run.report.clone().unwrap();
     assert_eq!(report.source_images.len(), 9);
     assert!(report
         .source_images
@@ -391,5 +394,8 @@ fn a_right_drag_on_the_sphere_moves_the_light_to_the_pointer() {
     // Dragged up and to the left of where it began: the light comes from the upper left.
     assert!(direction.x < 0.0 && direction.y > 0.0, "{direction}");
     assert!((direction.length() - 1.0).abs() < 1e-4);
-    assert_eq!(state.project.render.camera, camera_before, "a right-drag must not orbit");
+    assert_eq!(
+        state.project.render.camera, camera_before,
+        "a right-drag must not orbit"
+    );
 }

@@ -11,10 +11,7 @@ use egui::util::undoer::Undoer;
 use super::pictures::Textures;
 use super::steps::layout::file_name;
 use super::steps::{self, Step};
-use super::worker::{Report, Worker};
-use crate::compress::{error_heat_map, fit_errors, FitError};
-use crate::material::Material;
-use crate::pipeline::BuildReport;
+use super::worker::{Report, RunOutputs, Worker};
 use crate::project::{Project, ProjectStage};
 use crate::sample::bundled_sample;
 
@@ -36,16 +33,8 @@ pub struct EditorOptions {
 pub struct Results {
     /// Counts finished runs: textures made from an older run are remade.
     pub generation: u64,
-    pub report: Option<BuildReport>,
-    /// The map as stored, and the compressed map, as the GPU preview uploads them.
-    pub map: Option<Arc<Material>>,
-    pub compressed: Option<Arc<Material>>,
-    /// The compressed map's error, and its heat map (RGB, the map's size) with its white point.
-    pub fit: Option<(FitError, Vec<u8>, f32)>,
-    /// Each chosen capture image shrunk for display, with its file name.
-    pub sources: Vec<(String, crate::linear_image::LinearImage)>,
-    /// The capture's full size in pixels.
-    pub source_size: [u32; 2],
+    /// The last run's outputs, prepared on the worker.
+    pub run: Arc<RunOutputs>,
     /// Files the last export wrote.
     pub exported: Vec<PathBuf>,
     /// The last model comparison.
@@ -246,10 +235,10 @@ impl EditorApp {
         for report in self.worker.poll() {
             match report {
                 Report::Stage(stage) => self.status.running = Some(stage),
-                Report::Finished(_) => {
+                Report::Finished(_, outputs) => {
                     self.status.running = None;
                     self.status.error = None;
-                    self.collect_results();
+                    self.collect_results(outputs);
                 }
                 Report::Exported(files) => {
                     self.status.running = None;
@@ -273,49 +262,10 @@ impl EditorApp {
         }
     }
 
-    /// Copies what the views need from the worker's run.
-    fn collect_results(&mut self) {
-        let Some(run) = self.worker.results() else {
-            return;
-        };
-        let results = &mut self.results;
-        results.generation += 1;
-        results.report = run.report().cloned();
-        results.map = run
-            .shading_map()
-            .cloned()
-            .map(|m| Arc::new(Material::Full(m)));
-        results.compressed = run
-            .compressed()
-            .cloned()
-            .map(|c| Arc::new(Material::Compressed(c)));
-        results.fit = match (run.shading_map(), run.compressed()) {
-            (Some(map), Some(compressed)) => {
-                let (error, per_texel) = fit_errors(map, compressed);
-                let (heat, scale) = error_heat_map(&per_texel);
-                Some((error, heat, scale))
-            }
-            _ => None,
-        };
-        if let (Some(capture), Some(resampled)) = (run.capture(), run.resampled()) {
-            results.source_size = {
-                let (w, h) = capture.size();
-                [w, h]
-            };
-            results.sources = capture
-                .images
-                .iter()
-                .zip(&resampled.previews)
-                .map(|(image, preview)| {
-                    let name = image
-                        .path
-                        .file_name()
-                        .map(|n| n.to_string_lossy().into_owned())
-                        .unwrap_or_default();
-                    (name, preview.clone())
-                })
-                .collect();
-        }
+    /// Takes what the worker prepared for the views.
+    fn collect_results(&mut self, outputs: Arc<RunOutputs>) {
+        self.results.generation += 1;
+        self.results.run = outputs;
     }
 
     fn shortcuts(&mut self, ctx: &egui::Context) {

@@ -7,7 +7,12 @@ use std::sync::mpsc::{channel, Receiver, Sender};
 use std::sync::{Arc, Mutex, MutexGuard};
 use std::thread::JoinHandle;
 
-use crate::compress::{compress, fit_errors, CompressionModel, Precision};
+use crate::compress::{
+    compress, error_heat_map, fit_errors, CompressionModel, FitError, Precision,
+};
+use crate::linear_image::LinearImage;
+use crate::material::Material;
+use crate::pipeline::BuildReport;
 use crate::project::{Project, ProjectRun, ProjectStage};
 use crate::shading_map::ShadingMap;
 use crate::synth::CancelToken;
@@ -57,13 +62,76 @@ fn compare(map: &ShadingMap, precision: Precision, cancel: &CancelToken) -> Repo
     Report::Compared(rows)
 }
 
+/// What a finished run made, prepared on the worker for the views: the UI thread only moves it
+/// into place, so no frame copies a map or measures a fit.
+#[derive(Default)]
+pub struct RunOutputs {
+    pub report: Option<BuildReport>,
+    /// The map as stored, and the compressed map, as the GPU preview uploads them.
+    pub map: Option<Arc<Material>>,
+    pub compressed: Option<Arc<Material>>,
+    /// The compressed map's error, and its heat map (RGB, the map's size) with its white point.
+    pub fit: Option<(FitError, Vec<u8>, f32)>,
+    /// Each chosen capture image shrunk for display, with its file name.
+    pub sources: Vec<(String, LinearImage)>,
+    /// The capture's full size in pixels.
+    pub source_size: [u32; 2],
+}
+
+impl RunOutputs {
+    fn of(run: &ProjectRun) -> Self {
+        let fit = match (run.shading_map(), run.compressed()) {
+            (Some(map), Some(compressed)) => {
+                let (error, per_texel) = fit_errors(map, compressed);
+                let (heat, scale) = error_heat_map(&per_texel);
+                Some((error, heat, scale))
+            }
+            _ => None,
+        };
+        let (sources, source_size) = match (run.capture(), run.resampled()) {
+            (Some(capture), Some(resampled)) => {
+                let sources = capture
+                    .images
+                    .iter()
+                    .zip(&resampled.previews)
+                    .map(|(image, preview)| {
+                        let name = image
+                            .path
+                            .file_name()
+                            .map(|n| n.to_string_lossy().into_owned())
+                            .unwrap_or_default();
+                        (name, preview.clone())
+                    })
+                    .collect();
+                let (width, height) = capture.size();
+                (sources, [width, height])
+            }
+            _ => (Vec::new(), [0, 0]),
+        };
+        Self {
+            report: run.report().cloned(),
+            map: run
+                .shading_map()
+                .cloned()
+                .map(|m| Arc::new(Material::Full(m))),
+            compressed: run
+                .compressed()
+                .cloned()
+                .map(|c| Arc::new(Material::Compressed(c))),
+            fit,
+            sources,
+            source_size,
+        }
+    }
+}
+
 /// What the worker reports.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Clone)]
 pub enum Report {
     /// A stage started.
     Stage(ProjectStage),
-    /// The run finished; these stages were remade.
-    Finished(Vec<ProjectStage>),
+    /// The run finished; these stages were remade, and this is what the views show now.
+    Finished(Vec<ProjectStage>, Arc<RunOutputs>),
     /// The files an export wrote.
     Exported(Vec<PathBuf>),
     /// The fitted models, fastest first as listed.
@@ -119,7 +187,7 @@ impl Worker {
                     );
                     let report = match (outcome, folder) {
                         (Err(error), _) => Report::Failed(error.to_string()),
-                        (Ok(ran), None) => Report::Finished(ran),
+                        (Ok(ran), None) => Report::Finished(ran, Arc::new(RunOutputs::of(&run))),
                         (Ok(_), Some(folder)) => match run.write(project, folder) {
                             Ok(outputs) => Report::Exported(
                                 outputs.files.iter().map(|file| folder.join(file)).collect(),

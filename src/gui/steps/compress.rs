@@ -43,7 +43,7 @@ pub fn settings(app: &mut EditorApp, ui: &mut egui::Ui) {
             });
     }
     comparison(app, ui);
-    let Some((error, _, scale)) = &app.results.fit else {
+    let Some((error, _, scale)) = &app.results.run.fit else {
         return;
     };
     ui.separator();
@@ -57,9 +57,10 @@ pub fn settings(app: &mut EditorApp, ui: &mut egui::Ui) {
         ui.label("PSNR");
         ui.label(format!("{:.2} dB", error.psnr_db));
         ui.end_row();
-        if let (Some(crate::Material::Compressed(map)), Some(report)) =
-            (app.results.compressed.as_deref(), &app.results.report)
-        {
+        if let (Some(crate::Material::Compressed(map)), Some(report)) = (
+            app.results.run.compressed.as_deref(),
+            &app.results.run.report,
+        ) {
             ui.label("bytes per texel");
             ui.label(format!(
                 "{} (full map at f16: {})",
@@ -82,7 +83,7 @@ fn comparison(app: &mut EditorApp, ui: &mut egui::Ui) {
         .compression
         .map(|c| c.precision)
         .unwrap_or(Precision::F16);
-    let map = match app.results.map.as_deref() {
+    let map = match app.results.run.map.as_deref() {
         Some(crate::Material::Full(map)) => Some(map.clone()),
         _ => None,
     };
@@ -115,7 +116,7 @@ fn comparison(app: &mut EditorApp, ui: &mut egui::Ui) {
 }
 
 pub fn view(app: &mut EditorApp, ui: &mut egui::Ui) {
-    let (Some((_, heat, _)), Some(report)) = (&app.results.fit, &app.results.report) else {
+    let (Some((_, heat, _)), Some(report)) = (&app.results.run.fit, &app.results.run.report) else {
         ui.label("No compressed map: tick \"Compress the map\".");
         return;
     };

@@ -7,13 +7,13 @@ use crate::gui::pictures::color_image;
 use crate::render::ToneMapping;
 
 pub fn settings(app: &mut EditorApp, ui: &mut egui::Ui) {
-    let count = app.results.sources.len();
+    let count = app.results.run.sources.len();
     if count > 0 {
         let last = count - 1;
         ui.add(egui::Slider::new(&mut app.views.crop_image, 0..=last).text("image"));
     }
     ui.checkbox(&mut app.views.crop_square, "Square");
-    let [width, height] = app.results.source_size;
+    let [width, height] = app.results.run.source_size;
     let build = &mut app.project.build;
     let mut rect = build
         .crop
@@ -52,8 +52,8 @@ pub fn view(app: &mut EditorApp, ui: &mut egui::Ui) {
     let index = app
         .views
         .crop_image
-        .min(app.results.sources.len().saturating_sub(1));
-    let Some((name, picture)) = app.results.sources.get(index) else {
+        .min(app.results.run.sources.len().saturating_sub(1));
+    let Some((name, picture)) = app.results.run.sources.get(index) else {
         ui.label("No capture loaded yet.");
         return;
     };
@@ -65,7 +65,7 @@ pub fn view(app: &mut EditorApp, ui: &mut egui::Ui) {
         || color_image(picture, &ToneMapping::default()),
     );
     let response = super::fitted_image(ui, &texture, egui::Sense::drag());
-    let [width, height] = app.results.source_size;
+    let [width, height] = app.results.run.source_size;
     let scale = response.rect.width() / width.max(1) as f32;
     let to_source = |p: egui::Pos2| {
         let local = (p - response.rect.min) / scale;

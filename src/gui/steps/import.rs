@@ -59,7 +59,7 @@ pub fn settings(app: &mut EditorApp, ui: &mut egui::Ui) {
             crate::Encoding::Srgb
         };
     }
-    if let Some(report) = &app.results.report {
+    if let Some(report) = &app.results.run.report {
         ui.separator();
         ui.label(report.selection.describe());
         for warning in &report.warnings {
@@ -69,7 +69,7 @@ pub fn settings(app: &mut EditorApp, ui: &mut egui::Ui) {
 }
 
 pub fn view(app: &mut EditorApp, ui: &mut egui::Ui) {
-    let Some(report) = app.results.report.clone() else {
+    let Some(report) = app.results.run.report.clone() else {
         ui.label("No capture loaded yet.");
         return;
     };
@@ -84,7 +84,7 @@ pub fn view(app: &mut EditorApp, ui: &mut egui::Ui) {
             ui.strong("average radiance");
             ui.end_row();
             for (index, image) in report.source_images.iter().enumerate() {
-                if let Some((_, picture)) = app.results.sources.get(index) {
+                if let Some((_, picture)) = app.results.run.sources.get(index) {
                     let texture =
                         app.textures
                             .get(ui.ctx(), &format!("source {index}"), generation, || {

@@ -17,7 +17,7 @@ pub fn settings(app: &mut EditorApp, ui: &mut egui::Ui) {
     let top = app.project.build.slices.saturating_sub(1);
     app.views.slice = app.views.slice.min(top);
     ui.add(egui::Slider::new(&mut app.views.slice, 0..=top).text("slice shown"));
-    let Some(report) = &app.results.report else {
+    let Some(report) = &app.results.run.report else {
         return;
     };
     ui.separator();
@@ -37,7 +37,7 @@ pub fn settings(app: &mut EditorApp, ui: &mut egui::Ui) {
 }
 
 pub fn view(app: &mut EditorApp, ui: &mut egui::Ui) {
-    let Some(report) = app.results.report.clone() else {
+    let Some(report) = app.results.run.report.clone() else {
         ui.label("No shading map yet.");
         return;
     };
@@ -58,7 +58,7 @@ pub fn view(app: &mut EditorApp, ui: &mut egui::Ui) {
                 plot.hline(HLine::new(format!("r_{index}"), *target).width(0.5));
             }
         });
-    let Some(map) = app.results.map.clone() else {
+    let Some(map) = app.results.run.map.clone() else {
         return;
     };
     let Material::Full(map) = map.as_ref() else {

@@ -90,7 +90,11 @@ fn light_angles(light: &Light) -> (f32, f32, f32, [f32; 3]) {
 /// The direction toward a light that puts its highlight where the pointer is on the sphere:
 /// the sphere's normal under the pointer (orthographic camera; outside the silhouette, its
 /// edge), from the camera's frame into the world's.
-fn light_under_pointer(camera: &crate::render::Camera, rect: egui::Rect, pointer: egui::Pos2) -> glam::Vec3 {
+fn light_under_pointer(
+    camera: &crate::render::Camera,
+    rect: egui::Rect,
+    pointer: egui::Pos2,
+) -> glam::Vec3 {
     let scale = camera.half_extent * 2.0 / rect.width().min(rect.height()).max(1.0);
     let offset = (pointer - rect.center()) * scale;
     let mut across = glam::Vec2::new(offset.x, -offset.y);
@@ -98,7 +102,9 @@ fn light_under_pointer(camera: &crate::render::Camera, rect: egui::Rect, pointer
         across = across.normalize() * 0.999;
     }
     let toward_camera = camera.direction();
-    let right = glam::Vec3::Y.cross(toward_camera).normalize_or(glam::Vec3::X);
+    let right = glam::Vec3::Y
+        .cross(toward_camera)
+        .normalize_or(glam::Vec3::X);
     let up = toward_camera.cross(right);
     let depth = (1.0 - across.length_squared()).max(0.0).sqrt();
     (right * across.x + up * across.y + toward_camera * depth).normalize()
@@ -187,7 +193,7 @@ pub fn view(app: &mut EditorApp, ui: &mut egui::Ui) {
     } else {
         state.frame_seconds * 0.9 + dt * 0.1
     };
-    let material = match (&app.results.compressed, &app.results.map) {
+    let material = match (&app.results.run.compressed, &app.results.run.map) {
         (Some(compressed), _) if state.compressed => Arc::clone(compressed),
         (_, Some(map)) => Arc::clone(map),
         _ => {
@@ -208,7 +214,11 @@ pub fn view(app: &mut EditorApp, ui: &mut egui::Ui) {
     if let (true, Some(pointer)) = (moves_light, response.interact_pointer_pos()) {
         let view = if app.views.preview.split {
             let (left, right) = available.split_left_right_at_fraction(0.5);
-            if right.contains(pointer) { right } else { left }
+            if right.contains(pointer) {
+                right
+            } else {
+                left
+            }
         } else {
             available
         };

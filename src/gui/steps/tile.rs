@@ -45,7 +45,13 @@ pub fn settings(app: &mut EditorApp, ui: &mut egui::Ui) {
     if app.worker.is_busy() && ui.button("Cancel").clicked() {
         app.worker.cancel();
     }
-    if let Some(tile) = app.results.report.as_ref().and_then(|r| r.tile.as_ref()) {
+    if let Some(tile) = app
+        .results
+        .run
+        .report
+        .as_ref()
+        .and_then(|r| r.tile.as_ref())
+    {
         ui.separator();
         ui.label(tile.describe());
         let worst = tile.seam_scores.iter().copied().fold(0.0f64, f64::max);
@@ -53,7 +59,7 @@ pub fn settings(app: &mut EditorApp, ui: &mut egui::Ui) {
             "worst seam {worst:.2} (1.0: like any other pair of neighbours)"
         ));
     }
-    if let Some(Material::Full(map)) = app.results.map.as_deref() {
+    if let Some(Material::Full(map)) = app.results.run.map.as_deref() {
         let worst = map
             .metadata
             .slice_radiances
@@ -67,7 +73,7 @@ pub fn settings(app: &mut EditorApp, ui: &mut egui::Ui) {
 }
 
 pub fn view(app: &mut EditorApp, ui: &mut egui::Ui) {
-    let Some(map) = app.results.map.clone() else {
+    let Some(map) = app.results.run.map.clone() else {
         ui.label("No shading map yet.");
         return;
     };
