@@ -89,6 +89,8 @@ pub struct EditorApp {
     pub target_format: wgpu::TextureFormat,
     frames: u64,
     frame_seconds: Vec<f64>,
+    /// The frames drawn while the worker ran a job (a build, a synthesis, a fit).
+    busy_frame_seconds: Vec<f64>,
     /// Seconds spent building each frame's UI (the rest of a frame is drawing and presenting).
     ui_seconds: Vec<f64>,
     options: EditorOptions,
@@ -130,6 +132,7 @@ impl EditorApp {
             target_format,
             frames: 0,
             frame_seconds: Vec::new(),
+            busy_frame_seconds: Vec::new(),
             ui_seconds: Vec::new(),
             options: options.clone(),
             allowed_to_close: false,
@@ -363,6 +366,8 @@ impl EditorApp {
             "frames": self.frame_seconds.len(),
             "step": self.step.name(),
             "frame": statistics(&self.frame_seconds),
+            "frames_while_working": self.busy_frame_seconds.len(),
+            "frame_while_working": statistics(&self.busy_frame_seconds),
             "ui": statistics(&self.ui_seconds),
         })
     }
@@ -382,7 +387,11 @@ impl eframe::App for EditorApp {
             // Measured runs draw continuously: the time between frames is the frame time.
             ctx.request_repaint();
             if self.frames > 1 {
-                self.frame_seconds.push(ctx.input(|i| i.unstable_dt) as f64);
+                let seconds = ctx.input(|i| i.unstable_dt) as f64;
+                self.frame_seconds.push(seconds);
+                if self.worker.is_busy() {
+                    self.busy_frame_seconds.push(seconds);
+                }
             }
         }
         self.take_reports();
