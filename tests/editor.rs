@@ -399,3 +399,66 @@ fn a_right_drag_on_the_sphere_moves_the_light_to_the_pointer() {
         "a right-drag must not orbit"
     );
 }
+
+#[test]
+fn masks_are_drawn_on_the_crop_and_scrolling_zooms_it() {
+    let Some(mut harness) = editor(small_project()) else {
+        return;
+    };
+    go_to(&mut harness, Step::Crop);
+    harness.get_by_label("Mask: avoid").click();
+    harness.run_steps(2);
+    let click = |harness: &mut Harness<'_, EditorApp>, pos: egui::Pos2| {
+        harness.event(egui::Event::PointerMoved(pos));
+        for pressed in [true, false] {
+            harness.event(egui::Event::PointerButton {
+                pos,
+                button: egui::PointerButton::Primary,
+                pressed,
+                modifiers: egui::Modifiers::NONE,
+            });
+            harness.run_steps(1);
+        }
+        // Apart in time, so no two clicks make a double-click.
+        std::thread::sleep(Duration::from_millis(400));
+        harness.run_steps(1);
+    };
+    for pos in [(450.0, 300.0), (650.0, 300.0), (650.0, 500.0)] {
+        click(&mut harness, egui::pos2(pos.0, pos.1));
+    }
+    harness.get_by_label("Close polygon").click();
+    harness.run_steps(2);
+    let mask = harness.state().project.build.tile_mask.clone();
+    let Some(shadingmap::synth::MaskSource::Polygons(polygons)) = mask else {
+        panic!("no polygon mask: {mask:?}");
+    };
+    assert_eq!(polygons.len(), 1);
+    assert!(!polygons[0].include, "drawn with the avoid tool");
+    assert_eq!(polygons[0].points.len(), 3);
+    // In the map's texels (96 wide), inside the map: the clicks lay inside the crop.
+    for point in &polygons[0].points {
+        assert!(
+            (0.0..=96.0).contains(&point[0]) && (0.0..=96.0).contains(&point[1]),
+            "{point:?}"
+        );
+    }
+    settle(&mut harness);
+
+    harness.event(egui::Event::PointerMoved(egui::pos2(550.0, 400.0)));
+    for _ in 0..4 {
+        harness.event(egui::Event::MouseWheel {
+            unit: egui::MouseWheelUnit::Point,
+            delta: egui::vec2(0.0, 60.0),
+            modifiers: egui::Modifiers::NONE,
+            phase: egui::TouchPhase::Move,
+            source: egui::MouseWheelSource::Wheel,
+        });
+        harness.run_steps(2);
+    }
+    harness.run_steps(10);
+    assert!(
+        harness.state().views.crop_zoom > 1.2,
+        "{}",
+        harness.state().views.crop_zoom
+    );
+}

@@ -1,10 +1,24 @@
 //! Crop (paper section 6: "cropped to 1024x1024 and then downscaled"): one rectangle for every
-//! image of the stack, drawn by dragging on any of them, and the working size.
+//! image of the stack, drawn by dragging on any of them, the working size, and polygon masks of
+//! the regions the tiling may take patches from or must avoid (section 3.3's synthesis).
+//! Scroll zooms about the pointer, a middle-drag pans.
 
 use crate::capture::crop::CropRect;
 use crate::gui::app::EditorApp;
 use crate::gui::pictures::color_image;
 use crate::render::ToneMapping;
+use crate::synth::{MaskPolygon, MaskSource};
+
+/// What a primary drag or click on the image does.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum CropTool {
+    /// Drag the crop rectangle.
+    Rectangle,
+    /// Click the corners of a region the tiling may use (double-click closes it).
+    MaskUse,
+    /// Click the corners of a region the tiling must avoid.
+    MaskAvoid,
+}
 
 pub fn settings(app: &mut EditorApp, ui: &mut egui::Ui) {
     let count = app.results.run.sources.len();
@@ -12,6 +26,12 @@ pub fn settings(app: &mut EditorApp, ui: &mut egui::Ui) {
         let last = count - 1;
         ui.add(egui::Slider::new(&mut app.views.crop_image, 0..=last).text("image"));
     }
+    ui.horizontal(|ui| {
+        let tool = &mut app.views.crop_tool;
+        ui.selectable_value(tool, CropTool::Rectangle, "Crop");
+        ui.selectable_value(tool, CropTool::MaskUse, "Mask: use");
+        ui.selectable_value(tool, CropTool::MaskAvoid, "Mask: avoid");
+    });
     ui.checkbox(&mut app.views.crop_square, "Square");
     let [width, height] = app.results.run.source_size;
     let build = &mut app.project.build;
@@ -46,6 +66,69 @@ pub fn settings(app: &mut EditorApp, ui: &mut egui::Ui) {
     if super::integer_slider(ui, "Map width (texels)", &mut size, 16..=2048).changed() {
         build.size = Some(size);
     }
+    ui.separator();
+    let polygons = match &build.tile_mask {
+        Some(MaskSource::Polygons(polygons)) => polygons.len(),
+        _ => 0,
+    };
+    ui.label(format!("Tiling masks: {polygons} polygons"));
+    ui.horizontal(|ui| {
+        if ui
+            .add_enabled(
+                app.views.mask_points.len() >= 3,
+                egui::Button::new("Close polygon"),
+            )
+            .clicked()
+        {
+            close_polygon(app);
+        }
+        if ui.button("Clear masks").clicked() {
+            app.project.build.tile_mask = None;
+            app.views.mask_points.clear();
+        }
+    });
+    ui.horizontal(|ui| {
+        ui.label(format!("zoom {:.1}x", app.views.crop_zoom));
+        if ui.button("Fit").clicked() {
+            app.views.crop_zoom = 1.0;
+            app.views.crop_pan = egui::Vec2::ZERO;
+        }
+    });
+    ui.weak(
+        "Scroll to zoom, middle-drag to pan; with a mask tool, click corners and \
+             double-click to close.",
+    );
+}
+
+/// Ends the polygon being drawn: its corners, from source pixels into the map's texels (the
+/// synthesis reads masks on the map), join the project's tiling mask.
+fn close_polygon(app: &mut EditorApp) {
+    let points = std::mem::take(&mut app.views.mask_points);
+    if points.len() < 3 {
+        return;
+    }
+    let [width, height] = app.results.run.source_size;
+    let build = &mut app.project.build;
+    let crop = build
+        .crop
+        .unwrap_or_else(|| CropRect::centered_square(width.max(1), height.max(1)));
+    let texels_per_pixel = build.size.unwrap_or(crate::DEFAULT_SIZE) as f64 / crop.width as f64;
+    let polygon = MaskPolygon {
+        points: points
+            .iter()
+            .map(|p| {
+                [
+                    (p.x as f64 - crop.x as f64) * texels_per_pixel,
+                    (p.y as f64 - crop.y as f64) * texels_per_pixel,
+                ]
+            })
+            .collect(),
+        include: app.views.crop_tool == CropTool::MaskUse,
+    };
+    match &mut build.tile_mask {
+        Some(MaskSource::Polygons(polygons)) => polygons.push(polygon),
+        mask => *mask = Some(MaskSource::Polygons(vec![polygon])),
+    }
 }
 
 pub fn view(app: &mut EditorApp, ui: &mut egui::Ui) {
@@ -64,24 +147,107 @@ pub fn view(app: &mut EditorApp, ui: &mut egui::Ui) {
         app.results.generation,
         || color_image(picture, &ToneMapping::default()),
     );
-    let response = super::fitted_image(ui, &texture, egui::Sense::drag());
+    let area = ui.available_rect_before_wrap();
+    let response = ui.allocate_rect(area, egui::Sense::click_and_drag());
     let [width, height] = app.results.run.source_size;
-    let scale = response.rect.width() / width.max(1) as f32;
+    let source = egui::vec2(width.max(1) as f32, height.max(1) as f32);
+    zoom_and_pan(app, ui, &response, area, source);
+    let scale = (area.width() / source.x).min(area.height() / source.y) * app.views.crop_zoom;
+    let image = egui::Rect::from_center_size(area.center() + app.views.crop_pan, source * scale);
     let to_source = |p: egui::Pos2| {
-        let local = (p - response.rect.min) / scale;
-        egui::pos2(
-            local.x.clamp(0.0, width as f32),
-            local.y.clamp(0.0, height as f32),
-        )
+        let local = (p - image.min) / scale;
+        egui::pos2(local.x.clamp(0.0, source.x), local.y.clamp(0.0, source.y))
     };
-    if response.drag_started() {
-        app.views.crop_drag_start = response.interact_pointer_pos().map(to_source);
+    let to_screen = |p: egui::Pos2| image.min + p.to_vec2() * scale;
+    let painter = ui.painter_at(area);
+    let whole = egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0));
+    painter.image(texture.id(), image, whole, egui::Color32::WHITE);
+
+    match app.views.crop_tool {
+        CropTool::Rectangle => drag_crop(app, &response, to_source),
+        CropTool::MaskUse | CropTool::MaskAvoid => {
+            if response.double_clicked() {
+                close_polygon(app);
+            } else if response.clicked() {
+                if let Some(pointer) = response.interact_pointer_pos() {
+                    app.views.mask_points.push(to_source(pointer));
+                }
+            }
+        }
+    }
+
+    let rect = app
+        .project
+        .build
+        .crop
+        .unwrap_or_else(|| CropRect::centered_square(width.max(1), height.max(1)));
+    let shown = egui::Rect::from_min_max(
+        to_screen(egui::pos2(rect.x as f32, rect.y as f32)),
+        to_screen(egui::pos2(
+            (rect.x + rect.width) as f32,
+            (rect.y + rect.height) as f32,
+        )),
+    );
+    painter.rect_stroke(
+        shown,
+        0.0,
+        egui::Stroke::new(2.0, egui::Color32::YELLOW),
+        egui::StrokeKind::Middle,
+    );
+    painter.text(
+        shown.left_top() + egui::vec2(4.0, 4.0),
+        egui::Align2::LEFT_TOP,
+        format!("{} x {}", rect.width, rect.height),
+        egui::FontId::proportional(14.0),
+        egui::Color32::YELLOW,
+    );
+    draw_masks(app, &painter, rect, &to_screen);
+}
+
+/// Scroll zooms about the pointer (the source point under it stays put); a middle-drag pans.
+fn zoom_and_pan(
+    app: &mut EditorApp,
+    ui: &egui::Ui,
+    response: &egui::Response,
+    area: egui::Rect,
+    source: egui::Vec2,
+) {
+    let views = &mut app.views;
+    if response.dragged_by(egui::PointerButton::Middle) {
+        views.crop_pan += response.drag_delta();
+    }
+    let scroll = ui.input(|i| i.smooth_scroll_delta.y);
+    if let (true, Some(pointer)) = (scroll != 0.0 && response.hovered(), response.hover_pos()) {
+        let zoom = (views.crop_zoom * (scroll * 0.004).exp()).clamp(1.0, 32.0);
+        let factor = zoom / views.crop_zoom;
+        // The pointer's offset from the image's centre scales with the zoom.
+        let centre = area.center() + views.crop_pan;
+        views.crop_pan += (pointer - centre) * (1.0 - factor);
+        views.crop_zoom = zoom;
+    }
+    // The image never leaves the view entirely.
+    let fit = (area.width() / source.x).min(area.height() / source.y);
+    let half = source * fit * views.crop_zoom * 0.5;
+    views.crop_pan = views.crop_pan.clamp(-half, half);
+}
+
+/// A primary drag draws the crop (square where Square is ticked).
+fn drag_crop(
+    app: &mut EditorApp,
+    response: &egui::Response,
+    to_source: impl Fn(egui::Pos2) -> egui::Pos2,
+) {
+    if !response.dragged_by(egui::PointerButton::Primary) && !response.drag_stopped() {
+        return;
+    }
+    if response.drag_started_by(egui::PointerButton::Primary) {
+        app.views.crop_drag_start = response.interact_pointer_pos().map(&to_source);
     }
     if let (Some(start), Some(now)) = (
         app.views.crop_drag_start,
-        response.interact_pointer_pos().map(to_source),
+        response.interact_pointer_pos().map(&to_source),
     ) {
-        if response.dragged() {
+        if response.dragged_by(egui::PointerButton::Primary) {
             let mut size = (now - start).abs();
             if app.views.crop_square {
                 size = egui::Vec2::splat(size.x.min(size.y));
@@ -111,27 +277,51 @@ pub fn view(app: &mut EditorApp, ui: &mut egui::Ui) {
     if response.drag_stopped() {
         app.views.crop_drag_start = None;
     }
-    let rect = app
-        .project
-        .build
-        .crop
-        .unwrap_or_else(|| CropRect::centered_square(width.max(1), height.max(1)));
-    let shown = egui::Rect::from_min_size(
-        response.rect.min + egui::vec2(rect.x as f32, rect.y as f32) * scale,
-        egui::vec2(rect.width as f32, rect.height as f32) * scale,
-    );
-    let painter = ui.painter_at(response.rect);
-    painter.rect_stroke(
-        shown,
-        0.0,
-        egui::Stroke::new(2.0, egui::Color32::YELLOW),
-        egui::StrokeKind::Middle,
-    );
-    painter.text(
-        shown.left_top() + egui::vec2(4.0, 4.0),
-        egui::Align2::LEFT_TOP,
-        format!("{} x {}", rect.width, rect.height),
-        egui::FontId::proportional(14.0),
-        egui::Color32::YELLOW,
-    );
+}
+
+/// The project's mask polygons (green: use, red: avoid) and the one being drawn.
+fn draw_masks(
+    app: &EditorApp,
+    painter: &egui::Painter,
+    crop: CropRect,
+    to_screen: &dyn Fn(egui::Pos2) -> egui::Pos2,
+) {
+    let pixels_per_texel =
+        crop.width as f64 / app.project.build.size.unwrap_or(crate::DEFAULT_SIZE) as f64;
+    if let Some(MaskSource::Polygons(polygons)) = &app.project.build.tile_mask {
+        for polygon in polygons {
+            let colour = if polygon.include {
+                egui::Color32::from_rgb(80, 220, 120)
+            } else {
+                egui::Color32::from_rgb(240, 80, 80)
+            };
+            let points: Vec<egui::Pos2> = polygon
+                .points
+                .iter()
+                .map(|p| {
+                    to_screen(egui::pos2(
+                        (crop.x as f64 + p[0] * pixels_per_texel) as f32,
+                        (crop.y as f64 + p[1] * pixels_per_texel) as f32,
+                    ))
+                })
+                .collect();
+            painter.add(egui::Shape::closed_line(
+                points,
+                egui::Stroke::new(2.0, colour),
+            ));
+        }
+    }
+    let drawing: Vec<egui::Pos2> = app
+        .views
+        .mask_points
+        .iter()
+        .map(|p| to_screen(*p))
+        .collect();
+    for point in &drawing {
+        painter.circle_filled(*point, 3.0, egui::Color32::WHITE);
+    }
+    painter.add(egui::Shape::line(
+        drawing,
+        egui::Stroke::new(1.5, egui::Color32::WHITE),
+    ));
 }

@@ -18,6 +18,13 @@ pub struct Views {
     pub crop_square: bool,
     /// Where a crop drag started, in source pixels.
     pub crop_drag_start: Option<egui::Pos2>,
+    /// What a primary drag or click on the crop view does.
+    pub crop_tool: crop::CropTool,
+    /// The crop view's zoom (1: the image fits) and pan, in points.
+    pub crop_zoom: f32,
+    pub crop_pan: egui::Vec2,
+    /// The mask polygon being drawn, in source pixels.
+    pub mask_points: Vec<egui::Pos2>,
     /// The slice the linearize and tile views show.
     pub slice: usize,
     pub preview: preview::PreviewState,
@@ -31,6 +38,10 @@ impl Default for Views {
             crop_image: 0,
             crop_square: true,
             crop_drag_start: None,
+            crop_tool: crop::CropTool::Rectangle,
+            crop_zoom: 1.0,
+            crop_pan: egui::Vec2::ZERO,
+            mask_points: Vec::new(),
             slice: 4,
             preview: preview::PreviewState::default(),
             export_folder: "out/editor".into(),
