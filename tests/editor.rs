@@ -17,6 +17,12 @@ use shadingmap::{Project, SynthesisOptions};
 
 /// The editor on `project`, 1280x800, or None (with a message) where no adapter exists.
 fn editor(project: Project) -> Option<Harness<'static, EditorApp>> {
+    editor_with(project, false)
+}
+
+/// [`editor`], where `tofu` lets text draw glyphs no font has as boxes (egui_file's titles start
+/// with an emoji that egui's bundled fonts lack) instead of failing the test.
+fn editor_with(project: Project, tofu: bool) -> Option<Harness<'static, EditorApp>> {
     if shadingmap::GpuContext::headless().unwrap().is_none() {
         if std::env::var_os("SHADINGMAP_CI").is_some() {
             panic!("no GPU adapter: CI installs Mesa's lavapipe, so one must exist");
@@ -27,18 +33,19 @@ fn editor(project: Project) -> Option<Harness<'static, EditorApp>> {
     let folder = tempfile::tempdir().unwrap().keep();
     let path = folder.join("project.json");
     project.write(&path).unwrap();
-    let mut harness = Harness::builder()
-        .with_size(egui::vec2(1280.0, 800.0))
-        .wgpu()
-        .build_eframe(move |cc| {
-            EditorApp::new(
-                cc,
-                EditorOptions {
-                    open: Some(path),
-                    ..EditorOptions::default()
-                },
-            )
-        });
+    let mut builder = Harness::builder().with_size(egui::vec2(1280.0, 800.0));
+    if tofu {
+        builder = builder.allow_missing_glyphs();
+    }
+    let mut harness = builder.wgpu().build_eframe(move |cc| {
+        EditorApp::new(
+            cc,
+            EditorOptions {
+                open: Some(path),
+                ..EditorOptions::default()
+            },
+        )
+    });
     settle(&mut harness);
     Some(harness)
 }
@@ -460,5 +467,32 @@ fn masks_are_drawn_on_the_crop_and_scrolling_zooms_it() {
         harness.state().views.crop_zoom > 1.2,
         "{}",
         harness.state().views.crop_zoom
+    );
+}
+
+#[test]
+fn the_in_window_browser_opens_a_capture_folder() {
+    let Some(mut harness) = editor_with(small_project(), true) else {
+        return;
+    };
+    let leather = common::root().join("assets/captures/leather");
+    harness.state_mut().file_dialogs.browse(
+        shadingmap::gui::file_dialogs::Purpose::Open,
+        true,
+        Some(&leather),
+    );
+    harness.run_steps(3);
+    harness.get_by_label("Choose").click();
+    harness.run_steps(3);
+    assert!(!harness.state().file_dialogs.is_open());
+    let opened = harness.state().project.capture.clone();
+    assert_eq!(
+        opened.canonicalize().unwrap(),
+        leather.canonicalize().unwrap()
+    );
+    settle(&mut harness);
+    assert!(
+        harness.state().results.run.report.is_some(),
+        "the chosen capture was built"
     );
 }

@@ -81,6 +81,8 @@ pub struct EditorApp {
     pub undoer: Undoer<Project>,
     pub textures: Textures,
     pub dialog: Option<Dialog>,
+    /// The file and folder browsers now open.
+    pub file_dialogs: super::file_dialogs::FileDialogs,
     pub views: steps::Views,
     pub recent_captures: Vec<PathBuf>,
     pub gpu: Result<(), String>,
@@ -104,6 +106,7 @@ impl EditorApp {
             .storage
             .and_then(|s| eframe::get_value(s, STORAGE_KEY))
             .unwrap_or_default();
+        super::fonts::install_fallback(&cc.egui_ctx);
         let ctx = cc.egui_ctx.clone();
         let worker = Worker::start(move || ctx.request_repaint());
         let gpu = super::viewport::install(cc.wgpu_render_state.as_ref());
@@ -125,6 +128,7 @@ impl EditorApp {
             undoer: Undoer::default(),
             textures: Textures::default(),
             dialog: None,
+            file_dialogs: Default::default(),
             views: Default::default(),
             recent_captures: remembered.recent_captures,
             gpu,
@@ -401,6 +405,7 @@ impl eframe::App for EditorApp {
         self.schedule_run();
         steps::layout::frame(self, ui);
         super::dialogs::show(self, &ctx);
+        super::file_dialogs::show(self, &ctx);
         let time = ctx.input(|i| i.time);
         self.undoer.feed_state(time, &self.project);
         if self.worker.is_busy() {

@@ -4,6 +4,29 @@
 use std::path::PathBuf;
 
 use super::app::{Dialog, EditorApp};
+use super::file_dialogs::Purpose;
+
+/// The buttons that pick a path for `purpose` instead of typing it.
+pub(super) fn browse_buttons(app: &mut EditorApp, ui: &mut egui::Ui, purpose: Purpose) {
+    ui.horizontal(|ui| {
+        let start = app.project_path.clone();
+        let start = start.as_deref().and_then(std::path::Path::parent);
+        if purpose != Purpose::SaveAs && ui.button("Browse folders…").clicked() {
+            app.file_dialogs.browse(purpose, true, start);
+        }
+        if purpose != Purpose::ExportFolder && ui.button("Browse files…").clicked() {
+            app.file_dialogs.browse(purpose, false, start);
+        }
+        let folders = purpose == Purpose::ExportFolder;
+        if ui
+            .button("System dialog…")
+            .on_hover_text("The desktop's own file dialog (through its XDG portal)")
+            .clicked()
+        {
+            app.file_dialogs.native(purpose, folders);
+        }
+    });
+}
 
 pub fn show(app: &mut EditorApp, ctx: &egui::Context) {
     let Some(dialog) = app.dialog.take() else {
@@ -17,6 +40,7 @@ pub fn show(app: &mut EditorApp, ctx: &egui::Context) {
                 .show(ctx, |ui| {
                     let label = ui.label("A project file (.json) or a capture folder:");
                     let edit = ui.text_edit_singleline(&mut path).labelled_by(label.id);
+                    browse_buttons(app, ui, Purpose::Open);
                     ui.horizontal(|ui| {
                         let entered =
                             edit.lost_focus() && ui.input(|i| i.key_pressed(egui::Key::Enter));
@@ -37,6 +61,7 @@ pub fn show(app: &mut EditorApp, ctx: &egui::Context) {
                 .show(ctx, |ui| {
                     let label = ui.label("Project file:");
                     ui.text_edit_singleline(&mut path).labelled_by(label.id);
+                    browse_buttons(app, ui, Purpose::SaveAs);
                     ui.horizontal(|ui| {
                         if ui.button("Save").clicked() {
                             app.save(Some(PathBuf::from(path.trim())));

@@ -3,7 +3,9 @@
 //! renderer on eframe's device.
 
 pub mod app;
-mod dialogs;
+pub(crate) mod dialogs;
+pub mod file_dialogs;
+mod fonts;
 pub mod pictures;
 pub mod steps;
 pub mod viewport;

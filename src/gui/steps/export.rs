@@ -7,6 +7,7 @@ pub fn settings(app: &mut EditorApp, ui: &mut egui::Ui) {
     let label = ui.label("Folder:");
     ui.text_edit_singleline(&mut app.views.export_folder)
         .labelled_by(label.id);
+    crate::gui::dialogs::browse_buttons(app, ui, crate::gui::file_dialogs::Purpose::ExportFolder);
     ui.label(
         "Writes shading_map.exr, slices/*.png, preview.png, material.json, \
          compressed.exr (where compressing) and render.png.",
