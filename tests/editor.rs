@@ -341,6 +341,8 @@ fn the_compress_step_compares_the_models_in_a_table() {
         return;
     };
     go_to(&mut harness, Step::Compress);
+    harness.get_by_label("with the paper's (slow)").click();
+    harness.run_steps(1);
     harness.get_by_label("Compare models").click();
     let started = Instant::now();
     while harness.state().results.comparison.is_empty() {
@@ -353,7 +355,8 @@ fn the_compress_step_compares_the_models_in_a_table() {
     }
     harness.run_steps(2);
     let rows = harness.state().results.comparison.clone();
-    assert_eq!(rows.len(), 6);
+    assert_eq!(rows.len(), 7, "every fast model, then the paper's: {rows:?}");
+    assert_eq!(rows.last().unwrap().model.to_string(), "paper");
     assert!(rows
         .iter()
         .all(|row| row.rms.is_finite() && row.bytes_per_texel > 0));
@@ -364,6 +367,8 @@ fn the_compress_step_compares_the_models_in_a_table() {
             .rms
     };
     assert!(rms("pca:4") < rms("pca:2"), "{rows:?}");
+    // The same model solved fast is never worse than the paper's brute force.
+    assert!(rms("power") <= rms("paper") * 1.001, "{rows:?}");
     assert!(
         harness.query_by_label("pca:4").is_some(),
         "the table shows the rows"

@@ -14,7 +14,6 @@ use crate::linear_image::LinearImage;
 use crate::material::Material;
 use crate::pipeline::BuildReport;
 use crate::project::{Project, ProjectRun, ProjectStage};
-use crate::shading_map::ShadingMap;
 use crate::synth::CancelToken;
 
 /// What the UI asks of the worker.
@@ -23,8 +22,8 @@ enum Job {
     Run(Project),
     /// Run it and write every output into a folder.
     Export(Project, PathBuf),
-    /// Fit every fast model to a map at one precision.
-    Compare(Arc<ShadingMap>, Precision),
+    /// Fit every fast model (and the paper's, where asked) to a map at one precision.
+    Compare(Arc<Material>, Precision, bool),
 }
 
 /// One model fitted to the map, for the comparison table.
@@ -36,13 +35,27 @@ pub struct ModelComparison {
     pub seconds: f64,
 }
 
-/// Fits the bench's models to `map`, all but the paper's brute force, which gives `power`'s
-/// errors several hundred times slower (`bench compress`); models the map cannot take, such as
-/// more PCA curves than slices, are left out.
-fn compare(map: &ShadingMap, precision: Precision, cancel: &CancelToken) -> Report {
+/// Fits the bench's models to `map`; the paper's brute force, which gives `power`'s errors
+/// several hundred times slower (`bench compress`), only where `with_paper` asks, and last.
+/// Models the map cannot take, such as more PCA curves than slices, are left out.
+fn compare(
+    material: &Material,
+    precision: Precision,
+    with_paper: bool,
+    cancel: &CancelToken,
+) -> Report {
+    let Material::Full(map) = material else {
+        return Report::Failed("the comparison needs the full shading map".into());
+    };
     let mut rows = Vec::new();
-    let models = CompressionModel::all();
-    for model in models.into_iter().filter(|m| *m != CompressionModel::Paper) {
+    let mut models: Vec<CompressionModel> = CompressionModel::all()
+        .into_iter()
+        .filter(|m| *m != CompressionModel::Paper)
+        .collect();
+    if with_paper {
+        models.push(CompressionModel::Paper);
+    }
+    for model in models {
         if cancel.is_cancelled() {
             return Report::Failed(crate::Error::Cancelled.to_string());
         }
@@ -165,8 +178,8 @@ impl Worker {
                         let _ = report_sender.send(report);
                         wake();
                     };
-                    if let Job::Compare(map, precision) = &job {
-                        send(compare(map, *precision, &cancel));
+                    if let Job::Compare(map, precision, with_paper) = &job {
+                        send(compare(map, *precision, *with_paper, &cancel));
                         continue;
                     }
                     let mut run = shared.lock().unwrap_or_else(|p| p.into_inner());
@@ -228,9 +241,10 @@ impl Worker {
         self.send(Job::Export(project, folder));
     }
 
-    /// Fits every fast model to `map` at `precision`, for the comparison table.
-    pub fn compare(&mut self, map: Arc<ShadingMap>, precision: Precision) {
-        self.send(Job::Compare(map, precision));
+    /// Fits every fast model (and the paper's where `with_paper`) to `map` at `precision`,
+    /// for the comparison table.
+    pub fn compare(&mut self, map: Arc<Material>, precision: Precision, with_paper: bool) {
+        self.send(Job::Compare(map, precision, with_paper));
     }
 
     /// Stops the job in flight between stages (or between patches of a synthesis).

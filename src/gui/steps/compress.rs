@@ -83,19 +83,20 @@ fn comparison(app: &mut EditorApp, ui: &mut egui::Ui) {
         .compression
         .map(|c| c.precision)
         .unwrap_or(Precision::F16);
-    let map = match app.results.run.map.as_deref() {
-        Some(crate::Material::Full(map)) => Some(map.clone()),
-        _ => None,
-    };
+    let map = app.results.run.map.clone();
     let ready = map.is_some() && !app.worker.is_busy();
-    if ui
-        .add_enabled(ready, egui::Button::new("Compare models"))
-        .clicked()
-    {
-        if let Some(map) = map {
-            app.worker.compare(std::sync::Arc::new(map), precision);
+    ui.horizontal(|ui| {
+        if ui
+            .add_enabled(ready, egui::Button::new("Compare models"))
+            .clicked()
+        {
+            if let Some(map) = map {
+                let with_paper = app.views.compare_paper;
+                app.worker.compare(map, precision, with_paper);
+            }
         }
-    }
+        ui.checkbox(&mut app.views.compare_paper, "with the paper's (slow)");
+    });
     if app.results.comparison.is_empty() {
         return;
     }

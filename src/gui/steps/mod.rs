@@ -30,6 +30,8 @@ pub struct Views {
     pub preview: preview::PreviewState,
     /// The folder the export step writes to.
     pub export_folder: String,
+    /// Whether the model comparison fits the paper's brute force too.
+    pub compare_paper: bool,
 }
 
 impl Default for Views {
@@ -45,6 +47,7 @@ impl Default for Views {
             slice: 4,
             preview: preview::PreviewState::default(),
             export_folder: "out/editor".into(),
+            compare_paper: false,
         }
     }
 }
