@@ -54,7 +54,9 @@ pub use pipeline::{
     build_material, make_shading_map, BuildOptions, BuildReport, BuildStage, TileRecord,
     DEFAULT_SIZE, DEFAULT_SLICES,
 };
-pub use project::{CompressionSettings, Project, ProjectOutputs, ProjectRun, ProjectStage};
+pub use project::{
+    CompressionSettings, ExportChoice, Project, ProjectOutputs, ProjectRun, ProjectStage,
+};
 #[cfg(feature = "gpu")]
 pub use render::gpu::{GpuContext, GpuMaterial, GpuRenderer};
 pub use render::{

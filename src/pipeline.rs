@@ -340,21 +340,24 @@ pub fn replace_material_folder<T>(
     )
 }
 
-/// Fills a material folder: `shading_map.exr`, `slices/*.png`, `preview.png` and
-/// `material.json` (last, listing the others, relative to the folder, in `report.files`).
+/// Fills a material folder: `shading_map.exr`, `slices/*.png` (where `with_slices`),
+/// `preview.png` and `material.json` (last, listing the others, relative to the folder, in
+/// `report.files`).
 pub fn fill_material_folder(
     folder: &Path,
-    map: &ShadingMap,
-    precision: SamplePrecision,
+    (map, precision): (&ShadingMap, SamplePrecision),
     preview: Option<&LinearImage>,
+    with_slices: bool,
     report: &mut BuildReport,
 ) -> Result<()> {
     let relative = |path: &Path| path.strip_prefix(folder).unwrap_or(path).to_path_buf();
     let map_path = folder.join("shading_map.exr");
     write_shading_map(&map_path, map, precision)?;
     report.files.push(relative(&map_path));
-    let slices = write_slice_pngs(map, &folder.join("slices"), 1.0)?;
-    report.files.extend(slices.iter().map(|p| relative(p)));
+    if with_slices {
+        let slices = write_slice_pngs(map, &folder.join("slices"), 1.0)?;
+        report.files.extend(slices.iter().map(|p| relative(p)));
+    }
     if let Some(preview) = preview {
         let path = folder.join("preview.png");
         let bytes = ToneMapping::default().to_srgb8(preview);
@@ -378,7 +381,7 @@ pub fn write_material_folder(
 ) -> Result<()> {
     refuse_folder_holding_input(&report.capture, output_folder)?;
     replace_material_folder(output_folder, |folder| {
-        fill_material_folder(folder, map, precision, preview, report)
+        fill_material_folder(folder, (map, precision), preview, true, report)
     })
 }
 

@@ -355,7 +355,11 @@ fn the_compress_step_compares_the_models_in_a_table() {
     }
     harness.run_steps(2);
     let rows = harness.state().results.comparison.clone();
-    assert_eq!(rows.len(), 7, "every fast model, then the paper's: {rows:?}");
+    assert_eq!(
+        rows.len(),
+        7,
+        "every fast model, then the paper's: {rows:?}"
+    );
     assert_eq!(rows.last().unwrap().model.to_string(), "paper");
     assert!(rows
         .iter()

@@ -376,3 +376,29 @@ fn the_readme_example_is_a_valid_project() {
         Some(MaskSource::File(ref mask)) if mask == &folder.path().join("mask.json")
     ));
 }
+
+#[test]
+fn an_export_writes_only_the_chosen_outputs_and_lists_exactly_those() {
+    let project = small_project();
+    let mut session = ProjectRun::new();
+    run(&mut session, &project);
+    let root = tempfile::tempdir().unwrap();
+    let folder = root.path().join("export");
+    let all = session.write(&project, &folder).unwrap();
+    assert!(folder.join("slices").is_dir() && folder.join("render.png").is_file());
+    let choice = shadingmap::ExportChoice {
+        slices: false,
+        render: false,
+        ..Default::default()
+    };
+    let chosen = session.write_chosen(&project, &folder, choice).unwrap();
+    assert!(chosen.files.len() < all.files.len());
+    let mut written = files_under(&folder);
+    let mut listed = chosen.files.clone();
+    written.sort();
+    listed.sort();
+    // The folder was replaced as a whole: the first export's slices and render are gone.
+    assert_eq!(written, listed);
+    assert!(!folder.join("slices").exists() && !folder.join("render.png").exists());
+    assert!(folder.join("shading_map.exr").is_file() && folder.join("preview.png").is_file());
+}

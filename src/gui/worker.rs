@@ -13,15 +13,15 @@ use crate::compress::{
 use crate::linear_image::LinearImage;
 use crate::material::Material;
 use crate::pipeline::BuildReport;
-use crate::project::{Project, ProjectRun, ProjectStage};
+use crate::project::{ExportChoice, Project, ProjectRun, ProjectStage};
 use crate::synth::CancelToken;
 
 /// What the UI asks of the worker.
 enum Job {
     /// Run the project's stages through compression (the preview draws on the GPU).
     Run(Project),
-    /// Run it and write every output into a folder.
-    Export(Project, PathBuf),
+    /// Run it and write the chosen outputs into a folder.
+    Export(Project, PathBuf, ExportChoice),
     /// Fit every fast model (and the paper's, where asked) to a map at one precision.
     Compare(Arc<Material>, Precision, bool),
 }
@@ -185,7 +185,7 @@ impl Worker {
                     let mut run = shared.lock().unwrap_or_else(|p| p.into_inner());
                     let (project, folder) = match &job {
                         Job::Run(project) => (project, None),
-                        Job::Export(project, folder) => (project, Some(folder)),
+                        Job::Export(project, folder, choice) => (project, Some((folder, *choice))),
                         Job::Compare(..) => unreachable!("answered above"),
                     };
                     let last = match folder {
@@ -201,12 +201,14 @@ impl Worker {
                     let report = match (outcome, folder) {
                         (Err(error), _) => Report::Failed(error.to_string()),
                         (Ok(ran), None) => Report::Finished(ran, Arc::new(RunOutputs::of(&run))),
-                        (Ok(_), Some(folder)) => match run.write(project, folder) {
-                            Ok(outputs) => Report::Exported(
-                                outputs.files.iter().map(|file| folder.join(file)).collect(),
-                            ),
-                            Err(error) => Report::Failed(error.to_string()),
-                        },
+                        (Ok(_), Some((folder, choice))) => {
+                            match run.write_chosen(project, folder, choice) {
+                                Ok(outputs) => Report::Exported(
+                                    outputs.files.iter().map(|file| folder.join(file)).collect(),
+                                ),
+                                Err(error) => Report::Failed(error.to_string()),
+                            }
+                        }
                     };
                     drop(run);
                     send(report);
@@ -236,9 +238,9 @@ impl Worker {
         self.send(Job::Run(project));
     }
 
-    /// Runs the project and writes its outputs into `folder`.
-    pub fn export(&mut self, project: Project, folder: PathBuf) {
-        self.send(Job::Export(project, folder));
+    /// Runs the project and writes the outputs `choice` picks into `folder`.
+    pub fn export(&mut self, project: Project, folder: PathBuf, choice: ExportChoice) {
+        self.send(Job::Export(project, folder, choice));
     }
 
     /// Fits every fast model (and the paper's where `with_paper`) to `map` at `precision`,

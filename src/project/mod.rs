@@ -6,4 +6,4 @@ pub mod document;
 pub mod run;
 
 pub use document::{CompressionSettings, Project, PROJECT_VERSION};
-pub use run::{ProjectOutputs, ProjectRun, ProjectStage};
+pub use run::{ExportChoice, ProjectOutputs, ProjectRun, ProjectStage};

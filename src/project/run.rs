@@ -124,6 +124,31 @@ pub struct ProjectRun {
     rendered: Option<Kept<RenderSettings, LinearImage>>,
 }
 
+/// Which of a run's outputs to write; the map and its `material.json` always are.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct ExportChoice {
+    /// `slices/slice_NN.png`.
+    pub slices: bool,
+    /// `preview.png`.
+    pub preview: bool,
+    /// `compressed.exr`, where the project compresses.
+    pub compressed: bool,
+    /// `render.png`.
+    pub render: bool,
+}
+
+impl Default for ExportChoice {
+    /// Everything.
+    fn default() -> Self {
+        Self {
+            slices: true,
+            preview: true,
+            compressed: true,
+            render: true,
+        }
+    }
+}
+
 /// What went into a material folder and beside it.
 #[derive(Debug, Clone)]
 pub struct ProjectOutputs {
@@ -322,6 +347,17 @@ impl ProjectRun {
     /// `render.png` through the project's tone mapping. The same files as `build`, `compress`
     /// and `render` with the same settings.
     pub fn write(&self, project: &Project, output_folder: &Path) -> Result<ProjectOutputs> {
+        self.write_chosen(project, output_folder, ExportChoice::default())
+    }
+
+    /// [`write`](Self::write), but only the outputs `choice` picks (the map and its
+    /// `material.json` always), the folder as a whole all the same.
+    pub fn write_chosen(
+        &self,
+        project: &Project,
+        output_folder: &Path,
+        choice: ExportChoice,
+    ) -> Result<ProjectOutputs> {
         let (Some(report), Some(preview), Some(image)) =
             (self.report(), self.preview.as_ref(), self.rendered())
         else {
@@ -334,26 +370,29 @@ impl ProjectRun {
         let mut report = report.clone();
         refuse_folder_holding_input(&project.capture, output_folder)?;
         let files = replace_material_folder(output_folder, |folder| {
+            let preview = preview.value.as_ref().filter(|_| choice.preview);
             fill_material_folder(
                 folder,
-                self.built_map(),
-                project.build.precision,
-                preview.value.as_ref(),
+                (self.built_map(), project.build.precision),
+                preview,
+                choice.slices,
                 &mut report,
             )?;
             let mut files = report.files.clone();
-            if let Some(compressed) = self.compressed() {
+            if let (Some(compressed), true) = (self.compressed(), choice.compressed) {
                 write_compressed_map(&folder.join("compressed.exr"), compressed)?;
                 files.push("compressed.exr".into());
             }
-            let bytes = project.tone.to_srgb8(image);
-            write_png_rgb8(
-                &folder.join("render.png"),
-                image.width,
-                image.height,
-                &bytes,
-            )?;
-            files.push("render.png".into());
+            if choice.render {
+                let bytes = project.tone.to_srgb8(image);
+                write_png_rgb8(
+                    &folder.join("render.png"),
+                    image.width,
+                    image.height,
+                    &bytes,
+                )?;
+                files.push("render.png".into());
+            }
             Ok(files)
         })?;
         Ok(ProjectOutputs { report, files })

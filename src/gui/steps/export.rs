@@ -8,17 +8,20 @@ pub fn settings(app: &mut EditorApp, ui: &mut egui::Ui) {
     ui.text_edit_singleline(&mut app.views.export_folder)
         .labelled_by(label.id);
     crate::gui::dialogs::browse_buttons(app, ui, crate::gui::file_dialogs::Purpose::ExportFolder);
-    ui.label(
-        "Writes shading_map.exr, slices/*.png, preview.png, material.json, \
-         compressed.exr (where compressing) and render.png.",
-    );
+    ui.label("Always shading_map.exr and material.json (which lists every file), and:");
+    let choice = &mut app.views.export_choice;
+    ui.checkbox(&mut choice.slices, "slices/*.png: each slice as sRGB");
+    ui.checkbox(&mut choice.preview, "preview.png: the material on a sphere");
+    ui.checkbox(&mut choice.compressed, "compressed.exr (where compressing)");
+    ui.checkbox(&mut choice.render, "render.png: the project's render");
     let ready = !app.worker.is_busy() && !app.views.export_folder.trim().is_empty();
     if ui
         .add_enabled(ready, egui::Button::new("Export files"))
         .clicked()
     {
         let folder = std::path::PathBuf::from(app.views.export_folder.trim());
-        app.worker.export(app.project.clone(), folder);
+        app.worker
+            .export(app.project.clone(), folder, app.views.export_choice);
     }
 }
 

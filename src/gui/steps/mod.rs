@@ -32,6 +32,8 @@ pub struct Views {
     pub export_folder: String,
     /// Whether the model comparison fits the paper's brute force too.
     pub compare_paper: bool,
+    /// Which outputs Export writes.
+    pub export_choice: crate::project::ExportChoice,
 }
 
 impl Default for Views {
@@ -48,6 +50,7 @@ impl Default for Views {
             preview: preview::PreviewState::default(),
             export_folder: "out/editor".into(),
             compare_paper: false,
+            export_choice: crate::project::ExportChoice::default(),
         }
     }
 }
