@@ -517,17 +517,25 @@ fn hdr_captures_near_the_float_limit_are_refused_and_the_brightest_accepted_roun
 #[test]
 fn truncated_images_are_errors_in_every_format() {
     for extension in ["png", "jpg", "exr"] {
-        let root = tempfile::tempdir().unwrap();
-        let capture = root.path().join("capture");
-        common::write_capture_as(&capture, extension);
-        let victim = capture.join(format!("image03.{extension}"));
-        let mut bytes = std::fs::read(&victim).unwrap();
-        bytes.truncate(bytes.len() * 2 / 3);
-        std::fs::write(&victim, bytes).unwrap();
-        let output = root.path().join("out");
-        let outcome = shadingmap(&["build", text(&capture), "-o", text(&output)]);
-        assert_refused(&outcome, &format!("image03.{extension}"));
-        assert!(!output.exists());
+        // Cut a third off, or only the last few bytes (a PNG's IEND CRC, a JPEG's end marker).
+        for cut in [1usize, 4, 0] {
+            let root = tempfile::tempdir().unwrap();
+            let capture = root.path().join("capture");
+            common::write_capture_as(&capture, extension);
+            let victim = capture.join(format!("image03.{extension}"));
+            let mut bytes = std::fs::read(&victim).unwrap();
+            let keep = if cut == 0 {
+                bytes.len() * 2 / 3
+            } else {
+                bytes.len() - cut
+            };
+            bytes.truncate(keep);
+            std::fs::write(&victim, bytes).unwrap();
+            let output = root.path().join("out");
+            let outcome = shadingmap(&["build", text(&capture), "-o", text(&output)]);
+            assert_refused(&outcome, &format!("image03.{extension}"));
+            assert!(!output.exists());
+        }
     }
 }
 

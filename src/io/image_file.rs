@@ -218,6 +218,11 @@ fn read_integer_image(path: &Path) -> Result<DecodedImage> {
                 .into(),
         ));
     }
+    if reader.format() == Some(image::ImageFormat::Png) && !png_is_complete(&bytes) {
+        return Err(decode_error(
+            "the PNG file ends before its IEND chunk: it is truncated (copy it again)".into(),
+        ));
+    }
     let decoded = reader
         .decode()
         .map_err(|e| decode_error(format!("{e}; expected a PNG, JPEG or EXR file")))?;
@@ -246,6 +251,14 @@ fn jpeg_is_complete(bytes: &[u8]) -> bool {
 /// units stay below 1e6), and far enough below f32's range that sums, fits and renders of it
 /// cannot overflow.
 pub const MAX_RADIANCE: f32 = 1e9;
+
+/// A PNG decoder stops reading once the image data is in, so a file cut inside its final
+/// IEND chunk still decodes: the chunk (its length, type and CRC) must be whole.
+fn png_is_complete(bytes: &[u8]) -> bool {
+    const IEND: [u8; 12] = [0, 0, 0, 0, b'I', b'E', b'N', b'D', 0xAE, 0x42, 0x60, 0x82];
+    let tail = &bytes[bytes.len().saturating_sub(4096)..];
+    tail.windows(IEND.len()).any(|window| window == IEND)
+}
 
 /// Radiance is finite, non-negative and at most [`MAX_RADIANCE`]; anything else (NaN from a broken HDR merge, negative
 /// values from a bad black-level subtraction) would poison every average downstream.
