@@ -49,16 +49,7 @@ impl CompressedMetadata {
                 self.slice_count
             ));
         }
-        let min_a_max = crate::shading_map::map::MIN_A_MAX;
-        if !(self.a_max.is_finite() && self.a_max >= min_a_max && self.a_max <= f32::MAX as f64) {
-            return Err(format!(
-                "a_max {:e}: expected a finite value from {min_a_max:e}",
-                self.a_max
-            ));
-        }
-        if !(self.rho.is_finite() && self.rho > 0.0) {
-            return Err(format!("rho {}: expected a positive number", self.rho));
-        }
+        crate::shading_map::map::check_a_max_and_rho(self.a_max, self.rho)?;
         let planes = self.model.parameters_per_channel() * 3;
         if self.plane_scales.len() != planes {
             return Err(format!(

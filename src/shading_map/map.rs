@@ -26,6 +26,20 @@ pub struct ShadingMapMetadata {
 /// dividing by it (the lookup's r / a_max) would overflow.
 pub const MIN_A_MAX: f64 = 1e-12;
 
+/// A map's a_max (in [MIN_A_MAX, f32's range]) and rho (positive, finite), as a full or a
+/// compressed map's metadata must hold them.
+pub fn check_a_max_and_rho(a_max: f64, rho: f32) -> Result<(), String> {
+    if !(a_max.is_finite() && a_max >= MIN_A_MAX && a_max <= f32::MAX as f64) {
+        return Err(format!(
+            "a_max {a_max:e}: expected a finite average radiance from {MIN_A_MAX:e}"
+        ));
+    }
+    if !(rho.is_finite() && rho > 0.0) {
+        return Err(format!("rho {rho}: expected a positive number"));
+    }
+    Ok(())
+}
+
 impl ShadingMapMetadata {
     /// Checks metadata read from a file before anything indexes with it: at least 2 slices
     /// (at most `MAX_SLICES`), a_max in [MIN_A_MAX, f32's range], a positive finite rho, slice
@@ -39,15 +53,7 @@ impl ShadingMapMetadata {
                 "{count} slice radiances: expected 2 to {max_slices} slices"
             ));
         }
-        if !(self.a_max.is_finite() && self.a_max >= MIN_A_MAX && self.a_max <= f32::MAX as f64) {
-            return Err(format!(
-                "a_max {:e}: expected a finite average radiance from {MIN_A_MAX:e}",
-                self.a_max
-            ));
-        }
-        if !(self.rho.is_finite() && self.rho > 0.0) {
-            return Err(format!("rho {}: expected a positive number", self.rho));
-        }
+        check_a_max_and_rho(self.a_max, self.rho)?;
         for (index, &radiance) in self.slice_radiances.iter().enumerate() {
             let target = index as f64 * self.a_max / (count - 1) as f64;
             if !radiance.is_finite() || (radiance - target).abs() > 1e-3 * self.a_max {
