@@ -138,6 +138,7 @@ fn print_build(report: &BuildReport, output: &Path, started: Instant) -> Result<
 }
 
 pub fn run(args: RunArgs) -> Result<()> {
+    refuse_folder_holding_input(&args.project, &args.output)?;
     let project = Project::read(&args.project)?;
     let started = Instant::now();
     let bar = spinner("loading capture");

@@ -20,8 +20,17 @@ pub fn settings(app: &mut EditorApp, ui: &mut egui::Ui) {
         .clicked()
     {
         let folder = std::path::PathBuf::from(app.views.export_folder.trim());
-        app.worker
-            .export(app.project.clone(), folder, app.views.export_choice);
+        // The folder is replaced as a whole: it must not hold the project file itself.
+        let holds_project = app
+            .project_path
+            .as_deref()
+            .map(|project| crate::io::atomic::refuse_folder_holding_input(project, &folder));
+        match holds_project {
+            Some(Err(error)) => app.status.error = Some(error.to_string()),
+            _ => app
+                .worker
+                .export(app.project.clone(), folder, app.views.export_choice),
+        }
     }
 }
 
