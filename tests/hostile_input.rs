@@ -374,15 +374,20 @@ fn an_interrupted_build_leaves_no_temporaries() {
             "{:?}",
             temporaries_in(root.path())
         );
-        // Either it finished before the signal, whole, or it left nothing.
-        if status.success() {
-            assert!(output.join("material.json").is_file());
+        // Either it finished before the signal (or while the folder was swapped in), whole,
+        // or it left nothing.
+        if output.exists() {
+            let record: serde_json::Value =
+                serde_json::from_slice(&std::fs::read(output.join("material.json")).unwrap())
+                    .unwrap();
+            for file in record["files"].as_array().unwrap() {
+                assert!(
+                    output.join(file.as_str().unwrap()).is_file(),
+                    "{file} is missing"
+                );
+            }
         } else {
-            assert!(
-                !output.exists(),
-                "an interrupted build left {}",
-                output.display()
-            );
+            assert!(!status.success(), "a finished build wrote nothing");
         }
     }
 }

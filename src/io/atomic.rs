@@ -98,15 +98,15 @@ pub fn replace_folder_atomically<T>(
     Ok(value)
 }
 
-/// Removes every temporary file and folder now being written: for a handler of SIGINT and
-/// SIGTERM, just before the process exits. Returns how many it removed.
-pub fn remove_temporaries() -> usize {
+/// Removes every temporary file and folder now being written, then ends the process with
+/// `code`: for a handler of SIGINT and SIGTERM. The registry stays locked until the end, so no
+/// writer can start a new temporary in between.
+pub fn remove_temporaries_and_exit(code: i32) -> ! {
     let mut registry = TEMPORARIES.lock().unwrap_or_else(|e| e.into_inner());
-    let count = registry.len();
     for path in registry.drain(..) {
         remove_path(&path);
     }
-    count
+    std::process::exit(code)
 }
 
 fn remove_path(path: &Path) {

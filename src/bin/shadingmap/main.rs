@@ -19,10 +19,7 @@ use output::{say, tell, StdoutError};
 
 fn main() {
     // An interrupted write removes its temporaries (files and whole output folders) first.
-    let _ = ctrlc::set_handler(|| {
-        shadingmap::io::atomic::remove_temporaries();
-        std::process::exit(130);
-    });
+    let _ = ctrlc::set_handler(|| shadingmap::io::atomic::remove_temporaries_and_exit(130));
     let cli = Cli::parse();
     let outcome = match cli
         .command
