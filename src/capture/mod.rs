@@ -157,6 +157,13 @@ pub fn load_capture(folder: &Path, options: &CaptureOptions) -> Result<Capture> 
         read_lights(folder, options)?;
     apply_overrides(&light_source, &options.overrides, &mut files, &mut lights)?;
     let selection = arc::select_lights(&lights, options.selection);
+    if lights.len() < 2 {
+        return Err(capture_error(format!(
+            "{} lists {} images (after the overrides); a shading map needs at least 2 images",
+            light_source.display(),
+            lights.len()
+        )));
+    }
     let above_horizon = lights.iter().filter(|l| l.elevation_deg > 0.0).count();
     if above_horizon < 2 {
         return Err(capture_error(format!(
