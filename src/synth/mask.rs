@@ -73,29 +73,38 @@ impl SourceMask {
         Ok(mask)
     }
 
-    /// From a PNG (or any image): texels brighter than half are allowed.
+    /// From a PNG, JPEG or EXR (decoded as captures are, truncation refused): texels whose
+    /// mean channel is at least half are allowed.
     pub fn from_image(path: &Path, width: u32, height: u32) -> Result<Self> {
-        let image = image::open(path)
-            .map_err(|e| Error::ImageDecode {
-                path: path.to_path_buf(),
-                message: format!("{e}; expected a mask image (white = use, black = avoid)"),
-            })?
-            .to_luma8();
-        if (image.width(), image.height()) != (width, height) {
+        let image =
+            crate::io::image_file::DecodedImage::read(path).map_err(|error| match error {
+                Error::ImageDecode { path, message } => Error::Mask {
+                    path,
+                    message: format!(
+                        "{message}; expected a mask image (white = use, black = avoid)"
+                    ),
+                },
+                other => other,
+            })?;
+        let (found_width, found_height) = image.dimensions();
+        if (found_width, found_height) != (width, height) {
             return Err(Error::Mask {
                 path: path.to_path_buf(),
                 message: format!(
-                    "it is {}x{} but the shading map is {width}x{height}: expected a mask of the \
-                     map's size",
-                    image.width(),
-                    image.height()
+                    "it is {found_width}x{found_height} but the shading map is {width}x{height}: \
+                     expected a mask of the map's size"
                 ),
             });
         }
+        let linear = crate::io::image_file::Encoding::Linear;
+        let allowed = (0..height)
+            .flat_map(|y| (0..width).map(move |x| (x, y)))
+            .map(|(x, y)| image.linear_pixel(linear, x, y).element_sum() / 3.0 >= 0.5)
+            .collect();
         Ok(Self {
             width,
             height,
-            allowed: image.pixels().map(|p| p[0] >= 128).collect(),
+            allowed,
         })
     }
 
