@@ -298,6 +298,13 @@ fn a_dropped_folder_opens_it() {
     assert_eq!(harness.state().project.capture, leather);
     settle(&mut harness);
     assert_eq!(source_image_count(&harness), 10);
+    // Its light description, or one of its photographs, stands for the folder.
+    let weave = common::root().join("assets/captures/weave");
+    for file in ["capture.json", "light_03.png"] {
+        harness.state_mut().open(&weave.join(file));
+        assert_eq!(harness.state().project.capture, weave, "{file}");
+        assert!(harness.state().status.error.is_none(), "{file}");
+    }
 }
 
 /// A file or folder dropped on the window, as the windowing system hands it over.

@@ -153,6 +153,7 @@ impl EditorApp {
     /// Opens a project file, or a capture folder as a new project. A bad file is a message in
     /// the status line; the current project stays.
     pub fn open(&mut self, path: &Path) {
+        let path = &capture_folder_or_project(path);
         if path.is_dir() {
             self.project = Project::for_capture(path);
             self.project_path = None;
@@ -176,7 +177,7 @@ impl EditorApp {
     /// Saves the project to its file (or `path`), atomically; the captures are never touched.
     pub fn save(&mut self, path: Option<PathBuf>) {
         let Some(path) = path.or_else(|| self.project_path.clone()) else {
-            self.dialog = Some(Dialog::SaveAs("material.json".into()));
+            self.dialog = Some(Dialog::SaveAs("project.json".into()));
             return;
         };
         match self.project.write(&path) {
@@ -317,17 +318,7 @@ impl EditorApp {
                 .collect()
         });
         if let Some(path) = dropped.first() {
-            // A file dropped from a capture folder opens the folder.
-            let target = if path.is_file()
-                && path
-                    .extension()
-                    .is_none_or(|e| !e.eq_ignore_ascii_case("json"))
-            {
-                path.parent().map(Path::to_path_buf).unwrap_or_default()
-            } else {
-                path.clone()
-            };
-            self.open(&target);
+            self.open(path);
             self.step = Step::Import;
         }
     }
@@ -374,6 +365,28 @@ impl EditorApp {
             "frame_while_working": statistics(&self.busy_frame_seconds),
             "ui": statistics(&self.ui_seconds),
         })
+    }
+}
+
+/// What opening `path` means: a folder is a capture; a capture's light description (`dirs.lp`,
+/// `capture.json`) or one of its images stands for its folder; any other `.json` is a project.
+fn capture_folder_or_project(path: &Path) -> PathBuf {
+    let is_light_description = path
+        .file_name()
+        .is_some_and(|name| name == "dirs.lp" || name == "capture.json");
+    let is_json = path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("json"));
+    match path.parent() {
+        Some(folder) if path.is_file() && (is_light_description || !is_json) => {
+            // A bare file name lies in the working folder.
+            if folder.as_os_str().is_empty() {
+                PathBuf::from(".")
+            } else {
+                folder.to_path_buf()
+            }
+        }
+        _ => path.to_path_buf(),
     }
 }
 

@@ -115,16 +115,8 @@ pub fn show(app: &mut EditorApp, ctx: &egui::Context) {
     };
     match purpose {
         Purpose::Open => {
-            // A capture's light file stands for its folder.
-            let is_light_file = path
-                .file_name()
-                .is_some_and(|name| name == "dirs.lp" || name == "capture.json");
-            let target = match path.parent() {
-                Some(folder) if is_light_file => folder.to_path_buf(),
-                _ => path,
-            };
             app.dialog = None;
-            app.open(&target);
+            app.open(&path);
         }
         Purpose::SaveAs => {
             app.dialog = None;

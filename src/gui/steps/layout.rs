@@ -61,7 +61,7 @@ fn menu(app: &mut EditorApp, ui: &mut egui::Ui) {
                 .project_path
                 .as_ref()
                 .map(|p| p.display().to_string())
-                .unwrap_or_else(|| "material.json".into());
+                .unwrap_or_else(|| "project.json".into());
             app.dialog = Some(Dialog::SaveAs(name));
         }
         ui.separator();
