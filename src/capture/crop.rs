@@ -127,6 +127,18 @@ pub fn resample(image: &LinearImage, width: u32, height: u32) -> LinearImage {
     )
 }
 
+/// The image shrunk (never enlarged) so its longer side is at most `longest`.
+pub fn shrunk(image: LinearImage, longest: u32) -> LinearImage {
+    let side = image.width.max(image.height);
+    if side <= longest {
+        return image;
+    }
+    let scale = longest as f64 / side as f64;
+    let width = ((image.width as f64 * scale).round() as u32).max(1);
+    let height = ((image.height as f64 * scale).round() as u32).max(1);
+    resample(&image, width, height)
+}
+
 /// [`resample`] of an image given row by row: `row(y, out)` appends source row `y` to `out`.
 /// A capture's photographs are fed so straight from their decoded codes, without a float copy
 /// of the whole crop.

@@ -5,7 +5,7 @@
 
 use rayon::prelude::*;
 
-use super::crop::{resample, resample_rows, CropRect};
+use super::crop::{resample_rows, shrunk, CropRect};
 use super::{Capture, CapturedImage};
 use crate::error::{Error, Result};
 use crate::io::image_file::DecodedImage;
@@ -198,12 +198,5 @@ fn preview_of(file: &DecodedImage, capture: &Capture) -> LinearImage {
             })
             .collect(),
     };
-    let longest = sampled.width.max(sampled.height);
-    if longest <= PREVIEW_SIDE {
-        return sampled;
-    }
-    let scale = PREVIEW_SIDE as f64 / longest as f64;
-    let preview_width = ((sampled.width as f64 * scale).round() as u32).max(1);
-    let preview_height = ((sampled.height as f64 * scale).round() as u32).max(1);
-    resample(&sampled, preview_width, preview_height)
+    shrunk(sampled, PREVIEW_SIDE)
 }

@@ -3,7 +3,6 @@
 
 use std::collections::HashMap;
 
-use crate::capture::crop::resample;
 use crate::linear_image::LinearImage;
 use crate::render::ToneMapping;
 
@@ -13,18 +12,6 @@ pub fn color_image(image: &LinearImage, tone: &ToneMapping) -> egui::ColorImage 
         [image.width as usize, image.height as usize],
         &tone.to_srgb8(image),
     )
-}
-
-/// The image shrunk (never enlarged) so its longer side is at most `longest`.
-pub fn shrunk(image: &LinearImage, longest: u32) -> LinearImage {
-    let side = image.width.max(image.height);
-    if side <= longest {
-        return image.clone();
-    }
-    let scale = longest as f64 / side as f64;
-    let width = ((image.width as f64 * scale).round() as u32).max(1);
-    let height = ((image.height as f64 * scale).round() as u32).max(1);
-    resample(image, width, height)
 }
 
 /// Textures by name; each remembers the key (a run's generation, a slice index...) it was made

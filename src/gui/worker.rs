@@ -4,7 +4,7 @@
 
 use std::path::PathBuf;
 use std::sync::mpsc::{channel, Receiver, Sender};
-use std::sync::{Arc, Mutex, MutexGuard};
+use std::sync::Arc;
 use std::thread::JoinHandle;
 
 use crate::compress::{
@@ -153,9 +153,9 @@ pub enum Report {
     Failed(String),
 }
 
-/// The thread, its channels and the run it holds.
+/// The thread and its channels; the thread owns the project's run, and the views get what a
+/// run made through [`Report::Finished`].
 pub struct Worker {
-    run: Arc<Mutex<ProjectRun>>,
     jobs: Option<Sender<(Job, Arc<CancelToken>)>>,
     reports: Receiver<Report>,
     cancel: Arc<CancelToken>,
@@ -166,13 +166,12 @@ pub struct Worker {
 impl Worker {
     /// Starts the thread; `wake` is called after every report (egui's `request_repaint`).
     pub fn start(wake: impl Fn() + Send + 'static) -> Self {
-        let run = Arc::new(Mutex::new(ProjectRun::new()));
         let (job_sender, jobs) = channel::<(Job, Arc<CancelToken>)>();
         let (report_sender, reports) = channel();
-        let shared = Arc::clone(&run);
         let thread = std::thread::Builder::new()
             .name("shadingmap worker".into())
             .spawn(move || {
+                let mut run = ProjectRun::new();
                 for (job, cancel) in jobs {
                     let send = |report: Report| {
                         let _ = report_sender.send(report);
@@ -182,7 +181,6 @@ impl Worker {
                         send(compare(map, *precision, *with_paper, &cancel));
                         continue;
                     }
-                    let mut run = shared.lock().unwrap_or_else(|p| p.into_inner());
                     let (project, folder) = match &job {
                         Job::Run(project) => (project, None),
                         Job::Export(project, folder, choice) => (project, Some((folder, *choice))),
@@ -210,13 +208,11 @@ impl Worker {
                             }
                         }
                     };
-                    drop(run);
                     send(report);
                 }
             })
             .expect("the OS starts a thread");
         Self {
-            run,
             jobs: Some(job_sender),
             reports,
             cancel: Arc::new(CancelToken::default()),
@@ -266,11 +262,6 @@ impl Worker {
             self.busy = false;
         }
         reports
-    }
-
-    /// The run's results, while no job holds them (`None` while one does).
-    pub fn results(&self) -> Option<MutexGuard<'_, ProjectRun>> {
-        self.run.try_lock().ok()
     }
 }
 
