@@ -9,15 +9,19 @@ use super::atomic::write_atomically;
 use crate::error::{Error, Result as LibResult};
 use crate::linear_image::LinearImage;
 
+/// An EXR file's headers, without its pixels.
+fn read_headers(path: &Path) -> LibResult<exr::meta::MetaData> {
+    exr::meta::MetaData::read_from_file(path, false).map_err(|e| Error::ImageDecode {
+        path: path.to_path_buf(),
+        message: format!("{e}; expected an OpenEXR file"),
+    })
+}
+
 /// Reads an EXR file's headers alone and refuses a file whose layers would not fit in memory
 /// as floats: a corrupt or hostile header can claim any size, and the decoder would allocate
 /// it before finding out the data is not there.
 fn check_exr_fits(path: &Path) -> LibResult<()> {
-    let meta =
-        exr::meta::MetaData::read_from_file(path, false).map_err(|e| Error::ImageDecode {
-            path: path.to_path_buf(),
-            message: format!("{e}; expected an OpenEXR file"),
-        })?;
+    let meta = read_headers(path)?;
     let bytes = meta.headers.iter().fold(0u64, |total, header| {
         let size = header.layer_size;
         let channels = header.channels.list.len();
@@ -28,8 +32,9 @@ fn check_exr_fits(path: &Path) -> LibResult<()> {
             8,
         ))
     });
-    // The file must also hold at least a byte per ten samples it claims: a header that claims
-    // gigabytes from a few kilobytes is corrupt, whatever the compression.
+    // The file must also hold at least a byte per 5000 samples it claims (bytes counts 8 per
+    // sample, so bytes / 40 > 1000 x the file's size): a header that claims gigabytes from a
+    // few kilobytes is corrupt, whatever the compression.
     let file_bytes = std::fs::metadata(path).map(|m| m.len()).unwrap_or(0);
     if bytes / 4 / 10 > file_bytes.saturating_mul(1000) {
         return Err(Error::ImageDecode {
@@ -93,11 +98,7 @@ pub fn read_exr_rgb(path: &Path) -> LibResult<LinearImage> {
 
 /// Width and height of an EXR file's first layer, from its header alone.
 pub fn exr_dimensions(path: &Path) -> LibResult<(u32, u32)> {
-    let meta =
-        exr::meta::MetaData::read_from_file(path, false).map_err(|e| Error::ImageDecode {
-            path: path.to_path_buf(),
-            message: format!("{e}; expected an OpenEXR file"),
-        })?;
+    let meta = read_headers(path)?;
     let header = meta.headers.first().ok_or_else(|| Error::ImageDecode {
         path: path.to_path_buf(),
         message: "the file has no layers: expected an OpenEXR image".into(),

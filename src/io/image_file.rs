@@ -20,6 +20,35 @@ pub enum Encoding {
     Linear,
 }
 
+impl Encoding {
+    /// An 8-bit RGB code triple as linear radiance.
+    fn rgb8(self, codes: [u8; 3]) -> Vec3 {
+        Vec3::from(codes.map(|code| match self {
+            Encoding::Srgb => decode_srgb_u8(code),
+            Encoding::Linear => code as f32 / 255.0,
+        }))
+    }
+
+    /// A 16-bit RGB code triple as linear radiance.
+    fn rgb16(self, codes: [u16; 3]) -> Vec3 {
+        Vec3::from(codes.map(|code| match self {
+            Encoding::Srgb => decode_srgb_u16(code),
+            Encoding::Linear => code as f32 / 65535.0,
+        }))
+    }
+}
+
+/// Refuses a folder where an image file was named, before any decoder says something vaguer.
+fn refuse_folder(path: &Path) -> Result<()> {
+    if path.is_dir() {
+        return Err(Error::ImageDecode {
+            path: path.to_path_buf(),
+            message: "this is a folder: expected an image file".into(),
+        });
+    }
+    Ok(())
+}
+
 /// Reads an image file into linear radiance. EXR is always linear; its pixels must be finite
 /// and non-negative.
 pub fn read_linear_image(path: &Path, encoding: Encoding) -> Result<LinearImage> {
@@ -42,12 +71,7 @@ impl DecodedImage {
     /// A truncated file is an error: decoders that would fill the missing rows with grey are
     /// checked against the format's end marker.
     pub fn read(path: &Path) -> Result<Self> {
-        if path.is_dir() {
-            return Err(Error::ImageDecode {
-                path: path.to_path_buf(),
-                message: "this is a folder: expected an image file".into(),
-            });
-        }
+        refuse_folder(path)?;
         if has_exr_extension(path) {
             let image = crate::io::exr_image::read_exr_rgb(path)?;
             check_radiance(&image, path)?;
@@ -85,14 +109,6 @@ impl DecodedImage {
     /// Appends `width` pixels of row `y` from column `x0` (inside the image) to `out`, as
     /// linear radiance: the hot loop of a capture's crop, one table lookup per code.
     pub fn linear_row(&self, encoding: Encoding, y: u32, x0: u32, width: u32, out: &mut Vec<Vec3>) {
-        let decode_u8 = |code: u8| match encoding {
-            Encoding::Srgb => decode_srgb_u8(code),
-            Encoding::Linear => code as f32 / 255.0,
-        };
-        let decode_u16 = |code: u16| match encoding {
-            Encoding::Srgb => decode_srgb_u16(code),
-            Encoding::Linear => code as f32 / 65535.0,
-        };
         let (full_width, _) = self.dimensions();
         let first = (y as usize * full_width as usize + x0 as usize) * 3;
         let last = first + width as usize * 3;
@@ -100,12 +116,12 @@ impl DecodedImage {
             Self::Codes8(image) => out.extend(
                 image.as_raw()[first..last]
                     .chunks_exact(3)
-                    .map(|p| Vec3::new(decode_u8(p[0]), decode_u8(p[1]), decode_u8(p[2]))),
+                    .map(|p| encoding.rgb8([p[0], p[1], p[2]])),
             ),
             Self::Codes16(image) => out.extend(
                 image.as_raw()[first..last]
                     .chunks_exact(3)
-                    .map(|p| Vec3::new(decode_u16(p[0]), decode_u16(p[1]), decode_u16(p[2]))),
+                    .map(|p| encoding.rgb16([p[0], p[1], p[2]])),
             ),
             Self::Linear(image) => {
                 let row = y as usize * image.width as usize + x0 as usize;
@@ -117,22 +133,8 @@ impl DecodedImage {
     /// One pixel as linear radiance; `x`, `y` must be inside the image.
     pub fn linear_pixel(&self, encoding: Encoding, x: u32, y: u32) -> Vec3 {
         match self {
-            Self::Codes8(image) => {
-                let p = image.get_pixel(x, y);
-                let decode = |code: u8| match encoding {
-                    Encoding::Srgb => decode_srgb_u8(code),
-                    Encoding::Linear => code as f32 / 255.0,
-                };
-                Vec3::new(decode(p[0]), decode(p[1]), decode(p[2]))
-            }
-            Self::Codes16(image) => {
-                let p = image.get_pixel(x, y);
-                let decode = |code: u16| match encoding {
-                    Encoding::Srgb => decode_srgb_u16(code),
-                    Encoding::Linear => code as f32 / 65535.0,
-                };
-                Vec3::new(decode(p[0]), decode(p[1]), decode(p[2]))
-            }
+            Self::Codes8(image) => encoding.rgb8(image.get_pixel(x, y).0),
+            Self::Codes16(image) => encoding.rgb16(image.get_pixel(x, y).0),
             Self::Linear(image) => image.pixel(x, y),
         }
     }
@@ -181,11 +183,7 @@ pub fn image_dimensions(path: &Path) -> Result<(u32, u32)> {
         path: path.to_path_buf(),
         message,
     };
-    if path.is_dir() {
-        return Err(decode_error(
-            "this is a folder: expected an image file".into(),
-        ));
-    }
+    refuse_folder(path)?;
     if has_exr_extension(path) {
         return crate::io::exr_image::exr_dimensions(path);
     }
@@ -247,11 +245,6 @@ fn jpeg_is_complete(bytes: &[u8]) -> bool {
     tail.windows(2).any(|pair| pair == [0xFF, 0xD9])
 }
 
-/// The brightest radiance a capture may hold: far above any exposure (HDR merges in absolute
-/// units stay below 1e6), and far enough below f32's range that sums, fits and renders of it
-/// cannot overflow.
-pub const MAX_RADIANCE: f32 = 1e9;
-
 /// A PNG decoder stops reading once the image data is in, so a file cut inside its final
 /// IEND chunk still decodes: the chunk (its length, type and CRC) must be whole.
 fn png_is_complete(bytes: &[u8]) -> bool {
@@ -260,8 +253,14 @@ fn png_is_complete(bytes: &[u8]) -> bool {
     tail.windows(IEND.len()).any(|window| window == IEND)
 }
 
-/// Radiance is finite, non-negative and at most [`MAX_RADIANCE`]; anything else (NaN from a broken HDR merge, negative
-/// values from a bad black-level subtraction) would poison every average downstream.
+/// The brightest radiance a capture may hold: far above any exposure (HDR merges in absolute
+/// units stay below 1e6), and far enough below f32's range that sums, fits and renders of it
+/// cannot overflow.
+pub const MAX_RADIANCE: f32 = 1e9;
+
+/// Radiance is finite, non-negative and at most [`MAX_RADIANCE`]; anything else (NaN from a
+/// broken HDR merge, negative values from a bad black-level subtraction) would poison every
+/// average downstream.
 pub fn check_radiance(image: &LinearImage, path: &Path) -> Result<()> {
     for (index, pixel) in image.pixels.iter().enumerate() {
         for (channel, value) in ["R", "G", "B"].into_iter().zip(pixel.to_array()) {
