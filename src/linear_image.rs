@@ -28,8 +28,6 @@ impl LinearImage {
         self.pixels[y as usize * self.width as usize + x as usize]
     }
 
-    /// Mean luminance over all pixels, accumulated in f64 so a 4k image of small values loses
-    /// no precision.
     /// The image repeated `across` x `down` times: to look at a tileable image's seams.
     pub fn repeated(&self, across: u32, down: u32) -> LinearImage {
         let (w, h) = (self.width, self.height);
@@ -63,6 +61,8 @@ impl LinearImage {
         })
     }
 
+    /// Mean luminance over all pixels, accumulated in f64 so a 4k image of small values loses
+    /// no precision.
     pub fn average_radiance(&self) -> f64 {
         if self.pixels.is_empty() {
             return 0.0;

@@ -82,7 +82,9 @@ pub fn resample_capture(
         format_args!("a stack of {count} images of {width}x{height} texels"),
         grid_bytes(width, height, count, 12),
     )?;
-    // One decode holds the file's codes (up to 6 bytes a pixel) and the crop as floats.
+    // One decode holds the file's codes (up to 6 bytes a pixel) and at most the crop as floats:
+    // the row-by-row resampling holds less (the map's width by the crop's height), so this
+    // errs high.
     let per_decode = grid_bytes(source_width, source_height, 1, 6).saturating_add(grid_bytes(
         crop_rect.width,
         crop_rect.height,

@@ -15,12 +15,12 @@ use crate::render::camera::{sample_offsets, CameraFrame};
 use crate::render::scene::RenderSettings;
 use crate::shading_map::ShadingSource;
 
-/// Renders linear radiance.
 /// What to change when a render overflows: the map's range times the light's and rho's.
 pub const RENDER_OVERFLOW_ADVICE: &str =
     "the map's radiance times rho and the light's intensity overflows f32; lower rho, the light \
      intensity or the exposure of the capture";
 
+/// Renders linear radiance; a render that overflows is refused, naming what to lower.
 pub fn render(source: &dyn ShadingSource, settings: &RenderSettings) -> Result<LinearImage> {
     settings.validate()?;
     let rho = settings.rho.unwrap_or_else(|| source.rho());
