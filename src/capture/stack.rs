@@ -82,9 +82,9 @@ pub fn resample_capture(
         format_args!("a stack of {count} images of {width}x{height} texels"),
         grid_bytes(width, height, count, 12),
     )?;
-    // One decode holds the file's codes (up to 6 bytes a pixel) and at most the crop as floats:
-    // the row-by-row resampling holds less (the map's width by the crop's height), so this
-    // errs high.
+    // One decode holds the file's codes (6 bytes a pixel for 16-bit ones; an EXR's floats take
+    // 12, which this undercounts) and at most the crop as floats (the row-by-row resampling
+    // holds only the map's width by the crop's height, which this overcounts).
     let per_decode = grid_bytes(source_width, source_height, 1, 6).saturating_add(grid_bytes(
         crop_rect.width,
         crop_rect.height,
