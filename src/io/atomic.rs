@@ -98,6 +98,23 @@ pub fn replace_folder_atomically<T>(
     Ok(value)
 }
 
+/// Whether every entry of `folder` has a name `accept` takes: for the `is_ours` test of
+/// [`replace_folder_atomically`] on folders of numbered outputs.
+pub fn holds_only(folder: &Path, accept: impl Fn(&str) -> bool) -> bool {
+    std::fs::read_dir(folder).is_ok_and(|entries| {
+        entries
+            .flatten()
+            .all(|entry| accept(&entry.file_name().to_string_lossy()))
+    })
+}
+
+/// Whether `name` is `prefix`, one or more digits, then `suffix` (`slice_07.png`).
+pub fn is_numbered_name(name: &str, prefix: &str, suffix: &str) -> bool {
+    name.strip_prefix(prefix)
+        .and_then(|rest| rest.strip_suffix(suffix))
+        .is_some_and(|number| !number.is_empty() && number.bytes().all(|b| b.is_ascii_digit()))
+}
+
 /// Removes every temporary file and folder now being written, then ends the process with
 /// `code`: for a handler of SIGINT and SIGTERM. The registry stays locked until the end, so no
 /// writer can start a new temporary in between.

@@ -13,7 +13,9 @@ use crate::capture::description::{CaptureDescription, DescribedImage};
 use crate::capture::LightDirection;
 use crate::color::encode_srgb_u8;
 use crate::error::{Error, Result};
-use crate::io::atomic::{replace_folder_atomically, write_bytes_atomically};
+use crate::io::atomic::{
+    holds_only, is_numbered_name, replace_folder_atomically, write_bytes_atomically,
+};
 use crate::io::png_image::write_png_rgb8;
 pub use height_field::Mesostructure;
 
@@ -60,15 +62,8 @@ pub fn capture_elevations_deg() -> Vec<f32> {
 /// `capture.json`): a folder [`write_sample_capture`] may replace. A real capture, with its
 /// photographs, is never one.
 fn holds_only_a_generated_sample(folder: &Path) -> bool {
-    std::fs::read_dir(folder).is_ok_and(|entries| {
-        entries.flatten().all(|entry| {
-            let name = entry.file_name().to_string_lossy().into_owned();
-            name == "capture.json"
-                || name
-                    .strip_prefix("light_")
-                    .and_then(|rest| rest.strip_suffix(".png"))
-                    .is_some_and(|index| index.bytes().all(|b| b.is_ascii_digit()))
-        })
+    holds_only(folder, |name| {
+        name == "capture.json" || is_numbered_name(name, "light_", ".png")
     })
 }
 

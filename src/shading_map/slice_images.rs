@@ -5,6 +5,7 @@ use std::path::{Path, PathBuf};
 use super::map::ShadingMap;
 use crate::color::encode_srgb_u8;
 use crate::error::{Error, Result};
+use crate::io::atomic::{holds_only, is_numbered_name};
 use crate::io::png_image::write_png_rgb8;
 
 /// Writes `slice_00.png` ... into `folder` (created if needed); returns the paths written.
@@ -33,12 +34,5 @@ pub fn write_slice_pngs(map: &ShadingMap, folder: &Path, exposure: f32) -> Resul
 /// Whether every entry of `folder` is a slice PNG as [`write_slice_pngs`] names them: a folder
 /// of earlier slices, which a new set may replace.
 pub fn holds_only_slice_pngs(folder: &Path) -> bool {
-    std::fs::read_dir(folder).is_ok_and(|entries| {
-        entries.flatten().all(|entry| {
-            let name = entry.file_name().to_string_lossy().into_owned();
-            name.strip_prefix("slice_")
-                .and_then(|rest| rest.strip_suffix(".png"))
-                .is_some_and(|index| !index.is_empty() && index.bytes().all(|b| b.is_ascii_digit()))
-        })
-    })
+    holds_only(folder, |name| is_numbered_name(name, "slice_", ".png"))
 }
