@@ -4,7 +4,7 @@ use std::path::Path;
 
 use anyhow::Result;
 
-use crate::output::{say, tell};
+use crate::output::{progress_line, say, tell};
 
 use shadingmap::bench::compress::{bench_compress, CompressRow};
 use shadingmap::bench::synth::{bench_synth, find_peer, SynthRow};
@@ -31,8 +31,7 @@ fn build(args: BenchArgs) -> Result<()> {
     let scratch = tempfile_folder()?;
     say!("{}", BuildRow::console_header());
     let report = bench_build(&scratch, &CAPTURE_SIZES, args.runs, &|row| {
-        // A progress row; a closed output shows at the next line outside the bench.
-        let _ = crate::output::stdout_line(format_args!("{}", row.console_line()));
+        progress_line(row.console_line())
     });
     let _ = std::fs::remove_dir_all(&scratch);
     let report = report?;
@@ -77,8 +76,7 @@ fn compress(args: BenchArgs) -> Result<()> {
     let inputs = inputs(&args, 512, &[SampleKind::Weave])?;
     say!("{}", CompressRow::console_header());
     let report = bench_compress(&inputs, &models, args.runs, &|row| {
-        // A progress row; a closed output shows at the next line outside the bench.
-        let _ = crate::output::stdout_line(format_args!("{}", row.console_line()));
+        progress_line(row.console_line())
     })?;
     for note in &report.skipped {
         tell!("note: {note}");
@@ -108,8 +106,7 @@ fn synth(args: BenchArgs) -> Result<()> {
     let peer = find_peer(args.peer.as_deref());
     say!("{}", SynthRow::console_header());
     let report = bench_synth(&inputs, args.runs, peer.as_deref(), &|row| {
-        // A progress row; a closed output shows at the next line outside the bench.
-        let _ = crate::output::stdout_line(format_args!("{}", row.console_line()));
+        progress_line(row.console_line())
     })?;
     for note in &report.notes {
         say!("note: {note}");
@@ -123,8 +120,7 @@ fn synth(args: BenchArgs) -> Result<()> {
 fn render(args: BenchArgs) -> Result<()> {
     let inputs = inputs(&args, 512, &[SampleKind::Weave])?;
     let report = shadingmap::bench::render::bench_render(&inputs[0], 100, &|row| {
-        // A progress row; a closed output shows at the next line outside the bench.
-        let _ = crate::output::stdout_line(format_args!("{}", row.console_line()));
+        progress_line(row.console_line())
     })?;
     for memory in &report.texture_memory {
         say!("{:<44} {:>10} bytes", memory.material, memory.bytes);

@@ -35,6 +35,12 @@ pub fn stdout_line(line: fmt::Arguments) -> Result<(), StdoutError> {
         .map_err(StdoutError)
 }
 
+/// A bench's progress row: a failure to show it is left for the next line outside the bench
+/// (a `say!`) to report, so the measurement is not broken off.
+pub fn progress_line(line: String) {
+    let _ = stdout_line(format_args!("{line}"));
+}
+
 /// One line on standard error, where a failure to write it has nowhere else to go.
 pub fn stderr_line(line: fmt::Arguments) {
     let _ = writeln!(std::io::stderr(), "{line}");

@@ -208,21 +208,23 @@ pub fn view(app: &mut EditorApp, ui: &mut egui::Ui) {
     let key = app.results.generation * 2 + matches!(*material, Material::Compressed(_)) as u64;
     let available = ui.available_rect_before_wrap();
     let response = ui.allocate_rect(available, egui::Sense::drag());
+    // One view, or two side by side.
+    let rects: Vec<egui::Rect> = if app.views.preview.split {
+        let (left, right) = available.split_left_right_at_fraction(0.5);
+        vec![left, right]
+    } else {
+        vec![available]
+    };
     let render = &mut app.project.render;
     let moves_light = response.dragged_by(egui::PointerButton::Secondary)
         || (response.dragged() && ui.input(|i| i.modifiers.shift));
     if let (true, Some(pointer)) = (moves_light, response.interact_pointer_pos()) {
-        let view = if app.views.preview.split {
-            let (left, right) = available.split_left_right_at_fraction(0.5);
-            if right.contains(pointer) {
-                right
-            } else {
-                left
-            }
-        } else {
-            available
-        };
-        let direction = light_under_pointer(&render.camera, view, pointer);
+        let view = rects
+            .iter()
+            .rev()
+            .find(|rect| rect.contains(pointer))
+            .unwrap_or(&rects[0]);
+        let direction = light_under_pointer(&render.camera, *view, pointer);
         let colour = render
             .lights
             .first()
@@ -249,17 +251,9 @@ pub fn view(app: &mut EditorApp, ui: &mut egui::Ui) {
             camera.half_extent = (camera.half_extent * (1.0 - scroll * 0.002)).clamp(0.2, 5.0);
         }
     }
-    let views: Vec<(egui::Rect, BrdfModel)> = if app.views.preview.split {
-        let (left, right) = available.split_left_right_at_fraction(0.5);
-        vec![
-            (left, app.project.render.brdf),
-            (right, app.views.preview.second_brdf),
-        ]
-    } else {
-        vec![(available, app.project.render.brdf)]
-    };
+    let brdfs = [app.project.render.brdf, app.views.preview.second_brdf];
     let pixels_per_point = ui.ctx().pixels_per_point();
-    for (index, (rect, brdf)) in views.into_iter().enumerate() {
+    for (index, (rect, brdf)) in rects.into_iter().zip(brdfs).enumerate() {
         let min = (rect.min.to_vec2() * pixels_per_point).round();
         let size = (rect.size() * pixels_per_point).round();
         if size.x < 1.0 || size.y < 1.0 {
