@@ -72,6 +72,6 @@ pub use shading_map::{
     ShadingSource,
 };
 pub use synth::{
-    synthesize, tile_map, CancelToken, MaskPolygon, MaskSource, SeamCut, SourceMask,
+    synthesize, tile_map, CancelToken, MaskPolygon, MaskSource, PatchSearch, SeamCut, SourceMask,
     SynthesisOptions,
 };

@@ -8,7 +8,7 @@ use shadingmap::pipeline::{make_shading_map, BuildOptions};
 use shadingmap::shading_map::{ShadingMap, ShadingMapMetadata};
 use shadingmap::synth::metrics::measure;
 use shadingmap::synth::{
-    synthesize, CancelToken, MaskPolygon, SeamCut, SourceMask, SynthesisOptions,
+    synthesize, CancelToken, MaskPolygon, PatchSearch, SeamCut, SourceMask, SynthesisOptions,
 };
 use shadingmap::{Error, LinearImage};
 
@@ -120,6 +120,51 @@ fn a_real_capture_becomes_tileable() {
     // The issue's configuration: a 256x256 crop to a 512x512 tileable map.
     let input = built(&folder, 256, 8);
     assert_tileable(&input, &SynthesisOptions::new(512, 512));
+}
+
+/// The coarse-to-fine search against the exhaustive reference on the same seed: the issue's
+/// rule, seams and coherence within 2% (lower is better for both). The inputs take both
+/// pyramids: 4x4 then 2x2 blocks (a 128x128 exemplar), and 8x8, 4x4, 2x2 (320x320, whose 4x4
+/// grid holds more origins than the coarsest level scores). The fast search is also the same
+/// on one thread and on three.
+#[test]
+fn the_fast_search_keeps_the_exhaustive_search_quality() {
+    for (input_size, output_size) in [(128, 256), (320, 192)] {
+        let input = built(&common::bundled_sample(), input_size, 8);
+        let measured = |search: PatchSearch, threads: usize| {
+            let options = SynthesisOptions {
+                search,
+                ..SynthesisOptions::new(output_size, output_size)
+            };
+            let synthesis = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap()
+                .install(|| run(&input, &options, None).unwrap());
+            let metrics = measure(&input, &synthesis.map, &synthesis.source, 7);
+            (synthesis.source, metrics.worst_seam(), metrics.coherence)
+        };
+        let (reference, reference_seam, reference_coherence) = measured(PatchSearch::Exhaustive, 2);
+        let (fast, seam, coherence) = measured(PatchSearch::CoarseToFine, 1);
+        eprintln!(
+            "{input_size} -> {output_size}: seam {seam:.4} against {reference_seam:.4}, \
+             coherence {coherence:.4} against {reference_coherence:.4}"
+        );
+        assert!(
+            seam <= reference_seam * 1.02,
+            "seam {seam} against {reference_seam}"
+        );
+        assert!(
+            coherence <= reference_coherence * 1.02,
+            "coherence {coherence} against {reference_coherence}"
+        );
+        let same = fast.iter().zip(&reference).filter(|(a, b)| a == b).count();
+        eprintln!(
+            "  {same} of {} texels copied from the same place",
+            fast.len()
+        );
+        assert_eq!(fast, measured(PatchSearch::CoarseToFine, 3).0);
+    }
 }
 
 #[test]

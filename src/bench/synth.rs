@@ -16,7 +16,7 @@ use crate::io::png_image::write_png_rgb8;
 use crate::linear_image::LinearImage;
 use crate::shading_map::ShadingMap;
 use crate::synth::metrics::{measure, seam_score};
-use crate::synth::{synthesize, CancelToken, SeamCut, SynthesisOptions};
+use crate::synth::{synthesize, CancelToken, PatchSearch, SeamCut, SynthesisOptions};
 
 /// One measured case.
 #[derive(Debug, Clone, Serialize)]
@@ -325,6 +325,17 @@ pub fn bench_synth(
             map,
             &SynthesisOptions::new(2 * w, 2 * h),
             runs,
+        )?);
+        // The reference search, once: it is what the default's quality is held to.
+        push(ours(
+            &input.name,
+            "quilt, exhaustive search",
+            map,
+            &SynthesisOptions {
+                search: PatchSearch::Exhaustive,
+                ..SynthesisOptions::new(2 * w, 2 * h)
+            },
+            1,
         )?);
         push(ours(
             &input.name,

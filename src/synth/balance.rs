@@ -12,11 +12,14 @@ const BALANCE_GAIN: f64 = 8.0;
 /// Keeps the output's mean brightness in every lit slice near the exemplar's while patches are
 /// chosen.
 pub(super) struct Balance {
-    /// Per lit slice, a summed-area table of luminance, (width + 1) x (height + 1).
-    sums: Vec<Vec<f64>>,
+    /// A summed-area table of luminance, (width + 1) x (height + 1), the lit slices interleaved
+    /// per entry so a rectangle's four corners are four reads, whatever the slice count.
+    sums: Vec<f64>,
+    slices: usize,
     stride: usize,
     targets: Vec<f64>,
-    variances: Vec<f64>,
+    /// 1 / variance per lit slice: what normalizes the cost.
+    inverse_variances: Vec<f64>,
     written_sums: Vec<f64>,
     written_count: f64,
 }
@@ -25,65 +28,91 @@ impl Balance {
     /// `brightness[s][texel]`: the luminance of lit slice s.
     pub(super) fn new(brightness: &[Vec<f32>], width: u32, height: u32) -> Self {
         let (w, h) = (width as usize, height as usize);
+        let slices = brightness.len();
         let stride = w + 1;
         let count = (w * h) as f64;
-        let mut sums = Vec::new();
+        let mut sums = vec![0.0f64; stride * (h + 1) * slices];
         let mut targets = Vec::new();
-        let mut variances = Vec::new();
-        for slice in brightness {
-            let mut table = vec![0.0f64; stride * (h + 1)];
+        let mut inverse_variances = Vec::new();
+        for (s, slice) in brightness.iter().enumerate() {
             for y in 0..h {
                 let mut row = 0.0;
                 for x in 0..w {
                     row += slice[y * w + x] as f64;
-                    table[(y + 1) * stride + x + 1] = table[y * stride + x + 1] + row;
+                    sums[((y + 1) * stride + x + 1) * slices + s] =
+                        sums[(y * stride + x + 1) * slices + s] + row;
                 }
             }
-            let target = table[h * stride + w] / count;
+            let target = sums[(h * stride + w) * slices + s] / count;
             let variance = slice
                 .iter()
                 .map(|&b| (b as f64 - target).powi(2))
                 .sum::<f64>()
                 / count;
-            sums.push(table);
             targets.push(target);
-            variances.push(variance.max(1e-30));
+            inverse_variances.push(1.0 / variance.max(1e-30));
         }
         Self {
-            written_sums: vec![0.0; sums.len()],
+            written_sums: vec![0.0; slices],
             sums,
+            slices,
             stride,
             targets,
-            variances,
+            inverse_variances,
             written_count: 0.0,
         }
     }
 
-    fn rectangle_mean(table: &[f64], stride: usize, x: u32, y: u32, w: usize, h: usize) -> f64 {
-        let (x0, y0) = (x as usize, y as usize);
-        let (x1, y1) = (x0 + w, y0 + h);
-        (table[y1 * stride + x1] + table[y0 * stride + x0]
-            - table[y0 * stride + x1]
-            - table[y1 * stride + x0])
-            / (w * h) as f64
+    /// The mean a new patch should have now in every lit slice: the target, pushed against the
+    /// output's running error so that the running mean returns to the target.
+    pub(super) fn desired(&self) -> Vec<f64> {
+        (0..self.slices)
+            .map(|s| {
+                let running = if self.written_count > 0.0 {
+                    self.written_sums[s] / self.written_count
+                } else {
+                    self.targets[s]
+                };
+                self.targets[s] - BALANCE_GAIN * (running - self.targets[s])
+            })
+            .collect()
     }
 
-    /// How far a patch at (x, y) of w x h is, averaged over the lit slices, from the mean a new
-    /// patch should have now: the target, pushed against the output's running error so that
-    /// the running mean returns to the target (normalized by the exemplar's variance).
-    pub(super) fn cost(&self, x: u32, y: u32, w: usize, h: usize) -> f64 {
-        let mut total = 0.0;
-        for (s, table) in self.sums.iter().enumerate() {
-            let running = if self.written_count > 0.0 {
-                self.written_sums[s] / self.written_count
-            } else {
-                self.targets[s]
-            };
-            let desired = self.targets[s] - BALANCE_GAIN * (running - self.targets[s]);
-            let mean = Self::rectangle_mean(table, self.stride, x, y, w, h);
-            total += (mean - desired).powi(2) / self.variances[s];
-        }
-        total / self.sums.len().max(1) as f64
+    /// Slice s's mean brightness over the w x h rectangle at (x, y), for every s.
+    fn rectangle_mean(&self, x: u32, y: u32, w: usize, h: usize) -> impl Iterator<Item = f64> + '_ {
+        let (x0, y0) = (x as usize, y as usize);
+        let (x1, y1) = (x0 + w, y0 + h);
+        let n = self.slices;
+        let corner = |cx: usize, cy: usize| &self.sums[(cy * self.stride + cx) * n..][..n];
+        let (a, b, c, d) = (
+            corner(x1, y1),
+            corner(x0, y0),
+            corner(x1, y0),
+            corner(x0, y1),
+        );
+        let area = 1.0 / (w * h) as f64;
+        (0..n).map(move |s| (a[s] + b[s] - c[s] - d[s]) * area)
+    }
+
+    /// Every lit slice's mean brightness over the w x h rectangle at (x, y).
+    pub(super) fn rectangle_means(&self, x: u32, y: u32, w: usize, h: usize) -> Vec<f32> {
+        self.rectangle_mean(x, y, w, h).map(|m| m as f32).collect()
+    }
+
+    /// How far a patch with per-slice means `means` is from `desired`, averaged over the lit
+    /// slices and normalized by the exemplar's variance.
+    pub(super) fn cost_of_means(&self, means: impl Iterator<Item = f64>, desired: &[f64]) -> f64 {
+        let total: f64 = means
+            .zip(desired)
+            .zip(&self.inverse_variances)
+            .map(|((mean, desired), inverse)| (mean - desired).powi(2) * inverse)
+            .sum();
+        total / self.slices.max(1) as f64
+    }
+
+    /// How far a patch at (x, y) of w x h is from [`desired`](Self::desired).
+    pub(super) fn cost(&self, x: u32, y: u32, w: usize, h: usize, desired: &[f64]) -> f64 {
+        self.cost_of_means(self.rectangle_mean(x, y, w, h), desired)
     }
 
     /// Texel `from` of the exemplar replaces `previous` (None: an empty texel) in the output.

@@ -12,6 +12,7 @@ pub mod mask;
 pub mod metrics;
 pub mod quilting;
 pub mod seam;
+pub mod search;
 
 use std::sync::atomic::{AtomicBool, Ordering};
 
@@ -20,6 +21,7 @@ use crate::linear_image::LinearImage;
 use crate::shading_map::ShadingMap;
 pub use mask::{MaskPolygon, MaskSource, SourceMask};
 pub use metrics::SynthesisMetrics;
+pub use search::PatchSearch;
 
 /// Principal components used for matching: enough for the ~10 degrees of freedom of a stack
 /// of 8 slices, few enough to keep the search fast.
@@ -38,6 +40,8 @@ pub struct SynthesisOptions {
     pub seed: u64,
     /// How each patch is cut into what is written.
     pub seams: SeamCut,
+    /// How each patch's origin is searched.
+    pub search: PatchSearch,
 }
 
 /// How a new patch's overlap is cut.
@@ -69,6 +73,7 @@ impl SynthesisOptions {
             overlap: 16,
             seed: 1,
             seams: SeamCut::default(),
+            search: PatchSearch::default(),
         }
     }
 

@@ -12,18 +12,23 @@ use super::appearance::AppearanceImage;
 use super::balance::{Balance, BALANCE_WEIGHT};
 use super::graph_cut::graph_cut_mask;
 use super::seam::new_texel_mask;
+use super::search::{
+    block_mean_image, block_side, mean_square, OverlapQuery, PatchSearch, PlanarImage,
+    COARSE_CANDIDATES, KEPT_PER_LEVEL, REFINED,
+};
 use super::{SeamCut, SynthesisOptions};
 use crate::error::{Error, Result};
 
-/// Most candidate positions scored per patch, taken from the origins on a grid of stride 2
-/// (the local search below fills in between); beyond, a seeded random subset of them.
-const CANDIDATES: usize = 3000;
-/// Every this many overlap texels are scored in the first pass.
-const SCORE_STRIDE: usize = 3;
-/// Best candidates whose neighbourhoods are searched again, with every overlap texel.
-const REFINED: usize = 6;
-/// Radius of that local search.
-const REFINE_RADIUS: i64 = 2;
+/// The indices of the `count` lowest scores, ties to the lower index, best first.
+fn best_few(mut scored: Vec<(f32, usize)>, count: usize) -> Vec<usize> {
+    let order = |a: &(f32, usize), b: &(f32, usize)| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1));
+    if scored.len() > count {
+        scored.select_nth_unstable_by(count - 1, order);
+        scored.truncate(count);
+    }
+    scored.sort_by(order);
+    scored.into_iter().map(|(_, i)| i).collect()
+}
 
 /// Output texel -> exemplar texel index, row-major.
 pub struct Quilt {
@@ -42,8 +47,11 @@ fn grid(size: u32, step: u32) -> Vec<u32> {
         .collect()
 }
 
-/// Runs the quilting: patch by patch along the rows, each chosen against what is written under
-/// its footprint, cut in and written.
+/// Runs the quilting: each patch chosen against what is written under its footprint, cut in
+/// and written. Patches go in waves: a wave holds the patches whose footprints overlap no
+/// earlier patch that is still unwritten, so they are chosen in parallel against the same
+/// output (and the same brightness balance) and then written in raster order. The waves depend
+/// only on the grid, so any thread count gives the same map.
 #[allow(clippy::too_many_arguments)]
 pub fn quilt(
     exemplar: &AppearanceImage,
@@ -55,36 +63,47 @@ pub fn quilt(
     progress: &dyn Fn(usize, usize),
     cancelled: &dyn Fn() -> bool,
 ) -> Result<Quilt> {
-    let quilter = Quilter::new(exemplar, allowed_origins, options, patch, overlap)?;
+    let mut balance = Balance::new(brightness, exemplar.width, exemplar.height);
+    let quilter = Quilter::new(exemplar, allowed_origins, options, patch, overlap, &balance)?;
     let columns = grid(options.width, patch - overlap);
     let rows = grid(options.height, patch - overlap);
-    let mut balance = Balance::new(brightness, exemplar.width, exemplar.height);
+    let (cells_across, cells_down) = (columns.len() - 1, rows.len() - 1);
+    let footprints: Vec<Footprint> = (0..cells_down)
+        .flat_map(|l| (0..cells_across).map(move |k| (l, k)))
+        .map(|(l, k)| Footprint {
+            x: columns[k] as i64 - overlap as i64,
+            y: rows[l] as i64 - overlap as i64,
+            width: (columns[k + 1] - columns[k] + overlap) as usize,
+            height: (rows[l + 1] - rows[l] + overlap) as usize,
+            last_column: k == cells_across - 1,
+            last_row: l == cells_down - 1,
+            output_width: options.width,
+            output_height: options.height,
+        })
+        .collect();
     let mut source = vec![u32::MAX; options.width as usize * options.height as usize];
-    let total = (columns.len() - 1) * (rows.len() - 1);
+    let total = footprints.len();
     let mut done = 0;
-    for l in 0..rows.len() - 1 {
-        for k in 0..columns.len() - 1 {
-            if cancelled() {
-                return Err(Error::Cancelled);
-            }
-            let footprint = Footprint {
-                x: columns[k] as i64 - overlap as i64,
-                y: rows[l] as i64 - overlap as i64,
-                width: (columns[k + 1] - columns[k] + overlap) as usize,
-                height: (rows[l + 1] - rows[l] + overlap) as usize,
-                last_column: k == columns.len() - 2,
-                last_row: l == rows.len() - 2,
-                output_width: options.width,
-                output_height: options.height,
-            };
-            let under = footprint.written_under(&source);
-            let mut rng = ChaCha8Rng::seed_from_u64(
-                options.seed ^ ((l * 65_537 + k) as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15),
-            );
-            let chosen = quilter.choose(&footprint, &under, &balance, &mut rng);
-            let take = quilter.cut(&footprint, &under, chosen);
+    for wave in waves(&footprints, cells_across) {
+        if cancelled() {
+            return Err(Error::Cancelled);
+        }
+        let placed: Vec<((u32, u32), Vec<bool>)> = wave
+            .par_iter()
+            .map(|&index| {
+                let footprint = &footprints[index];
+                let under = footprint.written_under(&source);
+                let (l, k) = (index / cells_across, index % cells_across);
+                let mut rng = ChaCha8Rng::seed_from_u64(
+                    options.seed ^ ((l * 65_537 + k) as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15),
+                );
+                let chosen = quilter.choose(footprint, &under, &balance, &mut rng);
+                (chosen, quilter.cut(footprint, &under, chosen))
+            })
+            .collect();
+        for (&index, (chosen, take)) in wave.iter().zip(placed) {
             quilter.write(
-                &footprint,
+                &footprints[index],
                 chosen,
                 &take,
                 brightness,
@@ -100,6 +119,50 @@ pub fn quilt(
         height: options.height,
         source,
     })
+}
+
+/// The patches (indices in raster order) grouped in waves. Patches are taken along
+/// anti-diagonals (column + 2 row, then raster order), which for the inner patches is the
+/// raster order's dependencies exactly (left, above, above right); a patch goes one wave after
+/// the last patch before it whose footprint overlaps its own, across the wrap too. Raster
+/// order would chain every row's first patch to the row above's last one across the wrap, and
+/// leave nothing to run in parallel; on the diagonals the last column instead comes after the
+/// next row's first patch, and cuts against it like any other written neighbour. A cell is
+/// wider than the overlap, so only the rows next to a patch's can overlap it.
+fn waves(footprints: &[Footprint], cells_across: usize) -> Vec<Vec<usize>> {
+    let cells_down = footprints.len() / cells_across;
+    let mut order: Vec<usize> = (0..footprints.len()).collect();
+    order.sort_by_key(|&i| (i % cells_across + 2 * (i / cells_across), i));
+    let mut rank = vec![0usize; footprints.len()];
+    for (position, &index) in order.iter().enumerate() {
+        rank[index] = position;
+    }
+    let mut wave_of = vec![0usize; footprints.len()];
+    for &index in &order {
+        let row = index / cells_across;
+        let mut near_rows = vec![
+            (row + cells_down - 1) % cells_down,
+            row,
+            (row + 1) % cells_down,
+        ];
+        near_rows.sort_unstable();
+        near_rows.dedup();
+        let mut wave = 0;
+        for r in near_rows {
+            for other in r * cells_across..(r + 1) * cells_across {
+                if rank[other] < rank[index] && footprints[other].overlaps(&footprints[index]) {
+                    wave = wave.max(wave_of[other] + 1);
+                }
+            }
+        }
+        wave_of[index] = wave;
+    }
+    let count = wave_of.iter().max().map_or(0, |w| w + 1);
+    let mut waves = vec![Vec::new(); count];
+    for &index in &order {
+        waves[wave_of[index]].push(index);
+    }
+    waves
 }
 
 /// Where one patch goes: its own grid cell plus an overlap margin to its left and top, in
@@ -120,6 +183,22 @@ struct Footprint {
 type WrittenTexel = (usize, usize, usize);
 
 impl Footprint {
+    /// Whether two footprints share a texel, across the wrap too.
+    fn overlaps(&self, other: &Footprint) -> bool {
+        let cyclic = |a: i64, a_len: usize, b: i64, b_len: usize, size: u32| {
+            let size = size as i64;
+            (b - a).rem_euclid(size) < a_len as i64 || (a - b).rem_euclid(size) < b_len as i64
+        };
+        cyclic(self.x, self.width, other.x, other.width, self.output_width)
+            && cyclic(
+                self.y,
+                self.height,
+                other.y,
+                other.height,
+                self.output_height,
+            )
+    }
+
     /// The output texel at (u, v) of the footprint, row-major.
     fn output_index(&self, u: usize, v: usize) -> usize {
         let x = (self.x + u as i64).rem_euclid(self.output_width as i64) as usize;
@@ -142,19 +221,98 @@ impl Footprint {
     }
 }
 
-/// What every patch's choice reads: the exemplar in appearance space and the patch origins
-/// the mask allows.
+/// What every patch's choice reads: the exemplar in appearance space, the patch origins the
+/// mask allows, and for the coarse-to-fine search the exemplar's block means.
 struct Quilter<'a> {
     exemplar: &'a AppearanceImage,
     allowed_origins: &'a [bool],
     options: &'a SynthesisOptions,
     patch: u32,
     overlap: u32,
-    /// Every allowed origin, and those on the stride-2 grid the first pass scores.
+    /// Every allowed origin.
     origins: Vec<(u32, u32)>,
-    coarse_origins: Vec<(u32, u32)>,
     /// The mean squared appearance vector: the overlap error's normalization.
     appearance_variance: f64,
+    pyramid: Option<Pyramid>,
+}
+
+/// The block levels of the coarse-to-fine search, coarsest first: the first is scored on all
+/// the allowed origins of its grid (their patches' mean brightness per lit slice kept for the
+/// balance), each next one around the previous one's best.
+struct Pyramid {
+    levels: Vec<BlockLevel>,
+    /// The coarsest level a plane per dimension, and its grid of placements.
+    top: PlanarImage,
+    across: usize,
+    down: usize,
+    origins: Vec<(u32, u32)>,
+    brightness: Vec<f32>,
+    lit_slices: usize,
+}
+
+/// The exemplar's block means at one side, and their mean square.
+struct BlockLevel {
+    side: u32,
+    image: AppearanceImage,
+    variance: f64,
+}
+
+impl BlockLevel {
+    fn new(exemplar: &AppearanceImage, side: u32) -> Self {
+        let image = block_mean_image(exemplar, side);
+        Self {
+            side,
+            variance: mean_square(&image),
+            image,
+        }
+    }
+}
+
+impl Pyramid {
+    /// Blocks of [`block_side`] for the overlap, doubled while the coarsest grid holds more
+    /// than [`COARSE_CANDIDATES`] origins and the overlap keeps two blocks across; down to
+    /// blocks of 2.
+    fn new(
+        exemplar: &AppearanceImage,
+        origins: &[(u32, u32)],
+        overlap: u32,
+        patch: u32,
+        balance: &Balance,
+    ) -> Self {
+        let on_grid = |side: u32| -> Vec<(u32, u32)> {
+            origins
+                .iter()
+                .copied()
+                .filter(|&(x, y)| x % side == 0 && y % side == 0)
+                .collect()
+        };
+        let mut side = block_side(overlap);
+        let mut grid = on_grid(side);
+        while grid.len() > COARSE_CANDIDATES && side * 4 <= overlap {
+            side *= 2;
+            grid = on_grid(side);
+        }
+        if grid.is_empty() {
+            grid = origins.to_vec();
+        }
+        let brightness: Vec<f32> = grid
+            .par_iter()
+            .flat_map_iter(|&(x, y)| balance.rectangle_means(x, y, patch as usize, patch as usize))
+            .collect();
+        let levels: Vec<BlockLevel> = std::iter::successors(Some(side), |s| Some(s / 2))
+            .take_while(|&s| s > 1)
+            .map(|s| BlockLevel::new(exemplar, s))
+            .collect();
+        Self {
+            top: PlanarImage::new(&levels[0].image),
+            across: ((exemplar.width - patch) / side + 1) as usize,
+            down: ((exemplar.height - patch) / side + 1) as usize,
+            levels,
+            lit_slices: brightness.len() / grid.len(),
+            origins: grid,
+            brightness,
+        }
+    }
 }
 
 impl<'a> Quilter<'a> {
@@ -164,6 +322,7 @@ impl<'a> Quilter<'a> {
         options: &'a SynthesisOptions,
         patch: u32,
         overlap: u32,
+        balance: &Balance,
     ) -> Result<Self> {
         let (src_w, src_h) = (exemplar.width, exemplar.height);
         let origins: Vec<(u32, u32)> = (0..=src_h - patch)
@@ -177,21 +336,8 @@ impl<'a> Quilter<'a> {
                 format!("a usable region holding at least one {patch}x{patch} patch"),
             ));
         }
-        let mut coarse_origins: Vec<(u32, u32)> = origins
-            .iter()
-            .copied()
-            .filter(|&(x, y)| x % 2 == 0 && y % 2 == 0)
-            .collect();
-        if coarse_origins.is_empty() {
-            coarse_origins = origins.clone();
-        }
-        let appearance_variance = (exemplar
-            .values
-            .iter()
-            .map(|&v| (v as f64) * (v as f64))
-            .sum::<f64>()
-            / (exemplar.values.len() / exemplar.dimensions.max(1)).max(1) as f64)
-            .max(1e-30);
+        let pyramid = (options.search == PatchSearch::CoarseToFine && block_side(overlap) > 1)
+            .then(|| Pyramid::new(exemplar, &origins, overlap, patch, balance));
         Ok(Self {
             exemplar,
             allowed_origins,
@@ -199,8 +345,8 @@ impl<'a> Quilter<'a> {
             patch,
             overlap,
             origins,
-            coarse_origins,
-            appearance_variance,
+            appearance_variance: mean_square(exemplar),
+            pyramid,
         })
     }
 
@@ -210,34 +356,9 @@ impl<'a> Quilter<'a> {
         &self.exemplar.values[from * dims..from * dims + dims]
     }
 
-    /// How badly a patch at `origin` matches what is written under the footprint (every
-    /// `stride`-th texel counted), plus how far it pulls the brightness from its target.
-    fn score(
-        &self,
-        origin: (u32, u32),
-        footprint: &Footprint,
-        under: &[WrittenTexel],
-        balance: &Balance,
-        stride: usize,
-    ) -> f32 {
-        let (sx, sy) = origin;
-        let mut error = 0.0f32;
-        let mut counted = 0usize;
-        for &(u, v, from) in under.iter().step_by(stride) {
-            let candidate = self.exemplar.texel(sx + u as u32, sy + v as u32);
-            for (a, b) in candidate.iter().zip(self.written(from)) {
-                error += (a - b) * (a - b);
-            }
-            counted += 1;
-        }
-        let matching = error as f64 / (counted.max(1) as f64 * self.appearance_variance);
-        let balancing = balance.cost(sx, sy, footprint.width, footprint.height);
-        (matching + BALANCE_WEIGHT * balancing) as f32
-    }
-
-    /// The patch's origin: random where nothing is written yet; otherwise the best of a first
-    /// pass over the coarse origins (sparsely scored), refined texel by texel around the best
-    /// few. Ties go to the earlier candidate, so any thread count chooses the same.
+    /// The patch's origin: random where nothing is written yet; otherwise the best match of
+    /// what is written under the footprint, found as `options.search` says. Ties go to the
+    /// earlier candidate, so any thread count chooses the same.
     fn choose(
         &self,
         footprint: &Footprint,
@@ -248,36 +369,104 @@ impl<'a> Quilter<'a> {
         if under.is_empty() {
             return self.origins[rng.random_range(0..self.origins.len())];
         }
-        let coarse = &self.coarse_origins;
-        let candidates: Vec<(u32, u32)> = if coarse.len() <= CANDIDATES {
-            coarse.clone()
-        } else {
-            (0..CANDIDATES)
-                .map(|_| coarse[rng.random_range(0..coarse.len())])
-                .collect()
+        let mut query = OverlapQuery::new(self.exemplar.dimensions);
+        for &(u, v, from) in under {
+            query.push(u as u32, v as u32, self.written(from));
+        }
+        let desired = balance.desired();
+        let Some(pyramid) = &self.pyramid else {
+            return self.best(&self.origins, &query, footprint, balance, &desired);
         };
-        let mut scored: Vec<(f32, usize, (u32, u32))> = candidates
-            .par_iter()
+        let (fw, fh) = (footprint.width, footprint.height);
+        // The coarsest level: every allowed origin of its grid.
+        let top = &pyramid.levels[0];
+        let blocks = query.block_means(top.side, fw, fh);
+        let errors = blocks.error_image(&pyramid.top, pyramid.across, pyramid.down);
+        let normalization = blocks.texels().max(1) as f64 * top.variance;
+        let slices = pyramid.lit_slices;
+        let scored: Vec<(f32, usize)> = pyramid
+            .origins
+            .iter()
             .enumerate()
-            .map(|(i, &c)| (self.score(c, footprint, under, balance, SCORE_STRIDE), i, c))
+            .map(|(i, &(x, y))| {
+                let placement = (y / top.side) as usize * pyramid.across + (x / top.side) as usize;
+                let matching = errors[placement] as f64 / normalization;
+                let means = &pyramid.brightness[i * slices..(i + 1) * slices];
+                let balancing = balance.cost_of_means(means.iter().map(|&m| m as f64), &desired);
+                ((matching + BALANCE_WEIGHT * balancing) as f32, i)
+            })
             .collect();
-        scored.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
-        let best: Vec<(u32, u32)> = scored.iter().take(REFINED).map(|s| s.2).collect();
-        self.neighbourhood(&best)
-            .par_iter()
-            .map(|&c| (self.score(c, footprint, under, balance, 1), c))
-            .min_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)))
-            .map(|(_, c)| c)
-            .unwrap_or(scored[0].2)
+        let kept = if pyramid.levels.len() > 1 {
+            KEPT_PER_LEVEL
+        } else {
+            REFINED
+        };
+        let mut centres: Vec<(u32, u32)> = best_few(scored, kept)
+            .into_iter()
+            .map(|i| pyramid.origins[i])
+            .collect();
+        // Each finer level scores the origins on its own grid around the coarser one's best:
+        // within half a coarse block, so together they reach every origin between.
+        let mut side = top.side;
+        for (index, level) in pyramid.levels.iter().enumerate().skip(1) {
+            let around = self.neighbourhood(&centres, (side / 2) as i64, level.side as i64);
+            side = level.side;
+            let blocks = query.block_means(side, fw, fh);
+            let normalization = blocks.texels().max(1) as f64 * level.variance;
+            let scored: Vec<(f32, usize)> = around
+                .par_iter()
+                .with_min_len(64)
+                .enumerate()
+                .map(|(i, &(x, y))| {
+                    let matching = blocks.squared_error(&level.image, x / side, y / side) as f64
+                        / normalization;
+                    let balancing = balance.cost(x, y, fw, fh, &desired);
+                    ((matching + BALANCE_WEIGHT * balancing) as f32, i)
+                })
+                .collect();
+            let last = index + 1 == pyramid.levels.len();
+            let kept = if last { REFINED } else { KEPT_PER_LEVEL };
+            centres = best_few(scored, kept)
+                .into_iter()
+                .map(|i| around[i])
+                .collect();
+        }
+        let around = self.neighbourhood(&centres, (side / 2) as i64, 1);
+        self.best(&around, &query, footprint, balance, &desired)
     }
 
-    /// The allowed origins within [`REFINE_RADIUS`] of each of `centres`, sorted, once each.
-    fn neighbourhood(&self, centres: &[(u32, u32)]) -> Vec<(u32, u32)> {
+    /// The best of `candidates` on every written texel and the balance.
+    fn best(
+        &self,
+        candidates: &[(u32, u32)],
+        query: &OverlapQuery,
+        footprint: &Footprint,
+        balance: &Balance,
+        desired: &[f64],
+    ) -> (u32, u32) {
+        let normalization = query.texels().max(1) as f64 * self.appearance_variance;
+        candidates
+            .par_iter()
+            .with_min_len(64)
+            .enumerate()
+            .map(|(i, &(x, y))| {
+                let matching = query.squared_error(self.exemplar, x, y) as f64 / normalization;
+                let balancing = balance.cost(x, y, footprint.width, footprint.height, desired);
+                (matching + BALANCE_WEIGHT * balancing, i)
+            })
+            .min_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)))
+            .map(|(_, i)| candidates[i])
+            .unwrap_or(self.origins[0])
+    }
+
+    /// The allowed origins within `radius` of each of `centres` in steps of `step`, sorted,
+    /// once each.
+    fn neighbourhood(&self, centres: &[(u32, u32)], radius: i64, step: i64) -> Vec<(u32, u32)> {
         let (src_w, src_h, patch) = (self.exemplar.width, self.exemplar.height, self.patch);
         let mut neighbourhood = Vec::new();
         for &(cx, cy) in centres {
-            for dy in -REFINE_RADIUS..=REFINE_RADIUS {
-                for dx in -REFINE_RADIUS..=REFINE_RADIUS {
+            for dy in (-radius..=radius).step_by(step as usize) {
+                for dx in (-radius..=radius).step_by(step as usize) {
                     let (x, y) = (cx as i64 + dx, cy as i64 + dy);
                     let inside = (0..=(src_w - patch) as i64).contains(&x)
                         && (0..=(src_h - patch) as i64).contains(&y);

@@ -8,8 +8,8 @@ use shadingmap::brdf::BRDF_SYNTAX;
 use shadingmap::export::ExportFormat;
 use shadingmap::render::scene::LIGHT_SYNTAX;
 use shadingmap::{
-    AboveMax, BrdfModel, CompressionModel, Light, Precision, SampleKind, SceneKind, SeamCut,
-    Technique, ToneCurve, DEFAULT_SLICES,
+    AboveMax, BrdfModel, CompressionModel, Light, PatchSearch, Precision, SampleKind, SceneKind,
+    SeamCut, Technique, ToneCurve, DEFAULT_SLICES,
 };
 
 #[derive(Parser)]
@@ -100,6 +100,10 @@ pub struct SynthArgs {
     /// or graph-cut (a minimum cut through the whole overlap).
     #[arg(long, value_enum, default_value = "dp")]
     pub seams: SeamCut,
+    /// How each patch's origin is searched: coarse-to-fine (block means, then the best few
+    /// refined texel by texel) or exhaustive (every origin on every texel: the reference).
+    #[arg(long, value_enum, default_value = "coarse-to-fine")]
+    pub search: PatchSearch,
     /// Source mask: an image (white = use) or a JSON list of polygons
     /// [{"points": [[x, y], ...], "include": true|false}].
     #[arg(long)]

@@ -390,6 +390,7 @@ pub fn synth(args: SynthArgs) -> Result<()> {
         overlap: args.overlap,
         seed: args.seed,
         seams: args.seams,
+        search: args.search,
         ..SynthesisOptions::new(width, height)
     };
     let started = Instant::now();
