@@ -1,6 +1,6 @@
-//! `shadingmap bench build`: a build from generated camera-sized captures (10 JPEGs of up to
-//! 6000x4000), its seconds and its peak memory against the capture's size, beside the floor of
-//! decoding the same files alone. The capture is decoded, cropped and downscaled one image at a
+//! `shadingmap bench build`: builds from generated camera-sized captures (10 or 60 images of up
+//! to 6000x4000, 8-bit JPEG or 16-bit PNG, into 512x512 or 2048x2048 maps), their seconds and
+//! peak memory, beside the floor of decoding the same files alone in the same run. The capture is decoded, cropped and downscaled one image at a
 //! time (`capture::stack`), so peak memory should follow the output stack, not the camera.
 
 use std::path::Path;
@@ -9,20 +9,99 @@ use rayon::prelude::*;
 use serde::Serialize;
 
 use super::median_seconds;
+use super::memory::{peak_memory, release_free_memory, reset_peak_memory};
 use crate::capture::description::{CaptureDescription, DescribedImage};
 use crate::error::{Error, Result};
 use crate::io::image_file::DecodedImage;
 use crate::pipeline::{build_material, BuildOptions};
 
-/// The capture sizes the suite builds from, in pixels.
-pub const CAPTURE_SIZES: [(u32, u32); 3] = [(1500, 1000), (3000, 2000), (6000, 4000)];
-/// Images per capture, as the paper takes about ten.
-pub const IMAGES: usize = 10;
+/// The format of a generated capture's files.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum CaptureFormat {
+    Jpeg8,
+    Png16,
+}
+
+impl CaptureFormat {
+    fn extension(self) -> &'static str {
+        match self {
+            CaptureFormat::Jpeg8 => "jpg",
+            CaptureFormat::Png16 => "png",
+        }
+    }
+
+    fn describe(self) -> &'static str {
+        match self {
+            CaptureFormat::Jpeg8 => "JPEG",
+            CaptureFormat::Png16 => "16-bit PNG",
+        }
+    }
+}
+
+/// One capture the suite generates: how many images, their size and format; and the map sizes
+/// it is built into.
+#[derive(Debug, Clone, Copy)]
+pub struct BenchCapture {
+    pub images: usize,
+    pub width: u32,
+    pub height: u32,
+    pub format: CaptureFormat,
+    pub outputs: &'static [u32],
+}
+
+/// The captures of the suite: 10 JPEGs at three camera sizes into 512x512 maps, and 24
+/// megapixels, 10 and 60 images, JPEG and 16-bit PNG, into 512x512 and 2048x2048 maps.
+pub const CAPTURES: [BenchCapture; 6] = [
+    BenchCapture {
+        images: 10,
+        width: 1500,
+        height: 1000,
+        format: CaptureFormat::Jpeg8,
+        outputs: &[512],
+    },
+    BenchCapture {
+        images: 10,
+        width: 3000,
+        height: 2000,
+        format: CaptureFormat::Jpeg8,
+        outputs: &[512],
+    },
+    BenchCapture {
+        images: 10,
+        width: 6000,
+        height: 4000,
+        format: CaptureFormat::Jpeg8,
+        outputs: &[512, 2048],
+    },
+    BenchCapture {
+        images: 60,
+        width: 6000,
+        height: 4000,
+        format: CaptureFormat::Jpeg8,
+        outputs: &[512, 2048],
+    },
+    BenchCapture {
+        images: 10,
+        width: 6000,
+        height: 4000,
+        format: CaptureFormat::Png16,
+        outputs: &[512, 2048],
+    },
+    BenchCapture {
+        images: 60,
+        width: 6000,
+        height: 4000,
+        format: CaptureFormat::Png16,
+        outputs: &[512, 2048],
+    },
+];
 
 /// One measured capture size.
 #[derive(Debug, Clone, Serialize)]
 pub struct BuildRow {
     pub images: usize,
+    pub format: CaptureFormat,
     pub image_width: u32,
     pub image_height: u32,
     pub output: [u32; 2],
@@ -41,7 +120,7 @@ impl BuildRow {
     /// The terminal table's header, aligned with [`console_line`](Self::console_line).
     pub fn console_header() -> String {
         format!(
-            "{:<22} {:>9} {:>9} {:>9} {:>11} {:>14}",
+            "{:<28} {:>11} {:>9} {:>9} {:>11} {:>14}",
             "capture", "output", "seconds", "decode s", "peak MB", "as floats MB"
         )
     }
@@ -49,10 +128,13 @@ impl BuildRow {
     /// The row as the terminal table (and the README's table) shows it.
     pub fn console_line(&self) -> String {
         format!(
-            "{:<22} {:>9} {:>9.3} {:>9.3} {:>11} {:>14}",
+            "{:<28} {:>11} {:>9.3} {:>9.3} {:>11} {:>14}",
             format!(
-                "{} x {}x{} JPEG",
-                self.images, self.image_width, self.image_height
+                "{} x {}x{} {}",
+                self.images,
+                self.image_width,
+                self.image_height,
+                self.format.describe()
             ),
             format!("{}x{}x{}", self.output[0], self.output[1], self.slices),
             self.seconds,
@@ -77,49 +159,58 @@ pub struct BuildReport {
 /// each row.
 pub fn bench_build(
     scratch: &Path,
-    sizes: &[(u32, u32)],
+    captures: &[BenchCapture],
     runs: usize,
     progress: &dyn Fn(&BuildRow),
 ) -> Result<BuildReport> {
     let mut rows = Vec::new();
-    for &(width, height) in sizes {
-        let capture = scratch.join(format!("capture-{width}x{height}"));
-        let files = write_camera_capture(&capture, width, height)?;
+    for capture in captures {
+        let (width, height) = (capture.width, capture.height);
+        let folder = scratch.join(format!(
+            "capture-{}x{width}x{height}-{}",
+            capture.images,
+            capture.format.extension()
+        ));
+        let files = write_camera_capture(&folder, capture)?;
         let (decode_seconds, _) = median_seconds(runs, || {
             files
                 .par_iter()
                 .map(|file| DecodedImage::read(file).map(|image| image.dimensions()))
                 .collect::<Result<Vec<_>>>()
         });
-        let options = BuildOptions {
-            size: Some(512),
-            preview_size: 0,
-            ..BuildOptions::default()
-        };
-        let output = scratch.join(format!("material-{width}x{height}"));
-        let mut peak = None;
-        let (seconds, report) = median_seconds(runs, || {
-            reset_peak_memory();
-            let report = build_material(&capture, &output, &options, &|_| {});
-            peak = peak_memory().max(peak);
-            report
-        });
-        let report = report?;
-        let row = BuildRow {
-            images: IMAGES,
-            image_width: width,
-            image_height: height,
-            output: report.size,
-            slices: report.slices,
-            seconds,
-            decode_seconds,
-            peak_bytes: peak,
-            capture_float_bytes: IMAGES as u64 * width as u64 * height as u64 * 12,
-        };
-        progress(&row);
-        rows.push(row);
-        let _ = std::fs::remove_dir_all(&capture);
-        let _ = std::fs::remove_dir_all(&output);
+        for &size in capture.outputs {
+            let options = BuildOptions {
+                size: Some(size),
+                preview_size: 0,
+                ..BuildOptions::default()
+            };
+            let output = scratch.join(format!("material-{width}x{height}-{size}"));
+            let mut peak = None;
+            let (seconds, report) = median_seconds(runs, || {
+                release_free_memory();
+                reset_peak_memory();
+                let report = build_material(&folder, &output, &options, &|_| {});
+                peak = peak_memory().max(peak);
+                report
+            });
+            let report = report?;
+            let row = BuildRow {
+                images: capture.images,
+                format: capture.format,
+                image_width: width,
+                image_height: height,
+                output: report.size,
+                slices: report.slices,
+                seconds,
+                decode_seconds,
+                peak_bytes: peak,
+                capture_float_bytes: capture.images as u64 * width as u64 * height as u64 * 12,
+            };
+            progress(&row);
+            rows.push(row);
+            let _ = std::fs::remove_dir_all(&output);
+        }
+        let _ = std::fs::remove_dir_all(&folder);
     }
     Ok(BuildReport {
         suite: "build".into(),
@@ -128,50 +219,40 @@ pub fn bench_build(
     })
 }
 
-/// Writes `IMAGES` JPEGs of a procedural bumpy material lit from rising elevations, and their
-/// `capture.json`; returns the image paths.
-fn write_camera_capture(folder: &Path, width: u32, height: u32) -> Result<Vec<std::path::PathBuf>> {
+/// Writes the capture's images of a procedural bumpy material lit from rising elevations
+/// (evenly from 10 to 85 degrees), and their `capture.json`; returns the image paths. The
+/// images are written in parallel, a few at a time.
+fn write_camera_capture(folder: &Path, capture: &BenchCapture) -> Result<Vec<std::path::PathBuf>> {
+    let (width, height) = (capture.width, capture.height);
     let write_error = |message: String| Error::Write {
         path: folder.to_path_buf(),
         message,
     };
     std::fs::create_dir_all(folder).map_err(|e| write_error(e.to_string()))?;
-    let elevations = crate::sample::capture_elevations_deg();
-    let mut described = Vec::new();
-    let mut files = Vec::new();
-    for (index, &elevation_deg) in elevations.iter().enumerate() {
-        let file = format!("photo_{index:02}.jpg");
-        let light = elevation_deg.to_radians();
-        let mut pixels = vec![0u8; width as usize * height as usize * 3];
-        pixels
-            .par_chunks_mut(width as usize * 3)
-            .enumerate()
-            .for_each(|(y, row)| {
-                for (x, texel) in row.chunks_exact_mut(3).enumerate() {
-                    // Bumps whose slope faces the light brighten as it rises.
-                    let slope = ((x as f32 * 0.05).sin() + (y as f32 * 0.07).cos()) * 0.4;
-                    let shade = (light.sin() + slope * light.cos()).clamp(0.0, 1.0);
-                    let value = (40.0 + 200.0 * shade) as u8;
-                    texel.copy_from_slice(&[value, (value as f32 * 0.85) as u8, value / 2]);
-                }
-            });
-        let path = folder.join(&file);
-        image::save_buffer_with_format(
-            &path,
-            &pixels,
-            width,
-            height,
-            image::ExtendedColorType::Rgb8,
-            image::ImageFormat::Jpeg,
-        )
-        .map_err(|e| write_error(e.to_string()))?;
-        files.push(path);
-        described.push(DescribedImage {
-            file: file.into(),
-            elevation_deg,
-            azimuth_deg: 0.0,
-        });
-    }
+    let count = capture.images;
+    let elevations: Vec<f32> = (0..count)
+        .map(|i| 10.0 + 75.0 * i as f32 / (count.max(2) - 1) as f32)
+        .collect();
+    let written: Vec<(std::path::PathBuf, DescribedImage)> = elevations
+        .par_iter()
+        .with_max_len(1)
+        .enumerate()
+        .map(|(index, &elevation_deg)| {
+            let file = format!("photo_{index:02}.{}", capture.format.extension());
+            let path = folder.join(&file);
+            write_bench_image(&path, width, height, elevation_deg, capture.format)
+                .map_err(|e| write_error(e.to_string()))?;
+            Ok((
+                path,
+                DescribedImage {
+                    file: file.into(),
+                    elevation_deg,
+                    azimuth_deg: 0.0,
+                },
+            ))
+        })
+        .collect::<Result<_>>()?;
+    let (files, described): (Vec<_>, Vec<_>) = written.into_iter().unzip();
     let description = CaptureDescription {
         material: "generated camera-sized bench capture".into(),
         linear: false,
@@ -182,15 +263,59 @@ fn write_camera_capture(folder: &Path, width: u32, height: u32) -> Result<Vec<st
     Ok(files)
 }
 
-/// Resets the process's peak resident memory to its current size (Linux 4.0 and later).
-fn reset_peak_memory() {
-    let _ = std::fs::write("/proc/self/clear_refs", "5");
-}
-
-/// The process's peak resident memory since the last reset, where the system tells it.
-fn peak_memory() -> Option<u64> {
-    let status = std::fs::read_to_string("/proc/self/status").ok()?;
-    let line = status.lines().find_map(|l| l.strip_prefix("VmHWM:"))?;
-    let kilobytes: u64 = line.trim().trim_end_matches("kB").trim().parse().ok()?;
-    Some(kilobytes * 1024)
+/// One image of the generated capture: bumps whose slope faces the light brighten as it rises.
+fn write_bench_image(
+    path: &Path,
+    width: u32,
+    height: u32,
+    elevation_deg: f32,
+    format: CaptureFormat,
+) -> std::result::Result<(), image::ImageError> {
+    let light = elevation_deg.to_radians();
+    let shade = |x: usize, y: usize| {
+        let slope = ((x as f32 * 0.05).sin() + (y as f32 * 0.07).cos()) * 0.4;
+        (light.sin() + slope * light.cos()).clamp(0.0, 1.0)
+    };
+    let row_length = width as usize * 3;
+    match format {
+        CaptureFormat::Jpeg8 => {
+            let mut pixels = vec![0u8; row_length * height as usize];
+            pixels
+                .par_chunks_mut(row_length)
+                .enumerate()
+                .for_each(|(y, row)| {
+                    for (x, texel) in row.chunks_exact_mut(3).enumerate() {
+                        let value = (40.0 + 200.0 * shade(x, y)) as u8;
+                        texel.copy_from_slice(&[value, (value as f32 * 0.85) as u8, value / 2]);
+                    }
+                });
+            image::save_buffer_with_format(
+                path,
+                &pixels,
+                width,
+                height,
+                image::ExtendedColorType::Rgb8,
+                image::ImageFormat::Jpeg,
+            )
+        }
+        CaptureFormat::Png16 => {
+            let mut pixels = vec![0u16; row_length * height as usize];
+            pixels
+                .par_chunks_mut(row_length)
+                .enumerate()
+                .for_each(|(y, row)| {
+                    for (x, texel) in row.chunks_exact_mut(3).enumerate() {
+                        let value = 10_000.0 + 50_000.0 * shade(x, y);
+                        texel.copy_from_slice(&[
+                            value as u16,
+                            (value * 0.85) as u16,
+                            (value * 0.5) as u16,
+                        ]);
+                    }
+                });
+            image::ImageBuffer::<image::Rgb<u16>, Vec<u16>>::from_raw(width, height, pixels)
+                .expect("the buffer holds width x height pixels")
+                .save_with_format(path, image::ImageFormat::Png)
+        }
+    }
 }

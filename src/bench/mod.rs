@@ -4,9 +4,11 @@
 
 pub mod build;
 pub mod compress;
+pub mod memory;
 pub mod plot;
 pub mod render;
 pub mod synth;
+pub mod synth_sizes;
 
 use std::path::{Path, PathBuf};
 use std::time::Instant;

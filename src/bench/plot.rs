@@ -5,26 +5,32 @@ use std::path::Path;
 use plotters::prelude::*;
 
 use super::compress::CompressRow;
+use super::synth_sizes::SizeRow;
 use crate::error::{Error, Result};
 use crate::io::atomic::write_atomically;
 
 /// Where the plot's font is read from (Debian's fonts-dejavu-core).
 pub const FONT_PATH: &str = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
 
-/// Writes a PNG plot of RMS error against fit seconds (log scale), coloured by model.
-pub fn plot_error_against_time(rows: &[CompressRow], path: &Path) -> Result<()> {
+/// Registers the plot's font with plotters (it keeps registered fonts for the life of the
+/// process); `path` names the plot in the error.
+fn register_font(path: &Path) -> Result<()> {
     let font = std::fs::read(FONT_PATH).map_err(|e| Error::Write {
         path: path.to_path_buf(),
         message: format!("the plot needs the font {FONT_PATH} ({e}); install fonts-dejavu-core"),
     })?;
-    // plotters keeps registered fonts for the life of the process.
     let font: &'static [u8] = Box::leak(font.into_boxed_slice());
     plotters::style::register_font("sans-serif", FontStyle::Normal, font).map_err(|_| {
         Error::Write {
             path: path.to_path_buf(),
             message: format!("{FONT_PATH} is not a usable font"),
         }
-    })?;
+    })
+}
+
+/// Writes a PNG plot of RMS error against fit seconds (log scale), coloured by model.
+pub fn plot_error_against_time(rows: &[CompressRow], path: &Path) -> Result<()> {
+    register_font(path)?;
     let rows: Vec<&CompressRow> = rows.iter().filter(|r| r.precision == "f32").collect();
     if rows.is_empty() {
         return Err(Error::parameter(
@@ -120,6 +126,117 @@ pub fn plot_error_against_time(rows: &[CompressRow], path: &Path) -> Result<()> 
                 .join(", ")
         );
         root.draw(&Text::new(legend, (80, 540), ("sans-serif", 13)))
+            .map_err(|e| e.to_string())?;
+        root.present().map_err(|e| e.to_string())
+    })
+}
+
+/// Writes a log-log PNG plot of synthesis seconds against output texels from one input: a line
+/// per search and thread count, and a dashed line of slope 1 (time growing like the output)
+/// through the fast search's smallest point.
+pub fn plot_seconds_against_texels(rows: &[SizeRow], path: &Path) -> Result<()> {
+    register_font(path)?;
+    let Some(input) = rows.last().map(|r| r.input.clone()) else {
+        return Err(Error::parameter(
+            "bench rows",
+            0,
+            "at least one row to plot",
+        ));
+    };
+    let texels = |r: &SizeRow| r.out_width as f64 * r.out_height as f64;
+    // The series: rows of the plotted input at square sizes, grouped by search and threads.
+    let mut series: Vec<(String, Vec<(f64, f64)>)> = Vec::new();
+    for row in rows
+        .iter()
+        .filter(|r| r.input == input && r.out_width == r.out_height && r.input_width == 256)
+    {
+        let name = format!(
+            "{}, {} thread{}",
+            row.search,
+            row.threads,
+            if row.threads == 1 { "" } else { "s" }
+        );
+        match series.iter_mut().find(|(n, _)| *n == name) {
+            Some((_, points)) => points.push((texels(row), row.seconds)),
+            None => series.push((name, vec![(texels(row), row.seconds)])),
+        }
+    }
+    for (_, points) in &mut series {
+        points.sort_by(|a, b| a.0.total_cmp(&b.0));
+        points.dedup_by(|a, b| a.0 == b.0);
+    }
+    let all: Vec<(f64, f64)> = series.iter().flat_map(|(_, p)| p.iter().copied()).collect();
+    if all.is_empty() {
+        return Err(Error::parameter(
+            "bench rows",
+            0,
+            "square outputs from a 256x256 input",
+        ));
+    }
+    let (min_x, max_x) = all.iter().fold((f64::MAX, f64::MIN), |(lo, hi), p| {
+        (lo.min(p.0), hi.max(p.0))
+    });
+    let (min_y, max_y) = all.iter().fold((f64::MAX, f64::MIN), |(lo, hi), p| {
+        (lo.min(p.1), hi.max(p.1))
+    });
+    let min_y = min_y.max(1e-4);
+    write_atomically(path, |temporary| {
+        let root = BitMapBackend::new(temporary, (900, 560)).into_drawing_area();
+        root.fill(&WHITE).map_err(|e| e.to_string())?;
+        let mut chart = ChartBuilder::on(&root)
+            .caption(
+                format!("Tileable synthesis from {input} (256x256): seconds against output texels"),
+                ("sans-serif", 20),
+            )
+            .margin(16)
+            .x_label_area_size(44)
+            .y_label_area_size(64)
+            .build_cartesian_2d(
+                (min_x * 0.7..max_x * 1.4).log_scale(),
+                (min_y * 0.5..max_y * 2.0).log_scale(),
+            )
+            .map_err(|e| e.to_string())?;
+        chart
+            .configure_mesh()
+            .x_desc("output texels (log scale)")
+            .y_desc("seconds, median (log scale)")
+            .label_style(("sans-serif", 14))
+            .draw()
+            .map_err(|e| e.to_string())?;
+        for (index, (name, points)) in series.iter().enumerate() {
+            let colour = Palette99::pick(index).to_rgba();
+            chart
+                .draw_series(LineSeries::new(
+                    points.iter().copied(),
+                    colour.stroke_width(2),
+                ))
+                .map_err(|e| e.to_string())?
+                .label(name.clone())
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 18, y)], colour.stroke_width(2))
+                });
+            chart
+                .draw_series(points.iter().map(|&p| Circle::new(p, 4, colour.filled())))
+                .map_err(|e| e.to_string())?;
+        }
+        if let Some((_, points)) = series.iter().find(|(n, _)| n.starts_with("coarse")) {
+            let (x0, y0) = points[0];
+            let line: Vec<(f64, f64)> = [x0, max_x].iter().map(|&x| (x, y0 * x / x0)).collect();
+            chart
+                .draw_series(DashedLineSeries::new(line, 6, 4, BLACK.stroke_width(1)))
+                .map_err(|e| e.to_string())?
+                .label("slope 1: time proportional to texels")
+                .legend(|(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 18, y)], BLACK.stroke_width(1))
+                });
+        }
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::UpperLeft)
+            .background_style(WHITE.mix(0.9))
+            .border_style(BLACK)
+            .label_font(("sans-serif", 14))
+            .draw()
             .map_err(|e| e.to_string())?;
         root.present().map_err(|e| e.to_string())
     })

@@ -119,6 +119,9 @@ pub enum Suite {
     Compress,
     /// Tileable synthesis on each input (maps of 256x256), beside texture-synthesis if found.
     Synth,
+    /// Tileable synthesis at production sizes (256 -> 512 up to 1024 -> 4096): seconds, peak
+    /// memory and quality, coarse-to-fine against exhaustive, one thread against all.
+    SynthSizes,
     /// CPU render time (800x800, 4 spp) and GPU frame times (512 and 1024) on the sample.
     Render,
     /// Builds from generated captures of 10 JPEGs up to 6000x4000: seconds, the decoding

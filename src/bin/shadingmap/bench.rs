@@ -21,16 +21,17 @@ pub fn bench(args: BenchArgs) -> Result<()> {
     match args.suite {
         Suite::Compress => compress(args),
         Suite::Synth => synth(args),
+        Suite::SynthSizes => synth_sizes(args),
         Suite::Render => render(args),
         Suite::Build => build(args),
     }
 }
 
 fn build(args: BenchArgs) -> Result<()> {
-    use shadingmap::bench::build::{bench_build, BuildRow, CAPTURE_SIZES};
+    use shadingmap::bench::build::{bench_build, BuildRow, CAPTURES};
     let scratch = tempfile_folder()?;
     say!("{}", BuildRow::console_header());
-    let report = bench_build(&scratch, &CAPTURE_SIZES, args.runs, &|row| {
+    let report = bench_build(&scratch, &CAPTURES, args.runs, &|row| {
         progress_line(row.console_line())
     });
     let _ = std::fs::remove_dir_all(&scratch);
@@ -113,6 +114,42 @@ fn synth(args: BenchArgs) -> Result<()> {
     }
     if let Some(path) = &args.json {
         write_json(path, &report)?;
+    }
+    Ok(())
+}
+
+fn synth_sizes(args: BenchArgs) -> Result<()> {
+    use shadingmap::bench::synth_sizes::{bench_synth_sizes, SizeRow};
+    let samples = [SampleKind::Weave, SampleKind::Leather];
+    let small = inputs(&args, 256, &samples)?;
+    let medium = inputs(&args, 512, &samples)?;
+    // Only the real captures have more than 512x512 pixels to build from.
+    let large = if args.map.is_some() {
+        Vec::new()
+    } else {
+        inputs(&args, 1024, &[])?
+    };
+    say!("{}", SizeRow::console_header());
+    let report = bench_synth_sizes(&small, &medium, &large, args.runs, &|row| {
+        progress_line(row.console_line())
+    })?;
+    for ratio in &report.quality_ratios {
+        say!(
+            "{} to {}: fast over exhaustive, seam {:.3}, coherence {:.3}",
+            ratio.input,
+            ratio.out_width,
+            ratio.seam,
+            ratio.coherence
+        );
+    }
+    if let Some(path) = &args.json {
+        write_json(path, &report)?;
+    }
+    if let Some(path) = &args.markdown {
+        shadingmap::io::atomic::write_bytes_atomically(path, report.markdown().as_bytes())?;
+    }
+    if let Some(path) = &args.plot {
+        shadingmap::bench::plot::plot_seconds_against_texels(&report.rows, path)?;
     }
     Ok(())
 }
