@@ -23,6 +23,9 @@ pub fn median_seconds<T>(runs: usize, mut work: impl FnMut() -> T) -> (f64, T) {
     let mut times = Vec::with_capacity(runs.max(1));
     let mut last = None;
     for _ in 0..runs.max(1) {
+        // The previous run's result goes before the next run starts, so a suite's peak memory
+        // counts one run's output, not two.
+        drop(last.take());
         let started = Instant::now();
         let result = work();
         times.push(started.elapsed().as_secs_f64());

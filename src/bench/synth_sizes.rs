@@ -110,6 +110,7 @@ pub struct SizeReport {
 #[derive(Debug, Clone, Serialize)]
 pub struct QualityRatio {
     pub input: String,
+    pub input_width: u32,
     pub out_width: u32,
     pub seam: f64,
     pub coherence: f64,
@@ -127,13 +128,19 @@ impl SizeReport {
             text.push('\n');
         }
         text.push_str(
-            "\n| input | output | seam, fast / exhaustive | coherence, fast / exhaustive |\n\
-             | --- | --- | ---: | ---: |\n",
+            "\n| input | from | to | seam, fast / exhaustive | coherence, fast / exhaustive |\n\
+             | --- | --- | --- | ---: | ---: |\n",
         );
         for ratio in &self.quality_ratios {
             text.push_str(&format!(
-                "| {} | {}x{} | {:.3} | {:.3} |\n",
-                ratio.input, ratio.out_width, ratio.out_width, ratio.seam, ratio.coherence
+                "| {} | {}x{} | {}x{} | {:.3} | {:.3} |\n",
+                ratio.input,
+                ratio.input_width,
+                ratio.input_width,
+                ratio.out_width,
+                ratio.out_width,
+                ratio.seam,
+                ratio.coherence
             ));
         }
         text
@@ -253,6 +260,7 @@ pub fn bench_synth_sizes(
             let ours = measure_case(&compared(PatchSearch::CoarseToFine))?;
             quality_ratios.push(QualityRatio {
                 input: input.name.clone(),
+                input_width: input.map.width(),
                 out_width: size,
                 seam: ours.seam_score / reference.seam_score,
                 coherence: ours.coherence / reference.coherence,

@@ -124,8 +124,8 @@ pub enum Suite {
     SynthSizes,
     /// CPU render time (800x800, 4 spp) and GPU frame times (512 and 1024) on the sample.
     Render,
-    /// Builds from generated captures of 10 JPEGs up to 6000x4000: seconds, the decoding
-    /// floor and peak memory against capture size.
+    /// Builds from generated captures (10 JPEGs up to 6000x4000; 10 and 60 24-megapixel JPEGs
+    /// and 16-bit PNGs into 512 and 2048 maps): seconds, the decoding floor and peak memory.
     Build,
 }
 
