@@ -2,7 +2,9 @@
 //! patches are placed on a grid that tiles the output exactly; each is chosen to match what is
 //! already written under it (its left and top overlaps, and for the last column and row the
 //! first column's and row's, across the wrap), then cut in along minimum-error boundaries.
-//! The output stores, per texel, which exemplar texel it copies.
+//! Patches go in waves along anti-diagonals, each wave's chosen in parallel (see [`quilt`]);
+//! the search for each patch's origin is in `search.rs`. The output stores, per texel, which
+//! exemplar texel it copies.
 
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
