@@ -9,7 +9,7 @@ use rayon::prelude::*;
 use serde::Serialize;
 
 use super::median_seconds;
-use super::memory::{peak_memory, release_free_memory, reset_peak_memory};
+use super::memory::{megabytes, peak_memory, release_free_memory, reset_peak_memory};
 use crate::capture::description::{CaptureDescription, DescribedImage};
 use crate::error::{Error, Result};
 use crate::io::image_file::DecodedImage;
@@ -139,10 +139,8 @@ impl BuildRow {
             format!("{}x{}x{}", self.output[0], self.output[1], self.slices),
             self.seconds,
             self.decode_seconds,
-            self.peak_bytes
-                .map(|b| format!("{:.0}", b as f64 / 1e6))
-                .unwrap_or_else(|| "n/a".into()),
-            format!("{:.0}", self.capture_float_bytes as f64 / 1e6)
+            megabytes(self.peak_bytes, "n/a"),
+            megabytes(Some(self.capture_float_bytes), "")
         )
     }
 }

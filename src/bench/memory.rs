@@ -26,6 +26,12 @@ pub fn resident_memory() -> Option<u64> {
     status_kilobytes("VmRSS:").map(|kilobytes| kilobytes * 1024)
 }
 
+/// A byte count in whole megabytes for the suites' tables, or `missing` where the system did
+/// not tell it.
+pub fn megabytes(bytes: Option<u64>, missing: &str) -> String {
+    bytes.map_or_else(|| missing.into(), |b| format!("{:.0}", b as f64 / 1e6))
+}
+
 fn status_kilobytes(field: &str) -> Option<u64> {
     let status = std::fs::read_to_string("/proc/self/status").ok()?;
     let line = status.lines().find_map(|l| l.strip_prefix(field))?;

@@ -6,7 +6,9 @@
 
 use serde::Serialize;
 
-use super::memory::{peak_memory, release_free_memory, reset_peak_memory, resident_memory};
+use super::memory::{
+    megabytes, peak_memory, release_free_memory, reset_peak_memory, resident_memory,
+};
 use super::{median_seconds, BenchInput};
 use crate::error::Result;
 use crate::synth::metrics::measure;
@@ -66,9 +68,7 @@ impl SizeRow {
             self.search,
             self.threads,
             self.seconds,
-            self.peak_bytes
-                .map(|b| format!("{:.0}", b as f64 / 1e6))
-                .unwrap_or_else(|| "n/a".into()),
+            megabytes(self.peak_bytes, "n/a"),
             self.seam_score,
             self.coherence,
             self.radiance_error
@@ -86,9 +86,7 @@ impl SizeRow {
             self.search,
             self.threads,
             self.seconds,
-            self.peak_bytes
-                .map(|b| format!("{:.0}", b as f64 / 1e6))
-                .unwrap_or_else(|| "-".into()),
+            megabytes(self.peak_bytes, "-"),
             self.seam_score,
             self.coherence,
             self.radiance_error

@@ -31,8 +31,10 @@ pub(super) const REFINED: usize = 16;
 pub enum PatchSearch {
     /// Every allowed origin, scored on every overlap texel: the reference, slow on big jobs.
     Exhaustive,
-    /// Block means of the overlap matched on the block grid of origins, the best
-    /// [`REFINED`] searched again texel by texel around them.
+    /// Block means of the overlap matched on the block grid of origins, the best searched
+    /// again with blocks half the side, the last level's best [`REFINED`] texel by texel
+    /// around them. Overlaps under 8 texels, whose blocks would be single texels, are
+    /// searched exhaustively.
     #[default]
     CoarseToFine,
 }
