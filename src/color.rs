@@ -28,19 +28,41 @@ pub fn linear_to_srgb(linear: f32) -> f32 {
 
 /// Decodes an 8-bit sRGB code through a table built once.
 pub fn decode_srgb_u8(code: u8) -> f32 {
-    static TABLE: OnceLock<Vec<f32>> = OnceLock::new();
-    TABLE.get_or_init(|| build_table(255))[code as usize]
+    srgb_u8_table()[code as usize]
 }
 
-/// Decodes a 16-bit sRGB code through a table built once (64k entries: 256 KiB).
+/// Decodes a 16-bit sRGB code through a table built once.
 pub fn decode_srgb_u16(code: u16) -> f32 {
-    static TABLE: OnceLock<Vec<f32>> = OnceLock::new();
-    TABLE.get_or_init(|| build_table(65535))[code as usize]
+    srgb_u16_table()[code as usize]
 }
 
-fn build_table(max_code: u32) -> Vec<f32> {
+/// Linear radiance of every 8-bit sRGB code.
+pub fn srgb_u8_table() -> &'static [f32] {
+    static TABLE: OnceLock<Vec<f32>> = OnceLock::new();
+    TABLE.get_or_init(|| build_table(255, srgb_to_linear))
+}
+
+/// Linear radiance of every 16-bit sRGB code (64k entries: 256 KiB).
+pub fn srgb_u16_table() -> &'static [f32] {
+    static TABLE: OnceLock<Vec<f32>> = OnceLock::new();
+    TABLE.get_or_init(|| build_table(65535, srgb_to_linear))
+}
+
+/// Every 8-bit code of an already linear image, divided by its maximum.
+pub fn linear_u8_table() -> &'static [f32] {
+    static TABLE: OnceLock<Vec<f32>> = OnceLock::new();
+    TABLE.get_or_init(|| build_table(255, |value| value))
+}
+
+/// Every 16-bit code of an already linear image, divided by its maximum.
+pub fn linear_u16_table() -> &'static [f32] {
+    static TABLE: OnceLock<Vec<f32>> = OnceLock::new();
+    TABLE.get_or_init(|| build_table(65535, |value| value))
+}
+
+fn build_table(max_code: u32, decode: fn(f32) -> f32) -> Vec<f32> {
     (0..=max_code)
-        .map(|code| srgb_to_linear(code as f32 / max_code as f32))
+        .map(|code| decode(code as f32 / max_code as f32))
         .collect()
 }
 

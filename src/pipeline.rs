@@ -31,7 +31,9 @@ use crate::shading_map::{
 use crate::synth::metrics::seam_scores;
 use crate::synth::{synthesize, CancelToken, MaskSource, SynthesisOptions};
 
-pub use crate::capture::stack::{resample_capture, Resampled, DEFAULT_SIZE, MAX_SIZE};
+pub use crate::capture::stack::{
+    resample_capture, resample_capture_with_previews, Resampled, DEFAULT_SIZE, MAX_SIZE,
+};
 
 /// The default slice count, as the paper resamples ten images to eight slices.
 pub const DEFAULT_SLICES: usize = 8;

@@ -1,7 +1,7 @@
 //! One crop rectangle for every image, then a resample to the working size (paper section 6:
 //! "cropped to 1024x1024 and then downscaled to 512x512").
 
-use glam::Vec3;
+use glam::{Vec3, Vec3A};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
@@ -121,7 +121,15 @@ pub fn resample(image: &LinearImage, width: u32, height: u32) -> LinearImage {
     let source_width = image.width as usize;
     resample_rows(
         (image.width, image.height),
-        &|y, row| row.extend_from_slice(&image.pixels[y * source_width..(y + 1) * source_width]),
+        &|y, factor, row| {
+            append_box_averages(
+                row,
+                factor,
+                image.pixels[y * source_width..(y + 1) * source_width]
+                    .iter()
+                    .map(|&p| Vec3A::from(p)),
+            )
+        },
         width,
         height,
     )
@@ -129,90 +137,288 @@ pub fn resample(image: &LinearImage, width: u32, height: u32) -> LinearImage {
 
 /// The image shrunk (never enlarged) so its longer side is at most `longest`.
 pub fn shrunk(image: LinearImage, longest: u32) -> LinearImage {
-    let side = image.width.max(image.height);
-    if side <= longest {
+    let (width, height) = shrunk_size((image.width, image.height), longest);
+    if (width, height) == (image.width, image.height) {
         return image;
     }
-    let scale = longest as f64 / side as f64;
-    let width = ((image.width as f64 * scale).round() as u32).max(1);
-    let height = ((image.height as f64 * scale).round() as u32).max(1);
     resample(&image, width, height)
 }
 
-/// [`resample`] of an image given row by row: `row(y, out)` appends source row `y` to `out`.
-/// A capture's photographs are fed so straight from their decoded codes, without a float copy
-/// of the whole crop.
+/// The size [`shrunk`] gives an image of `width` x `height`.
+pub fn shrunk_size((width, height): (u32, u32), longest: u32) -> (u32, u32) {
+    let side = width.max(height);
+    if side <= longest {
+        return (width, height);
+    }
+    let scale = longest as f64 / side as f64;
+    (
+        ((width as f64 * scale).round() as u32).max(1),
+        ((height as f64 * scale).round() as u32).max(1),
+    )
+}
+
+/// [`resample`] of an image given row by row: `row(y, factor, out)` appends source row `y` to
+/// `out`, each run of `factor` pixels averaged into one (see [`append_box_averages`]; the last
+/// run may be shorter). A capture's photographs are fed so straight from their decoded codes,
+/// without a float copy of the whole crop. Rows are `Vec3A`, so each tap is one four-lane
+/// multiply and add.
+///
+/// Where the image shrinks 5 times or more along an axis, its samples are first averaged over
+/// runs of up to 2/5 of the scale ([`BOX_RUN_PER_SCALE`]): across, the row source averages
+/// them as it decodes; down, runs of rows are summed before their one horizontal pass. The
+/// tent then weighs a half to a third as many samples on each axis, so filtering costs less
+/// than reading the codes, and the kernel (that box, then the tent) widens by under 4% in
+/// standard deviation.
+///
+/// The target rows are made in bands of [`BAND_ROWS`], in parallel: each band filters the
+/// source rows (or runs of rows) its vertical taps reach, one at a time, and adds each into
+/// the target rows that weigh it. No image of source height is held, and each target texel sums its taps in source
+/// order, so the result does not depend on the banding or the thread count.
 pub fn resample_rows(
     (source_width, source_height): (u32, u32),
-    row: &(dyn Fn(usize, &mut Vec<Vec3>) + Sync),
+    row: &(dyn Fn(usize, usize, &mut Vec<Vec3A>) + Sync),
     width: u32,
     height: u32,
 ) -> LinearImage {
-    let horizontal = filter_weights(source_width, width);
-    let vertical = filter_weights(source_height, height);
-
-    // Horizontal pass: source rows, target columns.
-    let mut wide = vec![Vec3::ZERO; width as usize * source_height as usize];
-    wide.par_chunks_mut(width as usize)
+    let box_run = |source: u32, target: u32| {
+        ((source as f64 / target as f64 * BOX_RUN_PER_SCALE).floor() as usize).max(1)
+    };
+    let (across, down) = (box_run(source_width, width), box_run(source_height, height));
+    let horizontal = AxisTaps::tent(source_width, width, across);
+    let vertical = AxisTaps::tent(source_height, height, down);
+    let source_height = source_height as usize;
+    let width = width as usize;
+    let mut pixels = vec![Vec3A::ZERO; width * height as usize];
+    pixels
+        .par_chunks_mut(width * BAND_ROWS)
         .enumerate()
         .for_each_init(
-            || Vec::with_capacity(source_width as usize),
-            |source, (y, targets)| {
-                source.clear();
-                row(y, source);
-                for (target, taps) in targets.iter_mut().zip(&horizontal) {
-                    *target = taps
-                        .iter()
-                        .map(|&(index, weight)| source[index] * weight)
-                        .sum();
+            || {
+                let line = Vec::with_capacity(source_width as usize);
+                (line.clone(), line, vec![Vec3A::ZERO; width])
+            },
+            |(line, averaged, filtered), (band, targets)| {
+                let band_rows = band * BAND_ROWS..band * BAND_ROWS + targets.len() / width;
+                for sample in vertical.reach(band_rows.clone()) {
+                    // The sample's run of rows, averaged before the one horizontal pass.
+                    let rows = sample * down..((sample + 1) * down).min(source_height);
+                    let count = rows.len();
+                    for (index, y) in rows.enumerate() {
+                        let into = if index == 0 {
+                            &mut *averaged
+                        } else {
+                            &mut *line
+                        };
+                        into.clear();
+                        row(y, across, into);
+                        if index > 0 {
+                            averaged
+                                .iter_mut()
+                                .zip(&*line)
+                                .for_each(|(sum, &value)| *sum += value);
+                        }
+                    }
+                    if count > 1 {
+                        let reciprocal = 1.0 / count as f32;
+                        averaged.iter_mut().for_each(|sum| *sum *= reciprocal);
+                    }
+                    horizontal.filter(averaged, filtered);
+                    for target_row in band_rows.clone() {
+                        let Some(weight) = vertical.weight(target_row, sample) else {
+                            continue;
+                        };
+                        let start = (target_row - band_rows.start) * width;
+                        for (target, &value) in
+                            targets[start..start + width].iter_mut().zip(&*filtered)
+                        {
+                            *target += value * weight;
+                        }
+                    }
                 }
             },
         );
-
-    // Vertical pass.
-    let mut pixels = vec![Vec3::ZERO; width as usize * height as usize];
-    pixels
-        .par_chunks_mut(width as usize)
-        .zip(vertical.par_iter())
-        .for_each(|(row, taps)| {
-            for (x, target) in row.iter_mut().enumerate() {
-                *target = taps
-                    .iter()
-                    .map(|&(index, weight)| wide[index * width as usize + x] * weight)
-                    .sum();
-            }
-        });
     LinearImage {
-        width,
+        width: width as u32,
         height,
-        pixels,
+        pixels: pixels.into_iter().map(Vec3::from).collect(),
     }
 }
 
-/// For each target sample, the source indices and normalized weights of a tent filter.
-fn filter_weights(source_size: u32, target_size: u32) -> Vec<Vec<(usize, f32)>> {
-    let scale = source_size as f64 / target_size as f64;
-    let support = scale.max(1.0);
-    (0..target_size)
-        .map(|target| {
+/// Appends the averages of consecutive runs of `factor` pixels to `out` (the last run may be
+/// shorter): how a row source hands [`resample_rows`] a row it asks for pre-averaged.
+pub fn append_box_averages(
+    out: &mut Vec<Vec3A>,
+    factor: usize,
+    pixels: impl Iterator<Item = Vec3A>,
+) {
+    if factor <= 1 {
+        out.extend(pixels);
+        return;
+    }
+    let reciprocal = 1.0 / factor as f32;
+    let (mut sum, mut count) = (Vec3A::ZERO, 0);
+    for pixel in pixels {
+        sum += pixel;
+        count += 1;
+        if count == factor {
+            out.push(sum * reciprocal);
+            (sum, count) = (Vec3A::ZERO, 0);
+        }
+    }
+    if count > 0 {
+        out.push(sum / count as f32);
+    }
+}
+
+/// The integral of the unit-height tent of half width `support` from its left end to `offset`
+/// from its centre.
+fn tent_integral(offset: f64, support: f64) -> f64 {
+    let offset = offset.clamp(-support, support);
+    if offset <= 0.0 {
+        (offset + support).powi(2) / (2.0 * support)
+    } else {
+        support - (support - offset).powi(2) / (2.0 * support)
+    }
+}
+
+/// The longest box run, as a share of the scale, that rows are averaged over before the tent
+/// (see [`resample_rows`]): a box of 2/5 of the tent's half width adds 8% to its variance.
+const BOX_RUN_PER_SCALE: f64 = 0.4;
+
+/// Target rows resampled together: enough that a band's overlap with the next (the tent's
+/// half width in source rows, filtered twice) costs a few per cent, few enough that even a
+/// small map splits into bands for every thread.
+const BAND_ROWS: usize = 32;
+
+/// A tent filter along one axis: for each target sample, a run of consecutive source samples
+/// and their normalized weights.
+struct AxisTaps {
+    /// The first source sample of each target's run.
+    first: Vec<usize>,
+    /// Target `t`'s weights are `weights[offsets[t]..offsets[t + 1]]`.
+    offsets: Vec<usize>,
+    weights: Vec<f32>,
+}
+
+impl AxisTaps {
+    /// The taps of a tent whose support widens with the scale factor (area-correct when
+    /// shrinking, linear interpolation when enlarging), over `source_size` pixels averaged in
+    /// runs of `factor` (each sample weighed at its run's centre).
+    fn tent(source_size: u32, target_size: u32, factor: usize) -> Self {
+        let scale = source_size as f64 / target_size as f64;
+        let support = scale.max(1.0);
+        let source_size = source_size as usize;
+        let samples = source_size.div_ceil(factor);
+        let centre_of = |sample: usize| {
+            (sample * factor + ((sample + 1) * factor).min(source_size)) as f64 / 2.0
+        };
+        let mut taps = Self {
+            first: Vec::with_capacity(target_size as usize),
+            offsets: vec![0],
+            weights: Vec::new(),
+        };
+        for target in 0..target_size {
             let centre = (target as f64 + 0.5) * scale;
-            let first = (centre - support).floor().max(0.0) as usize;
-            let last = ((centre + support).ceil() as usize).min(source_size as usize);
-            let mut taps: Vec<(usize, f32)> = (first..last)
-                .filter_map(|source| {
-                    let distance = ((source as f64 + 0.5 - centre) / support).abs();
-                    (distance < 1.0).then_some((source, (1.0 - distance) as f32))
+            let lowest = ((centre - support) / factor as f64).floor().max(0.0) as usize;
+            let highest = (((centre + support) / factor as f64).ceil() as usize + 1).min(samples);
+            // The samples closer than the support form one run. A single pixel weighs the
+            // tent at its centre; a box run the tent's integral over the run, since it stands
+            // for all its pixels (point weights would pull a ramp off centre by up to half a
+            // percent of a texel).
+            let run: Vec<(usize, f32)> = (lowest..highest)
+                .filter_map(|sample| {
+                    let weight = if factor == 1 {
+                        1.0 - ((centre_of(sample) - centre) / support).abs()
+                    } else {
+                        let start = (sample * factor) as f64 - centre;
+                        let end = (((sample + 1) * factor).min(source_size)) as f64 - centre;
+                        (tent_integral(end, support) - tent_integral(start, support)) / support
+                    };
+                    (weight > 0.0).then_some((sample, weight as f32))
                 })
                 .collect();
-            if taps.is_empty() {
-                let nearest = (centre as usize).min(source_size as usize - 1);
-                taps.push((nearest, 1.0));
+            let start = taps.weights.len();
+            match run.first() {
+                Some(&(first, _)) => {
+                    taps.first.push(first);
+                    taps.weights.extend(run.iter().map(|&(_, weight)| weight));
+                }
+                None => {
+                    taps.first
+                        .push(((centre as usize) / factor).min(samples - 1));
+                    taps.weights.push(1.0);
+                }
             }
-            let total: f32 = taps.iter().map(|&(_, w)| w).sum();
-            taps.iter_mut().for_each(|(_, w)| *w /= total);
-            taps
-        })
-        .collect()
+            let total: f32 = taps.weights[start..].iter().sum();
+            taps.weights[start..].iter_mut().for_each(|w| *w /= total);
+            taps.offsets.push(taps.weights.len());
+        }
+        taps
+    }
+
+    /// The first source sample and the weights of target `target`.
+    fn run(&self, target: usize) -> (usize, &[f32]) {
+        (
+            self.first[target],
+            &self.weights[self.offsets[target]..self.offsets[target + 1]],
+        )
+    }
+
+    /// The source samples that the targets `targets` weigh.
+    fn reach(&self, targets: std::ops::Range<usize>) -> std::ops::Range<usize> {
+        let start = targets.clone().map(|t| self.first[t]).min().unwrap_or(0);
+        let end = targets
+            .map(|t| self.first[t] + self.offsets[t + 1] - self.offsets[t])
+            .max()
+            .unwrap_or(0);
+        start..end
+    }
+
+    /// The weight target `target` gives source sample `source`, if any.
+    fn weight(&self, target: usize, source: usize) -> Option<f32> {
+        let (first, weights) = self.run(target);
+        source
+            .checked_sub(first)
+            .and_then(|index| weights.get(index).copied())
+    }
+
+    /// Filters one line of source samples into `out`, one value per target.
+    fn filter(&self, source: &[Vec3A], out: &mut [Vec3A]) {
+        let tap =
+            |first: usize, weights: &[f32], index: usize| source[first + index] * weights[index];
+        // Four targets at a time: one target's sum is a chain of dependent additions, four
+        // are independent chains the processor overlaps. Each still adds its taps in order.
+        let mut targets = out.chunks_exact_mut(4);
+        let mut target = 0;
+        for group in &mut targets {
+            let runs = [0, 1, 2, 3].map(|k| self.run(target + k));
+            let common = runs
+                .iter()
+                .map(|(_, weights)| weights.len())
+                .min()
+                .unwrap_or(0);
+            let mut sums = [Vec3A::ZERO; 4];
+            for index in 0..common {
+                for (sum, &(first, weights)) in sums.iter_mut().zip(&runs) {
+                    *sum += tap(first, weights, index);
+                }
+            }
+            for ((sum, &(first, weights)), value) in sums.iter_mut().zip(&runs).zip(group) {
+                for index in common..weights.len() {
+                    *sum += tap(first, weights, index);
+                }
+                *value = *sum;
+            }
+            target += 4;
+        }
+        for value in targets.into_remainder() {
+            let (first, weights) = self.run(target);
+            *value = (0..weights.len())
+                .map(|index| tap(first, weights, index))
+                .sum();
+            target += 1;
+        }
+    }
 }
 
 #[cfg(test)]
@@ -238,6 +444,59 @@ mod tests {
         };
         let resized = resample(&uniform, 40, 33);
         assert!(resized.pixels.iter().all(|p| (p.x - 0.25).abs() < 1e-6));
+    }
+
+    /// A ramp is reproduced at every target centre away from the border by any symmetric
+    /// kernel: a box run weighed off its centre, or a band that misses a row, would shift it.
+    /// Box runs then a tent are symmetric only to within a fifth of a source pixel (2e-4 of
+    /// the ramp here; weighing each run at its centre instead would miss by 2.8e-4).
+    #[test]
+    fn shrinking_far_keeps_every_texel_centred() {
+        let (width, height) = (1001, 757);
+        let ramp = |x: f32, y: f32| Vec3::new(x / width as f32, y / height as f32, 0.5);
+        let image = LinearImage {
+            width,
+            height,
+            pixels: (0..height)
+                .flat_map(|y| (0..width).map(move |x| ramp(x as f32 + 0.5, y as f32 + 0.5)))
+                .collect(),
+        };
+        // 1001 -> 13 shrinks 77 times (box runs of 30, the last one short), 757 -> 29 and
+        // 757 -> 90 shrink 26 and 8.4 times (runs of 10 and 3 rows).
+        for (target_width, target_height) in [(13, 29), (121, 90)] {
+            let small = resample(&image, target_width, target_height);
+            let (scale_x, scale_y) = (
+                width as f32 / target_width as f32,
+                height as f32 / target_height as f32,
+            );
+            for y in 2..target_height - 2 {
+                for x in 2..target_width - 2 {
+                    let expected = ramp((x as f32 + 0.5) * scale_x, (y as f32 + 0.5) * scale_y);
+                    let found = small.pixel(x, y);
+                    assert!(
+                        (found - expected).abs().max_element() < 2e-4,
+                        "{target_width}x{target_height} texel ({x}, {y}): {found} against \
+                         {expected}"
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn the_resample_does_not_depend_on_the_thread_count() {
+        let mut image = LinearImage::new(803, 611);
+        for (i, p) in image.pixels.iter_mut().enumerate() {
+            *p = Vec3::new((i % 7) as f32, (i % 13) as f32 * 0.1, ((i * 31) % 101) as f32);
+        }
+        let on = |threads: usize| {
+            rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .expect("a thread pool")
+                .install(|| [resample(&image, 97, 61), resample(&image, 400, 300)])
+        };
+        assert_eq!(on(1), on(3));
     }
 
     #[test]

@@ -3,9 +3,11 @@
 //! file's own 8/16-bit codes, turned to linear radiance and resampled before the next is
 //! decoded, so peak memory follows the output stack and not the camera's resolution.
 
+use std::sync::atomic::{AtomicU32, Ordering};
+
 use rayon::prelude::*;
 
-use super::crop::{resample_rows, shrunk, CropRect};
+use super::crop::{resample_rows, shrunk_size, CropRect};
 use super::{Capture, CapturedImage};
 use crate::error::{Error, Result};
 use crate::io::image_file::DecodedImage;
@@ -29,7 +31,8 @@ pub struct Resampled {
     pub images: Vec<CapturedImage>,
     pub crop: CropRect,
     pub size: [u32; 2],
-    /// Each whole source image shrunk to at most [`PREVIEW_SIDE`]: what the crop is drawn on.
+    /// Each whole source image shrunk to at most [`PREVIEW_SIDE`]: what the crop is drawn on
+    /// (empty unless asked for: see [`resample_capture_with_previews`]).
     pub previews: Vec<LinearImage>,
     /// What will build badly: clipped highlights, identical images, a crop upscaled far.
     pub warnings: Vec<String>,
@@ -72,6 +75,25 @@ pub fn resample_capture(
     crop_rect: Option<CropRect>,
     size: Option<u32>,
 ) -> Result<Resampled> {
+    resample(capture, crop_rect, size, false)
+}
+
+/// [`resample_capture`], and a preview of each whole image for the editor's crop view (about a
+/// tenth more work from a 24-megapixel photograph).
+pub fn resample_capture_with_previews(
+    capture: &Capture,
+    crop_rect: Option<CropRect>,
+    size: Option<u32>,
+) -> Result<Resampled> {
+    resample(capture, crop_rect, size, true)
+}
+
+fn resample(
+    capture: &Capture,
+    crop_rect: Option<CropRect>,
+    size: Option<u32>,
+    with_previews: bool,
+) -> Result<Resampled> {
     let (source_width, source_height) = capture.size();
     let crop_rect =
         crop_rect.unwrap_or_else(|| CropRect::centered_square(source_width, source_height));
@@ -83,13 +105,13 @@ pub fn resample_capture(
         grid_bytes(width, height, count, 12),
     )?;
     // One decode holds the file's codes (6 bytes a pixel for 16-bit ones; an EXR's floats take
-    // 12, which this undercounts) and at most the crop as floats (the row-by-row resampling
-    // holds only the map's width by the crop's height, which this overcounts).
+    // 12, which this undercounts) and the map being resampled, in four-lane sums and then as
+    // the image (the row-by-row resampling holds no more of the crop than a row per thread).
     let per_decode = grid_bytes(source_width, source_height, 1, 6).saturating_add(grid_bytes(
-        crop_rect.width,
-        crop_rect.height,
+        width,
+        height,
         1,
-        12,
+        16 + 12,
     ));
     check_fits(
         format_args!("decoding one {source_width}x{source_height} image"),
@@ -100,7 +122,7 @@ pub fn resample_capture(
 
     let mut decoded = Vec::with_capacity(count);
     for batch in capture.images.chunks(at_once) {
-        let results: Vec<Result<(CapturedImage, LinearImage, f64)>> = batch
+        let results: Vec<Result<(CapturedImage, Option<LinearImage>, f64)>> = batch
             .par_iter()
             .map(|source| {
                 let file = DecodedImage::read(&source.path)?;
@@ -115,18 +137,33 @@ pub fn resample_capture(
                         expected_height: source_height,
                     });
                 }
-                let region = [crop_rect.x, crop_rect.y, crop_rect.width, crop_rect.height];
-                let saturated = file.saturated_fraction(region);
-                let preview = preview_of(&file, capture);
+                let preview = with_previews.then(|| preview_of(&file, capture));
                 let (x0, y0) = (crop_rect.x, crop_rect.y);
+                // The resampler may read a row twice (bands overlap), so each row's count is
+                // stored, not added.
+                let clipped_per_row: Vec<AtomicU32> =
+                    (0..crop_rect.height).map(|_| AtomicU32::new(0)).collect();
                 let image = resample_rows(
                     (crop_rect.width, crop_rect.height),
-                    &|y, row| {
-                        file.linear_row(capture.encoding, y0 + y as u32, x0, crop_rect.width, row)
+                    &|y, factor, row| {
+                        let clipped = file.linear_row(
+                            capture.encoding,
+                            y0 + y as u32,
+                            x0,
+                            crop_rect.width,
+                            factor,
+                            row,
+                        );
+                        clipped_per_row[y].store(clipped, Ordering::Relaxed);
                     },
                     width,
                     height,
                 );
+                let clipped: u64 = clipped_per_row
+                    .iter()
+                    .map(|count| count.load(Ordering::Relaxed) as u64)
+                    .sum();
+                let saturated = clipped as f64 / (crop_rect.width as f64 * crop_rect.height as f64);
                 drop(file);
                 let captured = CapturedImage {
                     path: source.path.clone(),
@@ -153,7 +190,7 @@ pub fn resample_capture(
             ));
         }
         images.push(captured);
-        previews.push(preview);
+        previews.extend(preview);
     }
     let upscale = width as f64 / crop_rect.width as f64;
     if upscale > UPSCALE_WARNING {
@@ -183,22 +220,20 @@ pub fn resample_capture(
     })
 }
 
-/// The whole image, shrunk to at most [`PREVIEW_SIDE`] on its longer side, by sampling the
-/// file's codes on a grid first so no full-size float copy is made.
+/// The whole image, shrunk to at most [`PREVIEW_SIDE`] on its longer side, from the file's
+/// codes sampled on a grid at least twice as fine as the preview, so no full-size float copy
+/// is made and most pixels are not even read.
 fn preview_of(file: &DecodedImage, capture: &Capture) -> LinearImage {
     let (width, height) = file.dimensions();
     let step = (width.max(height) / (2 * PREVIEW_SIDE)).max(1);
-    let sampled = LinearImage {
-        width: width.div_ceil(step),
-        height: height.div_ceil(step),
-        pixels: (0..height)
-            .step_by(step as usize)
-            .flat_map(|y| {
-                (0..width)
-                    .step_by(step as usize)
-                    .map(move |x| file.linear_pixel(capture.encoding, x, y))
-            })
-            .collect(),
-    };
-    shrunk(sampled, PREVIEW_SIDE)
+    let sampled = (width.div_ceil(step), height.div_ceil(step));
+    let (preview_width, preview_height) = shrunk_size(sampled, PREVIEW_SIDE);
+    resample_rows(
+        sampled,
+        &|y, factor, row| {
+            file.linear_row_sampled(capture.encoding, y as u32 * step, step, factor, row)
+        },
+        preview_width,
+        preview_height,
+    )
 }

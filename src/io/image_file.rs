@@ -2,9 +2,10 @@
 
 use std::path::Path;
 
-use glam::Vec3;
+use glam::{Vec3, Vec3A};
 
-use crate::color::{decode_srgb_u16, decode_srgb_u8};
+use crate::capture::crop::append_box_averages;
+use crate::color::{linear_u16_table, linear_u8_table, srgb_u16_table, srgb_u8_table};
 use crate::error::{Error, Result};
 use crate::linear_image::LinearImage;
 
@@ -21,21 +22,63 @@ pub enum Encoding {
 }
 
 impl Encoding {
-    /// An 8-bit RGB code triple as linear radiance.
-    fn rgb8(self, codes: [u8; 3]) -> Vec3 {
-        Vec3::from(codes.map(|code| match self {
-            Encoding::Srgb => decode_srgb_u8(code),
-            Encoding::Linear => code as f32 / 255.0,
-        }))
+    /// Linear radiance of every 8-bit code.
+    fn table8(self) -> &'static [f32] {
+        match self {
+            Encoding::Srgb => srgb_u8_table(),
+            Encoding::Linear => linear_u8_table(),
+        }
     }
 
-    /// A 16-bit RGB code triple as linear radiance.
-    fn rgb16(self, codes: [u16; 3]) -> Vec3 {
-        Vec3::from(codes.map(|code| match self {
-            Encoding::Srgb => decode_srgb_u16(code),
-            Encoding::Linear => code as f32 / 65535.0,
-        }))
+    /// Linear radiance of every 16-bit code.
+    fn table16(self) -> &'static [f32] {
+        match self {
+            Encoding::Srgb => srgb_u16_table(),
+            Encoding::Linear => linear_u16_table(),
+        }
     }
+}
+
+/// Appends the RGB code triples `codes` as linear radiance through `table` (indexed by code),
+/// averaged over runs of `factor` pixels ([`append_box_averages`]), and returns how many hold a
+/// channel at `top`, the format's largest code: the hot loop of a capture's crop, so the table
+/// is looked up once per row, and clipping is counted while the row is in cache rather than in
+/// a second pass over the image.
+fn decode_codes<T: Copy + Into<usize> + Ord>(
+    codes: &[T],
+    table: &[f32],
+    top: T,
+    factor: usize,
+    out: &mut Vec<Vec3A>,
+) -> u32 {
+    let linear = |pixel: &[T]| {
+        Vec3A::new(
+            table[pixel[0].into()],
+            table[pixel[1].into()],
+            table[pixel[2].into()],
+        )
+    };
+    if factor <= 1 {
+        out.extend(codes.chunks_exact(3).map(linear));
+    } else {
+        // Whole runs by exact slices, not pixel by pixel with a counter: this loop is the
+        // crop's, and a run of known length unrolls.
+        let runs = codes.chunks_exact(3 * factor);
+        let rest = runs.remainder();
+        let full = 1.0 / factor as f32;
+        out.extend(runs.map(|run| run.chunks_exact(3).map(linear).sum::<Vec3A>() * full));
+        if !rest.is_empty() {
+            let sum: Vec3A = rest.chunks_exact(3).map(linear).sum();
+            out.push(sum * (3.0 / rest.len() as f32));
+        }
+    }
+    // A second pass while the row is in cache: counting inside the loop above slows it down
+    // more than this costs, and most rows hold no clipped code, which their largest code (a
+    // reduction that vectorizes, unlike `contains`) says.
+    if codes.iter().copied().reduce(Ord::max) != Some(top) {
+        return 0;
+    }
+    codes.chunks_exact(3).filter(|p| p.contains(&top)).count() as u32
 }
 
 /// Refuses a folder where an image file was named, before any decoder says something vaguer.
@@ -95,9 +138,12 @@ impl DecodedImage {
         encoding: Encoding,
         [x0, y0, width, height]: [u32; 4],
     ) -> LinearImage {
+        let mut row = Vec::with_capacity(width as usize);
         let mut pixels = Vec::with_capacity(width as usize * height as usize);
         for y in y0..y0 + height {
-            self.linear_row(encoding, y, x0, width, &mut pixels);
+            row.clear();
+            self.linear_row(encoding, y, x0, width, 1, &mut row);
+            pixels.extend(row.iter().map(|&p| Vec3::from(p)));
         }
         LinearImage {
             width,
@@ -106,26 +152,88 @@ impl DecodedImage {
         }
     }
 
-    /// Appends `width` pixels of row `y` from column `x0` (inside the image) to `out`, as
-    /// linear radiance: the hot loop of a capture's crop, one table lookup per code.
-    pub fn linear_row(&self, encoding: Encoding, y: u32, x0: u32, width: u32, out: &mut Vec<Vec3>) {
+    /// Appends `width` pixels of row `y` from column `x0` (inside the image) to `out` as linear
+    /// radiance, averaged over runs of `factor` ([`append_box_averages`]), and returns how many
+    /// of them are clipped: a channel at the format's largest code, which no linearization can
+    /// bring back (never, for floating-point images).
+    pub fn linear_row(
+        &self,
+        encoding: Encoding,
+        y: u32,
+        x0: u32,
+        width: u32,
+        factor: usize,
+        out: &mut Vec<Vec3A>,
+    ) -> u32 {
         let (full_width, _) = self.dimensions();
         let first = (y as usize * full_width as usize + x0 as usize) * 3;
         let last = first + width as usize * 3;
         match self {
-            Self::Codes8(image) => out.extend(
-                image.as_raw()[first..last]
-                    .chunks_exact(3)
-                    .map(|p| encoding.rgb8([p[0], p[1], p[2]])),
+            Self::Codes8(image) => decode_codes(
+                &image.as_raw()[first..last],
+                encoding.table8(),
+                u8::MAX,
+                factor,
+                out,
             ),
-            Self::Codes16(image) => out.extend(
-                image.as_raw()[first..last]
-                    .chunks_exact(3)
-                    .map(|p| encoding.rgb16([p[0], p[1], p[2]])),
+            Self::Codes16(image) => decode_codes(
+                &image.as_raw()[first..last],
+                encoding.table16(),
+                u16::MAX,
+                factor,
+                out,
             ),
             Self::Linear(image) => {
                 let row = y as usize * image.width as usize + x0 as usize;
-                out.extend_from_slice(&image.pixels[row..row + width as usize]);
+                let pixels = image.pixels[row..row + width as usize].iter();
+                append_box_averages(out, factor, pixels.map(|&p| Vec3A::from(p)));
+                0
+            }
+        }
+    }
+
+    /// Appends every `step`-th pixel of row `y` (inside the image), from column 0, to `out` as
+    /// linear radiance, averaged over runs of `factor` of them: a coarse grid of the whole
+    /// image, for its preview.
+    pub fn linear_row_sampled(
+        &self,
+        encoding: Encoding,
+        y: u32,
+        step: u32,
+        factor: usize,
+        out: &mut Vec<Vec3A>,
+    ) {
+        fn sample<'a, T: Copy + Into<usize>>(
+            row: &'a [T],
+            step: usize,
+            table: &'a [f32],
+        ) -> impl Iterator<Item = Vec3A> + 'a {
+            row.chunks_exact(3).step_by(step).map(move |pixel| {
+                Vec3A::new(
+                    table[pixel[0].into()],
+                    table[pixel[1].into()],
+                    table[pixel[2].into()],
+                )
+            })
+        }
+        let (width, _) = self.dimensions();
+        let step = step.max(1) as usize;
+        let width = width as usize;
+        let y = y as usize;
+        match self {
+            Self::Codes8(image) => {
+                let row = &image.as_raw()[y * width * 3..(y + 1) * width * 3];
+                append_box_averages(out, factor, sample(row, step, encoding.table8()))
+            }
+            Self::Codes16(image) => {
+                let row = &image.as_raw()[y * width * 3..(y + 1) * width * 3];
+                append_box_averages(out, factor, sample(row, step, encoding.table16()))
+            }
+            Self::Linear(image) => {
+                let row = image.pixels[y * width..(y + 1) * width]
+                    .iter()
+                    .step_by(step);
+                append_box_averages(out, factor, row.map(|&p| Vec3A::from(p)))
             }
         }
     }
@@ -133,41 +241,16 @@ impl DecodedImage {
     /// One pixel as linear radiance; `x`, `y` must be inside the image.
     pub fn linear_pixel(&self, encoding: Encoding, x: u32, y: u32) -> Vec3 {
         match self {
-            Self::Codes8(image) => encoding.rgb8(image.get_pixel(x, y).0),
-            Self::Codes16(image) => encoding.rgb16(image.get_pixel(x, y).0),
+            Self::Codes8(image) => {
+                let table = encoding.table8();
+                Vec3::from(image.get_pixel(x, y).0.map(|code| table[code as usize]))
+            }
+            Self::Codes16(image) => {
+                let table = encoding.table16();
+                Vec3::from(image.get_pixel(x, y).0.map(|code| table[code as usize]))
+            }
             Self::Linear(image) => image.pixel(x, y),
         }
-    }
-
-    /// The fraction of pixels in `[x, y, width, height]` with a channel at the format's
-    /// largest code: clipped highlights, which no linearization can bring back. Zero for
-    /// floating-point images, which do not clip.
-    pub fn saturated_fraction(&self, [x0, y0, width, height]: [u32; 4]) -> f64 {
-        fn count<T: Copy + PartialEq + Sync>(
-            codes: &[T],
-            full_width: u32,
-            [x0, y0, width, height]: [u32; 4],
-            top: T,
-        ) -> u64 {
-            use rayon::prelude::*;
-            (y0..y0 + height)
-                .into_par_iter()
-                .map(|y| {
-                    let first = (y as usize * full_width as usize + x0 as usize) * 3;
-                    codes[first..first + width as usize * 3]
-                        .chunks_exact(3)
-                        .filter(|p| p.contains(&top))
-                        .count() as u64
-                })
-                .sum()
-        }
-        let region = [x0, y0, width, height];
-        let clipped = match self {
-            Self::Codes8(image) => count(image.as_raw(), image.width(), region, u8::MAX),
-            Self::Codes16(image) => count(image.as_raw(), image.width(), region, u16::MAX),
-            Self::Linear(_) => 0,
-        };
-        clipped as f64 / (width as f64 * height as f64).max(1.0)
     }
 }
 

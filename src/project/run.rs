@@ -15,8 +15,8 @@ use crate::io::png_image::write_png_rgb8;
 use crate::linear_image::LinearImage;
 use crate::pipeline::{
     build_report, fill_material_folder, linearize_as_asked, render_preview,
-    replace_material_folder, resample_capture, tile_shading_map, BuildReport, Resampled,
-    TileRecord,
+    replace_material_folder, resample_capture_with_previews, tile_shading_map, BuildReport,
+    Resampled, TileRecord,
 };
 use crate::render::{render, RenderSettings};
 use crate::shading_map::linearize::Linearization;
@@ -207,7 +207,7 @@ impl ProjectRun {
             remade,
             || {
                 progress(ProjectStage::Resample);
-                resample_capture(capture, build.crop, build.size)
+                resample_capture_with_previews(capture, build.crop, build.size)
             },
         )?;
         let remade = step(&mut ran, cancel, ProjectStage::Resample, remade, true)?;
