@@ -2,13 +2,16 @@
 
 use std::path::{Path, PathBuf};
 
+use rayon::prelude::*;
+
 use super::map::ShadingMap;
 use crate::color::encode_srgb_u8;
 use crate::error::{Error, Result};
 use crate::io::atomic::{holds_only, is_numbered_name};
 use crate::io::png_image::write_png_rgb8;
 
-/// Writes `slice_00.png` ... into `folder` (created if needed); returns the paths written.
+/// Writes `slice_00.png` ... into `folder` (created if needed), in parallel; returns the paths
+/// written.
 /// `exposure` multiplies radiance before encoding: 1 shows an LDR capture as it was shot.
 pub fn write_slice_pngs(map: &ShadingMap, folder: &Path, exposure: f32) -> Result<Vec<PathBuf>> {
     std::fs::create_dir_all(folder).map_err(|e| Error::Write {
@@ -16,7 +19,7 @@ pub fn write_slice_pngs(map: &ShadingMap, folder: &Path, exposure: f32) -> Resul
         message: e.to_string(),
     })?;
     map.slices
-        .iter()
+        .par_iter()
         .enumerate()
         .map(|(index, slice)| {
             let path = folder.join(format!("slice_{index:02}.png"));
