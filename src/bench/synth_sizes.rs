@@ -15,8 +15,9 @@ use crate::synth::metrics::measure;
 use crate::synth::{synthesize, CancelToken, PatchSearch, SynthesisOptions};
 
 /// Seeds over which the searches' quality is compared: one seed's seam and coherence move by
-/// about 10% from seed to seed, more than the searches differ.
-pub const QUALITY_SEEDS: [u64; 3] = [1, 2, 3];
+/// about 10% from seed to seed, more than the searches differ, so each ratio comes with its
+/// standard error.
+pub const QUALITY_SEEDS: [u64; 6] = [1, 2, 3, 4, 5, 6];
 
 /// One measured case.
 #[derive(Debug, Clone, Serialize)]
@@ -39,6 +40,10 @@ pub struct SizeRow {
     /// The worst slice's relative radiance error, the mean over the seeds measured.
     pub radiance_error: f64,
     pub seeds: usize,
+    /// The seed-to-seed standard deviations of the seam score and the coherence (0 for one
+    /// seed).
+    pub seam_deviation: f64,
+    pub coherence_deviation: f64,
 }
 
 impl SizeRow {
@@ -112,6 +117,55 @@ pub struct QualityRatio {
     pub out_width: u32,
     pub seam: f64,
     pub coherence: f64,
+    /// The ratios' standard errors, from both searches' seed-to-seed deviations.
+    pub seam_standard_error: f64,
+    pub coherence_standard_error: f64,
+    pub seeds: usize,
+}
+
+impl QualityRatio {
+    /// The fast search's row over the exhaustive one's, on the same input and seeds.
+    fn of(ours: &SizeRow, reference: &SizeRow) -> Self {
+        // The standard error of a ratio of two independent means, to first order.
+        let error =
+            |ratio: f64, (mean, deviation): (f64, f64), (base, base_deviation): (f64, f64)| {
+                let seeds = ours.seeds.max(1) as f64;
+                ratio
+                    * ((deviation / mean).powi(2) / seeds + (base_deviation / base).powi(2) / seeds)
+                        .sqrt()
+            };
+        let seam = ours.seam_score / reference.seam_score;
+        let coherence = ours.coherence / reference.coherence;
+        Self {
+            input: ours.input.clone(),
+            input_width: ours.input_width,
+            out_width: ours.out_width,
+            seam,
+            coherence,
+            seam_standard_error: error(
+                seam,
+                (ours.seam_score, ours.seam_deviation),
+                (reference.seam_score, reference.seam_deviation),
+            ),
+            coherence_standard_error: error(
+                coherence,
+                (ours.coherence, ours.coherence_deviation),
+                (reference.coherence, reference.coherence_deviation),
+            ),
+            seeds: ours.seeds,
+        }
+    }
+
+    /// `ratio ± standard error` for the seam and the coherence.
+    pub fn describe(&self) -> (String, String) {
+        (
+            format!("{:.3} ± {:.3}", self.seam, self.seam_standard_error),
+            format!(
+                "{:.3} ± {:.3}",
+                self.coherence, self.coherence_standard_error
+            ),
+        )
+    }
 }
 
 impl SizeReport {
@@ -126,19 +180,19 @@ impl SizeReport {
             text.push('\n');
         }
         text.push_str(
-            "\n| input | from | to | seam, fast / exhaustive | coherence, fast / exhaustive |\n\
-             | --- | --- | --- | ---: | ---: |\n",
+            "\n| input | from | to | seeds | seam, fast / exhaustive | coherence, fast / exhaustive |\n\
+             | --- | --- | --- | ---: | ---: | ---: |\n",
         );
         for ratio in &self.quality_ratios {
+            let (seam, coherence) = ratio.describe();
             text.push_str(&format!(
-                "| {} | {}x{} | {}x{} | {:.3} | {:.3} |\n",
+                "| {} | {}x{} | {}x{} | {} | {seam} | {coherence} |\n",
                 ratio.input,
                 ratio.input_width,
                 ratio.input_width,
                 ratio.out_width,
                 ratio.out_width,
-                ratio.seam,
-                ratio.coherence
+                ratio.seeds,
             ));
         }
         text
@@ -203,6 +257,14 @@ fn measure_case(case: &Case) -> Result<SizeRow> {
     let mean = |value: &dyn Fn(&crate::synth::SynthesisMetrics) -> f64| {
         metrics.iter().map(value).sum::<f64>() / metrics.len() as f64
     };
+    let deviation = |value: &dyn Fn(&crate::synth::SynthesisMetrics) -> f64| {
+        if metrics.len() < 2 {
+            return 0.0;
+        }
+        let average = mean(value);
+        let squares: f64 = metrics.iter().map(|m| (value(m) - average).powi(2)).sum();
+        (squares / (metrics.len() - 1) as f64).sqrt()
+    };
     Ok(SizeRow {
         input: case.input.name.clone(),
         input_width: map.width(),
@@ -217,6 +279,8 @@ fn measure_case(case: &Case) -> Result<SizeRow> {
         coherence: mean(&|m| m.coherence),
         radiance_error: mean(&|m| m.worst_radiance_error()),
         seeds: metrics.len(),
+        seam_deviation: deviation(&|m| m.worst_seam()),
+        coherence_deviation: deviation(&|m| m.coherence),
     })
 }
 
@@ -256,13 +320,7 @@ pub fn bench_synth_sizes(
             };
             let reference = measure_case(&compared(PatchSearch::Exhaustive))?;
             let ours = measure_case(&compared(PatchSearch::CoarseToFine))?;
-            quality_ratios.push(QualityRatio {
-                input: input.name.clone(),
-                input_width: input.map.width(),
-                out_width: size,
-                seam: ours.seam_score / reference.seam_score,
-                coherence: ours.coherence / reference.coherence,
-            });
+            quality_ratios.push(QualityRatio::of(&ours, &reference));
             push(reference);
             push(ours);
         }

@@ -487,7 +487,11 @@ mod tests {
     fn the_resample_does_not_depend_on_the_thread_count() {
         let mut image = LinearImage::new(803, 611);
         for (i, p) in image.pixels.iter_mut().enumerate() {
-            *p = Vec3::new((i % 7) as f32, (i % 13) as f32 * 0.1, ((i * 31) % 101) as f32);
+            *p = Vec3::new(
+                (i % 7) as f32,
+                (i % 13) as f32 * 0.1,
+                ((i * 31) % 101) as f32,
+            );
         }
         let on = |threads: usize| {
             rayon::ThreadPoolBuilder::new()

@@ -134,12 +134,13 @@ fn synth_sizes(args: BenchArgs) -> Result<()> {
         progress_line(row.console_line())
     })?;
     for ratio in &report.quality_ratios {
+        let (seam, coherence) = ratio.describe();
         say!(
-            "{} to {}: fast over exhaustive, seam {:.3}, coherence {:.3}",
+            "{} {} to {}: fast over exhaustive ({} seeds), seam {seam}, coherence {coherence}",
             ratio.input,
+            ratio.input_width,
             ratio.out_width,
-            ratio.seam,
-            ratio.coherence
+            ratio.seeds
         );
     }
     if let Some(path) = &args.json {
