@@ -169,6 +169,52 @@ fn a_shadowed_material_is_predicted_worse_off_its_arc_than_on_it() {
 }
 
 #[test]
+fn azimuth_sectors_predict_lights_off_the_arc() {
+    // The weave's shadows turn with the light: maps per sector of light azimuth, each made
+    // from the lights around it, know where they fall; one map of the whole dome does not.
+    let material = SampleKind::Weave.material(48);
+    let folder = tempfile::tempdir().unwrap();
+    write_dome(&material, folder.path());
+    let report = evaluate_holdout(
+        &HoldoutOptions::for_capture(folder.path().to_path_buf()),
+        &|_| {},
+    )
+    .unwrap();
+    let rms = |set: &str, method: &str| {
+        report
+            .sectors
+            .iter()
+            .find(|m| m.set == set && m.method == method)
+            .unwrap_or_else(|| panic!("no {set} row for {method}: {:?}", report.sectors))
+            .median_rms
+    };
+    let arc_map = report
+        .medians
+        .iter()
+        .find(|m| m.set == "dome" && m.method == "shading map")
+        .unwrap()
+        .median_rms;
+    for set in ["arc", "dome"] {
+        for count in [1, 2, 4, 8] {
+            assert!(rms(set, &format!("{count} sectors")).is_finite());
+        }
+    }
+    // This dome has three rings of eight azimuths: eight sectors hold one azimuth's three
+    // lights each (two, once one is held out), too few to interpolate shadows in elevation,
+    // so the best count is smaller; any count above one must gain on one map of everything.
+    let best = [2, 4, 8]
+        .map(|count| rms("dome", &format!("{count} sectors")))
+        .into_iter()
+        .fold(f64::INFINITY, f64::min);
+    assert!(
+        best < 0.75 * rms("dome", "1 sectors"),
+        "{:?}",
+        report.sectors
+    );
+    assert!(best < 0.75 * arc_map, "{arc_map} {:?}", report.sectors);
+}
+
+#[test]
 fn the_command_writes_its_tables_json_and_contact_sheet() {
     let folder = tempfile::tempdir().unwrap();
     let json = folder.path().join("eval.json");

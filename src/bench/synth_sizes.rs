@@ -29,7 +29,7 @@ pub struct SizeRow {
     pub out_height: u32,
     pub search: String,
     pub threads: usize,
-    /// Median over the runs (seed 1).
+    /// The median over the runs of the first seed and one run of each other seed.
     pub seconds: f64,
     /// Peak resident memory above what was resident before the row (Linux `VmHWM`).
     pub peak_bytes: Option<u64>,
@@ -239,17 +239,26 @@ fn measure_case(case: &Case) -> Result<SizeRow> {
         .zip(before)
         .map(|(peak, before)| peak.saturating_sub(before));
     let mut syntheses = vec![first?];
+    // Every other seed runs once, and its time counts too: a row of one run per seed (the
+    // quality comparison's) then reports the median of all seeds, not one cold run.
+    let mut times = vec![seconds];
     for &seed in &case.seeds[1..] {
-        syntheses.push(pool.install(|| {
-            synthesize(
-                map,
-                &options(seed),
-                None,
-                &|_, _| {},
-                &CancelToken::default(),
-            )
-        })?);
+        let (seed_seconds, synthesis) = pool.install(|| {
+            median_seconds(1, || {
+                synthesize(
+                    map,
+                    &options(seed),
+                    None,
+                    &|_, _| {},
+                    &CancelToken::default(),
+                )
+            })
+        });
+        times.push(seed_seconds);
+        syntheses.push(synthesis?);
     }
+    times.sort_by(f64::total_cmp);
+    let seconds = times[times.len() / 2];
     let metrics: Vec<_> = syntheses
         .iter()
         .map(|s| measure(map, &s.map, &s.source, 11))

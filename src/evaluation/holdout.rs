@@ -9,7 +9,8 @@
 use std::path::PathBuf;
 use std::time::Instant;
 
-use glam::Vec2;
+use glam::{Vec2, Vec3};
+use rayon::prelude::*;
 use serde::Serialize;
 
 use super::baselines::{interpolated_in_elevation, nearest_scaled, PolynomialTextureMap};
@@ -21,7 +22,7 @@ use crate::compress::{compress, CompressionModel, Precision};
 use crate::error::{Error, Result};
 use crate::linear_image::LinearImage;
 use crate::lookup::{lookup, AboveMax};
-use crate::shading_map::{linearize, ShadingSource};
+use crate::shading_map::{linearize, linearize_sectors, ShadingSource};
 
 /// The largest map side a held-out capture is resampled to by default.
 pub const DEFAULT_HOLDOUT_SIZE: u32 = 128;
@@ -44,6 +45,8 @@ pub struct HoldoutOptions {
     pub slice_counts: Vec<usize>,
     /// Compressed models of the storage table, at `slices` slices and every precision.
     pub models: Vec<CompressionModel>,
+    /// Sector counts of the azimuth-sector table (every image left out of the whole dome).
+    pub sector_counts: Vec<usize>,
 }
 
 impl HoldoutOptions {
@@ -56,6 +59,7 @@ impl HoldoutOptions {
             arc_tolerance_deg: 15.0,
             slice_counts: vec![4, 6, 8, 12, 16],
             models: super::synthetic::GroundTruthOptions::default().models,
+            sector_counts: vec![1, 2, 4, 8],
         }
     }
 }
@@ -110,6 +114,10 @@ pub struct HoldoutReport {
     pub peak_radiance: f64,
     pub medians: Vec<MedianRow>,
     pub storage: Vec<StorageMedian>,
+    /// Each image left out of the whole dome and predicted by maps of K sectors of light
+    /// azimuth ("K sectors", the first centred on the arc) and by the nearest other image of
+    /// the dome scaled ("nearest scaled (dome)"), on the arc's interior images and off the arc.
+    pub sectors: Vec<MedianRow>,
     pub images: Vec<HeldOutImage>,
     pub seconds: f64,
 }
@@ -212,6 +220,14 @@ pub fn evaluate_holdout(
         progress(&format!("dome: {}", images[index].path.display()));
         held_out.push(predict(&images, index, &on_arc, "dome", options.slices)?);
     }
+    let interior = &on_arc[1..on_arc.len() - 1];
+    let sectors = sector_medians(
+        &images,
+        [("arc", interior), ("dome", &off_arc)],
+        arc_azimuth_deg,
+        options,
+        progress,
+    )?;
     let mut medians = Vec::new();
     for set in ["arc", "dome"] {
         for (slot, method) in METHODS.iter().enumerate() {
@@ -245,6 +261,7 @@ pub fn evaluate_holdout(
         peak_radiance: PEAK_RADIANCE,
         medians,
         storage,
+        sectors,
         images: held_out,
         seconds: started.elapsed().as_secs_f64(),
     })
@@ -262,18 +279,7 @@ fn storage_predictions(
     let average = target.image.average_radiance() as f32;
     let owned: Vec<CapturedImage> = training.iter().map(|&i| images[i].clone()).collect();
     let measure = |source: &dyn ShadingSource| {
-        let (width, height) = (target.image.width, target.image.height);
-        SquaredError::of_rows(width, height, |x, y| {
-            let uv = Vec2::new(
-                (x as f32 + 0.5) / width as f32,
-                (y as f32 + 0.5) / height as f32,
-            );
-            (
-                lookup(source, uv, average, AboveMax::Scale),
-                target.image.pixels[(y * width + x) as usize],
-            )
-        })
-        .measure(PEAK_RADIANCE)
+        lookup_error(target, |uv| lookup(source, uv, average, AboveMax::Scale))
     };
     let mut rows = Vec::new();
     for &slices in &options.slice_counts {
@@ -290,6 +296,86 @@ fn storage_predictions(
                 measure(&compressed),
             ));
         }
+    }
+    Ok(rows)
+}
+
+/// How far `read` (a lookup at each texel centre's (s, t)) is from the image `target`.
+fn lookup_error(target: &CapturedImage, read: impl Fn(Vec2) -> Vec3 + Sync) -> ErrorMeasure {
+    let (width, height) = (target.image.width, target.image.height);
+    SquaredError::of_rows(width, height, |x, y| {
+        let uv = Vec2::new(
+            (x as f32 + 0.5) / width as f32,
+            (y as f32 + 0.5) / height as f32,
+        );
+        (read(uv), target.image.pixels[(y * width + x) as usize])
+    })
+    .measure(PEAK_RADIANCE)
+}
+
+/// Each image of each set left out of the whole dome: predicted by maps of every sector count
+/// (the first sector centred on `first_deg`), at its own average radiance and light azimuth,
+/// and by the nearest other image scaled to that radiance. Medians per set and method.
+fn sector_medians(
+    images: &[CapturedImage],
+    sets: [(&str, &[usize]); 2],
+    first_deg: f32,
+    options: &HoldoutOptions,
+    progress: &dyn Fn(&str),
+) -> Result<Vec<MedianRow>> {
+    let others = |index: usize| -> Vec<&CapturedImage> {
+        images
+            .iter()
+            .enumerate()
+            .filter(|&(other, _)| other != index)
+            .map(|(_, image)| image)
+            .collect()
+    };
+    let row = |set: &str, method: String, errors: &[ErrorMeasure]| {
+        let psnr: Vec<f64> = errors.iter().map(|e| e.psnr_db).collect();
+        let rms: Vec<f64> = errors.iter().map(|e| e.rms).collect();
+        median(&psnr)
+            .zip(median(&rms))
+            .map(|(median_psnr_db, median_rms)| MedianRow {
+                set: set.into(),
+                method,
+                images: errors.len(),
+                median_psnr_db,
+                median_rms,
+            })
+    };
+    let mut rows = Vec::new();
+    for (set, members) in sets {
+        for &count in &options.sector_counts {
+            progress(&format!("{set}: {count} azimuth sectors"));
+            let errors = members
+                .par_iter()
+                .map(|&index| {
+                    let target = &images[index];
+                    let sectors =
+                        linearize_sectors(&others(index), options.slices, count, first_deg)?;
+                    let average = target.image.average_radiance() as f32;
+                    let azimuth = target.light.azimuth_deg;
+                    Ok(lookup_error(target, |uv| {
+                        sectors.lookup(uv, average, azimuth, AboveMax::Scale)
+                    }))
+                })
+                .collect::<Result<Vec<_>>>()?;
+            rows.extend(row(set, format!("{count} sectors"), &errors));
+        }
+        let nearest: Vec<ErrorMeasure> = members
+            .par_iter()
+            .map(|&index| {
+                let target = &images[index];
+                let prediction = nearest_scaled(
+                    &others(index),
+                    target.light,
+                    target.image.average_radiance(),
+                );
+                SquaredError::between(&prediction, &target.image).measure(PEAK_RADIANCE)
+            })
+            .collect();
+        rows.extend(row(set, "nearest scaled (dome)".into(), &nearest));
     }
     Ok(rows)
 }

@@ -176,3 +176,44 @@ pub fn holdout_storage_table(report: &HoldoutReport) -> String {
     }
     text
 }
+
+/// Every image left out of the whole dome: maps of K azimuth sectors against the nearest other
+/// image scaled, on the arc and off it, with the off-arc RMS over the on-arc RMS.
+pub fn holdout_sector_table(report: &HoldoutReport) -> String {
+    let mut text = String::from(
+        "\n| method (whole dome but the image) | arc held out | off the arc | off / arc RMS |\n\
+         | --- | --- | --- | --- |\n",
+    );
+    let mut methods: Vec<&str> = Vec::new();
+    for row in &report.sectors {
+        if !methods.contains(&row.method.as_str()) {
+            methods.push(&row.method);
+        }
+    }
+    for method in methods {
+        let find = |set: &str| {
+            report
+                .sectors
+                .iter()
+                .find(|row| row.method == method && row.set == set)
+        };
+        let show = |row: Option<&super::holdout::MedianRow>| {
+            row.map_or("-".to_string(), |row| {
+                cell(row.median_psnr_db, row.median_rms)
+            })
+        };
+        let ratio = match (find("arc"), find("dome")) {
+            (Some(arc), Some(dome)) if arc.median_rms > 0.0 => {
+                format!("{:.2}", dome.median_rms / arc.median_rms)
+            }
+            _ => "-".into(),
+        };
+        let _ = writeln!(
+            text,
+            "| {method} | {} | {} | {ratio} |",
+            show(find("arc")),
+            show(find("dome"))
+        );
+    }
+    text
+}

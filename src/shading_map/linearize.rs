@@ -37,6 +37,18 @@ pub const MAX_SLICES: usize = 256;
 
 /// Linearizes images that share one size (as `load_capture` returns them, sorted by elevation).
 pub fn linearize(images: &[CapturedImage], slice_count: usize) -> Result<Linearization> {
+    let images: Vec<&CapturedImage> = images.iter().collect();
+    linearize_to(&images, slice_count, None)
+}
+
+/// [`linearize`] to the targets of `a_max` where given (default: the brightest image's
+/// average radiance). Targets above the brightest image are that image scaled to them: what
+/// one sector of light azimuth ([`super::sectors`]) needs to share the whole capture's slices.
+pub fn linearize_to(
+    images: &[&CapturedImage],
+    slice_count: usize,
+    a_max: Option<f64>,
+) -> Result<Linearization> {
     if !(MIN_SLICES..=MAX_SLICES).contains(&slice_count) {
         return Err(Error::parameter(
             "slice count",
@@ -51,11 +63,14 @@ pub fn linearize(images: &[CapturedImage], slice_count: usize) -> Result<Lineari
         .par_iter()
         .map(|image| image.image.average_radiance())
         .collect();
-    let a_max = radiances.iter().cloned().fold(0.0, f64::max);
+    let brightest_radiance = radiances.iter().cloned().fold(0.0, f64::max);
     // Below this a capture is black up to 8-bit rounding noise; dividing by it would blow up.
-    if a_max < crate::shading_map::map::MIN_A_MAX {
-        return Err(Error::BlackCapture { a_max });
+    if brightest_radiance < crate::shading_map::map::MIN_A_MAX {
+        return Err(Error::BlackCapture {
+            a_max: brightest_radiance,
+        });
     }
+    let a_max = a_max.map_or(brightest_radiance, |a_max| a_max.max(brightest_radiance));
 
     let mut warnings = Vec::new();
     let mut order: Vec<usize> = (0..images.len()).collect();
@@ -92,7 +107,7 @@ pub fn linearize(images: &[CapturedImage], slice_count: usize) -> Result<Lineari
         .map(|source| blend(images, source, width, height))
         .collect();
     let slice_radiances = slice_sources.iter().map(|s| s.target_radiance).collect();
-    let brightest = &images[order[order.len() - 1]];
+    let brightest = images[order[order.len() - 1]];
     let metadata = ShadingMapMetadata {
         a_max,
         slice_radiances,
@@ -110,7 +125,8 @@ pub fn linearize(images: &[CapturedImage], slice_count: usize) -> Result<Lineari
 
 /// The knots bracketing `target`: the first knot at or above it and the one before. Since the
 /// lower knot lies strictly below the target, their radiances differ and the weight is finite
-/// even where images share one radiance.
+/// even where images share one radiance. Above the brightest knot, that image is scaled: a
+/// weight above 1 of it over black.
 fn slice_source(knots: &[(f64, Option<usize>)], target: f64) -> SliceSource {
     if target <= 0.0 {
         return SliceSource {
@@ -118,6 +134,15 @@ fn slice_source(knots: &[(f64, Option<usize>)], target: f64) -> SliceSource {
             lower: None,
             upper: None,
             weight: 0.0,
+        };
+    }
+    let (top_radiance, top_image) = knots[knots.len() - 1];
+    if target > top_radiance {
+        return SliceSource {
+            target_radiance: target,
+            lower: None,
+            upper: top_image,
+            weight: (target / top_radiance) as f32,
         };
     }
     let upper = knots
@@ -135,7 +160,7 @@ fn slice_source(knots: &[(f64, Option<usize>)], target: f64) -> SliceSource {
     }
 }
 
-fn blend(images: &[CapturedImage], source: &SliceSource, width: u32, height: u32) -> LinearImage {
+fn blend(images: &[&CapturedImage], source: &SliceSource, width: u32, height: u32) -> LinearImage {
     let mut slice = LinearImage::new(width, height);
     let weight = source.weight;
     match (source.lower, source.upper) {

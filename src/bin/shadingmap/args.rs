@@ -218,6 +218,10 @@ pub struct EvalArgs {
     /// How far from the arc's azimuth a light may lie, in degrees.
     #[arg(long, default_value_t = 15.0)]
     pub arc_tolerance: f32,
+    /// With --holdout: the sector counts of the azimuth-sector table, each image left out of
+    /// the whole dome.
+    #[arg(long, value_delimiter = ',', default_values_t = [1, 2, 4, 8])]
+    pub azimuth_sectors: Vec<usize>,
 }
 
 #[derive(clap::Args)]

@@ -3,7 +3,8 @@
 
 use anyhow::{bail, Context, Result};
 use shadingmap::evaluation::tables::{
-    holdout_storage_table, holdout_table, material_table, storage_table, technique_table,
+    holdout_sector_table, holdout_storage_table, holdout_table, material_table, storage_table,
+    technique_table,
 };
 use shadingmap::evaluation::{
     evaluate_ground_truth, evaluate_holdout, GroundTruthOptions, HoldoutOptions,
@@ -86,6 +87,7 @@ fn holdout(args: &EvalArgs, capture: std::path::PathBuf) -> Result<()> {
         slices: args.slices,
         arc_azimuth_deg: args.arc_azimuth,
         arc_tolerance_deg: args.arc_tolerance,
+        sector_counts: args.azimuth_sectors.clone(),
         ..HoldoutOptions::for_capture(capture)
     };
     let bar = spinner("held out");
@@ -93,6 +95,7 @@ fn holdout(args: &EvalArgs, capture: std::path::PathBuf) -> Result<()> {
     bar.finish_and_clear();
     say!("{}", holdout_table(&report));
     say!("{}", holdout_storage_table(&report));
+    say!("{}", holdout_sector_table(&report));
     say!("in {:.1} s", report.seconds);
     if let Some(path) = &args.json {
         write_json(path, &report)?;
