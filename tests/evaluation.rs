@@ -257,6 +257,16 @@ fn what_cannot_be_evaluated_says_why() {
             vec!["eval", "--holdout", missing.to_str().unwrap()],
             "not a folder",
         ),
+        (
+            vec![
+                "eval",
+                "--holdout",
+                missing.to_str().unwrap(),
+                "--azimuth-sectors",
+                "4,0",
+            ],
+            "expected 1 to 64 sectors",
+        ),
     ] {
         let (success, _, stderr) = common::shadingmap(&arguments);
         assert!(!success, "{arguments:?} succeeded");
@@ -282,6 +292,16 @@ fn what_cannot_be_evaluated_says_why() {
         common::shadingmap(&["eval", "--holdout", arc.to_str().unwrap()]);
     assert!(success, "{stderr}");
     assert!(stdout.contains("| arc | 4 |"), "{stdout}");
+    // Sectors across from a single arc take the whole arc, and its lights read the sector
+    // centred on it: every count predicts it alike.
+    let row = |method: &str| {
+        stdout
+            .lines()
+            .find_map(|line| line.strip_prefix(&format!("| {method} |")))
+            .unwrap_or_else(|| panic!("no {method} row: {stdout}"))
+            .to_string()
+    };
+    assert_eq!(row("1 sectors"), row("8 sectors"));
 }
 
 #[test]

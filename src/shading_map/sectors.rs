@@ -34,7 +34,8 @@ pub fn azimuth_difference(from_deg: f32, to_deg: f32) -> f32 {
 }
 
 /// The images of sector `centre_deg` (of width `width_deg`): those whose light lies in it, or,
-/// where fewer than [`MIN_IMAGES_PER_SECTOR`] do, that many nearest by azimuth.
+/// where fewer than [`MIN_IMAGES_PER_SECTOR`] do, that many nearest by azimuth (with any that
+/// tie with the last).
 fn sector_members(images: &[&CapturedImage], centre_deg: f32, width_deg: f32) -> Vec<usize> {
     let distance =
         |index: usize| azimuth_difference(centre_deg, images[index].light.azimuth_deg).abs();
@@ -44,11 +45,14 @@ fn sector_members(images: &[&CapturedImage], centre_deg: f32, width_deg: f32) ->
     if inside.len() >= MIN_IMAGES_PER_SECTOR.min(images.len()) {
         return inside;
     }
-    let mut nearest: Vec<usize> = (0..images.len()).collect();
-    nearest.sort_by(|&a, &b| distance(a).total_cmp(&distance(b)).then(a.cmp(&b)));
-    nearest.truncate(MIN_IMAGES_PER_SECTOR);
-    nearest.sort_unstable();
-    nearest
+    // The nearest, and every image as near as the last of them: along one arc every light
+    // ties, and the sector takes the whole arc rather than its first few images.
+    let mut distances: Vec<f32> = (0..images.len()).map(distance).collect();
+    distances.sort_by(f32::total_cmp);
+    let reach = distances[MIN_IMAGES_PER_SECTOR.min(images.len()) - 1] + 1e-3;
+    (0..images.len())
+        .filter(|&index| distance(index) <= reach)
+        .collect()
 }
 
 /// Linearizes `images` (lit from above the horizon, of one size) into `count` sectors of
@@ -209,5 +213,15 @@ mod tests {
         let references: Vec<&CapturedImage> = images.iter().collect();
         assert_eq!(sector_members(&references, 180.0, 90.0), vec![1, 2, 3]);
         assert_eq!(sector_members(&references, 10.0, 90.0), vec![0, 1, 2]);
+        // One arc: every light ties, and a sector across from it takes them all.
+        let arc = [
+            image(0.0, 20.0, 0.1),
+            image(0.0, 40.0, 0.2),
+            image(0.0, 60.0, 0.3),
+        ];
+        let mut arc: Vec<CapturedImage> = arc.to_vec();
+        arc.push(image(0.0, 80.0, 0.35));
+        let references: Vec<&CapturedImage> = arc.iter().collect();
+        assert_eq!(sector_members(&references, 180.0, 45.0), vec![0, 1, 2, 3]);
     }
 }
