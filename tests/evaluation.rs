@@ -146,9 +146,11 @@ fn a_flat_lambertian_capture_is_predicted_from_its_average_alone() {
 }
 
 #[test]
-fn a_shadowed_material_is_predicted_worse_off_its_arc_than_on_it() {
+fn a_shadowed_material_is_predicted_worse_off_its_arc_and_azimuth_sectors_recover_it() {
     // The weave's shadows fall away from the light: a light at another azimuth casts them
-    // elsewhere, which a map made along one arc cannot know (the paper's stated limit).
+    // elsewhere, which a map made along one arc cannot know (the paper's stated limit). Maps
+    // per sector of light azimuth, each made from the lights around it, know where they fall;
+    // one map of the whole dome does not.
     let material = SampleKind::Weave.material(48);
     let folder = tempfile::tempdir().unwrap();
     write_dome(&material, folder.path());
@@ -166,20 +168,6 @@ fn a_shadowed_material_is_predicted_worse_off_its_arc_than_on_it() {
             .median_psnr_db
     };
     assert!(median("arc") > median("dome"), "{:?}", report.medians);
-}
-
-#[test]
-fn azimuth_sectors_predict_lights_off_the_arc() {
-    // The weave's shadows turn with the light: maps per sector of light azimuth, each made
-    // from the lights around it, know where they fall; one map of the whole dome does not.
-    let material = SampleKind::Weave.material(48);
-    let folder = tempfile::tempdir().unwrap();
-    write_dome(&material, folder.path());
-    let report = evaluate_holdout(
-        &HoldoutOptions::for_capture(folder.path().to_path_buf()),
-        &|_| {},
-    )
-    .unwrap();
     let rms = |set: &str, method: &str| {
         report
             .sectors
