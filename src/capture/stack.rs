@@ -10,7 +10,7 @@ use rayon::prelude::*;
 use super::crop::{resample_rows, shrunk_size, CropRect};
 use super::{Capture, CapturedImage};
 use crate::error::{Error, Result};
-use crate::io::image_file::DecodedImage;
+use crate::io::image_file::{DecodeBuffers, DecodedImage};
 use crate::linear_image::LinearImage;
 use crate::memory_budget::{check_fits, grid_bytes};
 
@@ -121,11 +121,13 @@ fn resample(
         .clamp(1, rayon::current_num_threads().max(1) as u64) as usize;
 
     let mut decoded = Vec::with_capacity(count);
+    // At most `at_once` buffers, freed when the stack is made.
+    let buffers = DecodeBuffers::default();
     for batch in capture.images.chunks(at_once) {
         let results: Vec<Result<(CapturedImage, Option<LinearImage>, f64)>> = batch
             .par_iter()
             .map(|source| {
-                let file = DecodedImage::read(&source.path)?;
+                let file = DecodedImage::read_reusing(&source.path, Some(&buffers))?;
                 if file.dimensions() != capture.size() {
                     let (found_width, found_height) = file.dimensions();
                     return Err(Error::SizeMismatch {
@@ -164,7 +166,7 @@ fn resample(
                     .map(|count| count.load(Ordering::Relaxed) as u64)
                     .sum();
                 let saturated = clipped as f64 / (crop_rect.width as f64 * crop_rect.height as f64);
-                drop(file);
+                buffers.give_back(file);
                 let captured = CapturedImage {
                     path: source.path.clone(),
                     light: source.light,

@@ -1,8 +1,10 @@
 //! Decoding one captured image to linear radiance: PNG (8/16 bit), JPEG and OpenEXR.
 
 use std::path::Path;
+use std::sync::Mutex;
 
 use glam::{Vec3, Vec3A};
+use image::ImageDecoder;
 
 use crate::capture::crop::append_box_averages;
 use crate::color::{linear_u16_table, linear_u8_table, srgb_u16_table, srgb_u8_table};
@@ -100,6 +102,35 @@ pub fn read_linear_image(path: &Path, encoding: Encoding) -> Result<LinearImage>
     Ok(decoded.linear_region(encoding, [0, 0, width, height]))
 }
 
+/// Code buffers handed from one decoded photograph to the next: a 24-megapixel image decoded
+/// into fresh memory makes the kernel fault in and zero 72 MB of pages, and unmap them after,
+/// once per image; a capture's images share one size, so each reuses a buffer of the last.
+#[derive(Debug, Default)]
+pub struct DecodeBuffers(Mutex<Vec<Vec<u8>>>);
+
+impl DecodeBuffers {
+    /// A buffer of `length` bytes (its contents are overwritten by the decoder).
+    fn take(&self, length: usize) -> Vec<u8> {
+        let mut buffer = self.lock().pop().unwrap_or_default();
+        buffer.resize(length, 0);
+        buffer
+    }
+
+    /// Keeps `image`'s codes for the next decode (8-bit RGB only; others are dropped).
+    pub fn give_back(&self, image: DecodedImage) {
+        if let DecodedImage::Codes8(image) = image {
+            self.lock().push(image.into_raw());
+        }
+    }
+
+    fn lock(&self) -> std::sync::MutexGuard<'_, Vec<Vec<u8>>> {
+        // A panic while holding the lock leaves only buffers behind: still usable.
+        self.0
+            .lock()
+            .unwrap_or_else(|poisoned| poisoned.into_inner())
+    }
+}
+
 /// An image as its file holds it: 8 or 16-bit codes, or linear floats (checked finite and
 /// non-negative). Captures are cropped in this form, so a 24-megapixel photograph never exists
 /// as 32-bit floats at full size.
@@ -114,13 +145,19 @@ impl DecodedImage {
     /// A truncated file is an error: decoders that would fill the missing rows with grey are
     /// checked against the format's end marker.
     pub fn read(path: &Path) -> Result<Self> {
+        Self::read_reusing(path, None)
+    }
+
+    /// [`read`](Self::read), decoding 8-bit RGB files into a buffer from `buffers` where given
+    /// (hand it back with [`DecodeBuffers::give_back`]).
+    pub fn read_reusing(path: &Path, buffers: Option<&DecodeBuffers>) -> Result<Self> {
         refuse_folder(path)?;
         if has_exr_extension(path) {
             let image = crate::io::exr_image::read_exr_rgb(path)?;
             check_radiance(&image, path)?;
             return Ok(Self::Linear(image));
         }
-        read_integer_image(path)
+        read_integer_image(path, buffers)
     }
 
     /// Width and height in pixels.
@@ -281,7 +318,7 @@ pub fn image_dimensions(path: &Path) -> Result<(u32, u32)> {
         .map_err(|e| decode_error(format!("{e}; expected a PNG, JPEG or EXR file")))
 }
 
-fn read_integer_image(path: &Path) -> Result<DecodedImage> {
+fn read_integer_image(path: &Path, buffers: Option<&DecodeBuffers>) -> Result<DecodedImage> {
     let decode_error = |message: String| Error::ImageDecode {
         path: path.to_path_buf(),
         message,
@@ -304,9 +341,20 @@ fn read_integer_image(path: &Path) -> Result<DecodedImage> {
             "the PNG file ends before its IEND chunk: it is truncated (copy it again)".into(),
         ));
     }
-    let decoded = reader
-        .decode()
-        .map_err(|e| decode_error(format!("{e}; expected a PNG, JPEG or EXR file")))?;
+    let unreadable =
+        |e: image::ImageError| decode_error(format!("{e}; expected a PNG, JPEG or EXR file"));
+    let decoder = reader.into_decoder().map_err(unreadable)?;
+    if let Some(buffers) = buffers.filter(|_| decoder.color_type() == image::ColorType::Rgb8) {
+        let (width, height) = decoder.dimensions();
+        let length = usize::try_from(decoder.total_bytes())
+            .map_err(|_| decode_error(format!("{width}x{height} pixels do not fit in memory")))?;
+        let mut codes = buffers.take(length);
+        decoder.read_image(&mut codes).map_err(unreadable)?;
+        let image = image::RgbImage::from_raw(width, height, codes)
+            .expect("the decoder filled width x height RGB pixels");
+        return Ok(DecodedImage::Codes8(image));
+    }
+    let decoded = image::DynamicImage::from_decoder(decoder).map_err(unreadable)?;
     let sixteen_bit = matches!(
         decoded.color(),
         image::ColorType::L16
@@ -359,4 +407,44 @@ pub fn check_radiance(image: &LinearImage, path: &Path) -> Result<()> {
         }
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A buffer handed back holds the last image's codes: the next decode must overwrite all
+    /// of them, at its own size, and read exactly what a fresh decode reads.
+    #[test]
+    fn reused_buffers_decode_what_fresh_ones_do() {
+        let folder = tempfile::tempdir().unwrap();
+        let write = |name: &str, width: u32, height: u32, seed: u32| {
+            let path = folder.path().join(name);
+            let codes: Vec<u8> = (0..width * height * 3)
+                .map(|i| ((i * 7 + seed * 13) % 251) as u8)
+                .collect();
+            image::save_buffer(&path, &codes, width, height, image::ExtendedColorType::Rgb8)
+                .unwrap();
+            path
+        };
+        let files = [
+            write("large.png", 40, 30, 1),
+            write("small.jpg", 17, 9, 2),
+            write("large_again.png", 40, 30, 3),
+        ];
+        let buffers = DecodeBuffers::default();
+        for file in &files {
+            let reused = DecodedImage::read_reusing(file, Some(&buffers)).unwrap();
+            let fresh = DecodedImage::read(file).unwrap();
+            let (width, height) = fresh.dimensions();
+            assert_eq!(reused.dimensions(), (width, height));
+            let region = [0, 0, width, height];
+            assert_eq!(
+                reused.linear_region(Encoding::Srgb, region).pixels,
+                fresh.linear_region(Encoding::Srgb, region).pixels
+            );
+            buffers.give_back(reused);
+        }
+        assert_eq!(buffers.lock().len(), 1, "one buffer went round");
+    }
 }
