@@ -172,8 +172,9 @@ pub fn shrunk_size((width, height): (u32, u32), longest: u32) -> (u32, u32) {
 ///
 /// The target rows are made in bands of [`BAND_ROWS`], in parallel: each band filters the
 /// source rows (or runs of rows) its vertical taps reach, one at a time, and adds each into
-/// the target rows that weigh it. No image of source height is held, and each target texel sums its taps in source
-/// order, so the result does not depend on the banding or the thread count.
+/// the target rows that weigh it. No image of source height is held, and each target texel
+/// sums its taps in source order, so the result does not depend on the banding or the thread
+/// count.
 pub fn resample_rows(
     (source_width, source_height): (u32, u32),
     row: &(dyn Fn(usize, usize, &mut Vec<Vec3A>) + Sync),
