@@ -304,15 +304,12 @@ struct AxisTaps {
 impl AxisTaps {
     /// The taps of a tent whose support widens with the scale factor (area-correct when
     /// shrinking, linear interpolation when enlarging), over `source_size` pixels averaged in
-    /// runs of `factor` (each sample weighed at its run's centre).
+    /// runs of `factor`.
     fn tent(source_size: u32, target_size: u32, factor: usize) -> Self {
         let scale = source_size as f64 / target_size as f64;
         let support = scale.max(1.0);
         let source_size = source_size as usize;
         let samples = source_size.div_ceil(factor);
-        let centre_of = |sample: usize| {
-            (sample * factor + ((sample + 1) * factor).min(source_size)) as f64 / 2.0
-        };
         let mut taps = Self {
             first: Vec::with_capacity(target_size as usize),
             offsets: vec![0],
@@ -329,7 +326,7 @@ impl AxisTaps {
             let run: Vec<(usize, f32)> = (lowest..highest)
                 .filter_map(|sample| {
                     let weight = if factor == 1 {
-                        1.0 - ((centre_of(sample) - centre) / support).abs()
+                        1.0 - ((sample as f64 + 0.5 - centre) / support).abs()
                     } else {
                         let start = (sample * factor) as f64 - centre;
                         let end = (((sample + 1) * factor).min(source_size)) as f64 - centre;

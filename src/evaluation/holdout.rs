@@ -243,24 +243,12 @@ pub fn evaluate_holdout(
     let mut medians = Vec::new();
     for set in ["arc", "dome"] {
         for (slot, method) in METHODS.iter().enumerate() {
-            let in_set: Vec<&HeldOutImage> = held_out.iter().filter(|h| h.set == set).collect();
-            let psnr: Vec<f64> = in_set
+            let errors: Vec<ErrorMeasure> = held_out
                 .iter()
-                .filter_map(|h| h.predictions.get(slot).map(|p| p.error.psnr_db))
+                .filter(|h| h.set == set)
+                .filter_map(|h| h.predictions.get(slot).map(|p| p.error))
                 .collect();
-            let rms: Vec<f64> = in_set
-                .iter()
-                .filter_map(|h| h.predictions.get(slot).map(|p| p.error.rms))
-                .collect();
-            if let (Some(median_psnr_db), Some(median_rms)) = (median(&psnr), median(&rms)) {
-                medians.push(MedianRow {
-                    set: set.into(),
-                    method: (*method).into(),
-                    images: psnr.len(),
-                    median_psnr_db,
-                    median_rms,
-                });
-            }
+            medians.extend(median_row(set, method, &errors));
         }
     }
     Ok(HoldoutReport {
@@ -312,6 +300,19 @@ fn storage_predictions(
     Ok(rows)
 }
 
+/// The median PSNR and RMS of one method's `errors` over one set (`None` where it has none).
+fn median_row(set: &str, method: &str, errors: &[ErrorMeasure]) -> Option<MedianRow> {
+    let psnr: Vec<f64> = errors.iter().map(|e| e.psnr_db).collect();
+    let rms: Vec<f64> = errors.iter().map(|e| e.rms).collect();
+    Some(MedianRow {
+        set: set.into(),
+        method: method.into(),
+        images: errors.len(),
+        median_psnr_db: median(&psnr)?,
+        median_rms: median(&rms)?,
+    })
+}
+
 /// How far `read` (a lookup at each texel centre's (s, t)) is from the image `target`.
 fn lookup_error(target: &CapturedImage, read: impl Fn(Vec2) -> Vec3 + Sync) -> ErrorMeasure {
     let (width, height) = (target.image.width, target.image.height);
@@ -343,19 +344,6 @@ fn sector_medians(
             .map(|(_, image)| image)
             .collect()
     };
-    let row = |set: &str, method: String, errors: &[ErrorMeasure]| {
-        let psnr: Vec<f64> = errors.iter().map(|e| e.psnr_db).collect();
-        let rms: Vec<f64> = errors.iter().map(|e| e.rms).collect();
-        median(&psnr)
-            .zip(median(&rms))
-            .map(|(median_psnr_db, median_rms)| MedianRow {
-                set: set.into(),
-                method,
-                images: errors.len(),
-                median_psnr_db,
-                median_rms,
-            })
-    };
     let mut rows = Vec::new();
     for (set, members) in sets {
         for &count in &options.sector_counts {
@@ -373,7 +361,7 @@ fn sector_medians(
                     }))
                 })
                 .collect::<Result<Vec<_>>>()?;
-            rows.extend(row(set, format!("{count} sectors"), &errors));
+            rows.extend(median_row(set, &format!("{count} sectors"), &errors));
         }
         let nearest: Vec<ErrorMeasure> = members
             .par_iter()
@@ -387,7 +375,7 @@ fn sector_medians(
                 SquaredError::between(&prediction, &target.image).measure(PEAK_RADIANCE)
             })
             .collect();
-        rows.extend(row(set, "nearest scaled (dome)".into(), &nearest));
+        rows.extend(median_row(set, "nearest scaled (dome)", &nearest));
     }
     Ok(rows)
 }

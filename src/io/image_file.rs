@@ -41,6 +41,15 @@ impl Encoding {
     }
 }
 
+/// One RGB code triple as linear radiance through `table` (indexed by code).
+fn code_radiance<T: Copy + Into<usize>>(pixel: &[T], table: &[f32]) -> Vec3A {
+    Vec3A::new(
+        table[pixel[0].into()],
+        table[pixel[1].into()],
+        table[pixel[2].into()],
+    )
+}
+
 /// Appends the RGB code triples `codes` as linear radiance through `table` (indexed by code),
 /// averaged over runs of `factor` pixels ([`append_box_averages`]), and returns how many hold a
 /// channel at `top`, the format's largest code: the hot loop of a capture's crop, so the table
@@ -53,13 +62,7 @@ fn decode_codes<T: Copy + Into<usize> + Ord>(
     factor: usize,
     out: &mut Vec<Vec3A>,
 ) -> u32 {
-    let linear = |pixel: &[T]| {
-        Vec3A::new(
-            table[pixel[0].into()],
-            table[pixel[1].into()],
-            table[pixel[2].into()],
-        )
-    };
+    let linear = |pixel: &[T]| code_radiance(pixel, table);
     if factor <= 1 {
         out.extend(codes.chunks_exact(3).map(linear));
     } else {
@@ -245,13 +248,9 @@ impl DecodedImage {
             step: usize,
             table: &'a [f32],
         ) -> impl Iterator<Item = Vec3A> + 'a {
-            row.chunks_exact(3).step_by(step).map(move |pixel| {
-                Vec3A::new(
-                    table[pixel[0].into()],
-                    table[pixel[1].into()],
-                    table[pixel[2].into()],
-                )
-            })
+            row.chunks_exact(3)
+                .step_by(step)
+                .map(move |pixel| code_radiance(pixel, table))
         }
         let (width, _) = self.dimensions();
         let step = step.max(1) as usize;

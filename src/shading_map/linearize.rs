@@ -41,8 +41,8 @@ pub fn linearize(images: &[CapturedImage], slice_count: usize) -> Result<Lineari
     linearize_to(&images, slice_count, None)
 }
 
-/// [`linearize`] to the targets of `a_max` where given (default: the brightest image's
-/// average radiance). Targets above the brightest image are that image scaled to them: what
+/// [`linearize`] to the targets of `a_max` where given (never below the brightest image's
+/// average radiance, the default). Targets above the brightest image are that image scaled to them: what
 /// one sector of light azimuth ([`super::sectors`]) needs to share the whole capture's slices.
 pub fn linearize_to(
     images: &[&CapturedImage],
