@@ -52,11 +52,11 @@ pub use error::{Error, Result};
 pub use io::exr_image::write_exr_rgb;
 pub use io::png_image::write_png_rgb8;
 pub use linear_image::LinearImage;
-pub use lookup::{lookup, AboveMax, Technique};
+pub use lookup::{lookup, lookup_toward, AboveMax, Technique};
 pub use material::{read_material, Material};
 pub use pipeline::{
-    build_material, make_shading_map, BuildOptions, BuildReport, BuildStage, TileRecord,
-    DEFAULT_SIZE, DEFAULT_SLICES,
+    build_material, make_material, make_shading_map, BuildOptions, BuildReport, BuildStage,
+    TileRecord, DEFAULT_SIZE, DEFAULT_SLICES,
 };
 pub use project::{
     CompressionSettings, ExportChoice, Project, ProjectOutputs, ProjectRun, ProjectStage,
@@ -68,10 +68,10 @@ pub use render::{
 };
 pub use sample::{write_sample_capture, SampleKind, SampleLighting};
 pub use shading_map::{
-    linearize, read_shading_map, write_shading_map, MapSummary, SamplePrecision, ShadingMap,
-    ShadingSource,
+    linearize, linearize_sectors, read_azimuth_sectors, read_shading_map, write_azimuth_sectors,
+    write_shading_map, AzimuthSectors, MapSummary, SamplePrecision, ShadingMap, ShadingSource,
 };
 pub use synth::{
-    synthesize, tile_map, CancelToken, MaskPolygon, MaskSource, PatchSearch, SeamCut, SourceMask,
-    SynthesisOptions,
+    synthesize, synthesize_sectors, tile_map, CancelToken, MaskPolygon, MaskSource, PatchSearch,
+    SeamCut, SourceMask, SynthesisOptions,
 };

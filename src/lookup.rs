@@ -26,6 +26,31 @@ pub enum AboveMax {
 
 /// The lookup S(s, t, r): layer r / a_max * (N - 1), handled above a_max as `above`.
 pub fn lookup(source: &dyn ShadingSource, uv: Vec2, r: f32, above: AboveMax) -> Vec3 {
+    lookup_in(source, r, above, |layer| source.sample_layer(uv, layer))
+}
+
+/// The lookup with the light at `azimuth_deg` in the tangent frame (see
+/// [`ShadingSource::sample_layer_toward`]): the paper's map ignores it, a map per sector of
+/// azimuth reads the sectors around it.
+pub fn lookup_toward(
+    source: &dyn ShadingSource,
+    uv: Vec2,
+    r: f32,
+    azimuth_deg: f32,
+    above: AboveMax,
+) -> Vec3 {
+    lookup_in(source, r, above, |layer| {
+        source.sample_layer_toward(uv, layer, azimuth_deg)
+    })
+}
+
+/// S(r) with `sample(layer)` reading the map at one point.
+fn lookup_in(
+    source: &dyn ShadingSource,
+    r: f32,
+    above: AboveMax,
+    sample: impl Fn(f32) -> Vec3,
+) -> Vec3 {
     // NaN and negative r (a BRDF below the horizon) both read black.
     if r.is_nan() || r <= 0.0 {
         return Vec3::ZERO;
@@ -34,13 +59,18 @@ pub fn lookup(source: &dyn ShadingSource, uv: Vec2, r: f32, above: AboveMax) -> 
     let top = (source.slice_count() - 1) as f32;
     let layer = r / a_max * top;
     if layer < top {
-        return source.sample_layer(uv, layer);
+        return sample(layer);
     }
-    let brightest = source.sample_layer(uv, top);
+    let brightest = sample(top);
     match above {
         AboveMax::Clamp => brightest,
         AboveMax::Scale => brightest * (r / a_max),
     }
+}
+
+/// The light's azimuth in the tangent frame, in degrees: counter-clockwise from x toward y.
+pub fn light_azimuth_deg(light: Vec3) -> f32 {
+    light.y.atan2(light.x).to_degrees()
 }
 
 /// The four techniques of the paper's Figure 6.
@@ -114,8 +144,11 @@ pub fn shade(
     let r = rho * brdf.evaluate(point.view, point.light) * cos_light;
     let a_max = source.a_max();
     let top = (source.slice_count() - 1) as f32;
+    let azimuth = light_azimuth_deg(point.light);
+    let lookup = |r: f32| lookup_toward(source, point.uv, r, azimuth, above);
+    let sample_layer = |layer: f32| source.sample_layer_toward(point.uv, layer, azimuth);
     match technique {
-        Technique::LookupWithR => lookup(source, point.uv, r, above) * point.incident,
+        Technique::LookupWithR => lookup(r) * point.incident,
         Technique::LookupWithLi => {
             // A scalar lookup needs a scalar radiance: the light's luminance; its colour is
             // applied after.
@@ -123,17 +156,17 @@ pub fn shade(
             if intensity <= 0.0 {
                 return Vec3::ZERO;
             }
-            lookup(source, point.uv, r * intensity, above) * (point.incident / intensity)
+            lookup(r * intensity) * (point.incident / intensity)
         }
-        Technique::LitTexture => source.sample_layer(point.uv, top) / a_max * r * point.incident,
+        Technique::LitTexture => sample_layer(top) / a_max * r * point.incident,
         Technique::Angular => {
             let layer = top * cos_light.min(1.0);
             // Slice 0 is black and S is linear below layer 1, so S(layer) / layer is S(1)
             // there: the normalized texture stays defined as the layer goes to zero.
             let texture = if layer < 1.0 {
-                source.sample_layer(point.uv, 1.0) * (top / a_max)
+                sample_layer(1.0) * (top / a_max)
             } else {
-                source.sample_layer(point.uv, layer) * (top / (a_max * layer))
+                sample_layer(layer) * (top / (a_max * layer))
             };
             texture * r * point.incident
         }

@@ -1,4 +1,5 @@
-//! A material as renderers read it: a full shading map or a compressed one, from one file.
+//! A material as renderers read it: a full shading map, a compressed one, or maps per sector of
+//! light azimuth, from one file.
 
 use std::path::Path;
 
@@ -7,21 +8,28 @@ use glam::{Vec2, Vec3};
 use crate::compress::file::{is_compressed_map, read_compressed_map};
 use crate::compress::CompressedMap;
 use crate::error::Result;
-use crate::shading_map::{read_shading_map, ShadingMap, ShadingSource};
+use crate::shading_map::{read_azimuth_sectors, AzimuthSectors, ShadingMap, ShadingSource};
 
-/// Either kind of map.
+/// Any kind of map.
 #[derive(Debug, Clone)]
 pub enum Material {
     Full(ShadingMap),
     Compressed(CompressedMap),
+    /// Two or more sectors of light azimuth (one sector is a `Full` map).
+    Sectors(AzimuthSectors),
 }
 
-/// Reads a shading map or a compressed map, whichever the file holds.
+/// Reads a shading map, a compressed map or a map per sector of light azimuth, whichever the
+/// file holds.
 pub fn read_material(path: &Path) -> Result<Material> {
     if is_compressed_map(path) {
-        Ok(Material::Compressed(read_compressed_map(path)?))
+        return Ok(Material::Compressed(read_compressed_map(path)?));
+    }
+    let sectors = read_azimuth_sectors(path)?;
+    if sectors.count() == 1 {
+        Ok(Material::Full(sectors.into_maps().1.remove(0)))
     } else {
-        Ok(Material::Full(read_shading_map(path)?))
+        Ok(Material::Sectors(sectors))
     }
 }
 
@@ -30,6 +38,7 @@ impl Material {
         match self {
             Material::Full(map) => map,
             Material::Compressed(map) => map,
+            Material::Sectors(sectors) => sectors,
         }
     }
 
@@ -38,6 +47,7 @@ impl Material {
         match self {
             Material::Full(map) => (map.width(), map.height()),
             Material::Compressed(map) => (map.metadata.width, map.metadata.height),
+            Material::Sectors(sectors) => (sectors.maps()[0].width(), sectors.maps()[0].height()),
         }
     }
 }
@@ -54,5 +64,8 @@ impl ShadingSource for Material {
     }
     fn sample_layer(&self, uv: Vec2, layer: f32) -> Vec3 {
         self.source().sample_layer(uv, layer)
+    }
+    fn sample_layer_toward(&self, uv: Vec2, layer: f32, azimuth_deg: f32) -> Vec3 {
+        self.source().sample_layer_toward(uv, layer, azimuth_deg)
     }
 }

@@ -10,7 +10,8 @@ use serde::{Deserialize, Serialize};
 
 use crate::capture::crop::CropRect;
 use crate::capture::{
-    load_capture, Capture, CaptureOptions, CapturedImage, Encoding, SelectionSummary,
+    load_capture, Capture, CaptureOptions, CapturedImage, Encoding, LightSelection,
+    SelectionSummary,
 };
 use crate::error::{Error, Result};
 use crate::io::atomic::{
@@ -23,13 +24,15 @@ use crate::render::{render, RenderSettings, ToneMapping};
 use crate::shading_map::linearize::{
     linearize, Linearization, SliceSource, MAX_SLICES, MIN_SLICES,
 };
+use crate::shading_map::sectors::{sector_members, MAX_SECTORS};
 use crate::shading_map::slice_budget::check_error_budget;
 use crate::shading_map::slice_images::write_slice_pngs;
 use crate::shading_map::{
-    fewest_slices, write_shading_map, SamplePrecision, ShadingMap, SliceChoice,
+    fewest_slices, linearize_sectors, write_azimuth_sectors, write_shading_map, AzimuthSectors,
+    SamplePrecision, ShadingMap, ShadingSource, SliceChoice,
 };
 use crate::synth::metrics::seam_scores;
-use crate::synth::{synthesize, CancelToken, MaskSource, SynthesisOptions};
+use crate::synth::{synthesize, synthesize_sectors, CancelToken, MaskSource, SynthesisOptions};
 
 pub use crate::capture::stack::{
     resample_capture, resample_capture_with_previews, Resampled, DEFAULT_SIZE, MAX_SIZE,
@@ -58,6 +61,9 @@ pub struct BuildOptions {
     pub tile: Option<SynthesisOptions>,
     /// Where the synthesis may take patches from (None: anywhere).
     pub tile_mask: Option<MaskSource>,
+    /// Shading maps per sector of light azimuth (beyond the paper; 1: the paper's one map).
+    /// More than 1 needs lights from every azimuth: `capture.selection` must be `All`.
+    pub azimuth_sectors: usize,
 }
 
 impl Default for BuildOptions {
@@ -72,6 +78,7 @@ impl Default for BuildOptions {
             preview_size: 384,
             tile: None,
             tile_mask: None,
+            azimuth_sectors: 1,
         }
     }
 }
@@ -120,6 +127,24 @@ impl BuildOptions {
         }
         if let Some(tile) = &self.tile {
             tile.validate()?;
+        }
+        if !(1..=MAX_SECTORS).contains(&self.azimuth_sectors) {
+            return Err(Error::parameter(
+                "azimuth sectors",
+                self.azimuth_sectors,
+                format!("1 (the paper's one map) to {MAX_SECTORS}"),
+            ));
+        }
+        if self.azimuth_sectors > 1 && self.capture.selection != LightSelection::All {
+            return Err(Error::parameter(
+                "light selection",
+                "one arc",
+                format!(
+                    "every light above the horizon for {} azimuth sectors (--all-lights): one \
+                     arc holds a single azimuth",
+                    self.azimuth_sectors
+                ),
+            ));
         }
         Ok(())
     }
@@ -173,7 +198,20 @@ pub struct BuildReport {
     pub warnings: Vec<String>,
     /// The synthesis, where the map was made tileable.
     pub tile: Option<TileRecord>,
+    /// Maps per sector of light azimuth: each sector's centre and the images it was made of
+    /// (empty for the paper's one map, whose images are all of `source_images` and whose
+    /// slices `slice_sources` describes).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub azimuth_sectors: Vec<SectorRecord>,
     pub files: Vec<PathBuf>,
+}
+
+/// One sector of light azimuth as the record lists it.
+#[derive(Debug, Clone, Serialize)]
+pub struct SectorRecord {
+    pub centre_deg: f32,
+    /// Indices into `source_images`.
+    pub images: Vec<usize>,
 }
 
 /// How a map was made tileable.
@@ -230,6 +268,36 @@ pub fn tile_shading_map(
         seam_scores: seam_scores(&synthesis.map),
     };
     Ok((synthesis.map, record))
+}
+
+/// Makes maps per sector of light azimuth tileable jointly ([`synthesize_sectors`]), and
+/// records how well their wrap seams came out: per slice, the worst sector's score.
+pub fn tile_sectors(
+    sectors: &AzimuthSectors,
+    options: &SynthesisOptions,
+    mask: Option<&MaskSource>,
+    cancel: &CancelToken,
+) -> Result<(AzimuthSectors, TileRecord)> {
+    let first = &sectors.maps()[0];
+    let mask = mask
+        .map(|source| source.load(first.width(), first.height()))
+        .transpose()?;
+    let synthesis = synthesize_sectors(sectors, options, mask.as_ref(), &|_, _| {}, cancel)?;
+    let seam_scores = synthesis
+        .sectors
+        .maps()
+        .iter()
+        .map(seam_scores)
+        .reduce(|worst, scores| worst.iter().zip(&scores).map(|(a, b)| a.max(*b)).collect())
+        .unwrap_or_default();
+    let record = TileRecord {
+        size: [options.width, options.height],
+        patch: synthesis.patch,
+        overlap: synthesis.overlap,
+        seed: options.seed,
+        seam_scores,
+    };
+    Ok((synthesis.sectors, record))
 }
 
 /// Linearizes with the slice count the options ask for: a fixed one, or the fewest within an
@@ -295,17 +363,36 @@ pub fn build_report(
         source_images,
         warnings,
         tile,
+        azimuth_sectors: Vec::new(),
         files: Vec::new(),
     }
 }
 
 /// Loads, crops, resamples, linearizes and (where asked) tiles a capture: everything but the
-/// writing.
+/// writing. Refuses options for several azimuth sectors: [`make_material`] makes those.
 pub fn make_shading_map(
     capture_folder: &Path,
     options: &BuildOptions,
     progress: &dyn Fn(BuildStage),
 ) -> Result<(ShadingMap, BuildReport)> {
+    if options.azimuth_sectors > 1 {
+        return Err(Error::parameter(
+            "azimuth sectors",
+            options.azimuth_sectors,
+            "1 for one shading map (make_material makes maps per sector)",
+        ));
+    }
+    let (sectors, report) = make_material(capture_folder, options, progress)?;
+    Ok((sectors.into_maps().1.remove(0), report))
+}
+
+/// [`make_shading_map`] for any number of azimuth sectors: the maps (one for the paper's
+/// method) and the record.
+pub fn make_material(
+    capture_folder: &Path,
+    options: &BuildOptions,
+    progress: &dyn Fn(BuildStage),
+) -> Result<(AzimuthSectors, BuildReport)> {
     options.validate()?;
     progress(BuildStage::Loading);
     let capture = load_capture(capture_folder, &options.capture)?;
@@ -313,27 +400,63 @@ pub fn make_shading_map(
     let resampled = resample_capture(&capture, options.crop, options.size)?;
     progress(BuildStage::Linearizing);
     let linearization = linearize_as_asked(&resampled.images, options)?;
-    let map = linearization.map.clone();
-    let (map, tile) = match &options.tile {
+    let (sectors, records) = if options.azimuth_sectors > 1 {
+        linearize_capture_sectors(&resampled.images, &linearization, options.azimuth_sectors)?
+    } else {
+        (AzimuthSectors::one(linearization.map.clone()), Vec::new())
+    };
+    let (sectors, tile) = match &options.tile {
         Some(tile_options) => {
             progress(BuildStage::Tiling);
-            let (map, record) = tile_shading_map(
-                &map,
+            let (sectors, record) = tile_sectors(
+                &sectors,
                 tile_options,
                 options.tile_mask.as_ref(),
                 &CancelToken::default(),
             )?;
-            (map, Some(record))
+            (sectors, Some(record))
         }
-        None => (map, None),
+        None => (sectors, None),
     };
-    let report = build_report(&capture, options, &resampled, &linearization, &map, tile);
-    Ok((map, report))
+    let mut report = build_report(
+        &capture,
+        options,
+        &resampled,
+        &linearization,
+        &sectors.maps()[0],
+        tile,
+    );
+    if !records.is_empty() {
+        // The one map's slice sources describe none of the sectors.
+        report.slice_sources.clear();
+        report.azimuth_sectors = records;
+    }
+    Ok((sectors, report))
+}
+
+/// `count` sectors of the capture, with the slice count `linearization` picked, and what each
+/// was made of.
+fn linearize_capture_sectors(
+    images: &[CapturedImage],
+    linearization: &Linearization,
+    count: usize,
+) -> Result<(AzimuthSectors, Vec<SectorRecord>)> {
+    let references: Vec<&CapturedImage> = images.iter().collect();
+    let sectors = linearize_sectors(&references, linearization.map.slice_count(), count, 0.0)?;
+    let records = sectors
+        .centres_deg()
+        .iter()
+        .map(|&centre_deg| SectorRecord {
+            centre_deg,
+            images: sector_members(&references, centre_deg, 360.0 / count as f32),
+        })
+        .collect();
+    Ok((sectors, records))
 }
 
 /// The material folder's preview: the map on a sphere, modified Phong, light from 45 degrees;
 /// `None` where `size` is 0.
-pub fn render_preview(map: &ShadingMap, size: u32) -> Result<Option<LinearImage>> {
+pub fn render_preview(map: &dyn ShadingSource, size: u32) -> Result<Option<LinearImage>> {
     if size == 0 {
         return Ok(None);
     }
@@ -367,22 +490,35 @@ pub fn replace_material_folder<T>(
     )
 }
 
-/// Fills a material folder: `shading_map.exr`, `slices/*.png` (where `with_slices`),
-/// `preview.png` and `material.json` (last, listing the others, relative to the folder, in
-/// `report.files`).
+/// Fills a material folder: `shading_map.exr`, `slices/*.png` (where `with_slices`; per
+/// sector of light azimuth in `slices/sector_00/` and on), `preview.png` and `material.json`
+/// (last, listing the others, relative to the folder, in `report.files`).
 pub fn fill_material_folder(
     folder: &Path,
-    (map, precision): (&ShadingMap, SamplePrecision),
+    (maps, precision): (MaterialMaps, SamplePrecision),
     preview: Option<&LinearImage>,
     with_slices: bool,
     report: &mut BuildReport,
 ) -> Result<()> {
     let relative = |path: &Path| path.strip_prefix(folder).unwrap_or(path).to_path_buf();
     let map_path = folder.join("shading_map.exr");
-    write_shading_map(&map_path, map, precision)?;
+    match maps {
+        MaterialMaps::One(map) => write_shading_map(&map_path, map, precision)?,
+        MaterialMaps::Sectors(sectors) => write_azimuth_sectors(&map_path, sectors, precision)?,
+    }
     report.files.push(relative(&map_path));
     if with_slices {
-        let slices = write_slice_pngs(map, &folder.join("slices"), 1.0)?;
+        let slices = match maps {
+            MaterialMaps::One(map) => write_slice_pngs(map, &folder.join("slices"), 1.0)?,
+            MaterialMaps::Sectors(sectors) => {
+                let mut written = Vec::new();
+                for (index, map) in sectors.maps().iter().enumerate() {
+                    let sector_folder = folder.join("slices").join(format!("sector_{index:02}"));
+                    written.extend(write_slice_pngs(map, &sector_folder, 1.0)?);
+                }
+                written
+            }
+        };
         report.files.extend(slices.iter().map(|p| relative(p)));
     }
     if let Some(preview) = preview {
@@ -397,18 +533,26 @@ pub fn fill_material_folder(
     write_bytes_atomically(&record_path, json.as_bytes())
 }
 
+/// The maps a material folder holds: the paper's one map, or maps per sector of light azimuth
+/// (where there is one sector, its map is written as `One`'s).
+#[derive(Debug, Clone, Copy)]
+pub enum MaterialMaps<'a> {
+    One(&'a ShadingMap),
+    Sectors(&'a AzimuthSectors),
+}
+
 /// Writes a material folder as a whole (see [`fill_material_folder`]); the folder must not
 /// hold the capture it was built from.
 pub fn write_material_folder(
     output_folder: &Path,
-    map: &ShadingMap,
+    maps: MaterialMaps,
     precision: SamplePrecision,
     preview: Option<&LinearImage>,
     report: &mut BuildReport,
 ) -> Result<()> {
     refuse_folder_holding_input(&report.capture, output_folder)?;
     replace_material_folder(output_folder, |folder| {
-        fill_material_folder(folder, (map, precision), preview, true, report)
+        fill_material_folder(folder, (maps, precision), preview, true, report)
     })
 }
 
@@ -421,15 +565,19 @@ pub fn build_material(
     progress: &dyn Fn(BuildStage),
 ) -> Result<BuildReport> {
     refuse_folder_holding_input(capture_folder, output_folder)?;
-    let (map, mut report) = make_shading_map(capture_folder, options, progress)?;
+    let (sectors, mut report) = make_material(capture_folder, options, progress)?;
     if options.preview_size > 0 {
         progress(BuildStage::Previewing);
     }
-    let preview = render_preview(&map, options.preview_size)?;
+    let preview = render_preview(&sectors, options.preview_size)?;
     progress(BuildStage::Writing);
+    let maps = match sectors.maps() {
+        [map] => MaterialMaps::One(map),
+        _ => MaterialMaps::Sectors(&sectors),
+    };
     write_material_folder(
         output_folder,
-        &map,
+        maps,
         options.precision,
         preview.as_ref(),
         &mut report,

@@ -195,8 +195,8 @@ impl Worker {
                                 Ok((_, choice)) => Report::Smallest(choice),
                                 Err(error) => Report::Failed(error.to_string()),
                             },
-                            Material::Compressed(_) => {
-                                Report::Failed("the search needs the full shading map".into())
+                            Material::Compressed(_) | Material::Sectors(_) => {
+                                Report::Failed("the search needs one full shading map".into())
                             }
                         });
                         continue;

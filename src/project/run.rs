@@ -16,7 +16,7 @@ use crate::linear_image::LinearImage;
 use crate::pipeline::{
     build_report, fill_material_folder, linearize_as_asked, render_preview,
     replace_material_folder, resample_capture_with_previews, tile_shading_map, BuildReport,
-    Resampled, TileRecord,
+    MaterialMaps, Resampled, TileRecord,
 };
 use crate::render::{render, RenderSettings};
 use crate::shading_map::linearize::Linearization;
@@ -188,6 +188,16 @@ impl ProjectRun {
     ) -> Result<Vec<ProjectStage>> {
         project.validate()?;
         let build = &project.build;
+        if build.azimuth_sectors > 1 {
+            // The editor's stages hold one map each; sector maps are built by `build` and
+            // read by `render`, `info` and `synth` for now.
+            return Err(Error::parameter(
+                "azimuth sectors",
+                build.azimuth_sectors,
+                "1 in a project (the editor and `run` take one map; `shadingmap build \
+                 --azimuth-sectors` makes maps per sector)",
+            ));
+        }
         let mut ran = Vec::new();
 
         let settings = (project.capture.clone(), build.capture.clone());
@@ -372,7 +382,7 @@ impl ProjectRun {
             let preview = preview.value.as_ref().filter(|_| choice.preview);
             fill_material_folder(
                 folder,
-                (self.built_map(), project.build.precision),
+                (MaterialMaps::One(self.built_map()), project.build.precision),
                 preview,
                 choice.slices,
                 &mut report,

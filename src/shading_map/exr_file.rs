@@ -1,5 +1,8 @@
 //! The shading map's file: one OpenEXR file, a layer per slice (`slice_00`, `slice_01`, ...,
 //! channels R, G, B in half or float) and the metadata as JSON in a `shadingmap` attribute.
+//! A map per sector of light azimuth (beyond the paper, `super::sectors`) is one file too: a
+//! layer per sector and slice (`sector_00_slice_00`, ...), the sector centres in the metadata
+//! as `azimuth_sectors_deg`. A file of one sector is the paper's map, byte for byte.
 
 use std::path::Path;
 
@@ -7,6 +10,7 @@ use exr::prelude::*;
 use glam::Vec3;
 
 use super::map::{ShadingMap, ShadingMapMetadata};
+use super::sectors::AzimuthSectors;
 use crate::error::{Error, Result as LibResult};
 use crate::io::exr_image::{read_layered_exr, text_attribute, write_layered_exr};
 use crate::linear_image::LinearImage;
@@ -24,6 +28,16 @@ pub enum SamplePrecision {
 }
 
 const METADATA_ATTRIBUTE: &str = "shadingmap";
+
+/// The metadata as the file holds it: the map's, and for a file of several sectors their
+/// centres (absent, and so empty, in files of one sector and in files written before sectors).
+#[derive(serde::Serialize, serde::Deserialize)]
+struct FileMetadata {
+    #[serde(flatten)]
+    map: ShadingMapMetadata,
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    azimuth_sectors_deg: Vec<f32>,
+}
 
 /// The precision a map is written at when `precision` is asked for: half, unless a sample
 /// lies beyond the half range, where float keeps it finite.
@@ -75,8 +89,64 @@ pub fn write_shading_map(
     precision: SamplePrecision,
 ) -> LibResult<()> {
     let precision = stored_precision(map, precision);
-    let layers = map
-        .slices
+    let layers = slice_layers(map, precision, slice_layer_name);
+    let metadata = FileMetadata {
+        map: map.metadata.clone(),
+        azimuth_sectors_deg: Vec::new(),
+    };
+    write_layered_exr(
+        path,
+        (map.width() as usize, map.height() as usize),
+        METADATA_ATTRIBUTE,
+        &metadata,
+        layers,
+    )
+}
+
+/// Writes maps per sector of light azimuth, atomically, in one file; one sector is written as
+/// [`write_shading_map`] writes its map. Every sector is stored at one precision: float where
+/// any sector needs it.
+pub fn write_azimuth_sectors(
+    path: &Path,
+    sectors: &AzimuthSectors,
+    precision: SamplePrecision,
+) -> LibResult<()> {
+    let maps = sectors.maps();
+    if maps.len() == 1 {
+        return write_shading_map(path, &maps[0], precision);
+    }
+    let precision = maps
+        .iter()
+        .map(|map| stored_precision(map, precision))
+        .max_by_key(|stored| *stored == SamplePrecision::Float)
+        .unwrap_or(precision);
+    let layers = maps
+        .iter()
+        .enumerate()
+        .flat_map(|(sector, map)| {
+            slice_layers(map, precision, |slice| sector_layer_name(sector, slice))
+        })
+        .collect();
+    let metadata = FileMetadata {
+        map: maps[0].metadata.clone(),
+        azimuth_sectors_deg: sectors.centres_deg().to_vec(),
+    };
+    write_layered_exr(
+        path,
+        (maps[0].width() as usize, maps[0].height() as usize),
+        METADATA_ATTRIBUTE,
+        &metadata,
+        layers,
+    )
+}
+
+/// A map's slices as EXR layers named by `name(slice)`.
+fn slice_layers(
+    map: &ShadingMap,
+    precision: SamplePrecision,
+    name: impl Fn(usize) -> String,
+) -> Vec<(String, [FlatSamples; 3])> {
+    map.slices
         .iter()
         .enumerate()
         .map(|(index, slice)| {
@@ -87,19 +157,13 @@ pub fn write_shading_map(
                     SamplePrecision::Float => FlatSamples::F32(values.collect()),
                 }
             };
-            (
-                slice_layer_name(index),
-                [channel(0), channel(1), channel(2)],
-            )
+            (name(index), [channel(0), channel(1), channel(2)])
         })
-        .collect();
-    write_layered_exr(
-        path,
-        (map.width() as usize, map.height() as usize),
-        METADATA_ATTRIBUTE,
-        &map.metadata,
-        layers,
-    )
+        .collect()
+}
+
+fn sector_layer_name(sector: usize, slice: usize) -> String {
+    format!("sector_{sector:02}_{}", slice_layer_name(slice))
 }
 
 fn slice_layer_name(index: usize) -> String {
@@ -107,8 +171,27 @@ fn slice_layer_name(index: usize) -> String {
 }
 
 /// Reads a shading map written by [`write_shading_map`], checking that it is complete and that
-/// every sample is finite and non-negative.
+/// every sample is finite and non-negative. A file of several azimuth sectors is refused with
+/// a message that says so: read it with [`read_azimuth_sectors`].
 pub fn read_shading_map(path: &Path) -> LibResult<ShadingMap> {
+    let sectors = read_azimuth_sectors(path)?;
+    if sectors.count() > 1 {
+        return Err(Error::MapFile {
+            path: path.to_path_buf(),
+            message: format!(
+                "it holds {} azimuth sectors (a map per direction of light): expected a map of \
+                 one sector here (`render`, `info` and `synth` read sector maps; or rebuild \
+                 without --azimuth-sectors)",
+                sectors.count()
+            ),
+        });
+    }
+    Ok(sectors.into_maps().1.remove(0))
+}
+
+/// Reads a file written by [`write_azimuth_sectors`] or [`write_shading_map`] (one sector),
+/// checking that it is complete and that every sample is finite and non-negative.
+pub fn read_azimuth_sectors(path: &Path) -> LibResult<AzimuthSectors> {
     let error = |message: String| Error::MapFile {
         path: path.to_path_buf(),
         message,
@@ -117,13 +200,28 @@ pub fn read_shading_map(path: &Path) -> LibResult<ShadingMap> {
     let metadata_text = text_attribute(&image, METADATA_ATTRIBUTE).ok_or_else(|| {
         error("no shadingmap metadata: expected a file written by `shadingmap build`".into())
     })?;
-    let metadata: ShadingMapMetadata = serde_json::from_str(&metadata_text)
+    let FileMetadata {
+        map: metadata,
+        azimuth_sectors_deg,
+    } = serde_json::from_str(&metadata_text)
         .map_err(|e| error(format!("corrupt metadata: {e}")))?;
     metadata
         .check()
         .map_err(|message| error(format!("metadata disagrees with itself: {message}")))?;
     let slice_count = metadata.slice_radiances.len();
-    let slice_layers = image
+    let sector_count = azimuth_sectors_deg.len().max(1);
+    let max_sectors = super::sectors::MAX_SECTORS;
+    if sector_count > max_sectors {
+        return Err(error(format!(
+            "its metadata names {sector_count} azimuth sectors: expected 1 to {max_sectors}"
+        )));
+    }
+    let (prefix, kind) = if azimuth_sectors_deg.is_empty() {
+        ("slice_", "slice layers")
+    } else {
+        ("sector_", "sector slice layers")
+    };
+    let layers_found = image
         .layer_data
         .iter()
         .filter(|layer| {
@@ -131,18 +229,51 @@ pub fn read_shading_map(path: &Path) -> LibResult<ShadingMap> {
                 .attributes
                 .layer_name
                 .as_ref()
-                .is_some_and(|n| n.to_string().starts_with("slice_"))
+                .is_some_and(|n| n.to_string().starts_with(prefix))
         })
         .count();
-    if slice_layers != slice_count {
+    if layers_found != slice_count * sector_count {
         return Err(error(format!(
-            "the file holds {slice_layers} slice layers but its metadata names {slice_count}"
+            "the file holds {layers_found} {kind} but its metadata names {slice_count} slices \
+             in {sector_count} sector(s)"
         )));
     }
+    let mut maps = Vec::with_capacity(sector_count);
+    for sector in 0..sector_count {
+        let name = |slice: usize| {
+            if azimuth_sectors_deg.is_empty() {
+                slice_layer_name(slice)
+            } else {
+                sector_layer_name(sector, slice)
+            }
+        };
+        let slices = read_slices(&image, path, slice_count, name)?;
+        maps.push(ShadingMap {
+            slices,
+            metadata: metadata.clone(),
+        });
+    }
+    if azimuth_sectors_deg.is_empty() {
+        return Ok(AzimuthSectors::one(maps.remove(0)));
+    }
+    AzimuthSectors::new(azimuth_sectors_deg, maps)
+        .map_err(|e| error(format!("its sectors disagree: {e}")))
+}
 
-    let mut slices = Vec::with_capacity(slice_count);
-    for index in 0..slice_count {
-        let name = slice_layer_name(index);
+/// The `count` layers named `name(0)`, `name(1)`, ... as slices of one size.
+fn read_slices(
+    image: &Image<Layers<AnyChannels<FlatSamples>>>,
+    path: &Path,
+    count: usize,
+    name: impl Fn(usize) -> String,
+) -> LibResult<Vec<LinearImage>> {
+    let error = |message: String| Error::MapFile {
+        path: path.to_path_buf(),
+        message,
+    };
+    let mut slices = Vec::with_capacity(count);
+    for index in 0..count {
+        let name = name(index);
         let layer = image
             .layer_data
             .iter()
@@ -151,7 +282,7 @@ pub fn read_shading_map(path: &Path) -> LibResult<ShadingMap> {
             })
             .ok_or_else(|| {
                 error(format!(
-                    "layer {name} is missing: the metadata names {slice_count} slices"
+                    "layer {name} is missing: the metadata names {count} slices"
                 ))
             })?;
         let channel = |wanted: &str| {
@@ -174,9 +305,16 @@ pub fn read_shading_map(path: &Path) -> LibResult<ShadingMap> {
             (first.width, first.height) != (slice.width, slice.height)
         });
         if mismatched {
-            return Err(error(format!("layer {name} differs in size from slice_00")));
+            return Err(error(format!(
+                "layer {name} differs in size from {}'s first slice",
+                if name.starts_with("sector_") {
+                    "its sector"
+                } else {
+                    "the map"
+                }
+            )));
         }
         slices.push(slice);
     }
-    Ok(ShadingMap { slices, metadata })
+    Ok(slices)
 }

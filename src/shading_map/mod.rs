@@ -10,7 +10,10 @@ pub mod slice_images;
 pub mod source;
 pub mod summary;
 
-pub use exr_file::{as_stored, read_shading_map, write_shading_map, SamplePrecision};
+pub use exr_file::{
+    as_stored, read_azimuth_sectors, read_shading_map, write_azimuth_sectors, write_shading_map,
+    SamplePrecision,
+};
 pub use linearize::{linearize, linearize_to, Linearization, SliceSource};
 pub use map::{ShadingMap, ShadingMapMetadata};
 pub use sectors::{linearize_sectors, AzimuthSectors};

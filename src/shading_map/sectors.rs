@@ -7,11 +7,11 @@
 
 use glam::{Vec2, Vec3};
 
-use super::linearize::linearize_to;
-use super::ShadingMap;
+use super::linearize::{default_rho, linearize_to};
+use super::{ShadingMap, ShadingSource};
 use crate::capture::CapturedImage;
 use crate::error::{Error, Result};
-use crate::lookup::{lookup, AboveMax};
+use crate::lookup::{lookup_toward, AboveMax};
 
 /// The most sectors a capture may be split into.
 pub const MAX_SECTORS: usize = 64;
@@ -20,12 +20,14 @@ pub const MAX_SECTORS: usize = 64;
 /// hand-held capture leaves gaps, and Eq. 1 needs images to interpolate between.
 pub const MIN_IMAGES_PER_SECTOR: usize = 3;
 
-/// K shading maps of one size and slice count, the `k`-th made from the lights around azimuth
-/// `first_deg + k * 360 / K`.
-#[derive(Debug, Clone)]
+/// K shading maps of one size, slice count and metadata (one a_max, one rho, the whole
+/// capture's sources), the `k`-th made from the lights around azimuth `first + k * 360 / K`.
+/// Azimuths are the capture's: counter-clockwise from the image's +x (the map's +u) toward its
+/// top (the map's -v), which is the tangent frame's x toward y in the renderers.
+#[derive(Debug, Clone, PartialEq)]
 pub struct AzimuthSectors {
-    pub centres_deg: Vec<f32>,
-    pub maps: Vec<ShadingMap>,
+    centres_deg: Vec<f32>,
+    maps: Vec<ShadingMap>,
 }
 
 /// The signed difference `to - from` in degrees, in [-180, 180).
@@ -36,7 +38,7 @@ pub fn azimuth_difference(from_deg: f32, to_deg: f32) -> f32 {
 /// The images of sector `centre_deg` (of width `width_deg`): those whose light lies in it, or,
 /// where fewer than [`MIN_IMAGES_PER_SECTOR`] do, that many nearest by azimuth (with any that
 /// tie with the last).
-fn sector_members(images: &[&CapturedImage], centre_deg: f32, width_deg: f32) -> Vec<usize> {
+pub fn sector_members(images: &[&CapturedImage], centre_deg: f32, width_deg: f32) -> Vec<usize> {
     let distance =
         |index: usize| azimuth_difference(centre_deg, images[index].light.azimuth_deg).abs();
     let inside: Vec<usize> = (0..images.len())
@@ -78,15 +80,14 @@ pub fn linearize_sectors(
             "a finite angle in degrees",
         ));
     }
-    let a_max = images
+    let radiances: Vec<f64> = images
         .iter()
         .map(|image| image.image.average_radiance())
-        .fold(0.0, f64::max);
-    let width_deg = 360.0 / count as f32;
-    let centres_deg: Vec<f32> = (0..count)
-        .map(|sector| (first_deg + sector as f32 * width_deg).rem_euclid(360.0))
         .collect();
-    let maps = centres_deg
+    let a_max = radiances.iter().cloned().fold(0.0, f64::max);
+    let width_deg = 360.0 / count as f32;
+    let centres_deg = evenly_spaced_centres(first_deg, count);
+    let mut maps: Vec<ShadingMap> = centres_deg
         .iter()
         .map(|&centre| {
             let members: Vec<&CapturedImage> = sector_members(images, centre, width_deg)
@@ -96,10 +97,108 @@ pub fn linearize_sectors(
             linearize_to(&members, slice_count, Some(a_max)).map(|linearization| linearization.map)
         })
         .collect::<Result<_>>()?;
-    Ok(AzimuthSectors { centres_deg, maps })
+    // One metadata for all: the targets already agree; rho and the sources are the capture's,
+    // so each sector shades as brightly as the whole dome's map would.
+    let brightest = (0..images.len())
+        .max_by(|&a, &b| radiances[a].total_cmp(&radiances[b]).then(b.cmp(&a)))
+        .expect("linearize_to refused an empty capture");
+    let mut metadata = maps[0].metadata.clone();
+    metadata.rho = default_rho(metadata.a_max, images[brightest].light.elevation_deg);
+    metadata.source_elevations_deg = images.iter().map(|i| i.light.elevation_deg).collect();
+    metadata.source_radiances = radiances;
+    for map in &mut maps {
+        map.metadata = metadata.clone();
+    }
+    AzimuthSectors::new(centres_deg, maps)
+}
+
+/// `count` centres 360 / count apart, the first at `first_deg`, in [0, 360).
+pub fn evenly_spaced_centres(first_deg: f32, count: usize) -> Vec<f32> {
+    let width_deg = 360.0 / count as f32;
+    (0..count)
+        .map(|sector| (first_deg + sector as f32 * width_deg).rem_euclid(360.0))
+        .collect()
 }
 
 impl AzimuthSectors {
+    /// Sectors from their maps, checked: 1 to [`MAX_SECTORS`] evenly spaced finite centres, one
+    /// map each, all of one size, slice count and metadata (what blending two of them needs).
+    pub fn new(centres_deg: Vec<f32>, maps: Vec<ShadingMap>) -> Result<Self> {
+        let count = centres_deg.len();
+        if !(1..=MAX_SECTORS).contains(&count) || maps.len() != count {
+            return Err(Error::parameter(
+                "azimuth sectors",
+                format!("{count} centres and {} maps", maps.len()),
+                format!("1 to {MAX_SECTORS} sectors, one map each"),
+            ));
+        }
+        let expected = evenly_spaced_centres(centres_deg[0], count);
+        let spaced = centres_deg.iter().zip(&expected).all(|(&centre, &wanted)| {
+            centre.is_finite() && azimuth_difference(centre, wanted).abs() < 1e-2
+        });
+        if !spaced {
+            return Err(Error::parameter(
+                "azimuth sector centres",
+                format!("{centres_deg:?}"),
+                format!("{count} finite angles 360/{count} degrees apart, rising"),
+            ));
+        }
+        let first = &maps[0];
+        for (sector, map) in maps.iter().enumerate().skip(1) {
+            let same_shape = (map.width(), map.height(), map.slice_count())
+                == (first.width(), first.height(), first.slice_count());
+            if !same_shape || map.metadata != first.metadata {
+                return Err(Error::parameter(
+                    "azimuth sector",
+                    format!(
+                        "sector {sector}: {}x{} texels, {} slices",
+                        map.width(),
+                        map.height(),
+                        map.slice_count()
+                    ),
+                    format!(
+                        "sector 0's {}x{} texels, {} slices and metadata",
+                        first.width(),
+                        first.height(),
+                        first.slice_count()
+                    ),
+                ));
+            }
+        }
+        Ok(Self { centres_deg, maps })
+    }
+
+    /// The paper's map: one sector, which every light azimuth reads.
+    pub fn one(map: ShadingMap) -> Self {
+        Self {
+            centres_deg: vec![0.0],
+            maps: vec![map],
+        }
+    }
+
+    pub fn centres_deg(&self) -> &[f32] {
+        &self.centres_deg
+    }
+
+    pub fn maps(&self) -> &[ShadingMap] {
+        &self.maps
+    }
+
+    pub fn count(&self) -> usize {
+        self.maps.len()
+    }
+
+    /// The maps, sector by sector, to change each alike (tiling, precision); see
+    /// [`Self::with_maps`].
+    pub fn into_maps(self) -> (Vec<f32>, Vec<ShadingMap>) {
+        (self.centres_deg, self.maps)
+    }
+
+    /// The same centres with new maps (each sector's map transformed alike), checked again.
+    pub fn with_maps(&self, maps: Vec<ShadingMap>) -> Result<Self> {
+        Self::new(self.centres_deg.clone(), maps)
+    }
+
     /// The two sectors whose centres bracket `azimuth_deg` and the weight of the second.
     pub fn bracket(&self, azimuth_deg: f32) -> (usize, usize, f32) {
         let count = self.centres_deg.len();
@@ -117,12 +216,42 @@ impl AzimuthSectors {
     /// The lookup S(s, t, r) with the light at `azimuth_deg` (in the map's frame): the two
     /// sectors around it, each read at r as the paper reads its one map, blended.
     pub fn lookup(&self, uv: Vec2, r: f32, azimuth_deg: f32, above: AboveMax) -> Vec3 {
+        lookup_toward(self, uv, r, azimuth_deg, above)
+    }
+}
+
+impl ShadingSource for AzimuthSectors {
+    fn slice_count(&self) -> usize {
+        self.maps[0].slice_count()
+    }
+
+    fn a_max(&self) -> f32 {
+        self.maps[0].a_max()
+    }
+
+    fn rho(&self) -> f32 {
+        self.maps[0].rho()
+    }
+
+    /// Without a light azimuth: the mean of the sectors, the map a light circling the
+    /// surface would average to.
+    fn sample_layer(&self, uv: Vec2, layer: f32) -> Vec3 {
+        let sum: Vec3 = self
+            .maps
+            .iter()
+            .map(|map| map.sample_layer(uv, layer))
+            .sum();
+        sum / self.maps.len() as f32
+    }
+
+    /// The two sectors whose centres bracket the light, blended as two slices are.
+    fn sample_layer_toward(&self, uv: Vec2, layer: f32, azimuth_deg: f32) -> Vec3 {
         let (lower, upper, weight) = self.bracket(azimuth_deg);
-        let below = lookup(&self.maps[lower], uv, r, above);
+        let below = self.maps[lower].sample_layer(uv, layer);
         if weight <= 0.0 || lower == upper {
             return below;
         }
-        below.lerp(lookup(&self.maps[upper], uv, r, above), weight)
+        below.lerp(self.maps[upper].sample_layer(uv, layer), weight)
     }
 }
 
@@ -150,7 +279,7 @@ mod tests {
     #[test]
     fn the_bracket_wraps_around_the_circle() {
         let sectors = AzimuthSectors {
-            centres_deg: vec![10.0, 100.0, 190.0, 280.0],
+            centres_deg: evenly_spaced_centres(10.0, 4),
             maps: Vec::new(),
         };
         assert_eq!(sectors.bracket(10.0), (0, 1, 0.0));

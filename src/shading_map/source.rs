@@ -17,6 +17,14 @@ pub trait ShadingSource: Sync {
     fn rho(&self) -> f32;
     /// The map at (u, v) (wrapping, bilinear) and fractional `layer` in [0, N - 1].
     fn sample_layer(&self, uv: Vec2, layer: f32) -> Vec3;
+    /// The same with the light at `azimuth_deg` in the surface's tangent frame (counter-clockwise
+    /// from the tangent, +u, toward the bitangent, -v). The paper's map depends on the light
+    /// only through r and ignores it; maps per sector of azimuth ([`super::AzimuthSectors`])
+    /// blend the two sectors around it.
+    fn sample_layer_toward(&self, uv: Vec2, layer: f32, azimuth_deg: f32) -> Vec3 {
+        let _ = azimuth_deg;
+        self.sample_layer(uv, layer)
+    }
 }
 
 impl ShadingSource for ShadingMap {

@@ -16,14 +16,38 @@ fn sample_slice(uv: vec2<f32>, slice: i32) -> vec3<f32> {
 // the top, the blend gives the lower one exactly, as the CPU's early return does, and there is
 // no branch for a software rasterizer to run both sides of.
 fn sample_layer(uv: vec2<f32>, layer: f32) -> vec3<f32> {
-    if (MATERIAL_KIND != 0u) {
+    if (MATERIAL_KIND != 0u && MATERIAL_KIND != 4u) {
         return sample_compressed(uv, layer);
     }
+    return sample_map_layer(uv, layer, 0.0);
+}
+
+// One full map's layer, the map's slices starting at array layer `first`.
+fn sample_map_layer(uv: vec2<f32>, layer: f32, first: f32) -> vec3<f32> {
     let top = params.material.y - 1.0;
     let l = clamp(layer, 0.0, top);
     let lower = min(floor(l), top);
     let weight = l - lower;
-    let below = sample_slice(uv, i32(lower));
-    let above = sample_slice(uv, i32(min(lower + 1.0, top)));
+    let below = sample_slice(uv, i32(first + lower));
+    let above = sample_slice(uv, i32(first + min(lower + 1.0, top)));
+    return below + (above - below) * weight;
+}
+
+// ShadingSource::sample_layer_toward: the paper's map ignores the light's azimuth; maps per
+// sector (AzimuthSectors, sectors.rs) blend the two sectors whose centres bracket it, as
+// AzimuthSectors::bracket finds them.
+fn sample_layer_toward(uv: vec2<f32>, layer: f32, azimuth_deg: f32) -> vec3<f32> {
+    if (MATERIAL_KIND != 4u) {
+        return sample_layer(uv, layer);
+    }
+    let count = params.above_max.y;
+    let turned = azimuth_deg - params.above_max.z;
+    let position = (turned - 360.0 * floor(turned / 360.0)) / (360.0 / count);
+    let lower = min(floor(position), count - 1.0);
+    let weight = clamp(position - lower, 0.0, 1.0);
+    let upper = select(lower + 1.0, 0.0, lower + 1.0 >= count);
+    let slices = params.material.y;
+    let below = sample_map_layer(uv, layer, lower * slices);
+    let above = sample_map_layer(uv, layer, upper * slices);
     return below + (above - below) * weight;
 }

@@ -3,7 +3,7 @@
 
 use serde::Serialize;
 
-use super::ShadingMap;
+use super::{AzimuthSectors, ShadingMap};
 
 /// A shading map described, as text or as JSON.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -19,6 +19,13 @@ pub struct MapSummary {
     pub measured_slice_radiances: Vec<f64>,
     pub source_elevations_deg: Vec<f32>,
     pub source_radiances: Vec<f64>,
+    /// Maps per sector of light azimuth: the sectors' centres (empty for the paper's one map,
+    /// whose `measured_slice_radiances` are its own; for sectors they are the sectors' mean).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub azimuth_sectors_deg: Vec<f32>,
+    /// Each sector's measured slice radiances (empty for one map).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub sector_measured_slice_radiances: Vec<Vec<f64>>,
 }
 
 impl MapSummary {
@@ -33,7 +40,34 @@ impl MapSummary {
             measured_slice_radiances: map.measured_slice_radiances(),
             source_elevations_deg: map.metadata.source_elevations_deg.clone(),
             source_radiances: map.metadata.source_radiances.clone(),
+            azimuth_sectors_deg: Vec::new(),
+            sector_measured_slice_radiances: Vec::new(),
         }
+    }
+
+    /// Maps per sector (one sector is [`Self::of`] its map).
+    pub fn of_sectors(sectors: &AzimuthSectors) -> Self {
+        let mut summary = Self::of(&sectors.maps()[0]);
+        if sectors.count() == 1 {
+            return summary;
+        }
+        let per_sector: Vec<Vec<f64>> = sectors
+            .maps()
+            .iter()
+            .map(ShadingMap::measured_slice_radiances)
+            .collect();
+        summary.measured_slice_radiances = (0..summary.slices)
+            .map(|slice| {
+                per_sector
+                    .iter()
+                    .map(|radiances| radiances[slice])
+                    .sum::<f64>()
+                    / per_sector.len() as f64
+            })
+            .collect();
+        summary.azimuth_sectors_deg = sectors.centres_deg().to_vec();
+        summary.sector_measured_slice_radiances = per_sector;
+        summary
     }
 
     /// Several lines for a terminal: the size line, a table of slices, the source elevations.
@@ -59,6 +93,18 @@ impl MapSummary {
             "source elevations (deg): {}",
             elevations.join(", ")
         ));
+        if !self.azimuth_sectors_deg.is_empty() {
+            let centres: Vec<String> = self
+                .azimuth_sectors_deg
+                .iter()
+                .map(|c| format!("{c:.1}"))
+                .collect();
+            text.push_str(&format!(
+                "\n{} azimuth sectors centred at (deg): {}; measured is their mean",
+                centres.len(),
+                centres.join(", ")
+            ));
+        }
         text
     }
 }

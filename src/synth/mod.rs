@@ -18,7 +18,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 
 use crate::error::{Error, Result};
 use crate::linear_image::LinearImage;
-use crate::shading_map::ShadingMap;
+use crate::shading_map::{AzimuthSectors, ShadingMap, ShadingSource};
 pub use mask::{MaskPolygon, MaskSource, SourceMask};
 pub use metrics::SynthesisMetrics;
 pub use search::PatchSearch;
@@ -229,6 +229,55 @@ pub fn synthesize(
         source,
         patch,
         overlap,
+    })
+}
+
+/// Maps per sector of light azimuth made tileable jointly (beyond the paper): the output and
+/// the exemplar texel each output texel came from, one for every sector.
+#[derive(Debug, Clone)]
+pub struct SectorSynthesis {
+    pub sectors: AzimuthSectors,
+    pub source: Vec<u32>,
+    pub patch: u32,
+    pub overlap: u32,
+}
+
+/// [`synthesize`] for maps per sector of light azimuth: a texel is the vector of every sector's
+/// slices, matched in the appearance space of all of them, and each output texel takes one
+/// exemplar texel in every sector. Patches are only moved, never turned, so the sectors'
+/// azimuth frame holds across the tile. One sector is [`synthesize`] of its map.
+pub fn synthesize_sectors(
+    exemplar: &AzimuthSectors,
+    options: &SynthesisOptions,
+    mask: Option<&SourceMask>,
+    progress: &dyn Fn(usize, usize),
+    cancel: &CancelToken,
+) -> Result<SectorSynthesis> {
+    let maps = exemplar.maps();
+    let slice_count = exemplar.slice_count();
+    // The stack of every sector's slices, for matching only: its metadata is sector 0's, and
+    // the result is split back into sectors before anything reads a slice's radiance.
+    let stack = ShadingMap {
+        slices: maps
+            .iter()
+            .flat_map(|map| map.slices.iter().cloned())
+            .collect(),
+        metadata: maps[0].metadata.clone(),
+    };
+    let synthesis = synthesize(&stack, options, mask, progress, cancel)?;
+    let mut slices = synthesis.map.slices.into_iter();
+    let tiled: Vec<ShadingMap> = maps
+        .iter()
+        .map(|map| ShadingMap {
+            slices: slices.by_ref().take(slice_count).collect(),
+            metadata: map.metadata.clone(),
+        })
+        .collect();
+    Ok(SectorSynthesis {
+        sectors: exemplar.with_maps(tiled)?,
+        source: synthesis.source,
+        patch: synthesis.patch,
+        overlap: synthesis.overlap,
     })
 }
 

@@ -222,6 +222,10 @@ pub struct EvalArgs {
     /// the whole dome.
     #[arg(long, value_delimiter = ',', default_values_t = [1, 2, 4, 8])]
     pub azimuth_sectors: Vec<usize>,
+    /// Compare maps per sector of light azimuth (--azimuth-sectors) with the procedural ground
+    /// truth photographed over a dome and lit between its lamps, instead of the four lookups.
+    #[arg(long, conflicts_with = "holdout")]
+    pub sectors: bool,
 }
 
 #[derive(clap::Args)]
@@ -291,6 +295,11 @@ pub struct BuildArgs {
     /// Also save these settings as a project file (for `shadingmap run` and the editor).
     #[arg(long)]
     pub save_project: Option<PathBuf>,
+    /// Shading maps per sector of light azimuth, from a dome (beyond the paper): K maps, each
+    /// from the lights around its azimuth, blended by the light's azimuth when rendered, so
+    /// shadows turn with the light. Takes every light above the horizon. 1: the paper's map.
+    #[arg(long, default_value_t = 1, conflicts_with = "azimuth")]
+    pub azimuth_sectors: usize,
 }
 
 #[derive(clap::Args)]

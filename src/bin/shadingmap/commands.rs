@@ -14,12 +14,13 @@ use shadingmap::io::atomic::{
 use shadingmap::shading_map::slice_images::{holds_only_slice_pngs, write_slice_pngs};
 use shadingmap::synth::metrics::seam_scores;
 use shadingmap::{
-    build_material, error_heat_map, fit_errors, parse_size, read_material, read_shading_map,
-    smallest_model, synthesize, tile_map, write_compressed_map, write_exr_rgb, write_png_rgb8,
-    write_sample_capture, write_shading_map, BuildOptions, BuildReport, BuildStage, Camera,
-    CancelToken, CaptureOptions, CropRect, Encoding, Light, LightSelection, MapSummary, Material,
-    Project, ProjectRun, Projection, RenderSettings, SampleLighting, SamplePrecision, SourceMask,
-    SynthesisOptions, ToneMapping, DEFAULT_SIZE, DEFAULT_SLICES,
+    build_material, error_heat_map, fit_errors, parse_size, read_azimuth_sectors, read_material,
+    read_shading_map, smallest_model, synthesize_sectors, tile_map, write_azimuth_sectors,
+    write_compressed_map, write_exr_rgb, write_png_rgb8, write_sample_capture, BuildOptions,
+    BuildReport, BuildStage, Camera, CancelToken, CaptureOptions, CropRect, Encoding, Light,
+    LightSelection, MapSummary, Material, Project, ProjectRun, Projection, RenderSettings,
+    SampleLighting, SamplePrecision, SourceMask, SynthesisOptions, ToneMapping, DEFAULT_SIZE,
+    DEFAULT_SLICES,
 };
 
 use crate::args::{
@@ -48,7 +49,7 @@ fn build_options(args: &BuildArgs) -> Result<BuildOptions> {
             } else {
                 Encoding::Srgb
             },
-            selection: if args.all_lights {
+            selection: if args.all_lights || args.azimuth_sectors > 1 {
                 LightSelection::All
             } else {
                 LightSelection::Arc {
@@ -80,6 +81,7 @@ fn build_options(args: &BuildArgs) -> Result<BuildOptions> {
             SamplePrecision::Half
         },
         tile,
+        azimuth_sectors: args.azimuth_sectors,
         ..BuildOptions::default()
     })
 }
@@ -287,7 +289,7 @@ fn render_gpu(_: &Material, _: &RenderSettings) -> Result<(shadingmap::LinearIma
 }
 
 pub fn info(args: InfoArgs) -> Result<()> {
-    let summary = MapSummary::of(&read_shading_map(&args.map)?);
+    let summary = MapSummary::of_sectors(&read_azimuth_sectors(&args.map)?);
     if args.json {
         say!("{}", serde_json::to_string_pretty(&summary)?);
     } else {
@@ -375,7 +377,16 @@ pub fn synth(args: SynthArgs) -> Result<()> {
     if let Some(folder) = &args.tiled_preview {
         refuse_folder_holding_input(&args.map, folder)?;
     }
-    let exemplar = read_shading_map(&args.map)?;
+    let sectors = read_azimuth_sectors(&args.map)?;
+    if sectors.count() > 1 && args.tiled_preview.is_some() {
+        anyhow::bail!(
+            "--tiled-preview writes one map's slices, and {} holds {} azimuth sectors; expected \
+             a map of one sector with it",
+            args.map.display(),
+            sectors.count()
+        );
+    }
+    let exemplar = &sectors.maps()[0];
     let (width, height) = match (&args.size, args.same_size) {
         (Some(size), _) => parse_size(size)?,
         _ => (exemplar.width(), exemplar.height()),
@@ -403,8 +414,8 @@ pub fn synth(args: SynthArgs) -> Result<()> {
         bar.set_length(total as u64);
         bar.set_position(done as u64);
     };
-    let outcome = synthesize(
-        &exemplar,
+    let outcome = synthesize_sectors(
+        &sectors,
         &options,
         mask.as_ref(),
         &progress,
@@ -413,14 +424,19 @@ pub fn synth(args: SynthArgs) -> Result<()> {
     bar.finish_and_clear();
     let synthesis = outcome?;
     let seconds = started.elapsed().as_secs_f64();
-    write_shading_map(&args.output, &synthesis.map, SamplePrecision::Half)?;
-    let seams: Vec<String> = seam_scores(&synthesis.map)
+    write_azimuth_sectors(&args.output, &synthesis.sectors, SamplePrecision::Half)?;
+    let tiled_map = &synthesis.sectors.maps()[0];
+    let seams: Vec<String> = seam_scores(tiled_map)
         .iter()
         .map(|s| format!("{s:.2}"))
         .collect();
+    let sectors_note = match synthesis.sectors.count() {
+        1 => String::new(),
+        count => format!(" (all {count} azimuth sectors jointly; the first's seams)"),
+    };
     say!(
-        "synthesized {width}x{height} from {}x{} (patch {}, overlap {}) in {seconds:.2} s; wrap seam \
-         scores per slice {}; wrote {}",
+        "synthesized {width}x{height} from {}x{}{sectors_note} (patch {}, overlap {}) in \
+         {seconds:.2} s; wrap seam scores per slice {}; wrote {}",
         exemplar.width(),
         exemplar.height(),
         synthesis.patch,
@@ -429,7 +445,7 @@ pub fn synth(args: SynthArgs) -> Result<()> {
         args.output.display()
     );
     if let Some(folder) = &args.tiled_preview {
-        let tiled = tile_map(&synthesis.map, 2, 2);
+        let tiled = tile_map(tiled_map, 2, 2);
         let files = replace_folder_atomically(
             folder,
             (&holds_only_slice_pngs, "slice PNGs"),

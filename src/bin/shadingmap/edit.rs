@@ -44,6 +44,7 @@ fn sample_build() -> BuildArgs {
         tile: false,
         tile_size: None,
         save_project: None,
+        azimuth_sectors: 1,
     }
 }
 

@@ -2,12 +2,14 @@
 //! contact sheet.
 
 use anyhow::{bail, Context, Result};
+use shadingmap::evaluation::sector_truth::sector_truth_table;
 use shadingmap::evaluation::tables::{
     holdout_sector_table, holdout_storage_table, holdout_table, material_table, storage_table,
     technique_table,
 };
 use shadingmap::evaluation::{
-    evaluate_ground_truth, evaluate_holdout, GroundTruthOptions, HoldoutOptions,
+    evaluate_ground_truth, evaluate_holdout, evaluate_sector_truth, GroundTruthOptions,
+    HoldoutOptions, SectorTruthOptions,
 };
 
 use crate::args::EvalArgs;
@@ -28,8 +30,33 @@ pub fn eval(args: EvalArgs) -> Result<()> {
     }
     match &args.holdout {
         Some(capture) => holdout(&args, capture.clone()),
+        None if args.sectors => sector_truth(&args),
         None => ground_truth(&args),
     }
+}
+
+fn sector_truth(args: &EvalArgs) -> Result<()> {
+    if args.out.is_some() {
+        bail!("--out writes the four lookups' contact sheet; --sectors writes tables and JSON");
+    }
+    let mut options = SectorTruthOptions {
+        size: args.size.unwrap_or(SectorTruthOptions::default().size),
+        slices: args.slices,
+        sector_counts: args.azimuth_sectors.clone(),
+        ..SectorTruthOptions::default()
+    };
+    if let Some(materials) = &args.materials {
+        options.materials = materials.clone();
+    }
+    let bar = spinner("sectors against ground truth");
+    let report = evaluate_sector_truth(&options, &|line| bar.set_message(line.to_string()))?;
+    bar.finish_and_clear();
+    say!("{}", sector_truth_table(&report));
+    say!("in {:.1} s", report.seconds);
+    if let Some(path) = &args.json {
+        write_json(path, &report)?;
+    }
+    Ok(())
 }
 
 fn ground_truth(args: &EvalArgs) -> Result<()> {

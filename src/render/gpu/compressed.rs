@@ -93,6 +93,8 @@ impl GpuRenderer {
             a_max: metadata.a_max as f32,
             rho: metadata.rho,
             slice_count: metadata.slice_count,
+            sector_count: 1,
+            first_sector_deg: 0.0,
         })
     }
 }

@@ -9,10 +9,10 @@ use super::mipmaps;
 use super::renderer::{array_view, GpuRenderer};
 use super::uniforms::{BASIS_VECTORS, MAX_PARAMETERS};
 use crate::compress::CompressionModel;
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::material::Material;
 use crate::render::texture_memory;
-use crate::shading_map::{ShadingMap, ShadingSource};
+use crate::shading_map::{AzimuthSectors, ShadingMap, ShadingSource};
 
 /// What a material's texels hold, and so which decoder its pipelines carry.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -25,6 +25,8 @@ pub enum MaterialKind {
     Quadratic,
     /// Weights of the map's PCA basis curves.
     Pca,
+    /// Full maps per sector of light azimuth, sector after sector in one array.
+    Sectors,
 }
 
 impl MaterialKind {
@@ -61,17 +63,23 @@ pub struct GpuMaterial {
     pub(super) a_max: f32,
     pub(super) rho: f32,
     pub(super) slice_count: usize,
+    /// Sectors of light azimuth (1: the paper's map) and the first one's centre in degrees.
+    pub(super) sector_count: usize,
+    pub(super) first_sector_deg: f32,
 }
 
-/// The shading map as a 2D texture array of half floats, one layer per slice.
-fn upload_slices(context: &GpuContext, map: &ShadingMap) -> wgpu::Texture {
+/// Shading maps of one size as a 2D texture array of half floats, one layer per slice, map
+/// after map.
+fn upload_slices(context: &GpuContext, maps: &[ShadingMap]) -> wgpu::Texture {
+    let map = &maps[0];
     let size = wgpu::Extent3d {
         width: map.width(),
         height: map.height(),
-        depth_or_array_layers: map.slice_count() as u32,
+        depth_or_array_layers: (maps.len() * map.slice_count()) as u32,
     };
-    let mut texels = Vec::with_capacity(map.slices.len() * map.slices[0].pixels.len() * 4);
-    for slice in &map.slices {
+    let mut texels =
+        Vec::with_capacity(maps.len() * map.slices.len() * map.slices[0].pixels.len() * 4);
+    for slice in maps.iter().flat_map(|map| &map.slices) {
         for p in &slice.pixels {
             texels.extend([p.x, p.y, p.z, 1.0].map(|c| half::f16::from_f32(c).to_bits()));
         }
@@ -110,7 +118,37 @@ fn upload_slices(context: &GpuContext, map: &ShadingMap) -> wgpu::Texture {
 impl GpuRenderer {
     /// Uploads a shading map as a texture array of half floats.
     pub fn upload(&self, map: &ShadingMap) -> GpuMaterial {
-        let texture = upload_slices(&self.context, map);
+        self.upload_maps(std::slice::from_ref(map), MaterialKind::FullMap, 0.0)
+    }
+
+    /// Uploads maps per sector of light azimuth as one texture array of K x N layers; the
+    /// shader blends the two sectors around the light. Refused where the device holds fewer
+    /// layers in an array.
+    pub fn upload_sectors(&self, sectors: &AzimuthSectors) -> Result<GpuMaterial> {
+        let layers = sectors.count() * sectors.slice_count();
+        let most = self.context.device.limits().max_texture_array_layers as usize;
+        if layers > most {
+            return Err(Error::parameter(
+                "azimuth sectors x slices",
+                format!("{} x {} = {layers}", sectors.count(), sectors.slice_count()),
+                format!("at most {most} texture layers, what this GPU holds in one array"),
+            ));
+        }
+        Ok(self.upload_maps(
+            sectors.maps(),
+            MaterialKind::Sectors,
+            sectors.centres_deg()[0],
+        ))
+    }
+
+    fn upload_maps(
+        &self,
+        maps: &[ShadingMap],
+        kind: MaterialKind,
+        first_sector_deg: f32,
+    ) -> GpuMaterial {
+        let map = &maps[0];
+        let texture = upload_slices(&self.context, maps);
         GpuMaterial {
             view: array_view(&texture),
             view_level0: texture.create_view(&wgpu::TextureViewDescriptor {
@@ -123,16 +161,22 @@ impl GpuRenderer {
                 wgpu::TextureFormat::Rgba32Float,
                 &[0u8; 16],
             )),
-            kind: MaterialKind::FullMap,
+            kind,
             parameters_per_channel: 0,
             size: [map.width(), map.height()],
             basis: [[0.0; 4]; BASIS_VECTORS],
             parameter_scale: [[0.0; 4]; MAX_PARAMETERS],
             parameter_offset: [[0.0; 4]; MAX_PARAMETERS],
-            bytes: texture_memory::full_map_bytes(map.width(), map.height(), map.slice_count()),
+            bytes: texture_memory::full_map_bytes(
+                map.width(),
+                map.height(),
+                maps.len() * map.slice_count(),
+            ),
             a_max: map.a_max(),
             rho: map.rho(),
             slice_count: map.slice_count(),
+            sector_count: maps.len(),
+            first_sector_deg,
         }
     }
 
@@ -141,6 +185,7 @@ impl GpuRenderer {
         match material {
             Material::Full(map) => Ok(self.upload(map)),
             Material::Compressed(map) => self.upload_compressed(map),
+            Material::Sectors(sectors) => self.upload_sectors(sectors),
         }
     }
 

@@ -19,8 +19,9 @@ struct Params {
     right: vec4<f32>,      // xyz; w: film centre x
     up: vec4<f32>,         // xyz; w: film centre y
     material: vec4<f32>,   // a_max, slice count, rho, uv repeat
-    // x: above a_max, 0 clamp, 1 scale. (The technique, BRDF model, scene, samples and light
-    // count are override constants: pipelines.rs.)
+    // x: above a_max, 0 clamp, 1 scale; y: sectors of light azimuth K (1 but for maps per
+    // sector); z: the first sector's centre, degrees. (The technique, BRDF model, scene,
+    // samples and light count are override constants: pipelines.rs.)
     above_max: vec4<f32>,
     brdf: vec4<f32>,       // the model's parameters, in BrdfModel::parameters() order
     background: vec4<f32>,
@@ -50,7 +51,8 @@ var<private> lod: f32 = 0.0;
 @group(0) @binding(3) var parameters: texture_2d_array<f32>;
 
 // The material's kind, fixed per pipeline so each pipeline holds only its own decoder:
-// 0 a full map in `slices`, 1 k r^K, 2 a + b r + c r^2, 3 PCA weights, in `parameters`.
+// 0 a full map in `slices`, 1 k r^K, 2 a + b r + c r^2, 3 PCA weights, in `parameters`, 4 full
+// maps per sector of light azimuth in `slices`, sector after sector.
 override MATERIAL_KIND: u32 = 0u;
 // 1: read each pixel's footprint from the mip chains; 0: level 0, as the CPU reference does.
 // Fixed per pipeline too, so a frame without mipmaps carries no footprint code.

@@ -86,7 +86,12 @@ impl Params {
                 settings.rho.unwrap_or(map.rho),
                 settings.uv_repeat,
             ],
-            above_max: [code(settings.above_max), 0.0, 0.0, 0.0],
+            above_max: [
+                code(settings.above_max),
+                map.sector_count as f32,
+                map.first_sector_deg,
+                0.0,
+            ],
             brdf,
             background: with_w(settings.background, 1.0),
             lights,

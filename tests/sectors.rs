@@ -1,0 +1,260 @@
+//! Maps per sector of light azimuth (beyond the paper), end to end: built from a generated dome,
+//! written to one file and read back, refused by readers of one map, rendered so that shadows
+//! turn with the light (CPU, and the GPU preview against it), made tileable jointly, and
+//! measured against the procedural ground truth.
+
+mod common;
+
+use std::path::{Path, PathBuf};
+
+use glam::Vec2;
+use shadingmap::evaluation::{evaluate_sector_truth, SectorTruthOptions};
+use shadingmap::ground_truth::SampleKind;
+use shadingmap::pipeline::{make_material, BuildOptions};
+use shadingmap::shading_map::ShadingSource;
+use shadingmap::{
+    read_azimuth_sectors, read_material, read_shading_map, render, synthesize_sectors,
+    write_azimuth_sectors, write_sample_capture, write_shading_map, AzimuthSectors, CancelToken,
+    CaptureOptions, LightSelection, Material, RenderSettings, SampleLighting, SamplePrecision,
+    SceneKind, SynthesisOptions,
+};
+
+/// The weave sample photographed over a dome (the arc and 72 lamps) into `folder`.
+fn dome_capture(folder: &Path, size: u32) -> PathBuf {
+    write_sample_capture(SampleKind::Weave, size, SampleLighting::Dome, folder).unwrap();
+    folder.to_path_buf()
+}
+
+fn sector_options(count: usize, size: u32) -> BuildOptions {
+    BuildOptions {
+        size: Some(size),
+        azimuth_sectors: count,
+        capture: CaptureOptions {
+            selection: LightSelection::All,
+            ..CaptureOptions::default()
+        },
+        ..BuildOptions::default()
+    }
+}
+
+fn built(count: usize, size: u32) -> AzimuthSectors {
+    let folder = tempfile::tempdir().unwrap();
+    let capture = dome_capture(folder.path(), size);
+    make_material(&capture, &sector_options(count, size), &|_| {})
+        .unwrap()
+        .0
+}
+
+#[test]
+fn a_sector_file_reads_back_and_one_map_readers_refuse_it_clearly() {
+    let sectors = built(4, 24);
+    assert_eq!(sectors.centres_deg(), &[0.0, 90.0, 180.0, 270.0]);
+    let folder = tempfile::tempdir().unwrap();
+    let path = folder.path().join("sectors.exr");
+    write_azimuth_sectors(&path, &sectors, SamplePrecision::Float).unwrap();
+    assert_eq!(read_azimuth_sectors(&path).unwrap(), sectors);
+    match read_material(&path).unwrap() {
+        Material::Sectors(read) => assert_eq!(read.count(), 4),
+        other => panic!("expected sectors, read {other:?}"),
+    }
+    let refused = read_shading_map(&path).unwrap_err().to_string();
+    assert!(
+        refused.contains("4 azimuth sectors") && refused.contains("expected a map of one sector"),
+        "{refused}"
+    );
+    let (ok, _, stderr) = common::shadingmap(&[
+        "compress",
+        path.to_str().unwrap(),
+        "-o",
+        folder.path().join("c.exr").to_str().unwrap(),
+    ]);
+    assert!(!ok && stderr.contains("4 azimuth sectors"), "{stderr}");
+
+    // One sector is the paper's map, in the paper's file, byte for byte.
+    let one = built(1, 24);
+    let (sector_path, map_path) = (folder.path().join("one.exr"), folder.path().join("map.exr"));
+    write_azimuth_sectors(&sector_path, &one, SamplePrecision::Half).unwrap();
+    write_shading_map(&map_path, &one.maps()[0], SamplePrecision::Half).unwrap();
+    assert_eq!(
+        std::fs::read(&sector_path).unwrap(),
+        std::fs::read(&map_path).unwrap()
+    );
+    assert!(matches!(
+        read_material(&map_path).unwrap(),
+        Material::Full(_)
+    ));
+}
+
+#[test]
+fn sectors_need_lights_from_every_azimuth_and_a_sane_count() {
+    let folder = tempfile::tempdir().unwrap();
+    let capture = dome_capture(folder.path(), 16);
+    let arc = BuildOptions {
+        azimuth_sectors: 4,
+        ..BuildOptions::default()
+    };
+    let refused = make_material(&capture, &arc, &|_| {})
+        .unwrap_err()
+        .to_string();
+    assert!(
+        refused.contains("every light above the horizon"),
+        "{refused}"
+    );
+    for count in [0, 65] {
+        let refused = make_material(&capture, &sector_options(count, 16), &|_| {})
+            .unwrap_err()
+            .to_string();
+        assert!(
+            refused.contains("azimuth sectors")
+                && refused.contains("1 (the paper's one map) to 64"),
+            "{refused}"
+        );
+    }
+}
+
+/// A light at a sector's centre reads that sector alone; halfway, the mean of two; the light
+/// turning half a circle changes the render, where the paper's map cannot tell.
+#[test]
+fn the_render_reads_the_sector_the_light_comes_from() {
+    let sectors = built(4, 32);
+    let plane = |azimuth_deg: f32| RenderSettings {
+        width: 48,
+        height: 48,
+        scene: SceneKind::Plane,
+        // The scene's azimuth counts from +z toward +x; the plane's tangent frame has +u along
+        // +x and -v along -z, so scene azimuth 90 is tangent azimuth 0, and scene 0 is 270.
+        lights: vec![shadingmap::Light::directional(40.0, azimuth_deg)],
+        camera: shadingmap::Camera {
+            elevation_deg: 90.0,
+            ..shadingmap::Camera::for_scene(SceneKind::Plane)
+        },
+        ..RenderSettings::default()
+    };
+    for (scene_azimuth, sector) in [(90.0, 0), (180.0, 1), (270.0, 2), (0.0, 3)] {
+        let whole = render(&sectors, &plane(scene_azimuth)).unwrap();
+        let alone = render(&sectors.maps()[sector], &plane(scene_azimuth)).unwrap();
+        let largest = whole
+            .pixels
+            .iter()
+            .zip(&alone.pixels)
+            .map(|(a, b)| (*a - *b).abs().max_element())
+            .fold(0.0f32, f32::max);
+        assert!(largest < 1e-5, "sector {sector}: {largest}");
+    }
+    let uv = Vec2::new(0.3, 0.6);
+    let between = sectors.sample_layer_toward(uv, 3.5, 45.0);
+    let mean =
+        (sectors.maps()[0].sample_layer(uv, 3.5) + sectors.maps()[1].sample_layer(uv, 3.5)) / 2.0;
+    assert!((between - mean).abs().max_element() < 1e-6);
+    let east = render(&sectors, &plane(90.0)).unwrap();
+    let west = render(&sectors, &plane(270.0)).unwrap();
+    let change = east
+        .pixels
+        .iter()
+        .zip(&west.pixels)
+        .map(|(a, b)| (*a - *b).abs().max_element() as f64)
+        .sum::<f64>()
+        / east.pixels.len() as f64;
+    assert!(change > 1e-3, "shadows did not turn: mean change {change}");
+}
+
+/// Joint synthesis: every output texel takes one exemplar texel in all sectors, and the result
+/// keeps the sectors' frame and metadata.
+#[test]
+fn sectors_are_made_tileable_jointly() {
+    let sectors = built(4, 40);
+    let options = SynthesisOptions {
+        patch: 16,
+        overlap: 4,
+        ..SynthesisOptions::new(48, 40)
+    };
+    let synthesis = synthesize_sectors(
+        &sectors,
+        &options,
+        None,
+        &|_, _| {},
+        &CancelToken::default(),
+    )
+    .unwrap();
+    assert_eq!(synthesis.sectors.centres_deg(), sectors.centres_deg());
+    for (tiled, exemplar) in synthesis.sectors.maps().iter().zip(sectors.maps()) {
+        assert_eq!((tiled.width(), tiled.height()), (48, 40));
+        assert_eq!(tiled.metadata, exemplar.metadata);
+        for (slice_tiled, slice_exemplar) in tiled.slices.iter().zip(&exemplar.slices) {
+            for (texel, &source) in slice_tiled.pixels.iter().zip(&synthesis.source) {
+                assert_eq!(*texel, slice_exemplar.pixels[source as usize]);
+            }
+        }
+    }
+}
+
+/// Against the procedural BTF lit between a dome's lamps: eight sectors predict the weave's
+/// shadows far better than one map of the whole dome or the paper's map from one arc.
+#[test]
+fn eight_sectors_beat_one_map_against_ground_truth() {
+    let options = SectorTruthOptions {
+        size: 48,
+        materials: vec![SampleKind::Weave, SampleKind::Stone],
+        sector_counts: vec![1, 8],
+        ..SectorTruthOptions::default()
+    };
+    let report = evaluate_sector_truth(&options, &|_| {}).unwrap();
+    for material in ["weave", "stone"] {
+        let median = |map: &str| {
+            report
+                .rows
+                .iter()
+                .find(|row| row.material == material && row.map == map)
+                .unwrap()
+                .median_rms
+        };
+        let (one, eight, off_arc) = (
+            median("1 sectors"),
+            median("8 sectors"),
+            median("arc map off it"),
+        );
+        assert!(
+            eight < 0.6 * one && eight < 0.6 * off_arc,
+            "{material}: 8 sectors {eight}, one map {one}, arc map off its arc {off_arc}"
+        );
+        assert!(median("arc map on its arc") < off_arc);
+    }
+    for row in &report.rows {
+        assert!(row.median_rms.is_finite() && row.error.rms.is_finite());
+    }
+}
+
+#[cfg(feature = "gpu")]
+#[test]
+fn the_gpu_preview_blends_sectors_as_the_cpu_does() {
+    use shadingmap::render::gpu::{GpuContext, GpuRenderer};
+    let Some(context) = GpuContext::headless().expect("a GPU device") else {
+        if std::env::var_os("SHADINGMAP_CI").is_some() {
+            panic!("no GPU adapter: CI installs Mesa's lavapipe, so one must exist");
+        }
+        eprintln!("SKIPPED: no GPU adapter (install mesa-vulkan-drivers for lavapipe)");
+        return;
+    };
+    let sectors = built(4, 64);
+    let renderer = GpuRenderer::new(&context).unwrap();
+    let material = renderer.upload_sectors(&sectors).unwrap();
+    let tone = shadingmap::ToneMapping::default();
+    for azimuth in [20.0, 135.0, 250.0, 330.0] {
+        let settings = RenderSettings {
+            width: 160,
+            height: 160,
+            lights: vec![shadingmap::Light::directional(35.0, azimuth)],
+            ..RenderSettings::default()
+        };
+        let cpu = tone.to_srgb8(&render(&sectors, &settings).unwrap());
+        let gpu = tone.to_srgb8(&renderer.render(&material, &settings).unwrap());
+        let mut differences: Vec<u8> = cpu.iter().zip(&gpu).map(|(a, b)| a.abs_diff(*b)).collect();
+        let mean = differences.iter().map(|&d| d as f64).sum::<f64>() / differences.len() as f64;
+        differences.sort_unstable();
+        let p99 = differences[(differences.len() - 1) * 99 / 100];
+        assert!(
+            mean <= 1.0 && p99 <= 4,
+            "light azimuth {azimuth}: mean {mean:.3}/255, p99 {p99}/255"
+        );
+    }
+}
