@@ -45,8 +45,9 @@ pub use capture::{
     SelectionSummary,
 };
 pub use compress::{
-    compress, error_heat_map, fit_errors, read_compressed_map, smallest_model,
-    write_compressed_map, CompressedMap, CompressionModel, FitError, ModelChoice, Precision,
+    compress, compress_sectors, error_heat_map, fit_errors, read_compressed_map,
+    read_compressed_sectors, smallest_model, write_compressed_map, write_compressed_sectors,
+    CompressedMap, CompressionModel, FitError, ModelChoice, Precision,
 };
 pub use error::{Error, Result};
 pub use io::exr_image::write_exr_rgb;

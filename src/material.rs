@@ -5,7 +5,7 @@ use std::path::Path;
 
 use glam::{Vec2, Vec3};
 
-use crate::compress::file::{is_compressed_map, read_compressed_map};
+use crate::compress::file::{is_compressed_map, read_compressed_sectors};
 use crate::compress::CompressedMap;
 use crate::error::Result;
 use crate::shading_map::{read_azimuth_sectors, AzimuthSectors, ShadingMap, ShadingSource};
@@ -17,13 +17,20 @@ pub enum Material {
     Compressed(CompressedMap),
     /// Two or more sectors of light azimuth (one sector is a `Full` map).
     Sectors(AzimuthSectors),
+    /// Two or more compressed sectors (one is a `Compressed` map).
+    CompressedSectors(AzimuthSectors<CompressedMap>),
 }
 
 /// Reads a shading map, a compressed map or a map per sector of light azimuth, whichever the
 /// file holds.
 pub fn read_material(path: &Path) -> Result<Material> {
     if is_compressed_map(path) {
-        return Ok(Material::Compressed(read_compressed_map(path)?));
+        let sectors = read_compressed_sectors(path)?;
+        return Ok(if sectors.count() == 1 {
+            Material::Compressed(sectors.into_maps().1.remove(0))
+        } else {
+            Material::CompressedSectors(sectors)
+        });
     }
     let sectors = read_azimuth_sectors(path)?;
     if sectors.count() == 1 {
@@ -39,6 +46,7 @@ impl Material {
             Material::Full(map) => map,
             Material::Compressed(map) => map,
             Material::Sectors(sectors) => sectors,
+            Material::CompressedSectors(sectors) => sectors,
         }
     }
 
@@ -48,6 +56,10 @@ impl Material {
             Material::Full(map) => (map.width(), map.height()),
             Material::Compressed(map) => (map.metadata.width, map.metadata.height),
             Material::Sectors(sectors) => (sectors.maps()[0].width(), sectors.maps()[0].height()),
+            Material::CompressedSectors(sectors) => {
+                let metadata = &sectors.maps()[0].metadata;
+                (metadata.width, metadata.height)
+            }
         }
     }
 }

@@ -13,10 +13,11 @@ use shadingmap::ground_truth::SampleKind;
 use shadingmap::pipeline::{make_material, BuildOptions};
 use shadingmap::shading_map::ShadingSource;
 use shadingmap::{
-    read_azimuth_sectors, read_material, read_shading_map, render, synthesize_sectors,
-    write_azimuth_sectors, write_sample_capture, write_shading_map, AzimuthSectors, CancelToken,
-    CaptureOptions, LightSelection, Material, RenderSettings, SampleLighting, SamplePrecision,
-    SceneKind, SynthesisOptions,
+    compress_sectors, read_azimuth_sectors, read_compressed_map, read_compressed_sectors,
+    read_material, read_shading_map, render, synthesize_sectors, write_azimuth_sectors,
+    write_compressed_sectors, write_sample_capture, write_shading_map, AzimuthSectors, CancelToken,
+    CaptureOptions, CompressionModel, LightSelection, Material, Precision, RenderSettings,
+    SampleLighting, SamplePrecision, SceneKind, SynthesisOptions,
 };
 
 /// The weave sample photographed over a dome (the arc and 72 lamps) into `folder`.
@@ -65,6 +66,10 @@ fn a_sector_file_reads_back_and_one_map_readers_refuse_it_clearly() {
     let (ok, _, stderr) = common::shadingmap(&[
         "compress",
         path.to_str().unwrap(),
+        "--model",
+        "auto",
+        "--max-error",
+        "0.01",
         "-o",
         folder.path().join("c.exr").to_str().unwrap(),
     ]);
@@ -158,6 +163,48 @@ fn the_render_reads_the_sector_the_light_comes_from() {
     assert!(change > 1e-3, "shadows did not turn: mean change {change}");
 }
 
+/// Every compressed model fits each sector alone; the file holds them all, reads back, renders
+/// close to the full sectors, and one-sector readers refuse it clearly.
+#[test]
+fn every_compressed_model_fits_per_sector() {
+    let sectors = built(4, 24);
+    let folder = tempfile::tempdir().unwrap();
+    let path = folder.path().join("compressed.exr");
+    let settings = RenderSettings {
+        width: 64,
+        height: 64,
+        lights: vec![shadingmap::Light::directional(30.0, 120.0)],
+        ..RenderSettings::default()
+    };
+    let full = render(&sectors, &settings).unwrap();
+    for model in ["power", "power-free", "quadratic", "pca:3"] {
+        let model = model.parse::<CompressionModel>().unwrap();
+        let compressed = compress_sectors(&sectors, model, Precision::F16).unwrap();
+        for (fitted, map) in compressed.maps().iter().zip(sectors.maps()) {
+            assert_eq!(
+                *fitted,
+                shadingmap::compress(map, model, Precision::F16).unwrap()
+            );
+        }
+        write_compressed_sectors(&path, &compressed).unwrap();
+        assert_eq!(read_compressed_sectors(&path).unwrap(), compressed);
+        let Material::CompressedSectors(read) = read_material(&path).unwrap() else {
+            panic!("{model}: expected compressed sectors");
+        };
+        let image = render(&read, &settings).unwrap();
+        let error = (full.pixels.iter().zip(&image.pixels))
+            .map(|(a, b)| (*a - *b).length_squared() as f64)
+            .sum::<f64>()
+            / full.pixels.len() as f64;
+        assert!(error.sqrt() < 0.05, "{model}: rms {}", error.sqrt());
+    }
+    let refused = read_compressed_map(&path).unwrap_err().to_string();
+    assert!(
+        refused.contains("4 compressed azimuth sectors"),
+        "{refused}"
+    );
+}
+
 /// Joint synthesis: every output texel takes one exemplar texel in all sectors, and the result
 /// keeps the sectors' frame and metadata.
 #[test]
@@ -238,23 +285,52 @@ fn the_gpu_preview_blends_sectors_as_the_cpu_does() {
     let sectors = built(4, 64);
     let renderer = GpuRenderer::new(&context).unwrap();
     let material = renderer.upload_sectors(&sectors).unwrap();
+    // Compressed sectors go to the GPU decoded at their slices, so the preview blends those
+    // slices as it blends a full map's: it matches the CPU reading the same decoded slices.
+    let compressed =
+        compress_sectors(&sectors, CompressionModel::Quadratic, Precision::F16).unwrap();
+    let compressed_material = renderer.upload_compressed_sectors(&compressed).unwrap();
+    let decoded = sectors
+        .with_maps(
+            compressed
+                .maps()
+                .iter()
+                .zip(sectors.maps())
+                .map(|(fitted, map)| shadingmap::ShadingMap {
+                    slices: fitted.decoded_slices(),
+                    metadata: map.metadata.clone(),
+                })
+                .collect(),
+        )
+        .unwrap();
     let tone = shadingmap::ToneMapping::default();
-    for azimuth in [20.0, 135.0, 250.0, 330.0] {
+    let cases = [20.0, 75.0, 135.0, 200.0, 250.0, 330.0].map(|azimuth| (azimuth, false));
+    for (azimuth, is_compressed) in cases.into_iter().chain([(75.0, true), (200.0, true)]) {
         let settings = RenderSettings {
             width: 160,
             height: 160,
             lights: vec![shadingmap::Light::directional(35.0, azimuth)],
             ..RenderSettings::default()
         };
-        let cpu = tone.to_srgb8(&render(&sectors, &settings).unwrap());
-        let gpu = tone.to_srgb8(&renderer.render(&material, &settings).unwrap());
+        let (cpu, gpu) = if is_compressed {
+            (
+                render(&decoded, &settings),
+                renderer.render(&compressed_material, &settings),
+            )
+        } else {
+            (
+                render(&sectors, &settings),
+                renderer.render(&material, &settings),
+            )
+        };
+        let (cpu, gpu) = (tone.to_srgb8(&cpu.unwrap()), tone.to_srgb8(&gpu.unwrap()));
         let mut differences: Vec<u8> = cpu.iter().zip(&gpu).map(|(a, b)| a.abs_diff(*b)).collect();
         let mean = differences.iter().map(|&d| d as f64).sum::<f64>() / differences.len() as f64;
         differences.sort_unstable();
         let p99 = differences[(differences.len() - 1) * 99 / 100];
         assert!(
             mean <= 1.0 && p99 <= 4,
-            "light azimuth {azimuth}: mean {mean:.3}/255, p99 {p99}/255"
+            "light azimuth {azimuth} (compressed: {is_compressed}): mean {mean:.3}/255, p99 {p99}/255"
         );
     }
 }

@@ -12,6 +12,7 @@ use super::power_fit::{fit_paper, fit_power_free, PowerFit, PowerTables};
 use super::quantize::{quantize_plane, PlaneScale};
 use crate::error::{Error, Result};
 use crate::principal_components::{leading_eigenvectors, second_moment};
+use crate::shading_map::sectors::AzimuthSectors;
 use crate::shading_map::{bilinear_wrapped, ShadingMap, ShadingSource};
 
 /// What a compressed map's file stores beside its parameter planes.
@@ -95,6 +96,21 @@ impl CompressedMetadata {
 pub struct CompressedMap {
     pub metadata: CompressedMetadata,
     pub planes: Vec<Vec<f32>>,
+}
+
+/// Compresses maps per sector of light azimuth, each sector fitted alone with `model` at
+/// `precision` (its own plane scales, and for PCA its own basis).
+pub fn compress_sectors(
+    sectors: &AzimuthSectors,
+    model: CompressionModel,
+    precision: Precision,
+) -> Result<AzimuthSectors<CompressedMap>> {
+    let maps = sectors
+        .maps()
+        .iter()
+        .map(|map| compress(map, model, precision))
+        .collect::<Result<Vec<_>>>()?;
+    sectors.with_maps(maps)
 }
 
 /// Fits every texel of `map` with `model`, then rounds the parameters to `precision`.
@@ -338,6 +354,20 @@ impl CompressedMap {
         3 * self.metadata.model.parameters_per_channel() * self.metadata.precision.bytes()
     }
 
+    /// Every slice decoded: the full map this one stands for, as a renderer reads it.
+    pub fn decoded_slices(&self) -> Vec<crate::linear_image::LinearImage> {
+        (0..self.metadata.slice_count)
+            .map(|slice| crate::linear_image::LinearImage {
+                width: self.metadata.width,
+                height: self.metadata.height,
+                pixels: (0..self.texel_count())
+                    .into_par_iter()
+                    .map(|texel| self.decode_texel(texel, slice as f32))
+                    .collect(),
+            })
+            .collect()
+    }
+
     /// The decoded value of one texel's channel at fractional layer `layer` in [0, N - 1].
     pub fn decode(&self, texel: usize, channel: usize, layer: f32) -> f32 {
         let plane = |parameter: usize| self.planes[parameter * 3 + channel][texel];
@@ -377,6 +407,20 @@ impl CompressedMap {
             self.decode(texel, 1, layer),
             self.decode(texel, 2, layer),
         )
+    }
+}
+
+impl crate::shading_map::sectors::SectorMap for CompressedMap {
+    fn size(&self) -> (u32, u32) {
+        (self.metadata.width, self.metadata.height)
+    }
+
+    /// The same targets and shade factor, fitted by the same model at the same precision (each
+    /// sector keeps its own plane scales and, for PCA, its own basis).
+    fn agrees_with(&self, other: &Self) -> bool {
+        let (a, b) = (&self.metadata, &other.metadata);
+        (a.a_max, a.rho, a.slice_count, a.model, a.precision)
+            == (b.a_max, b.rho, b.slice_count, b.model, b.precision)
     }
 }
 

@@ -1,6 +1,10 @@
 //! The compressed map's file: an OpenEXR file with a layer per parameter (`param_0`, ...,
 //! channels R, G, B) and the metadata as JSON in a `shadingmap-compressed` attribute. u8 planes
 //! store their integer codes (exact in half floats), f16 planes half floats, f32 planes floats.
+//! Maps per sector of light azimuth, each fitted alone, are one file too: layers
+//! `sector_00_param_0`, ..., sector 0's metadata with `azimuth_sectors_deg` beside it and the
+//! other sectors' metadata (their own plane scales and bases) in `other_sectors`. A file of one
+//! sector is the one map's file, byte for byte.
 
 use std::path::Path;
 
@@ -11,13 +15,82 @@ use super::model::Precision;
 use super::quantize::{decode_code, stored_code};
 use crate::error::{Error, Result as LibResult};
 use crate::io::exr_image::{read_layered_exr, text_attribute, write_layered_exr};
+use crate::shading_map::sectors::{AzimuthSectors, MAX_SECTORS};
 
 pub const COMPRESSED_ATTRIBUTE: &str = "shadingmap-compressed";
 
+/// The metadata as the file holds it: one map's, and for several sectors their centres and the
+/// other sectors' metadata (absent in files of one map).
+#[derive(serde::Serialize, serde::Deserialize)]
+struct FileMetadata {
+    #[serde(flatten)]
+    first: CompressedMetadata,
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    azimuth_sectors_deg: Vec<f32>,
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    other_sectors: Vec<CompressedMetadata>,
+}
+
 /// Writes a compressed map, atomically.
 pub fn write_compressed_map(path: &Path, map: &CompressedMap) -> LibResult<()> {
+    write_maps(path, &[], std::slice::from_ref(map))
+}
+
+/// Writes compressed maps per sector of light azimuth, atomically, in one file; one sector is
+/// written as [`write_compressed_map`] writes its map.
+pub fn write_compressed_sectors(
+    path: &Path,
+    sectors: &AzimuthSectors<CompressedMap>,
+) -> LibResult<()> {
+    match sectors.maps() {
+        [map] => write_compressed_map(path, map),
+        maps => write_maps(path, sectors.centres_deg(), maps),
+    }
+}
+
+/// One map (no centres) or several sectors' maps in one file.
+fn write_maps(path: &Path, centres_deg: &[f32], maps: &[CompressedMap]) -> LibResult<()> {
+    let one = centres_deg.is_empty();
+    let layers = maps
+        .iter()
+        .enumerate()
+        .flat_map(|(sector, map)| {
+            parameter_layers(map, |parameter| {
+                parameter_layer_name(if one { None } else { Some(sector) }, parameter)
+            })
+        })
+        .collect();
+    let metadata = FileMetadata {
+        first: maps[0].metadata.clone(),
+        azimuth_sectors_deg: centres_deg.to_vec(),
+        other_sectors: maps[1..].iter().map(|map| map.metadata.clone()).collect(),
+    };
+    write_layered_exr(
+        path,
+        (
+            maps[0].metadata.width as usize,
+            maps[0].metadata.height as usize,
+        ),
+        COMPRESSED_ATTRIBUTE,
+        &metadata,
+        layers,
+    )
+}
+
+fn parameter_layer_name(sector: Option<usize>, parameter: usize) -> String {
+    match sector {
+        None => format!("param_{parameter}"),
+        Some(sector) => format!("sector_{sector:02}_param_{parameter}"),
+    }
+}
+
+/// A map's parameter planes as EXR layers named by `name(parameter)`, in its stored codes.
+fn parameter_layers(
+    map: &CompressedMap,
+    name: impl Fn(usize) -> String,
+) -> Vec<(String, [FlatSamples; 3])> {
     let metadata = &map.metadata;
-    let layers = (0..metadata.model.parameters_per_channel())
+    (0..metadata.model.parameters_per_channel())
         .map(|parameter| {
             let channel = |channel: usize| {
                 let plane = parameter * 3 + channel;
@@ -32,19 +105,9 @@ pub fn write_compressed_map(path: &Path, map: &CompressedMap) -> LibResult<()> {
                     }
                 }
             };
-            (
-                format!("param_{parameter}"),
-                [channel(0), channel(1), channel(2)],
-            )
+            (name(parameter), [channel(0), channel(1), channel(2)])
         })
-        .collect();
-    write_layered_exr(
-        path,
-        (metadata.width as usize, metadata.height as usize),
-        COMPRESSED_ATTRIBUTE,
-        metadata,
-        layers,
-    )
+        .collect()
 }
 
 /// Whether an EXR file is a compressed map (reads only its headers).
@@ -60,8 +123,25 @@ pub fn is_compressed_map(path: &Path) -> bool {
         .unwrap_or(false)
 }
 
-/// Reads a compressed map, checking it is complete and finite.
+/// Reads a compressed map, checking it is complete and finite; a file of several azimuth
+/// sectors is refused with a message that says so (see [`read_compressed_sectors`]).
 pub fn read_compressed_map(path: &Path) -> LibResult<CompressedMap> {
+    let sectors = read_compressed_sectors(path)?;
+    if sectors.count() > 1 {
+        return Err(Error::MapFile {
+            path: path.to_path_buf(),
+            message: format!(
+                "it holds {} compressed azimuth sectors: expected a compressed map of one sector",
+                sectors.count()
+            ),
+        });
+    }
+    Ok(sectors.into_maps().1.remove(0))
+}
+
+/// Reads compressed maps per sector of light azimuth (or one compressed map, as one sector),
+/// checking they are complete and finite.
+pub fn read_compressed_sectors(path: &Path) -> LibResult<AzimuthSectors<CompressedMap>> {
     let error = |message: String| Error::MapFile {
         path: path.to_path_buf(),
         message,
@@ -73,8 +153,45 @@ pub fn read_compressed_map(path: &Path) -> LibResult<CompressedMap> {
                 .into(),
         )
     })?;
-    let metadata: CompressedMetadata =
-        serde_json::from_str(&json).map_err(|e| error(format!("corrupt metadata: {e}")))?;
+    let FileMetadata {
+        first,
+        azimuth_sectors_deg,
+        other_sectors,
+    } = serde_json::from_str(&json).map_err(|e| error(format!("corrupt metadata: {e}")))?;
+    let count = azimuth_sectors_deg.len().max(1);
+    if count > MAX_SECTORS || other_sectors.len() + 1 != count {
+        return Err(error(format!(
+            "its metadata names {} azimuth sectors and {} sectors' metadata: expected 1 to \
+             {MAX_SECTORS} sectors with metadata for each",
+            azimuth_sectors_deg.len(),
+            other_sectors.len() + 1
+        )));
+    }
+    let mut maps = Vec::with_capacity(count);
+    for (sector, metadata) in std::iter::once(first).chain(other_sectors).enumerate() {
+        let sector = (!azimuth_sectors_deg.is_empty()).then_some(sector);
+        maps.push(read_planes(&image, path, metadata, |parameter| {
+            parameter_layer_name(sector, parameter)
+        })?);
+    }
+    if azimuth_sectors_deg.is_empty() {
+        return Ok(AzimuthSectors::one(maps.remove(0)));
+    }
+    AzimuthSectors::new(azimuth_sectors_deg, maps)
+        .map_err(|e| error(format!("its sectors disagree: {e}")))
+}
+
+/// One map's parameter planes, from the layers `name(0)`, `name(1)`, ...
+fn read_planes(
+    image: &Image<Layers<AnyChannels<FlatSamples>>>,
+    path: &Path,
+    metadata: CompressedMetadata,
+    name: impl Fn(usize) -> String,
+) -> LibResult<CompressedMap> {
+    let error = |message: String| Error::MapFile {
+        path: path.to_path_buf(),
+        message,
+    };
     metadata
         .check()
         .map_err(|message| error(format!("metadata disagrees with itself: {message}")))?;
@@ -82,7 +199,7 @@ pub fn read_compressed_map(path: &Path) -> LibResult<CompressedMap> {
     let texels = metadata.width as usize * metadata.height as usize;
     let mut planes = vec![Vec::new(); per_channel * 3];
     for parameter in 0..per_channel {
-        let name = format!("param_{parameter}");
+        let name = name(parameter);
         let layer = image
             .layer_data
             .iter()

@@ -195,9 +195,7 @@ impl Worker {
                                 Ok((_, choice)) => Report::Smallest(choice),
                                 Err(error) => Report::Failed(error.to_string()),
                             },
-                            Material::Compressed(_) | Material::Sectors(_) => {
-                                Report::Failed("the search needs one full shading map".into())
-                            }
+                            _ => Report::Failed("the search needs one full shading map".into()),
                         });
                         continue;
                     }

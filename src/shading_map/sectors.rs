@@ -24,10 +24,29 @@ pub const MIN_IMAGES_PER_SECTOR: usize = 3;
 /// capture's sources), the `k`-th made from the lights around azimuth `first + k * 360 / K`.
 /// Azimuths are the capture's: counter-clockwise from the image's +x (the map's +u) toward its
 /// top (the map's -v), which is the tangent frame's x toward y in the renderers.
+/// The maps may be full shading maps or compressed ones (`AzimuthSectors<CompressedMap>`).
 #[derive(Debug, Clone, PartialEq)]
-pub struct AzimuthSectors {
+pub struct AzimuthSectors<M = ShadingMap> {
     centres_deg: Vec<f32>,
-    maps: Vec<ShadingMap>,
+    maps: Vec<M>,
+}
+
+/// What one sector's map must share with the others so that two blend as two slices do.
+pub trait SectorMap: ShadingSource {
+    /// Width and height in texels.
+    fn size(&self) -> (u32, u32);
+    /// Whether `other` has the same slice targets, shade factor and (for a full map) sources.
+    fn agrees_with(&self, other: &Self) -> bool;
+}
+
+impl SectorMap for ShadingMap {
+    fn size(&self) -> (u32, u32) {
+        (self.width(), self.height())
+    }
+
+    fn agrees_with(&self, other: &Self) -> bool {
+        self.metadata == other.metadata
+    }
 }
 
 /// The signed difference `to - from` in degrees, in [-180, 180).
@@ -120,10 +139,10 @@ pub fn evenly_spaced_centres(first_deg: f32, count: usize) -> Vec<f32> {
         .collect()
 }
 
-impl AzimuthSectors {
+impl<M: SectorMap> AzimuthSectors<M> {
     /// Sectors from their maps, checked: 1 to [`MAX_SECTORS`] evenly spaced finite centres, one
     /// map each, all of one size, slice count and metadata (what blending two of them needs).
-    pub fn new(centres_deg: Vec<f32>, maps: Vec<ShadingMap>) -> Result<Self> {
+    pub fn new(centres_deg: Vec<f32>, maps: Vec<M>) -> Result<Self> {
         let count = centres_deg.len();
         if !(1..=MAX_SECTORS).contains(&count) || maps.len() != count {
             return Err(Error::parameter(
@@ -145,21 +164,17 @@ impl AzimuthSectors {
         }
         let first = &maps[0];
         for (sector, map) in maps.iter().enumerate().skip(1) {
-            let same_shape = (map.width(), map.height(), map.slice_count())
-                == (first.width(), first.height(), first.slice_count());
-            if !same_shape || map.metadata != first.metadata {
+            let same_shape = (map.size(), map.slice_count()) == (first.size(), first.slice_count());
+            if !same_shape || !map.agrees_with(first) {
+                let ((width, height), (first_width, first_height)) = (map.size(), first.size());
                 return Err(Error::parameter(
                     "azimuth sector",
                     format!(
-                        "sector {sector}: {}x{} texels, {} slices",
-                        map.width(),
-                        map.height(),
+                        "sector {sector}: {width}x{height} texels, {} slices",
                         map.slice_count()
                     ),
                     format!(
-                        "sector 0's {}x{} texels, {} slices and metadata",
-                        first.width(),
-                        first.height(),
+                        "sector 0's {first_width}x{first_height} texels, {} slices and metadata",
                         first.slice_count()
                     ),
                 ));
@@ -169,7 +184,7 @@ impl AzimuthSectors {
     }
 
     /// The paper's map: one sector, which every light azimuth reads.
-    pub fn one(map: ShadingMap) -> Self {
+    pub fn one(map: M) -> Self {
         Self {
             centres_deg: vec![0.0],
             maps: vec![map],
@@ -180,7 +195,7 @@ impl AzimuthSectors {
         &self.centres_deg
     }
 
-    pub fn maps(&self) -> &[ShadingMap] {
+    pub fn maps(&self) -> &[M] {
         &self.maps
     }
 
@@ -190,13 +205,14 @@ impl AzimuthSectors {
 
     /// The maps, sector by sector, to change each alike (tiling, precision); see
     /// [`Self::with_maps`].
-    pub fn into_maps(self) -> (Vec<f32>, Vec<ShadingMap>) {
+    pub fn into_maps(self) -> (Vec<f32>, Vec<M>) {
         (self.centres_deg, self.maps)
     }
 
-    /// The same centres with new maps (each sector's map transformed alike), checked again.
-    pub fn with_maps(&self, maps: Vec<ShadingMap>) -> Result<Self> {
-        Self::new(self.centres_deg.clone(), maps)
+    /// The same centres with new maps (each sector's map transformed alike, perhaps into
+    /// another kind), checked again.
+    pub fn with_maps<N: SectorMap>(&self, maps: Vec<N>) -> Result<AzimuthSectors<N>> {
+        AzimuthSectors::new(self.centres_deg.clone(), maps)
     }
 
     /// The two sectors whose centres bracket `azimuth_deg` and the weight of the second.
@@ -220,7 +236,7 @@ impl AzimuthSectors {
     }
 }
 
-impl ShadingSource for AzimuthSectors {
+impl<M: SectorMap> ShadingSource for AzimuthSectors<M> {
     fn slice_count(&self) -> usize {
         self.maps[0].slice_count()
     }
@@ -278,7 +294,7 @@ mod tests {
 
     #[test]
     fn the_bracket_wraps_around_the_circle() {
-        let sectors = AzimuthSectors {
+        let sectors: AzimuthSectors = AzimuthSectors {
             centres_deg: evenly_spaced_centres(10.0, 4),
             maps: Vec::new(),
         };

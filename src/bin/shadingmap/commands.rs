@@ -15,10 +15,10 @@ use shadingmap::shading_map::slice_images::{holds_only_slice_pngs, write_slice_p
 use shadingmap::synth::metrics::seam_scores;
 use shadingmap::{
     build_material, error_heat_map, fit_errors, parse_size, read_azimuth_sectors, read_material,
-    read_shading_map, smallest_model, synthesize_sectors, tile_map, write_azimuth_sectors,
-    write_compressed_map, write_exr_rgb, write_png_rgb8, write_sample_capture, BuildOptions,
-    BuildReport, BuildStage, Camera, CancelToken, CaptureOptions, CropRect, Encoding, Light,
-    LightSelection, MapSummary, Material, Project, ProjectRun, Projection, RenderSettings,
+    smallest_model, synthesize_sectors, tile_map, write_azimuth_sectors, write_compressed_map,
+    write_compressed_sectors, write_exr_rgb, write_png_rgb8, write_sample_capture, AzimuthSectors,
+    BuildOptions, BuildReport, BuildStage, Camera, CancelToken, CaptureOptions, CropRect, Encoding,
+    Light, LightSelection, MapSummary, Material, Project, ProjectRun, Projection, RenderSettings,
     SampleLighting, SamplePrecision, SourceMask, SynthesisOptions, ToneMapping, DEFAULT_SIZE,
     DEFAULT_SLICES,
 };
@@ -315,7 +315,11 @@ pub fn compress(args: CompressArgs) -> Result<()> {
         refuse_overwriting_input(&args.map, path)?;
         refuse_one_path_for_two_outputs(&args.output, path)?;
     }
-    let map = read_shading_map(&args.map)?;
+    let sectors = read_azimuth_sectors(&args.map)?;
+    if sectors.count() > 1 {
+        return compress_sectors(&args, &sectors);
+    }
+    let map = sectors.into_maps().1.remove(0);
     let started = Instant::now();
     let compressed = match (args.model, args.max_error) {
         (ModelChoiceArg::Model(model), None) => {
@@ -367,6 +371,50 @@ pub fn compress(args: CompressArgs) -> Result<()> {
         error.rms,
         error.max_error,
         error.psnr_db,
+        args.output.display()
+    );
+    Ok(())
+}
+
+/// `compress` of maps per sector of light azimuth: each sector fitted alone with one model.
+fn compress_sectors(args: &CompressArgs, sectors: &AzimuthSectors) -> Result<()> {
+    let ModelChoiceArg::Model(model) = args.model else {
+        anyhow::bail!(
+            "--model auto takes a map of one sector, and {} holds {} azimuth sectors; expected a \
+             named model (power, quadratic, pca:K ...)",
+            args.map.display(),
+            sectors.count()
+        );
+    };
+    if args.max_error.is_some() || args.error_map.is_some() {
+        anyhow::bail!(
+            "--max-error and --error-map take a map of one sector; {} holds {} azimuth sectors",
+            args.map.display(),
+            sectors.count()
+        );
+    }
+    let started = Instant::now();
+    let bar = spinner(&format!("fitting {model} to {} sectors", sectors.count()));
+    let compressed = shadingmap::compress_sectors(sectors, model, args.precision);
+    bar.finish_and_clear();
+    let compressed = compressed?;
+    let seconds = started.elapsed().as_secs_f64();
+    let worst = sectors
+        .maps()
+        .iter()
+        .zip(compressed.maps())
+        .map(|(map, fitted)| fit_errors(map, fitted).0)
+        .max_by(|a, b| a.rms.total_cmp(&b.rms))
+        .expect("at least one sector");
+    write_compressed_sectors(&args.output, &compressed)?;
+    say!(
+        "{model} at {}: {} bytes per texel per sector, {} sectors fitted alone in {seconds:.3} s; \
+         worst sector rms {:.6}, max error {:.6}; wrote {}",
+        args.precision,
+        compressed.maps()[0].bytes_per_texel(),
+        sectors.count(),
+        worst.rms,
+        worst.max_error,
         args.output.display()
     );
     Ok(())

@@ -8,10 +8,13 @@ use super::context::GpuContext;
 use super::mipmaps;
 use super::renderer::{array_view, GpuRenderer};
 use super::uniforms::{BASIS_VECTORS, MAX_PARAMETERS};
+use crate::compress::CompressedMap;
 use crate::compress::CompressionModel;
 use crate::error::{Error, Result};
+use crate::linear_image::LinearImage;
 use crate::material::Material;
 use crate::render::texture_memory;
+use crate::shading_map::sectors::SectorMap;
 use crate::shading_map::{AzimuthSectors, ShadingMap, ShadingSource};
 
 /// What a material's texels hold, and so which decoder its pipelines carry.
@@ -68,18 +71,16 @@ pub struct GpuMaterial {
     pub(super) first_sector_deg: f32,
 }
 
-/// Shading maps of one size as a 2D texture array of half floats, one layer per slice, map
-/// after map.
-fn upload_slices(context: &GpuContext, maps: &[ShadingMap]) -> wgpu::Texture {
-    let map = &maps[0];
+/// Slices of one size as a 2D texture array of half floats, one layer per slice, in order.
+fn upload_slices(context: &GpuContext, slices: &[&LinearImage]) -> wgpu::Texture {
+    let (width, height) = (slices[0].width, slices[0].height);
     let size = wgpu::Extent3d {
-        width: map.width(),
-        height: map.height(),
-        depth_or_array_layers: (maps.len() * map.slice_count()) as u32,
+        width,
+        height,
+        depth_or_array_layers: slices.len() as u32,
     };
-    let mut texels =
-        Vec::with_capacity(maps.len() * map.slices.len() * map.slices[0].pixels.len() * 4);
-    for slice in maps.iter().flat_map(|map| &map.slices) {
+    let mut texels = Vec::with_capacity(slices.len() * slices[0].pixels.len() * 4);
+    for slice in slices {
         for p in &slice.pixels {
             texels.extend([p.x, p.y, p.z, 1.0].map(|c| half::f16::from_f32(c).to_bits()));
         }
@@ -87,7 +88,7 @@ fn upload_slices(context: &GpuContext, maps: &[ShadingMap]) -> wgpu::Texture {
     let texture = context.device.create_texture(&wgpu::TextureDescriptor {
         label: Some("shading map"),
         size,
-        mip_level_count: texture_memory::mip_level_count(map.width(), map.height()),
+        mip_level_count: texture_memory::mip_level_count(width, height),
         sample_count: 1,
         dimension: wgpu::TextureDimension::D2,
         format: wgpu::TextureFormat::Rgba16Float,
@@ -106,8 +107,8 @@ fn upload_slices(context: &GpuContext, maps: &[ShadingMap]) -> wgpu::Texture {
         bytemuck::cast_slice(&texels),
         wgpu::TexelCopyBufferLayout {
             offset: 0,
-            bytes_per_row: Some(map.width() * 8),
-            rows_per_image: Some(map.height()),
+            bytes_per_row: Some(width * 8),
+            rows_per_image: Some(height),
         },
         size,
     );
@@ -118,14 +119,41 @@ fn upload_slices(context: &GpuContext, maps: &[ShadingMap]) -> wgpu::Texture {
 impl GpuRenderer {
     /// Uploads a shading map as a texture array of half floats.
     pub fn upload(&self, map: &ShadingMap) -> GpuMaterial {
-        self.upload_maps(std::slice::from_ref(map), MaterialKind::FullMap, 0.0)
+        let slices: Vec<&LinearImage> = map.slices.iter().collect();
+        self.upload_layers(&slices, map, MaterialKind::FullMap, (1, 0.0))
     }
 
     /// Uploads maps per sector of light azimuth as one texture array of K x N layers; the
     /// shader blends the two sectors around the light. Refused where the device holds fewer
     /// layers in an array.
     pub fn upload_sectors(&self, sectors: &AzimuthSectors) -> Result<GpuMaterial> {
-        let layers = sectors.count() * sectors.slice_count();
+        let slices: Vec<&LinearImage> = sectors.maps().iter().flat_map(|m| &m.slices).collect();
+        self.upload_sector_slices(&slices, sectors)
+    }
+
+    /// Uploads compressed maps per sector decoded into their slices: the preview blends those
+    /// slices as a full map's, so between two slices it reads their linear blend where the CPU
+    /// decodes the model at the fractional layer, and compressed sectors take a full map's
+    /// texture memory on the GPU.
+    pub fn upload_compressed_sectors(
+        &self,
+        sectors: &AzimuthSectors<CompressedMap>,
+    ) -> Result<GpuMaterial> {
+        let decoded: Vec<LinearImage> = sectors
+            .maps()
+            .iter()
+            .flat_map(CompressedMap::decoded_slices)
+            .collect();
+        let slices: Vec<&LinearImage> = decoded.iter().collect();
+        self.upload_sector_slices(&slices, sectors)
+    }
+
+    fn upload_sector_slices<M: SectorMap>(
+        &self,
+        slices: &[&LinearImage],
+        sectors: &AzimuthSectors<M>,
+    ) -> Result<GpuMaterial> {
+        let layers = slices.len();
         let most = self.context.device.limits().max_texture_array_layers as usize;
         if layers > most {
             return Err(Error::parameter(
@@ -134,21 +162,24 @@ impl GpuRenderer {
                 format!("at most {most} texture layers, what this GPU holds in one array"),
             ));
         }
-        Ok(self.upload_maps(
-            sectors.maps(),
+        Ok(self.upload_layers(
+            slices,
+            sectors,
             MaterialKind::Sectors,
-            sectors.centres_deg()[0],
+            (sectors.count(), sectors.centres_deg()[0]),
         ))
     }
 
-    fn upload_maps(
+    /// `slices` (N per sector, sector after sector) with the scalars of `source`.
+    fn upload_layers(
         &self,
-        maps: &[ShadingMap],
+        slices: &[&LinearImage],
+        source: &dyn ShadingSource,
         kind: MaterialKind,
-        first_sector_deg: f32,
+        (sector_count, first_sector_deg): (usize, f32),
     ) -> GpuMaterial {
-        let map = &maps[0];
-        let texture = upload_slices(&self.context, maps);
+        let (width, height) = (slices[0].width, slices[0].height);
+        let texture = upload_slices(&self.context, slices);
         GpuMaterial {
             view: array_view(&texture),
             view_level0: texture.create_view(&wgpu::TextureViewDescriptor {
@@ -163,19 +194,15 @@ impl GpuRenderer {
             )),
             kind,
             parameters_per_channel: 0,
-            size: [map.width(), map.height()],
+            size: [width, height],
             basis: [[0.0; 4]; BASIS_VECTORS],
             parameter_scale: [[0.0; 4]; MAX_PARAMETERS],
             parameter_offset: [[0.0; 4]; MAX_PARAMETERS],
-            bytes: texture_memory::full_map_bytes(
-                map.width(),
-                map.height(),
-                maps.len() * map.slice_count(),
-            ),
-            a_max: map.a_max(),
-            rho: map.rho(),
-            slice_count: map.slice_count(),
-            sector_count: maps.len(),
+            bytes: texture_memory::full_map_bytes(width, height, slices.len()),
+            a_max: source.a_max(),
+            rho: source.rho(),
+            slice_count: source.slice_count(),
+            sector_count,
             first_sector_deg,
         }
     }
@@ -186,6 +213,7 @@ impl GpuRenderer {
             Material::Full(map) => Ok(self.upload(map)),
             Material::Compressed(map) => self.upload_compressed(map),
             Material::Sectors(sectors) => self.upload_sectors(sectors),
+            Material::CompressedSectors(sectors) => self.upload_compressed_sectors(sectors),
         }
     }
 
