@@ -31,4 +31,18 @@ for technique in lit li angular r; do
     --brdf phong:exponent=20,diffuse=0.6,specular=0.4 --light-elevation 30 --light-azimuth 200 \
     --light-intensity 2
 done
+# A light turning around the relief made tileable (86x86 from its 43x43 crop), seen from above:
+# the paper's map of one arc, then 8 sectors of light azimuth from the whole dome.
+"$shadingmap" build "$data/loewenkopf" -o out/loewenkopf-turn-arc --size 43 --tile --tile-size 86
+"$shadingmap" build "$data/loewenkopf" -o out/loewenkopf-turn-sectors --size 43 \
+  --azimuth-sectors 8 --tile --tile-size 86
+for maps in arc sectors; do
+  for azimuth in 0 90 180 270; do
+    "$shadingmap" render "out/loewenkopf-turn-$maps/shading_map.exr" \
+      -o "$pictures/loewenkopf-turn-$maps-$azimuth.png" --scene plane --view-elevation 90 \
+      --repeat 1 --size 192 --brdf lambert --light-elevation 25 --light-azimuth "$azimuth"
+  done
+done
+# Maps per sector against the procedural BTF lit between a dome's lamps.
+"$shadingmap" eval --sectors --azimuth-sectors 1,2,4,8,16 --json docs/eval-sectors-ground-truth.json
 echo "accuracy pictures written to $pictures"

@@ -427,8 +427,12 @@ pub fn make_material(
         tile,
     );
     if !records.is_empty() {
-        // The one map's slice sources describe none of the sectors.
+        // The one map's slice sources and its warnings (a dome's lights do not rise in
+        // radiance in file order) describe none of the sectors.
         report.slice_sources.clear();
+        report
+            .warnings
+            .retain(|warning| !linearization.warnings.contains(warning));
         report.azimuth_sectors = records;
     }
     Ok((sectors, report))

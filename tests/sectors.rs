@@ -256,7 +256,7 @@ fn eight_sectors_beat_one_map_against_ground_truth() {
                 .median_rms
         };
         let (one, eight, off_arc) = (
-            median("1 sectors"),
+            median("1 sector"),
             median("8 sectors"),
             median("arc map off it"),
         );

@@ -1,7 +1,9 @@
 //! `shadingmap bench render`: the CPU reference renderer on the paper's offline figure (800x800
 //! at 4 samples per pixel; the paper: about 3 minutes on a P4 1.7 GHz), and the GPU preview's
 //! frame time at 512x512 and 1024x1024 on whichever adapter is there, with the texture memory
-//! of the full map and of each compressed model.
+//! of the full map and of each compressed model. Beside them, maps per sector of light azimuth
+//! (beyond the paper): the generated weave dome built into K = 1, 2, 4, 8 sectors, each
+//! rendered on both, with its texture memory.
 
 use serde::Serialize;
 
@@ -55,7 +57,128 @@ pub struct RenderReport {
     pub input: String,
     pub rows: Vec<RenderRow>,
     pub texture_memory: Vec<TextureMemory>,
+    /// Maps per sector of light azimuth, K = 1 first (the paper's map of the whole dome).
+    pub sectors: Vec<SectorRow>,
     pub notes: Vec<String>,
+}
+
+/// One sector count: its render times and memory.
+#[derive(Debug, Clone, Serialize)]
+pub struct SectorRow {
+    pub sectors: usize,
+    pub width: u32,
+    pub height: u32,
+    /// Median seconds of the CPU reference's 800x800 at 4 spp (5 renders).
+    pub cpu_seconds: f64,
+    /// The GPU preview at 1024x1024, 1 spp (None without an adapter).
+    pub gpu_seconds_1024: Option<f64>,
+    pub gpu_frames: usize,
+    /// Texture memory of the K x N layers with mip chains.
+    pub texture_bytes: u64,
+}
+
+impl SectorRow {
+    pub fn console_line(&self) -> String {
+        format!(
+            "{:>2} sectors {}x{}: cpu 800x800 4 spp {:.4} s, gpu 1024x1024 {}, {} bytes",
+            self.sectors,
+            self.width,
+            self.height,
+            self.cpu_seconds,
+            self.gpu_seconds_1024
+                .map_or("-".into(), |seconds| format!("{seconds:.5} s")),
+            self.texture_bytes
+        )
+    }
+}
+
+/// The sector counts the bench measures.
+pub const SECTOR_COUNTS: [usize; 4] = [1, 2, 4, 8];
+
+/// Renders `dome` (a capture with lights at every azimuth) built into each of `counts`
+/// sectors at `size`, on the CPU and (where there is an adapter) the GPU.
+pub fn bench_sectors(
+    dome: &std::path::Path,
+    size: u32,
+    counts: &[usize],
+    frames: usize,
+    progress: &dyn Fn(&SectorRow),
+) -> Result<Vec<SectorRow>> {
+    use crate::capture::{CaptureOptions, LightSelection};
+    use crate::pipeline::{make_material, BuildOptions};
+    let mut rows = Vec::new();
+    for &count in counts {
+        let options = BuildOptions {
+            size: Some(size),
+            azimuth_sectors: count,
+            capture: CaptureOptions {
+                selection: LightSelection::All,
+                ..CaptureOptions::default()
+            },
+            preview_size: 0,
+            ..BuildOptions::default()
+        };
+        let (sectors, _) = make_material(dome, &options, &|_| {})?;
+        let settings = RenderSettings {
+            width: 800,
+            height: 800,
+            samples_per_pixel: 4,
+            ..RenderSettings::default()
+        };
+        render(&sectors, &settings)?;
+        let (cpu_seconds, image) = median_seconds(5, || render(&sectors, &settings));
+        image?;
+        let (gpu_seconds_1024, gpu_frames) = sector_frame_seconds(&sectors, frames)?;
+        let map = &sectors.maps()[0];
+        let row = SectorRow {
+            sectors: count,
+            width: map.width(),
+            height: map.height(),
+            cpu_seconds,
+            gpu_seconds_1024,
+            gpu_frames,
+            texture_bytes: full_map_bytes(map.width(), map.height(), count * map.slice_count()),
+        };
+        progress(&row);
+        rows.push(row);
+    }
+    Ok(rows)
+}
+
+/// The preview's median frame at 1024x1024 (display output, as `gpu_rows` measures it); one
+/// sector uploads as the paper's map, so K = 1 is today's preview.
+#[cfg(feature = "gpu")]
+fn sector_frame_seconds(
+    sectors: &crate::shading_map::AzimuthSectors,
+    frames: usize,
+) -> Result<(Option<f64>, usize)> {
+    use crate::render::gpu::{GpuContext, GpuRenderer, Output};
+    let Some(context) = GpuContext::headless()? else {
+        return Ok((None, 0));
+    };
+    let renderer = GpuRenderer::new(&context)?;
+    let material = match sectors.maps() {
+        [map] => renderer.upload(map),
+        _ => renderer.upload_sectors(sectors)?,
+    };
+    let settings = RenderSettings {
+        width: 1024,
+        height: 1024,
+        samples_per_pixel: 1,
+        ..RenderSettings::default()
+    };
+    let output = Output::Display(wgpu::TextureFormat::Rgba8UnormSrgb);
+    let mut times = renderer.frame_seconds(&material, &settings, output, 10, frames.max(100))?;
+    times.sort_by(f64::total_cmp);
+    Ok((Some(times[times.len() / 2]), times.len()))
+}
+
+#[cfg(not(feature = "gpu"))]
+fn sector_frame_seconds(
+    _: &crate::shading_map::AzimuthSectors,
+    _: usize,
+) -> Result<(Option<f64>, usize)> {
+    Ok((None, 0))
 }
 
 /// Runs the suite on one input.
@@ -117,6 +240,7 @@ pub fn bench_render(
         input: input.name.clone(),
         rows,
         texture_memory,
+        sectors: Vec::new(),
         notes,
     })
 }

@@ -61,7 +61,7 @@ const TEST_AZIMUTHS: u32 = 12;
 #[derive(Debug, Clone, Serialize)]
 pub struct SectorTruthRow {
     pub material: String,
-    /// "arc map on its arc", "arc map off it" or "K sectors".
+    /// "arc map on its arc", "arc map off it", "1 sector" or "K sectors".
     pub map: String,
     /// Sectors of the map (the arc map: 1).
     pub sectors: usize,
@@ -241,7 +241,10 @@ pub fn evaluate_sector_truth(
             let sectors = linearize_sectors(&references, options.slices, count, 0.0)?;
             rows.push(row(
                 kind,
-                format!("{count} sectors"),
+                match count {
+                    1 => "1 sector".into(),
+                    _ => format!("{count} sectors"),
+                },
                 count,
                 &errors(&sectors, &off_arc),
             ));

@@ -180,8 +180,8 @@ pub fn read_shading_map(path: &Path) -> LibResult<ShadingMap> {
             path: path.to_path_buf(),
             message: format!(
                 "it holds {} azimuth sectors (a map per direction of light): expected a map of \
-                 one sector here (`render`, `info` and `synth` read sector maps; or rebuild \
-                 without --azimuth-sectors)",
+                 one sector here (`render`, `info`, `synth` and `compress` read sector maps; or \
+                 rebuild without --azimuth-sectors)",
                 sectors.count()
             ),
         });

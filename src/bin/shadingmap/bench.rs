@@ -157,9 +157,30 @@ fn synth_sizes(args: BenchArgs) -> Result<()> {
 
 fn render(args: BenchArgs) -> Result<()> {
     let inputs = inputs(&args, 512, &[SampleKind::Weave])?;
-    let report = shadingmap::bench::render::bench_render(&inputs[0], 100, &|row| {
+    let mut report = shadingmap::bench::render::bench_render(&inputs[0], 100, &|row| {
         progress_line(row.console_line())
     })?;
+    // Maps per sector of light azimuth, from the weave generated over a dome.
+    let scratch = tempfile_folder()?;
+    let dome = scratch.join("weave-dome");
+    let bar = spinner("photographing the weave over a dome");
+    let written = shadingmap::write_sample_capture(
+        SampleKind::Weave,
+        512,
+        shadingmap::SampleLighting::Dome,
+        &dome,
+    );
+    bar.finish_and_clear();
+    written?;
+    let sectors = shadingmap::bench::render::bench_sectors(
+        &dome,
+        512,
+        &shadingmap::bench::render::SECTOR_COUNTS,
+        100,
+        &|row| progress_line(row.console_line()),
+    );
+    let _ = std::fs::remove_dir_all(&scratch);
+    report.sectors = sectors?;
     for memory in &report.texture_memory {
         say!("{:<44} {:>10} bytes", memory.material, memory.bytes);
     }
