@@ -427,20 +427,25 @@ pub fn make_material(
         tile,
     );
     if !records.is_empty() {
-        // The one map's slice sources and its warnings (a dome's lights do not rise in
-        // radiance in file order) describe none of the sectors.
-        report.slice_sources.clear();
-        report
-            .warnings
-            .retain(|warning| !linearization.warnings.contains(warning));
-        report.azimuth_sectors = records;
+        report.describe_sectors(&linearization, records);
     }
     Ok((sectors, report))
 }
 
+impl BuildReport {
+    /// Records maps per sector: each sector's images. The one map's slice sources and its
+    /// warnings (a dome's lights do not rise in radiance in file order) describe none of them.
+    pub fn describe_sectors(&mut self, linearization: &Linearization, records: Vec<SectorRecord>) {
+        self.slice_sources.clear();
+        self.warnings
+            .retain(|warning| !linearization.warnings.contains(warning));
+        self.azimuth_sectors = records;
+    }
+}
+
 /// `count` sectors of the capture, with the slice count `linearization` picked, and what each
 /// was made of.
-fn linearize_capture_sectors(
+pub fn linearize_capture_sectors(
     images: &[CapturedImage],
     linearization: &Linearization,
     count: usize,

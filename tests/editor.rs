@@ -592,3 +592,59 @@ fn export_for_engines_writes_the_formats_engines_read() {
     let wgsl = std::fs::read_to_string(target.join("shading_map.wgsl")).unwrap();
     assert!(wgsl.contains(&harness.state().project.render.brdf.to_string()));
 }
+
+/// A dome built into sectors of light azimuth: the preview's shadows turn with the light, where
+/// the paper's one map, seen from above under a Lambertian light at one elevation, cannot tell
+/// one azimuth from another.
+#[test]
+fn the_preview_turns_shadows_with_the_light_from_azimuth_sectors() {
+    let folder = tempfile::tempdir().unwrap().keep();
+    shadingmap::write_sample_capture(
+        shadingmap::SampleKind::Weave,
+        48,
+        shadingmap::SampleLighting::Dome,
+        &folder,
+    )
+    .unwrap();
+    let mut project = Project::for_capture(folder);
+    project.build.size = Some(48);
+    project.build.preview_size = 0;
+    project.build.capture.selection = shadingmap::LightSelection::All;
+    project.render.scene = shadingmap::SceneKind::Plane;
+    project.render.camera = shadingmap::Camera {
+        elevation_deg: 90.0,
+        ..shadingmap::Camera::for_scene(shadingmap::SceneKind::Plane)
+    };
+    project.render.brdf = "lambert".parse().unwrap();
+    let mut change = Vec::new();
+    for sectors in [1, 4] {
+        project.build.azimuth_sectors = sectors;
+        let Some(mut harness) = editor(project.clone()) else {
+            return;
+        };
+        let material = harness.state().results.run.map.clone().expect("built");
+        assert_eq!(
+            matches!(*material, shadingmap::Material::Sectors(_)),
+            sectors > 1
+        );
+        go_to(&mut harness, Step::Preview);
+        let mut frames = Vec::new();
+        for azimuth in [90.0, 270.0] {
+            harness.state_mut().project.render.lights =
+                vec![shadingmap::Light::directional(35.0, azimuth)];
+            harness.run_steps(3);
+            frames.push(harness.render().unwrap());
+        }
+        change.push(difference(&frames[0], &frames[1]));
+    }
+    eprintln!(
+        "mean change from a light turned half a circle: one map {:.3}/255, 4 sectors {:.3}/255",
+        change[0], change[1]
+    );
+    assert!(
+        change[0] < 0.05 && change[1] > 1.0,
+        "mean change from a light turned half a circle: one map {}, 4 sectors {}",
+        change[0],
+        change[1]
+    );
+}

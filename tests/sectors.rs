@@ -334,3 +334,44 @@ fn the_gpu_preview_blends_sectors_as_the_cpu_does() {
         );
     }
 }
+
+/// A project of 4 sectors runs through every stage and writes what `build` writes, with the
+/// compressed sectors beside it; export for engines refuses it clearly.
+#[test]
+fn a_project_of_sectors_writes_what_build_writes() {
+    let folder = tempfile::tempdir().unwrap();
+    let capture = dome_capture(&folder.path().join("dome"), 24);
+    let mut project = shadingmap::Project::for_capture(capture.clone());
+    project.build = sector_options(4, 24);
+    project.build.tile = Some(SynthesisOptions {
+        patch: 12,
+        overlap: 3,
+        ..SynthesisOptions::new(32, 32)
+    });
+    project.compression = Some(shadingmap::CompressionSettings {
+        model: CompressionModel::Quadratic,
+        precision: Precision::F16,
+    });
+    let mut run = shadingmap::ProjectRun::new();
+    run.run(&project, &|_| {}, &CancelToken::default()).unwrap();
+    let outputs = run.write(&project, &folder.path().join("run")).unwrap();
+    assert_eq!(outputs.report.azimuth_sectors.len(), 4);
+    assert!(outputs
+        .files
+        .iter()
+        .any(|f| f.starts_with("slices/sector_03")));
+    shadingmap::build_material(
+        &capture,
+        &folder.path().join("build"),
+        &project.build,
+        &|_| {},
+    )
+    .unwrap();
+    let read = |name: &str| read_azimuth_sectors(&folder.path().join(name).join("shading_map.exr"));
+    let written = read("run").unwrap();
+    assert_eq!(written, read("build").unwrap());
+    assert_eq!(written.count(), 4);
+    assert_eq!(written.maps()[0].width(), 32);
+    let compressed = read_compressed_sectors(&folder.path().join("run/compressed.exr")).unwrap();
+    assert_eq!(compressed.count(), 4);
+}

@@ -129,14 +129,8 @@ impl RunOutputs {
         };
         Self {
             report: run.report().cloned(),
-            map: run
-                .shading_map()
-                .cloned()
-                .map(|m| Arc::new(Material::Full(m))),
-            compressed: run
-                .compressed()
-                .cloned()
-                .map(|c| Arc::new(Material::Compressed(c))),
+            map: run.material().cloned().map(Arc::new),
+            compressed: run.compressed_material().cloned().map(Arc::new),
             fit,
             sources,
             source_size,
@@ -208,6 +202,14 @@ impl Worker {
                                 &cancel,
                             )
                             .and_then(|_| {
+                                if let Some(Material::Sectors(sectors)) = run.material() {
+                                    return Err(crate::Error::parameter(
+                                        "export for engines",
+                                        format!("{} azimuth sectors", sectors.count()),
+                                        "one shading map (engines read one map; save the \
+                                         project's folder for the sectors)",
+                                    ));
+                                }
                                 let map = run.shading_map().expect("the run made the map");
                                 export_material(map, run.compressed(), options, folder)
                             });

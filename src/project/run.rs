@@ -8,19 +8,22 @@ use std::path::{Path, PathBuf};
 
 use crate::capture::crop::CropRect;
 use crate::capture::{load_capture, Capture, CaptureOptions};
-use crate::compress::{compress, write_compressed_map, CompressedMap};
+use crate::compress::{
+    compress, compress_sectors, write_compressed_map, write_compressed_sectors, CompressedMap,
+};
 use crate::error::{Error, Result};
 use crate::io::atomic::refuse_folder_holding_input;
 use crate::io::png_image::write_png_rgb8;
 use crate::linear_image::LinearImage;
+use crate::material::Material;
 use crate::pipeline::{
-    build_report, fill_material_folder, linearize_as_asked, render_preview,
-    replace_material_folder, resample_capture_with_previews, tile_shading_map, BuildReport,
-    MaterialMaps, Resampled, TileRecord,
+    build_report, fill_material_folder, linearize_as_asked, linearize_capture_sectors,
+    render_preview, replace_material_folder, resample_capture_with_previews, tile_sectors,
+    tile_shading_map, BuildReport, MaterialMaps, Resampled, SectorRecord, TileRecord,
 };
 use crate::render::{render, RenderSettings};
 use crate::shading_map::linearize::Linearization;
-use crate::shading_map::{as_stored, ShadingMap, ShadingSource};
+use crate::shading_map::{as_stored, AzimuthSectors, ShadingMap, ShadingSource};
 use crate::synth::{CancelToken, MaskSource, SynthesisOptions};
 
 use super::document::{CompressionSettings, Project};
@@ -111,6 +114,9 @@ type TileSettings = (Option<SynthesisOptions>, Option<MaskSource>);
 /// The settings resampling depends on: the crop and the width.
 type ResampleSettings = (Option<CropRect>, Option<u32>);
 
+/// Maps per sector of light azimuth, with each sector's images.
+type SectorMaps = (AzimuthSectors, Vec<SectorRecord>);
+
 /// The results of a project's stages, kept between runs.
 #[derive(Debug, Default)]
 pub struct ProjectRun {
@@ -118,12 +124,48 @@ pub struct ProjectRun {
     resampled: Option<Kept<ResampleSettings, Resampled>>,
     /// Kept for the slice count and the slice error budget.
     linearization: Option<Kept<(usize, Option<f64>), Linearization>>,
-    tiled: Option<Kept<TileSettings, Option<(ShadingMap, TileRecord)>>>,
-    /// The final map as its file stores it, and the record of the build.
-    stored: Option<Kept<crate::shading_map::SamplePrecision, (ShadingMap, BuildReport)>>,
+    /// Maps per sector of light azimuth, where the project asks for more than one (the one
+    /// map is the linearization's).
+    sectors: Option<Kept<usize, Option<SectorMaps>>>,
+    tiled: Option<Kept<TileSettings, Option<(BuiltMaps, TileRecord)>>>,
+    /// The final map (`Material::Full` or `Material::Sectors`) as its file stores it, and the
+    /// record of the build.
+    stored: Option<Kept<crate::shading_map::SamplePrecision, (Material, BuildReport)>>,
     preview: Option<Kept<u32, Option<LinearImage>>>,
-    compressed: Option<Kept<Option<CompressionSettings>, Option<CompressedMap>>>,
+    /// `Material::Compressed` or `Material::CompressedSectors`.
+    compressed: Option<Kept<Option<CompressionSettings>, Option<Material>>>,
     rendered: Option<Kept<RenderSettings, LinearImage>>,
+}
+
+/// The maps a stage made: the paper's one map, or maps per sector of light azimuth.
+#[derive(Debug, Clone)]
+enum BuiltMaps {
+    One(ShadingMap),
+    Sectors(AzimuthSectors),
+}
+
+impl BuiltMaps {
+    fn as_maps(&self) -> MaterialMaps<'_> {
+        match self {
+            BuiltMaps::One(map) => MaterialMaps::One(map),
+            BuiltMaps::Sectors(sectors) => MaterialMaps::Sectors(sectors),
+        }
+    }
+}
+
+/// What a material folder's maps are, for the stages that read them.
+fn first_map<'a>(maps: MaterialMaps<'a>) -> &'a ShadingMap {
+    match maps {
+        MaterialMaps::One(map) => map,
+        MaterialMaps::Sectors(sectors) => &sectors.maps()[0],
+    }
+}
+
+fn source_of<'a>(maps: MaterialMaps<'a>) -> &'a dyn ShadingSource {
+    match maps {
+        MaterialMaps::One(map) => map,
+        MaterialMaps::Sectors(sectors) => sectors,
+    }
 }
 
 /// Which of a run's outputs to write; the map and its `material.json` always are.
@@ -188,16 +230,6 @@ impl ProjectRun {
     ) -> Result<Vec<ProjectStage>> {
         project.validate()?;
         let build = &project.build;
-        if build.azimuth_sectors > 1 {
-            // The editor's stages hold one map each; sector maps are built by `build` and
-            // read by `render`, `info` and `synth` for now.
-            return Err(Error::parameter(
-                "azimuth sectors",
-                build.azimuth_sectors,
-                "1 in a project (the editor and `run` take one map; `shadingmap build \
-                 --azimuth-sectors` makes maps per sector)",
-            ));
-        }
         let mut ran = Vec::new();
 
         let settings = (project.capture.clone(), build.capture.clone());
@@ -237,6 +269,29 @@ impl ProjectRun {
             return Ok(ran);
         }
 
+        let remade = refresh(&mut self.sectors, &build.azimuth_sectors, remade, || {
+            if build.azimuth_sectors <= 1 {
+                return Ok(None);
+            }
+            progress(ProjectStage::Linearize);
+            linearize_capture_sectors(&resampled.images, linearization, build.azimuth_sectors)
+                .map(Some)
+        })?;
+        // Listed once, whether the map or only its sectors were remade.
+        let listed = ran.last() == Some(&ProjectStage::Linearize);
+        let remade = step(
+            &mut ran,
+            cancel,
+            ProjectStage::Linearize,
+            remade,
+            build.azimuth_sectors > 1 && !listed,
+        )?;
+        let sectors = &self.sectors.as_ref().expect("just made").value;
+        let linearized = match sectors {
+            Some((sectors, _)) => MaterialMaps::Sectors(sectors),
+            None => MaterialMaps::One(&linearization.map),
+        };
+
         let tile_settings = (build.tile.clone(), build.tile_mask.clone());
         let remade = refresh(&mut self.tiled, &tile_settings, remade, || {
             let Some(options) = &build.tile else {
@@ -244,7 +299,16 @@ impl ProjectRun {
             };
             progress(ProjectStage::Tile);
             let mask = build.tile_mask.as_ref();
-            tile_shading_map(&linearization.map, options, mask, cancel).map(Some)
+            Ok(Some(match linearized {
+                MaterialMaps::One(map) => {
+                    let (map, record) = tile_shading_map(map, options, mask, cancel)?;
+                    (BuiltMaps::One(map), record)
+                }
+                MaterialMaps::Sectors(sectors) => {
+                    let (sectors, record) = tile_sectors(sectors, options, mask, cancel)?;
+                    (BuiltMaps::Sectors(sectors), record)
+                }
+            }))
         })?;
         let remade = step(
             &mut ran,
@@ -254,14 +318,37 @@ impl ProjectRun {
             build.tile.is_some(),
         )?;
         let tiled = &self.tiled.as_ref().expect("just made").value;
-        let (map, tile) = match tiled {
-            Some((map, record)) => (map, Some(record.clone())),
-            None => (&linearization.map, None),
+        let (maps, tile) = match tiled {
+            Some((maps, record)) => (maps.as_maps(), Some(record.clone())),
+            None => (linearized, None),
         };
 
         let remade_map = refresh(&mut self.stored, &build.precision, remade, || {
-            let report = build_report(capture, build, resampled, linearization, map, tile);
-            Ok((as_stored(map, build.precision), report))
+            let mut report = build_report(
+                capture,
+                build,
+                resampled,
+                linearization,
+                first_map(maps),
+                tile,
+            );
+            let stored = match maps {
+                MaterialMaps::One(map) => Material::Full(as_stored(map, build.precision)),
+                MaterialMaps::Sectors(sectors) => {
+                    let records = sectors_records(&self.sectors);
+                    report.describe_sectors(linearization, records);
+                    Material::Sectors(
+                        sectors.with_maps(
+                            sectors
+                                .maps()
+                                .iter()
+                                .map(|map| as_stored(map, build.precision))
+                                .collect(),
+                        )?,
+                    )
+                }
+            };
+            Ok((stored, report))
         })?;
         let stored = &self.stored.as_ref().expect("just made").value.0;
         if last <= ProjectStage::Tile {
@@ -273,7 +360,7 @@ impl ProjectRun {
             if build.preview_size > 0 {
                 progress(ProjectStage::Preview);
             }
-            render_preview(map, build.preview_size)
+            render_preview(source_of(maps), build.preview_size)
         })?;
         step(
             &mut ran,
@@ -292,7 +379,13 @@ impl ProjectRun {
                     return Ok(None);
                 };
                 progress(ProjectStage::Compress);
-                compress(stored, settings.model, settings.precision).map(Some)
+                let (model, precision) = (settings.model, settings.precision);
+                Ok(Some(match stored {
+                    Material::Sectors(sectors) => {
+                        Material::CompressedSectors(compress_sectors(sectors, model, precision)?)
+                    }
+                    stored => Material::Compressed(compress(stored_map(stored), model, precision)?),
+                }))
             },
         )?;
         let remade = step(
@@ -309,10 +402,7 @@ impl ProjectRun {
 
         let remade = refresh(&mut self.rendered, &project.render, remade, || {
             progress(ProjectStage::Render);
-            let source: &dyn ShadingSource = match compressed {
-                Some(compressed) => compressed,
-                None => stored,
-            };
+            let source: &Material = compressed.as_ref().unwrap_or(stored);
             render(source, &project.render)
         })?;
         step(&mut ran, cancel, ProjectStage::Render, remade, true)?;
@@ -329,9 +419,24 @@ impl ProjectRun {
         self.resampled.as_ref().map(|kept| &kept.value)
     }
 
-    /// The final shading map as its file stores it (after the last [`run`](Self::run)).
+    /// The final shading map as its file stores it (after the last [`run`](Self::run)); of
+    /// maps per sector of light azimuth, the first sector's (see [`Self::material`]).
     pub fn shading_map(&self) -> Option<&ShadingMap> {
+        self.material().map(stored_map)
+    }
+
+    /// The final map as its file stores it: `Material::Full`, or `Material::Sectors` where the
+    /// project asks for several sectors of light azimuth.
+    pub fn material(&self) -> Option<&Material> {
         self.stored.as_ref().map(|kept| &kept.value.0)
+    }
+
+    /// The compressed map (`Material::Compressed` or `Material::CompressedSectors`), where the
+    /// project compresses.
+    pub fn compressed_material(&self) -> Option<&Material> {
+        self.compressed
+            .as_ref()
+            .and_then(|kept| kept.value.as_ref())
     }
 
     /// The build's record (without the files, which writing adds).
@@ -339,11 +444,13 @@ impl ProjectRun {
         self.stored.as_ref().map(|kept| &kept.value.1)
     }
 
-    /// The compressed map, where the project compresses.
+    /// The compressed map, where the project compresses one map (none for sectors: see
+    /// [`Self::compressed_material`]).
     pub fn compressed(&self) -> Option<&CompressedMap> {
-        self.compressed
-            .as_ref()
-            .and_then(|kept| kept.value.as_ref())
+        match self.compressed_material() {
+            Some(Material::Compressed(map)) => Some(map),
+            _ => None,
+        }
     }
 
     /// The project's render in linear radiance.
@@ -382,14 +489,23 @@ impl ProjectRun {
             let preview = preview.value.as_ref().filter(|_| choice.preview);
             fill_material_folder(
                 folder,
-                (MaterialMaps::One(self.built_map()), project.build.precision),
+                (self.built_maps(), project.build.precision),
                 preview,
                 choice.slices,
                 &mut report,
             )?;
             let mut files = report.files.clone();
-            if let (Some(compressed), true) = (self.compressed(), choice.compressed) {
-                write_compressed_map(&folder.join("compressed.exr"), compressed)?;
+            if let (Some(compressed), true) = (self.compressed_material(), choice.compressed) {
+                let path = folder.join("compressed.exr");
+                match compressed {
+                    Material::CompressedSectors(sectors) => {
+                        write_compressed_sectors(&path, sectors)?
+                    }
+                    Material::Compressed(map) => write_compressed_map(&path, map)?,
+                    Material::Full(_) | Material::Sectors(_) => {
+                        unreachable!("the compress stage makes compressed maps")
+                    }
+                }
                 files.push("compressed.exr".into());
             }
             if choice.render {
@@ -407,14 +523,40 @@ impl ProjectRun {
         Ok(ProjectOutputs { report, files })
     }
 
-    /// The final map as built (before storage rounding): what the material folder writes.
-    fn built_map(&self) -> &ShadingMap {
-        match &self.tiled {
+    /// The final maps as built (before storage rounding): what the material folder writes.
+    fn built_maps(&self) -> MaterialMaps<'_> {
+        if let Some(Kept {
+            value: Some((tiled, _)),
+            ..
+        }) = &self.tiled
+        {
+            return tiled.as_maps();
+        }
+        match &self.sectors {
             Some(Kept {
-                value: Some((tiled, _)),
+                value: Some((sectors, _)),
                 ..
-            }) => tiled,
-            _ => &self.linearization.as_ref().expect("ran").value.map,
+            }) => MaterialMaps::Sectors(sectors),
+            _ => MaterialMaps::One(&self.linearization.as_ref().expect("ran").value.map),
         }
     }
+}
+
+/// The one map of a stored `Material::Full`, or the first sector's.
+fn stored_map(material: &Material) -> &ShadingMap {
+    match material {
+        Material::Full(map) => map,
+        Material::Sectors(sectors) => &sectors.maps()[0],
+        Material::Compressed(_) | Material::CompressedSectors(_) => {
+            unreachable!("the stored stage holds full maps")
+        }
+    }
+}
+
+/// The sector records the sector stage kept.
+fn sectors_records(kept: &Option<Kept<usize, Option<SectorMaps>>>) -> Vec<SectorRecord> {
+    kept.as_ref()
+        .and_then(|kept| kept.value.as_ref())
+        .map(|(_, records)| records.clone())
+        .unwrap_or_default()
 }

@@ -164,7 +164,25 @@ fn print_build(report: &BuildReport, output: &Path, started: Instant) -> Result<
         say!("wrote {}", output.join(file).display());
     }
     let slices = output.join("slices");
-    say!("wrote {} slice PNGs in {}", report.slices, slices.display());
+    let written = report
+        .files
+        .iter()
+        .filter(|f| f.starts_with("slices"))
+        .count();
+    match report.azimuth_sectors.len() {
+        0 => say!("wrote {written} slice PNGs in {}", slices.display()),
+        sectors => say!(
+            "wrote {written} slice PNGs in {}, a folder per sector of {sectors} azimuth sectors \
+             centred at {} deg",
+            slices.display(),
+            report
+                .azimuth_sectors
+                .iter()
+                .map(|sector| format!("{:.0}", sector.centre_deg))
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
+    }
     Ok(())
 }
 

@@ -76,6 +76,14 @@ fn project_material(path: &Path) -> Result<ProjectMaterial> {
     );
     bar.finish_and_clear();
     outcome.with_context(|| format!("cannot run {}", path.display()))?;
+    if let Some(shadingmap::Material::Sectors(sectors)) = run.material() {
+        anyhow::bail!(
+            "cannot export {}: it makes {} azimuth sectors, and export writes one shading map \
+             (expected a project of one sector; `shadingmap run` writes the sectors' folder)",
+            path.display(),
+            sectors.count()
+        );
+    }
     let map = run.shading_map().expect("the run made the map").clone();
     Ok((map, run.compressed().cloned(), Some(project.render)))
 }

@@ -5,9 +5,9 @@ use egui_plot::{HLine, Legend, Plot, Points};
 
 use crate::gui::app::EditorApp;
 use crate::gui::pictures::color_image;
-use crate::material::Material;
 use crate::render::ToneMapping;
 use crate::shading_map::linearize::{MAX_SLICES, MIN_SLICES};
+use crate::LightSelection;
 
 pub fn settings(app: &mut EditorApp, ui: &mut egui::Ui) {
     let mut automatic = app.project.build.max_slice_error.is_some();
@@ -58,6 +58,35 @@ pub fn settings(app: &mut EditorApp, ui: &mut egui::Ui) {
         .saturating_sub(1);
     app.views.slice = app.views.slice.min(top);
     ui.add(egui::Slider::new(&mut app.views.slice, 0..=top).text("slice shown"));
+    ui.separator();
+    let mut sectors = app.project.build.azimuth_sectors as u32;
+    let response = super::integer_slider(ui, "Azimuth sectors", &mut sectors, 1..=16)
+        .on_hover_text(
+            "maps per sector of light azimuth, from a dome (beyond the paper): each made from \
+             the lights around its azimuth, so shadows turn with the light in the preview; \
+             more than 1 uses every light above the horizon",
+        );
+    if response.changed() {
+        app.project.build.azimuth_sectors = sectors as usize;
+        if sectors > 1 {
+            app.project.build.capture.selection = LightSelection::All;
+        }
+    }
+    if sectors > 1 {
+        let last = sectors as usize - 1;
+        app.views.sector = app.views.sector.min(last);
+        ui.add(egui::Slider::new(&mut app.views.sector, 0..=last).text("sector shown"));
+        if let Some(records) = app.results.run.report.as_ref().map(|r| &r.azimuth_sectors) {
+            if let Some(record) = records.get(app.views.sector) {
+                ui.label(format!(
+                    "sector {}: lights around {:.0} deg, {} images",
+                    app.views.sector,
+                    record.centre_deg,
+                    record.images.len()
+                ));
+            }
+        }
+    }
     let Some(report) = &app.results.run.report else {
         return;
     };
@@ -102,7 +131,7 @@ pub fn view(app: &mut EditorApp, ui: &mut egui::Ui) {
     let Some(map) = app.results.run.map.clone() else {
         return;
     };
-    let Material::Full(map) = map.as_ref() else {
+    let Some(map) = super::shown_map(&map, app.views.sector) else {
         return;
     };
     let slice = app.views.slice.min(map.slice_count() - 1);
@@ -111,7 +140,7 @@ pub fn view(app: &mut EditorApp, ui: &mut egui::Ui) {
         map.metadata.slice_radiances[slice],
         map.slices[slice].average_radiance()
     ));
-    let key = app.results.generation * 1024 + slice as u64;
+    let key = (app.results.generation * 64 + app.views.sector as u64) * 1024 + slice as u64;
     let texture = app.textures.get(ui.ctx(), "slice", key, || {
         color_image(&map.slices[slice], &ToneMapping::default())
     });

@@ -27,6 +27,8 @@ pub struct Views {
     pub mask_points: Vec<egui::Pos2>,
     /// The slice the linearize and tile views show.
     pub slice: usize,
+    /// The sector of light azimuth they show, where the map has several.
+    pub sector: usize,
     pub preview: preview::PreviewState,
     /// The folder the export step writes to.
     pub export_folder: String,
@@ -55,6 +57,7 @@ impl Default for Views {
             crop_pan: egui::Vec2::ZERO,
             mask_points: Vec::new(),
             slice: 4,
+            sector: 0,
             preview: preview::PreviewState::default(),
             export_folder: "out/editor".into(),
             compare_paper: false,
@@ -109,6 +112,16 @@ pub(super) fn integer_slider(
     range: std::ops::RangeInclusive<u32>,
 ) -> egui::Response {
     ui.add(egui::Slider::new(value, range).text(label))
+}
+
+/// The map a view of slices shows: the one map, or sector `sector` of maps per sector (None
+/// for a compressed material).
+pub(super) fn shown_map(material: &crate::Material, sector: usize) -> Option<&crate::ShadingMap> {
+    match material {
+        crate::Material::Full(map) => Some(map),
+        crate::Material::Sectors(sectors) => Some(&sectors.maps()[sector.min(sectors.count() - 1)]),
+        _ => None,
+    }
 }
 
 /// An image fitted inside the available space, keeping its aspect; returns its rectangle.

@@ -4,7 +4,6 @@
 
 use crate::gui::app::EditorApp;
 use crate::gui::pictures::color_image;
-use crate::material::Material;
 use crate::render::ToneMapping;
 use crate::synth::{SeamCut, SynthesisOptions};
 
@@ -59,7 +58,8 @@ pub fn settings(app: &mut EditorApp, ui: &mut egui::Ui) {
             "worst seam {worst:.2} (1.0: like any other pair of neighbours)"
         ));
     }
-    if let Some(Material::Full(map)) = app.results.run.map.as_deref() {
+    let shown = app.results.run.map.as_deref();
+    if let Some(map) = shown.and_then(|material| super::shown_map(material, app.views.sector)) {
         let worst = map
             .metadata
             .slice_radiances
@@ -77,12 +77,12 @@ pub fn view(app: &mut EditorApp, ui: &mut egui::Ui) {
         ui.label("No shading map yet.");
         return;
     };
-    let Material::Full(map) = map.as_ref() else {
+    let Some(map) = super::shown_map(&map, app.views.sector) else {
         return;
     };
     let slice = app.views.slice.clamp(1, map.slice_count() - 1);
     ui.label(format!("slice {slice}, tiled 2x2"));
-    let key = app.results.generation * 1024 + slice as u64;
+    let key = (app.results.generation * 64 + app.views.sector as u64) * 1024 + slice as u64;
     let texture = app.textures.get(ui.ctx(), "tiled", key, || {
         color_image(&map.slices[slice].repeated(2, 2), &ToneMapping::default())
     });
