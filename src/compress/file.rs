@@ -14,7 +14,7 @@ use super::compressed_map::{CompressedMap, CompressedMetadata};
 use super::model::Precision;
 use super::quantize::{decode_code, stored_code};
 use crate::error::{Error, Result as LibResult};
-use crate::io::exr_image::{read_layered_exr, text_attribute, write_layered_exr};
+use crate::io::exr_image::{named_layer, read_layered_exr, text_attribute, write_layered_exr};
 use crate::shading_map::sectors::{AzimuthSectors, MAX_SECTORS};
 
 pub const COMPRESSED_ATTRIBUTE: &str = "shadingmap-compressed";
@@ -174,10 +174,7 @@ pub fn read_compressed_sectors(path: &Path) -> LibResult<AzimuthSectors<Compress
             parameter_layer_name(sector, parameter)
         })?);
     }
-    if azimuth_sectors_deg.is_empty() {
-        return Ok(AzimuthSectors::one(maps.remove(0)));
-    }
-    AzimuthSectors::new(azimuth_sectors_deg, maps)
+    AzimuthSectors::from_file(azimuth_sectors_deg, maps)
         .map_err(|e| error(format!("its sectors disagree: {e}")))
 }
 
@@ -200,11 +197,8 @@ fn read_planes(
     let mut planes = vec![Vec::new(); per_channel * 3];
     for parameter in 0..per_channel {
         let name = name(parameter);
-        let layer = image
-            .layer_data
-            .iter()
-            .find(|l| l.attributes.layer_name.as_ref().map(|n| n.to_string()) == Some(name.clone()))
-            .ok_or_else(|| error(format!("layer {name} is missing")))?;
+        let layer =
+            named_layer(image, &name).ok_or_else(|| error(format!("layer {name} is missing")))?;
         let size = (layer.size.width(), layer.size.height());
         if size != (metadata.width as usize, metadata.height as usize) {
             return Err(error(format!(

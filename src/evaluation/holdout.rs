@@ -22,7 +22,7 @@ use crate::compress::{compress, CompressionModel, Precision};
 use crate::error::{Error, Result};
 use crate::linear_image::LinearImage;
 use crate::lookup::{lookup, AboveMax};
-use crate::shading_map::sectors::MAX_SECTORS;
+use crate::shading_map::sectors::check_sector_counts;
 use crate::shading_map::{linearize, linearize_sectors, ShadingSource};
 
 /// The largest map side a held-out capture is resampled to by default.
@@ -158,17 +158,7 @@ pub fn evaluate_holdout(
     progress: &dyn Fn(&str),
 ) -> Result<HoldoutReport> {
     let started = Instant::now();
-    if let Some(&count) = options
-        .sector_counts
-        .iter()
-        .find(|&&count| !(1..=MAX_SECTORS).contains(&count))
-    {
-        return Err(Error::parameter(
-            "azimuth sectors",
-            count,
-            format!("1 to {MAX_SECTORS} sectors"),
-        ));
-    }
+    check_sector_counts(&options.sector_counts)?;
     let capture_options = CaptureOptions {
         selection: LightSelection::All,
         ..CaptureOptions::default()

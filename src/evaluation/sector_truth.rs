@@ -15,15 +15,15 @@ use glam::Vec2;
 use rayon::prelude::*;
 use serde::Serialize;
 
-use super::error_measure::{ErrorMeasure, SquaredError};
+use super::error_measure::{median, ErrorMeasure, SquaredError};
 use super::sweep::PEAK_RADIANCE;
 use crate::capture::{CapturedImage, LightDirection};
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::ground_truth::photograph::{arc_elevations_deg, dome_lights, photograph};
 use crate::ground_truth::{ProceduralMaterial, SampleKind};
 use crate::linear_image::LinearImage;
 use crate::lookup::{lookup_toward, AboveMax};
-use crate::shading_map::sectors::MAX_SECTORS;
+use crate::shading_map::sectors::check_sector_counts;
 use crate::shading_map::{linearize, linearize_sectors, ShadingSource};
 
 /// What to evaluate.
@@ -130,17 +130,11 @@ fn row(
     sectors: usize,
     errors: &[SquaredError],
 ) -> SectorTruthRow {
-    let mut per_light: Vec<f64> = errors
+    let per_light: Vec<f64> = errors
         .iter()
         .map(|error| error.measure(PEAK_RADIANCE).rms)
         .collect();
-    per_light.sort_by(f64::total_cmp);
-    let middle = per_light.len() / 2;
-    let median_rms = if per_light.len() % 2 == 1 {
-        per_light[middle]
-    } else {
-        (per_light[middle - 1] + per_light[middle]) / 2.0
-    };
+    let median_rms = median(&per_light).unwrap_or(0.0);
     let total = errors
         .iter()
         .fold(SquaredError::default(), |sum, error| sum + *error);
@@ -158,17 +152,7 @@ pub fn evaluate_sector_truth(
     options: &SectorTruthOptions,
     progress: &dyn Fn(&str),
 ) -> Result<SectorTruthReport> {
-    if let Some(&count) = options
-        .sector_counts
-        .iter()
-        .find(|&&count| !(1..=MAX_SECTORS).contains(&count))
-    {
-        return Err(Error::parameter(
-            "azimuth sectors",
-            count,
-            format!("1 to {MAX_SECTORS}"),
-        ));
-    }
+    check_sector_counts(&options.sector_counts)?;
     let started = Instant::now();
     let dome = dome_lights(options.rings, options.lamps_per_ring);
     let step = 360.0 / TEST_AZIMUTHS as f32;

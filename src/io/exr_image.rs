@@ -133,6 +133,22 @@ pub fn read_layered_exr(
         })
 }
 
+/// The layer called `name`, if the file has one.
+pub fn named_layer<'a>(
+    image: &'a Image<Layers<AnyChannels<FlatSamples>>>,
+    name: &str,
+) -> Option<&'a Layer<AnyChannels<FlatSamples>>> {
+    image.layer_data.iter().find(|layer| {
+        layer
+            .attributes
+            .layer_name
+            .as_ref()
+            .map(|n| n.to_string())
+            .as_deref()
+            == Some(name)
+    })
+}
+
 /// The first text attribute called `name` on any layer.
 pub fn text_attribute(
     image: &Image<Layers<AnyChannels<FlatSamples>>>,

@@ -12,7 +12,7 @@ use glam::Vec3;
 use super::map::{ShadingMap, ShadingMapMetadata};
 use super::sectors::AzimuthSectors;
 use crate::error::{Error, Result as LibResult};
-use crate::io::exr_image::{read_layered_exr, text_attribute, write_layered_exr};
+use crate::io::exr_image::{named_layer, read_layered_exr, text_attribute, write_layered_exr};
 use crate::linear_image::LinearImage;
 
 /// Sample precision of a shading-map file.
@@ -253,10 +253,7 @@ pub fn read_azimuth_sectors(path: &Path) -> LibResult<AzimuthSectors> {
             metadata: metadata.clone(),
         });
     }
-    if azimuth_sectors_deg.is_empty() {
-        return Ok(AzimuthSectors::one(maps.remove(0)));
-    }
-    AzimuthSectors::new(azimuth_sectors_deg, maps)
+    AzimuthSectors::from_file(azimuth_sectors_deg, maps)
         .map_err(|e| error(format!("its sectors disagree: {e}")))
 }
 
@@ -274,17 +271,11 @@ fn read_slices(
     let mut slices = Vec::with_capacity(count);
     for index in 0..count {
         let name = name(index);
-        let layer = image
-            .layer_data
-            .iter()
-            .find(|layer| {
-                layer.attributes.layer_name.as_ref().map(|n| n.to_string()) == Some(name.clone())
-            })
-            .ok_or_else(|| {
-                error(format!(
-                    "layer {name} is missing: the metadata names {count} slices"
-                ))
-            })?;
+        let layer = named_layer(image, &name).ok_or_else(|| {
+            error(format!(
+                "layer {name} is missing: the metadata names {count} slices"
+            ))
+        })?;
         let channel = |wanted: &str| {
             layer
                 .channel_data

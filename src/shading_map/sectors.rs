@@ -76,6 +76,21 @@ pub fn sector_members(images: &[&CapturedImage], centre_deg: f32, width_deg: f32
         .collect()
 }
 
+/// Checks sector counts asked for (an evaluation's list): each 1 to [`MAX_SECTORS`].
+pub fn check_sector_counts(counts: &[usize]) -> Result<()> {
+    match counts
+        .iter()
+        .find(|&&count| !(1..=MAX_SECTORS).contains(&count))
+    {
+        Some(&count) => Err(Error::parameter(
+            "azimuth sectors",
+            count,
+            format!("1 to {MAX_SECTORS} sectors"),
+        )),
+        None => Ok(()),
+    }
+}
+
 /// Linearizes `images` (lit from above the horizon, of one size) into `count` sectors of
 /// light azimuth, the first centred on `first_deg`, each with `slice_count` slices to the
 /// whole capture's targets. One sector is the map of every image.
@@ -85,13 +100,7 @@ pub fn linearize_sectors(
     count: usize,
     first_deg: f32,
 ) -> Result<AzimuthSectors> {
-    if !(1..=MAX_SECTORS).contains(&count) {
-        return Err(Error::parameter(
-            "azimuth sectors",
-            count,
-            format!("1 to {MAX_SECTORS}"),
-        ));
-    }
+    check_sector_counts(&[count])?;
     if !first_deg.is_finite() {
         return Err(Error::parameter(
             "first sector's azimuth",
@@ -181,6 +190,14 @@ impl<M: SectorMap> AzimuthSectors<M> {
             }
         }
         Ok(Self { centres_deg, maps })
+    }
+
+    /// Sectors as a file records them: no centres for a file of one map.
+    pub fn from_file(centres_deg: Vec<f32>, mut maps: Vec<M>) -> Result<Self> {
+        if centres_deg.is_empty() && maps.len() == 1 {
+            return Ok(Self::one(maps.remove(0)));
+        }
+        Self::new(centres_deg, maps)
     }
 
     /// The paper's map: one sector, which every light azimuth reads.
