@@ -135,6 +135,17 @@ impl BuildOptions {
                 format!("1 (the paper's one map) to {MAX_SECTORS}"),
             ));
         }
+        if self.azimuth_sectors > 1 && self.max_slice_error.is_some() {
+            return Err(Error::parameter(
+                "slice count",
+                "the fewest within an error",
+                format!(
+                    "a fixed slice count for {} azimuth sectors: the error budget measures one \
+                     map of every light, not the sectors",
+                    self.azimuth_sectors
+                ),
+            ));
+        }
         if self.azimuth_sectors > 1 && self.capture.selection != LightSelection::All {
             return Err(Error::parameter(
                 "light selection",
@@ -432,6 +443,20 @@ pub fn make_material(
     Ok((sectors, report))
 }
 
+/// The warning where every sector took the same images: a capture of one arc (or too few
+/// lights to split) makes K copies of one map.
+fn same_images_warning(records: &[SectorRecord]) -> Option<String> {
+    let first = &records.first()?.images;
+    (records.len() > 1 && records.iter().all(|record| record.images == *first)).then(|| {
+        format!(
+            "all {} azimuth sectors hold the same {} images (the lights do not spread in \
+             azimuth): the sectors are copies of one map; expected a dome or several arcs",
+            records.len(),
+            first.len()
+        )
+    })
+}
+
 impl BuildReport {
     /// Records maps per sector: each sector's images. The one map's slice sources and its
     /// warnings (a dome's lights do not rise in radiance in file order) describe none of them.
@@ -439,6 +464,7 @@ impl BuildReport {
         self.slice_sources.clear();
         self.warnings
             .retain(|warning| !linearization.warnings.contains(warning));
+        self.warnings.extend(same_images_warning(&records));
         self.azimuth_sectors = records;
     }
 }

@@ -375,3 +375,92 @@ fn a_project_of_sectors_writes_what_build_writes() {
     let compressed = read_compressed_sectors(&folder.path().join("run/compressed.exr")).unwrap();
     assert_eq!(compressed.count(), 4);
 }
+
+/// Sector files whose metadata disagrees with their layers or with itself are refused with a
+/// message naming what disagrees, by every reader; options that cannot make sectors are refused
+/// before any work, and a capture of one arc is warned about.
+#[test]
+fn crafted_sector_files_and_impossible_options_are_refused() {
+    use exr::prelude::*;
+    let sectors = built(4, 16);
+    let folder = tempfile::tempdir().unwrap();
+    let honest = folder.path().join("honest.exr");
+    write_azimuth_sectors(&honest, &sectors, SamplePrecision::Half).unwrap();
+    let image = read()
+        .no_deep_data()
+        .largest_resolution_level()
+        .all_channels()
+        .all_layers()
+        .all_attributes()
+        .from_file(&honest)
+        .unwrap();
+    let text = match image.layer_data[0]
+        .attributes
+        .other
+        .get(&Text::from("shadingmap"))
+    {
+        Some(AttributeValue::Text(text)) => text.to_string(),
+        other => panic!("no metadata: {other:?}"),
+    };
+    let cases = [
+        (
+            "[0.0,90.0,180.0,270.0]",
+            "[0.0,120.0,240.0]",
+            "in 3 sector(s)",
+        ),
+        (
+            "[0.0,90.0,180.0,270.0]",
+            "[0.0,10.0,180.0,270.0]",
+            "degrees apart",
+        ),
+        (
+            "[0.0,90.0,180.0,270.0]",
+            "[0.0,90.0,null,270.0]",
+            "corrupt metadata",
+        ),
+    ];
+    for (index, (honest_centres, crafted_centres, expected)) in cases.into_iter().enumerate() {
+        assert!(text.contains(honest_centres), "{text}");
+        let mut crafted = image.clone();
+        crafted.layer_data[0].attributes.other.insert(
+            Text::from("shadingmap"),
+            AttributeValue::Text(Text::from(
+                text.replace(honest_centres, crafted_centres).as_str(),
+            )),
+        );
+        let path = folder.path().join(format!("crafted-{index}.exr"));
+        crafted.write().to_file(&path).unwrap();
+        for refused in [
+            read_azimuth_sectors(&path).map(|_| ()),
+            read_material(&path).map(|_| ()),
+            read_shading_map(&path).map(|_| ()),
+        ] {
+            let message = refused.unwrap_err().to_string();
+            assert!(message.contains(expected), "{crafted_centres}: {message}");
+        }
+    }
+
+    let capture = dome_capture(&folder.path().join("dome"), 16);
+    let mut budget = sector_options(4, 16);
+    budget.max_slice_error = Some(0.01);
+    let refused = make_material(&capture, &budget, &|_| {})
+        .unwrap_err()
+        .to_string();
+    assert!(
+        refused.contains("a fixed slice count for 4 azimuth sectors"),
+        "{refused}"
+    );
+
+    let mut arc = sector_options(4, 16);
+    arc.capture.selection = LightSelection::All;
+    let (one_arc, report) = make_material(&common::bundled_sample(), &arc, &|_| {}).unwrap();
+    assert_eq!(one_arc.count(), 4);
+    assert!(
+        report
+            .warnings
+            .iter()
+            .any(|w| w.contains("all 4 azimuth sectors hold the same 10 images")),
+        "{:?}",
+        report.warnings
+    );
+}
