@@ -25,9 +25,9 @@ fn shade(uv: vec2<f32>, view: vec3<f32>, light: vec3<f32>, incident: vec3<f32>) 
     let a_max = params.material.x;
     let top = params.material.y - 1.0;
     // lookup::light_azimuth_deg; only maps per sector read it, and the compiler drops it for
-    // the rest (MATERIAL_KIND is a constant).
+    // the rest (SECTORED is a constant).
     var azimuth = 0.0;
-    if (MATERIAL_KIND == 4u) {
+    if (SECTORED == 1u) {
         azimuth = degrees(atan2(light.y, light.x));
     }
     let technique = TECHNIQUE;

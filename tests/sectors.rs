@@ -285,43 +285,38 @@ fn the_gpu_preview_blends_sectors_as_the_cpu_does() {
     let sectors = built(4, 64);
     let renderer = GpuRenderer::new(&context).unwrap();
     let material = renderer.upload_sectors(&sectors).unwrap();
-    // Compressed sectors go to the GPU decoded at their slices, so the preview blends those
-    // slices as it blends a full map's: it matches the CPU reading the same decoded slices.
-    let compressed =
-        compress_sectors(&sectors, CompressionModel::Quadratic, Precision::F16).unwrap();
-    let compressed_material = renderer.upload_compressed_sectors(&compressed).unwrap();
-    let decoded = sectors
-        .with_maps(
-            compressed
-                .maps()
-                .iter()
-                .zip(sectors.maps())
-                .map(|(fitted, map)| shadingmap::ShadingMap {
-                    slices: fitted.decoded_slices(),
-                    metadata: map.metadata.clone(),
-                })
-                .collect(),
-        )
-        .unwrap();
+    // Every compressed model, each sector decoded in the shader with its own scales and basis.
+    let compressed: Vec<_> = ["power", "quadratic", "pca:3"]
+        .iter()
+        .map(|model| {
+            let model = model.parse::<CompressionModel>().unwrap();
+            let sectors = compress_sectors(&sectors, model, Precision::U8).unwrap();
+            let material = renderer.upload_compressed_sectors(&sectors).unwrap();
+            (sectors, material)
+        })
+        .collect();
     let tone = shadingmap::ToneMapping::default();
-    let cases = [20.0, 75.0, 135.0, 200.0, 250.0, 330.0].map(|azimuth| (azimuth, false));
-    for (azimuth, is_compressed) in cases.into_iter().chain([(75.0, true), (200.0, true)]) {
+    let cases = [20.0, 75.0, 135.0, 200.0, 250.0, 330.0].map(|azimuth| (azimuth, None));
+    let compressed_cases = [(75.0, Some(0)), (200.0, Some(1)), (300.0, Some(2))];
+    for (azimuth, model) in cases.into_iter().chain(compressed_cases) {
         let settings = RenderSettings {
             width: 160,
             height: 160,
             lights: vec![shadingmap::Light::directional(35.0, azimuth)],
             ..RenderSettings::default()
         };
-        let (cpu, gpu) = if is_compressed {
-            (
-                render(&decoded, &settings),
-                renderer.render(&compressed_material, &settings),
-            )
-        } else {
-            (
+        let (cpu, gpu) = match model {
+            Some(index) => {
+                let (sectors, material) = &compressed[index];
+                (
+                    render(sectors, &settings),
+                    renderer.render(material, &settings),
+                )
+            }
+            None => (
                 render(&sectors, &settings),
                 renderer.render(&material, &settings),
-            )
+            ),
         };
         let (cpu, gpu) = (tone.to_srgb8(&cpu.unwrap()), tone.to_srgb8(&gpu.unwrap()));
         let mut differences: Vec<u8> = cpu.iter().zip(&gpu).map(|(a, b)| a.abs_diff(*b)).collect();
@@ -330,7 +325,7 @@ fn the_gpu_preview_blends_sectors_as_the_cpu_does() {
         let p99 = differences[(differences.len() - 1) * 99 / 100];
         assert!(
             mean <= 1.0 && p99 <= 4,
-            "light azimuth {azimuth} (compressed: {is_compressed}): mean {mean:.3}/255, p99 {p99}/255"
+            "light azimuth {azimuth} (compressed model {model:?}): mean {mean:.3}/255, p99 {p99}/255"
         );
     }
 }

@@ -354,20 +354,6 @@ impl CompressedMap {
         3 * self.metadata.model.parameters_per_channel() * self.metadata.precision.bytes()
     }
 
-    /// Every slice decoded: the full map this one stands for, as a renderer reads it.
-    pub fn decoded_slices(&self) -> Vec<crate::linear_image::LinearImage> {
-        (0..self.metadata.slice_count)
-            .map(|slice| crate::linear_image::LinearImage {
-                width: self.metadata.width,
-                height: self.metadata.height,
-                pixels: (0..self.texel_count())
-                    .into_par_iter()
-                    .map(|texel| self.decode_texel(texel, slice as f32))
-                    .collect(),
-            })
-            .collect()
-    }
-
     /// The decoded value of one texel's channel at fractional layer `layer` in [0, N - 1].
     pub fn decode(&self, texel: usize, channel: usize, layer: f32) -> f32 {
         let plane = |parameter: usize| self.planes[parameter * 3 + channel][texel];

@@ -16,10 +16,15 @@ fn sample_slice(uv: vec2<f32>, slice: i32) -> vec3<f32> {
 // the top, the blend gives the lower one exactly, as the CPU's early return does, and there is
 // no branch for a software rasterizer to run both sides of.
 fn sample_layer(uv: vec2<f32>, layer: f32) -> vec3<f32> {
-    if (MATERIAL_KIND != 0u && MATERIAL_KIND != 4u) {
-        return sample_compressed(uv, layer);
+    return sample_sector_layer(uv, layer, 0u);
+}
+
+// One sector's map (sector 0 of a map of one sector): its slices, or its parameter layers.
+fn sample_sector_layer(uv: vec2<f32>, layer: f32, sector: u32) -> vec3<f32> {
+    if (MATERIAL_KIND != 0u) {
+        return sample_compressed(uv, layer, sector);
     }
-    return sample_map_layer(uv, layer, 0.0);
+    return sample_map_layer(uv, layer, f32(sector) * params.material.y);
 }
 
 // One full map's layer, the map's slices starting at array layer `first`.
@@ -37,7 +42,7 @@ fn sample_map_layer(uv: vec2<f32>, layer: f32, first: f32) -> vec3<f32> {
 // sector (AzimuthSectors, sectors.rs) blend the two sectors whose centres bracket it, as
 // AzimuthSectors::bracket finds them.
 fn sample_layer_toward(uv: vec2<f32>, layer: f32, azimuth_deg: f32) -> vec3<f32> {
-    if (MATERIAL_KIND != 4u) {
+    if (SECTORED == 0u) {
         return sample_layer(uv, layer);
     }
     let count = params.above_max.y;
@@ -46,8 +51,7 @@ fn sample_layer_toward(uv: vec2<f32>, layer: f32, azimuth_deg: f32) -> vec3<f32>
     let lower = min(floor(position), count - 1.0);
     let weight = clamp(position - lower, 0.0, 1.0);
     let upper = select(lower + 1.0, 0.0, lower + 1.0 >= count);
-    let slices = params.material.y;
-    let below = sample_map_layer(uv, layer, lower * slices);
-    let above = sample_map_layer(uv, layer, upper * slices);
+    let below = sample_sector_layer(uv, layer, u32(lower));
+    let above = sample_sector_layer(uv, layer, u32(upper));
     return below + (above - below) * weight;
 }

@@ -3,6 +3,7 @@
 //! map's precision: f32 as Rgba32Float, f16 as Rgba16Float (the plane's power-of-two scale
 //! undone in the shader), u8 as Rgba8Unorm codes (offset + scale * code in the shader). The
 //! stored values are the file's own codes, so the GPU decodes exactly what the CPU decodes.
+//! Compressed maps per sector of light azimuth put every sector's layers in one array.
 
 use half::f16;
 
@@ -13,23 +14,47 @@ use crate::compress::quantize::stored_code;
 use crate::compress::{CompressedMap, Precision};
 use crate::error::{Error, Result};
 use crate::render::texture_memory::compressed_map_bytes;
+use crate::shading_map::AzimuthSectors;
 
 impl GpuRenderer {
     /// Uploads a compressed map, decoded in the shader.
     pub fn upload_compressed(&self, map: &CompressedMap) -> Result<GpuMaterial> {
-        let metadata = &map.metadata;
+        self.upload_compressed_maps(&[map], 0.0)
+    }
+
+    /// Uploads compressed maps per sector of light azimuth: every sector's parameter layers in
+    /// one array, sector after sector, each decoded in the shader with its own scales (and PCA
+    /// basis), as the CPU decodes each sector.
+    pub fn upload_compressed_sectors(
+        &self,
+        sectors: &AzimuthSectors<CompressedMap>,
+    ) -> Result<GpuMaterial> {
+        let maps: Vec<&CompressedMap> = sectors.maps().iter().collect();
+        self.upload_compressed_maps(&maps, sectors.centres_deg()[0])
+    }
+
+    /// Maps of one size, model and precision (one, or one per sector).
+    fn upload_compressed_maps(
+        &self,
+        maps: &[&CompressedMap],
+        first_sector_deg: f32,
+    ) -> Result<GpuMaterial> {
+        let metadata = &maps[0].metadata;
         let per_channel = metadata.model.parameters_per_channel();
-        let basis_values = metadata.basis.len() * metadata.slice_count;
-        if basis_values > BASIS_VECTORS * 4 || per_channel > MAX_PARAMETERS {
+        let layers = per_channel * maps.len();
+        let basis_values = maps.len() * metadata.basis.len() * metadata.slice_count;
+        if basis_values > BASIS_VECTORS * 4 || layers > MAX_PARAMETERS {
             return Err(Error::parameter(
                 "compressed map on the GPU",
                 format!(
-                    "{per_channel} parameters per channel, a basis of {} components of {} slices",
+                    "{} sector(s) of {per_channel} parameters per channel, a basis of {} \
+                     components of {} slices",
+                    maps.len(),
                     metadata.basis.len(),
                     metadata.slice_count
                 ),
                 format!(
-                    "at most {MAX_PARAMETERS} parameters and {} basis values",
+                    "at most {MAX_PARAMETERS} parameter layers and {} basis values in all",
                     BASIS_VECTORS * 4
                 ),
             ));
@@ -41,40 +66,47 @@ impl GpuRenderer {
             Precision::F16 => wgpu::TextureFormat::Rgba16Float,
             Precision::U8 => wgpu::TextureFormat::Rgba8Unorm,
         };
-        let texels = map.texel_count();
+        let texels = maps[0].texel_count();
         let mut parameter_scale = [[0.0f32; 4]; MAX_PARAMETERS];
         let mut parameter_offset = [[0.0f32; 4]; MAX_PARAMETERS];
-        let bytes = compressed_map_bytes(metadata.width, metadata.height, per_channel, precision);
+        let bytes = maps.len() as u64
+            * compressed_map_bytes(metadata.width, metadata.height, per_channel, precision);
         let mut data = Vec::with_capacity(bytes as usize);
-        for parameter in 0..per_channel {
-            let planes: Vec<_> = (0..3).map(|c| parameter * 3 + c).collect();
-            for (channel, &plane) in planes.iter().enumerate() {
-                let scale = metadata.plane_scales[plane];
-                let (factor, offset) = match precision {
-                    Precision::F32 => (1.0, 0.0),
-                    Precision::F16 => (scale.scale, 0.0),
-                    // Unorm reads code / 255.
-                    Precision::U8 => (scale.scale * 255.0, scale.offset),
-                };
-                parameter_scale[parameter][channel] = factor;
-                parameter_offset[parameter][channel] = offset;
-            }
-            for texel in 0..texels {
-                for &plane in &planes {
-                    let scale = metadata.plane_scales[plane];
-                    let code = stored_code(map.planes[plane][texel], scale, precision);
-                    push_code(&mut data, code, precision);
-                }
-                push_code(&mut data, 0.0, precision);
-            }
-        }
         let mut basis = [[0.0f32; 4]; BASIS_VECTORS];
-        for (index, value) in metadata.basis.iter().flatten().enumerate() {
-            basis[index / 4][index % 4] = *value;
+        let mut basis_index = 0;
+        for (sector, map) in maps.iter().enumerate() {
+            let metadata = &map.metadata;
+            for parameter in 0..per_channel {
+                let layer = sector * per_channel + parameter;
+                let planes: Vec<_> = (0..3).map(|c| parameter * 3 + c).collect();
+                for (channel, &plane) in planes.iter().enumerate() {
+                    let scale = metadata.plane_scales[plane];
+                    let (factor, offset) = match precision {
+                        Precision::F32 => (1.0, 0.0),
+                        Precision::F16 => (scale.scale, 0.0),
+                        // Unorm reads code / 255.
+                        Precision::U8 => (scale.scale * 255.0, scale.offset),
+                    };
+                    parameter_scale[layer][channel] = factor;
+                    parameter_offset[layer][channel] = offset;
+                }
+                for texel in 0..texels {
+                    for &plane in &planes {
+                        let scale = metadata.plane_scales[plane];
+                        let code = stored_code(map.planes[plane][texel], scale, precision);
+                        push_code(&mut data, code, precision);
+                    }
+                    push_code(&mut data, 0.0, precision);
+                }
+            }
+            for value in metadata.basis.iter().flatten() {
+                basis[basis_index / 4][basis_index % 4] = *value;
+                basis_index += 1;
+            }
         }
         debug_assert_eq!(data.len() as u64, bytes);
         let parameters = self.parameter_layers(
-            (metadata.width, metadata.height, per_channel as u32),
+            (metadata.width, metadata.height, layers as u32),
             format,
             &data,
         );
@@ -93,8 +125,8 @@ impl GpuRenderer {
             a_max: metadata.a_max as f32,
             rho: metadata.rho,
             slice_count: metadata.slice_count,
-            sector_count: 1,
-            first_sector_deg: 0.0,
+            sector_count: maps.len(),
+            first_sector_deg,
         })
     }
 }

@@ -2,33 +2,37 @@
 // compressed maps decoded per texel, as compress::CompressedMap decodes them; the
 // parameter layers and their scales are uploaded by compressed.rs.
 
-fn basis_value(component: u32, sample: u32) -> f32 {
-    let index = component * u32(params.material.y) + sample;
+// Sample `sample` of basis curve `component` of sector `sector`'s map.
+fn basis_value(sector: u32, component: u32, sample: u32) -> f32 {
+    let components = u32(params.compressed.y);
+    let index = (sector * components + component) * u32(params.material.y) + sample;
     return params.basis[index / 4u][index % 4u];
 }
 
-// One parameter of a texel, its stored code decoded (compress::quantize::decode_code).
-fn parameter(texel: vec2<i32>, index: u32) -> vec3<f32> {
-    let stored = textureLoad(parameters, texel, i32(index), 0).rgb;
-    return stored * params.parameter_scale[index].xyz + params.parameter_offset[index].xyz;
+// One parameter of a texel of sector `sector`'s map (its parameter layers follow the sectors
+// before it), its stored code decoded (compress::quantize::decode_code).
+fn parameter(texel: vec2<i32>, sector: u32, index: u32) -> vec3<f32> {
+    let layer = sector * u32(params.compressed.y) + index;
+    let stored = textureLoad(parameters, texel, i32(layer), 0).rgb;
+    return stored * params.parameter_scale[layer].xyz + params.parameter_offset[layer].xyz;
 }
 
 // compress::CompressedMap::decode: one texel's value at fractional `layer`.
-fn decode(texel: vec2<i32>, layer: f32) -> vec3<f32> {
+fn decode(texel: vec2<i32>, layer: f32, sector: u32) -> vec3<f32> {
     let top = params.material.y - 1.0;
     let r = clamp(layer / top, 0.0, 1.0);
     let kind = MATERIAL_KIND;
     var value = vec3<f32>(0.0);
     if (kind == 1u) {
         if (r > 0.0) {
-            let k = parameter(texel, 0u);
-            let exponent = parameter(texel, 1u);
+            let k = parameter(texel, sector, 0u);
+            let exponent = parameter(texel, sector, 1u);
             value = k * pow(vec3<f32>(r), exponent);
         }
     } else if (kind == 2u) {
-        let a = parameter(texel, 0u);
-        let b = parameter(texel, 1u);
-        let c = parameter(texel, 2u);
+        let a = parameter(texel, sector, 0u);
+        let b = parameter(texel, sector, 1u);
+        let c = parameter(texel, sector, 2u);
         value = a + r * (b + r * c);
     } else {
         let position = clamp(layer, 0.0, top);
@@ -37,9 +41,9 @@ fn decode(texel: vec2<i32>, layer: f32) -> vec3<f32> {
         let weight = position - f32(lower);
         let components = u32(params.compressed.y);
         for (var p = 0u; p < components; p = p + 1u) {
-            let low = basis_value(p, lower);
-            let curve = low + (basis_value(p, upper) - low) * weight;
-            value = value + parameter(texel, p) * curve;
+            let low = basis_value(sector, p, lower);
+            let curve = low + (basis_value(sector, p, upper) - low) * weight;
+            value = value + parameter(texel, sector, p) * curve;
         }
     }
     // Radiance is never negative; a fit may dip below zero between samples.
@@ -47,14 +51,14 @@ fn decode(texel: vec2<i32>, layer: f32) -> vec3<f32> {
 }
 
 // shading_map::bilinear_wrapped over decoded texels: texel centres at (i + 0.5) / width, wrapping.
-fn sample_compressed(uv: vec2<f32>, layer: f32) -> vec3<f32> {
+fn sample_compressed(uv: vec2<f32>, layer: f32, sector: u32) -> vec3<f32> {
     let size = vec2<i32>(i32(params.compressed.z), i32(params.compressed.w));
     let position = uv * vec2<f32>(size) - 0.5;
     let origin = floor(position);
     let fraction = position - origin;
     let c0 = ((vec2<i32>(origin) % size) + size) % size;
     let c1 = (c0 + vec2<i32>(1, 1)) % size;
-    let top = mix(decode(c0, layer), decode(vec2<i32>(c1.x, c0.y), layer), fraction.x);
-    let bottom = mix(decode(vec2<i32>(c0.x, c1.y), layer), decode(c1, layer), fraction.x);
+    let top = mix(decode(c0, layer, sector), decode(vec2<i32>(c1.x, c0.y), layer, sector), fraction.x);
+    let bottom = mix(decode(vec2<i32>(c0.x, c1.y), layer, sector), decode(c1, layer, sector), fraction.x);
     return mix(top, bottom, fraction.y);
 }

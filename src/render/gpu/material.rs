@@ -8,13 +8,11 @@ use super::context::GpuContext;
 use super::mipmaps;
 use super::renderer::{array_view, GpuRenderer};
 use super::uniforms::{BASIS_VECTORS, MAX_PARAMETERS};
-use crate::compress::CompressedMap;
 use crate::compress::CompressionModel;
 use crate::error::{Error, Result};
 use crate::linear_image::LinearImage;
 use crate::material::Material;
 use crate::render::texture_memory;
-use crate::shading_map::sectors::SectorMap;
 use crate::shading_map::{AzimuthSectors, ShadingMap, ShadingSource};
 
 /// What a material's texels hold, and so which decoder its pipelines carry.
@@ -28,8 +26,6 @@ pub enum MaterialKind {
     Quadratic,
     /// Weights of the map's PCA basis curves.
     Pca,
-    /// Full maps per sector of light azimuth, sector after sector in one array.
-    Sectors,
 }
 
 impl MaterialKind {
@@ -66,7 +62,8 @@ pub struct GpuMaterial {
     pub(super) a_max: f32,
     pub(super) rho: f32,
     pub(super) slice_count: usize,
-    /// Sectors of light azimuth (1: the paper's map) and the first one's centre in degrees.
+    /// Sectors of light azimuth (1: the paper's map) and the first one's centre in degrees;
+    /// the sectors' slices or parameter layers follow one another in the arrays.
     pub(super) sector_count: usize,
     pub(super) first_sector_deg: f32,
 }
@@ -131,27 +128,10 @@ impl GpuRenderer {
         self.upload_sector_slices(&slices, sectors)
     }
 
-    /// Uploads compressed maps per sector decoded into their slices: the preview blends those
-    /// slices as a full map's, so between two slices it reads their linear blend where the CPU
-    /// decodes the model at the fractional layer, and compressed sectors take a full map's
-    /// texture memory on the GPU.
-    pub fn upload_compressed_sectors(
-        &self,
-        sectors: &AzimuthSectors<CompressedMap>,
-    ) -> Result<GpuMaterial> {
-        let decoded: Vec<LinearImage> = sectors
-            .maps()
-            .iter()
-            .flat_map(CompressedMap::decoded_slices)
-            .collect();
-        let slices: Vec<&LinearImage> = decoded.iter().collect();
-        self.upload_sector_slices(&slices, sectors)
-    }
-
-    fn upload_sector_slices<M: SectorMap>(
+    fn upload_sector_slices(
         &self,
         slices: &[&LinearImage],
-        sectors: &AzimuthSectors<M>,
+        sectors: &AzimuthSectors,
     ) -> Result<GpuMaterial> {
         let layers = slices.len();
         let most = self.context.device.limits().max_texture_array_layers as usize;
@@ -165,7 +145,7 @@ impl GpuRenderer {
         Ok(self.upload_layers(
             slices,
             sectors,
-            MaterialKind::Sectors,
+            MaterialKind::FullMap,
             (sectors.count(), sectors.centres_deg()[0]),
         ))
     }

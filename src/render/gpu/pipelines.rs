@@ -47,6 +47,8 @@ impl Output {
 pub(super) struct PipelineKey {
     /// MATERIAL_KIND.
     pub material_kind: MaterialKind,
+    /// SECTORED: maps per sector of light azimuth.
+    pub sectored: bool,
     /// MIPMAPS.
     pub mipmaps: bool,
     /// BRDF_MODEL: the model, whatever its parameters (those are uniforms).
@@ -64,9 +66,14 @@ pub(super) struct PipelineKey {
 }
 
 impl PipelineKey {
-    pub fn new(material_kind: MaterialKind, settings: &RenderSettings, output: Output) -> Self {
+    pub fn new(
+        (material_kind, sectored): (MaterialKind, bool),
+        settings: &RenderSettings,
+        output: Output,
+    ) -> Self {
         Self {
             material_kind,
+            sectored,
             mipmaps: settings.mipmaps,
             brdf: settings.brdf.kind(),
             technique: settings.technique,
@@ -77,9 +84,10 @@ impl PipelineKey {
         }
     }
 
-    fn constants(&self) -> [(&'static str, f64); 8] {
+    fn constants(&self) -> [(&'static str, f64); 9] {
         [
             ("MATERIAL_KIND", self.material_kind.shader_code() as f64),
+            ("SECTORED", self.sectored.shader_code() as f64),
             ("MIPMAPS", self.mipmaps.shader_code() as f64),
             ("BRDF_MODEL", self.brdf.shader_code() as f64),
             ("TECHNIQUE", self.technique.shader_code() as f64),

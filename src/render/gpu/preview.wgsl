@@ -30,16 +30,17 @@ struct Params {
     // x: unused (the material kind is MATERIAL_KIND); y: parameters per channel; z, w: width
     // and height in texels.
     compressed: vec4<f32>,
-    // PCA basis curves, component-major, N samples each, packed four to a vec4.
-    basis: array<vec4<f32>, 64>,
+    // PCA basis curves, sector-major then component-major, N samples each, packed four to a
+    // vec4.
+    basis: array<vec4<f32>, 128>,
     // For display output: x: the exposure's factor 2^stops, y: the tone curve (0 filmic,
     // 1 clamp); zw: where the preview's pixel (0, 0) lies in the target (a viewport's origin).
     display: vec4<f32>,
     // Per parameter layer of a compressed map, per channel: value = stored * scale + offset
     // (f16 layers: the plane's power-of-two scale; u8 layers, read as code / 255: 255 times
     // the plane's scale, and its offset; f32: 1 and 0).
-    parameter_scale: array<vec4<f32>, 16>,
-    parameter_offset: array<vec4<f32>, 16>,
+    parameter_scale: array<vec4<f32>, 64>,
+    parameter_offset: array<vec4<f32>, 64>,
 }
 
 // The mip level of the current pixel's footprint (0 without mipmaps).
@@ -51,9 +52,11 @@ var<private> lod: f32 = 0.0;
 @group(0) @binding(3) var parameters: texture_2d_array<f32>;
 
 // The material's kind, fixed per pipeline so each pipeline holds only its own decoder:
-// 0 a full map in `slices`, 1 k r^K, 2 a + b r + c r^2, 3 PCA weights, in `parameters`, 4 full
-// maps per sector of light azimuth in `slices`, sector after sector.
+// 0 a full map in `slices`, 1 k r^K, 2 a + b r + c r^2, 3 PCA weights, in `parameters`.
 override MATERIAL_KIND: u32 = 0u;
+// 1: maps per sector of light azimuth (above_max.y of them), sector after sector in `slices` or
+// `parameters`; 0: the paper's one map, which reads no azimuth.
+override SECTORED: u32 = 0u;
 // 1: read each pixel's footprint from the mip chains; 0: level 0, as the CPU reference does.
 // Fixed per pipeline too, so a frame without mipmaps carries no footprint code.
 override MIPMAPS: u32 = 0u;

@@ -151,7 +151,7 @@ impl GpuRenderer {
         }
         let pipeline = self.pipelines.get(
             &self.context,
-            PipelineKey::new(material.kind, settings, output),
+            PipelineKey::new((material.kind, material.sector_count > 1), settings, output),
         )?;
         let uniforms = Params::new(material, settings, tone, origin);
         let uniforms = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {

@@ -22,7 +22,6 @@ impl ShaderCode for MaterialKind {
             MaterialKind::Power => 1,
             MaterialKind::Quadratic => 2,
             MaterialKind::Pca => 3,
-            MaterialKind::Sectors => 4,
         }
     }
 }

@@ -33,10 +33,11 @@ pub(super) struct Params {
     parameter_offset: [[f32; 4]; MAX_PARAMETERS],
 }
 
-/// vec4s of PCA basis in the uniforms: components x slices at most 4 x this.
-pub(super) const BASIS_VECTORS: usize = 64;
-/// The most parameters per channel a compressed material may have on the GPU.
-pub(super) const MAX_PARAMETERS: usize = 16;
+/// vec4s of PCA basis in the uniforms: sectors x components x slices at most 4 x this.
+pub(super) const BASIS_VECTORS: usize = 128;
+/// The most parameter layers (sectors x parameters per channel) a compressed material may have
+/// on the GPU.
+pub(super) const MAX_PARAMETERS: usize = 64;
 
 fn with_w(v: Vec3, w: f32) -> [f32; 4] {
     [v.x, v.y, v.z, w]
