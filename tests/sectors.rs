@@ -459,3 +459,71 @@ fn crafted_sector_files_and_impossible_options_are_refused() {
         report.warnings
     );
 }
+
+/// The synthesis's file written from its plan alone (never holding the output as floats) is the
+/// file of the gathered maps, byte for byte, for one map and for sectors; its seam scores too.
+#[test]
+fn a_synthesis_written_from_its_plan_is_the_gathered_file() {
+    use shadingmap::shading_map::write_gathered_sectors;
+    use shadingmap::synth::metrics::{gathered_seam_scores, seam_scores};
+    use shadingmap::synth::plan_sector_synthesis;
+    let folder = tempfile::tempdir().unwrap();
+    let options = SynthesisOptions {
+        patch: 12,
+        overlap: 3,
+        ..SynthesisOptions::new(50, 36)
+    };
+    for count in [1, 4] {
+        let sectors = built(count, 28);
+        let plan = plan_sector_synthesis(
+            &sectors,
+            &options,
+            None,
+            &|_, _| {},
+            &CancelToken::default(),
+        )
+        .unwrap();
+        let synthesis = synthesize_sectors(
+            &sectors,
+            &options,
+            None,
+            &|_, _| {},
+            &CancelToken::default(),
+        )
+        .unwrap();
+        assert_eq!(plan.source, synthesis.source);
+        let (planned, gathered) = (
+            folder.path().join("planned.exr"),
+            folder.path().join("gathered.exr"),
+        );
+        write_gathered_sectors(
+            &planned,
+            &sectors,
+            &plan.source,
+            (50, 36),
+            SamplePrecision::Half,
+        )
+        .unwrap();
+        write_azimuth_sectors(&gathered, &synthesis.sectors, SamplePrecision::Half).unwrap();
+        assert_eq!(
+            std::fs::read(&planned).unwrap(),
+            std::fs::read(&gathered).unwrap(),
+            "{count} sectors"
+        );
+        assert_eq!(
+            gathered_seam_scores(&sectors.maps()[0], &plan.source, (50, 36)),
+            seam_scores(&synthesis.sectors.maps()[0])
+        );
+        let wrong = write_gathered_sectors(
+            &planned,
+            &sectors,
+            &plan.source[1..],
+            (50, 36),
+            SamplePrecision::Half,
+        );
+        assert!(wrong
+            .unwrap_err()
+            .to_string()
+            .contains("one index per output texel"));
+    }
+}

@@ -146,12 +146,27 @@ fn slice_layers(
     precision: SamplePrecision,
     name: impl Fn(usize) -> String,
 ) -> Vec<(String, [FlatSamples; 3])> {
+    gathered_layers(map, None, precision, name)
+}
+
+/// [`slice_layers`] of the map `source` gathers from `map` (output texel -> `map`'s texel), or
+/// of `map` itself: the samples at the file's precision are all that is held.
+fn gathered_layers(
+    map: &ShadingMap,
+    source: Option<&[u32]>,
+    precision: SamplePrecision,
+    name: impl Fn(usize) -> String,
+) -> Vec<(String, [FlatSamples; 3])> {
     map.slices
         .iter()
         .enumerate()
         .map(|(index, slice)| {
             let channel = |component: usize| {
-                let values = slice.pixels.iter().map(|p| p[component]);
+                let value = |texel: usize| slice.pixels[texel][component];
+                let values: Box<dyn Iterator<Item = f32>> = match source {
+                    Some(source) => Box::new(source.iter().map(move |&s| value(s as usize))),
+                    None => Box::new(slice.pixels.iter().map(move |p| p[component])),
+                };
                 match precision {
                     SamplePrecision::Half => FlatSamples::F16(values.map(f16::from_f32).collect()),
                     SamplePrecision::Float => FlatSamples::F32(values.collect()),
@@ -160,6 +175,65 @@ fn slice_layers(
             (name(index), [channel(0), channel(1), channel(2)])
         })
         .collect()
+}
+
+/// Writes, atomically, the maps that `source` gathers from `sectors` (output texel, row-major
+/// in `width` x `height` -> exemplar texel, as a synthesis plans them) without holding them:
+/// only the file's samples, half floats where the maps are half, are made. The file is what
+/// [`write_azimuth_sectors`] writes of the gathered maps.
+pub fn write_gathered_sectors(
+    path: &Path,
+    sectors: &AzimuthSectors,
+    source: &[u32],
+    (width, height): (u32, u32),
+    precision: SamplePrecision,
+) -> LibResult<()> {
+    let maps = sectors.maps();
+    let texels = maps[0].slices[0].pixels.len();
+    if source.len() != width as usize * height as usize
+        || source.iter().any(|&s| s as usize >= texels)
+    {
+        return Err(Error::parameter(
+            "gathered map",
+            format!("{} indices for {width}x{height}", source.len()),
+            format!("one index per output texel, each below the exemplar's {texels} texels"),
+        ));
+    }
+    // The gathered values are the exemplar's, so the exemplar decides the precision.
+    let precision = maps
+        .iter()
+        .map(|map| stored_precision(map, precision))
+        .max_by_key(|stored| *stored == SamplePrecision::Float)
+        .unwrap_or(precision);
+    let one = maps.len() == 1;
+    let layers = maps
+        .iter()
+        .enumerate()
+        .flat_map(|(sector, map)| {
+            gathered_layers(map, Some(source), precision, |slice| {
+                if one {
+                    slice_layer_name(slice)
+                } else {
+                    sector_layer_name(sector, slice)
+                }
+            })
+        })
+        .collect();
+    let metadata = FileMetadata {
+        map: maps[0].metadata.clone(),
+        azimuth_sectors_deg: if one {
+            Vec::new()
+        } else {
+            sectors.centres_deg().to_vec()
+        },
+    };
+    write_layered_exr(
+        path,
+        (width as usize, height as usize),
+        METADATA_ATTRIBUTE,
+        &metadata,
+        layers,
+    )
 }
 
 fn sector_layer_name(sector: usize, slice: usize) -> String {

@@ -45,17 +45,41 @@ pub fn seam_scores(map: &ShadingMap) -> Vec<f64> {
     (1..map.slice_count()).map(|s| seam_score(map, s)).collect()
 }
 
+/// The wrap seam scores of the map `source` gathers from `exemplar` (see
+/// `SynthesisPlan`), without gathering it.
+pub fn gathered_seam_scores(
+    exemplar: &ShadingMap,
+    source: &[u32],
+    (width, height): (u32, u32),
+) -> Vec<f64> {
+    (1..exemplar.slice_count())
+        .map(|slice| {
+            let pixels = &exemplar.slices[slice].pixels;
+            seam_score_of((width, height), |x, y| {
+                let texel = source[(y * width + x) as usize] as usize;
+                pixels[texel].dot(LUMINANCE_WEIGHTS) as f64
+            })
+        })
+        .collect()
+}
+
 /// The wrap seam score of one slice (see [`SynthesisMetrics::seam_scores`]).
 pub fn seam_score(map: &ShadingMap, slice: usize) -> f64 {
-    let (w, h) = (map.width(), map.height());
+    seam_score_of((map.width(), map.height()), |x, y| {
+        luminance(map, slice, x, y)
+    })
+}
+
+/// The wrap seam score of a slice whose luminance at (x, y) is `luminance(x, y)`.
+fn seam_score_of((w, h): (u32, u32), luminance: impl Fn(u32, u32) -> f64) -> f64 {
     let (mut interior, mut interior_count) = (0.0f64, 0usize);
     let (mut seam, mut seam_count) = (0.0f64, 0usize);
     for y in 0..h {
         for x in 0..w {
-            let here = luminance(map, slice, x, y);
+            let here = luminance(x, y);
             for (neighbour, on_seam) in [
-                (luminance(map, slice, (x + 1) % w, y), x + 1 == w),
-                (luminance(map, slice, x, (y + 1) % h), y + 1 == h),
+                (luminance((x + 1) % w, y), x + 1 == w),
+                (luminance(x, (y + 1) % h), y + 1 == h),
             ] {
                 let difference = (here - neighbour).abs();
                 if on_seam {

@@ -104,6 +104,41 @@ impl Default for SynthesisOptions {
     }
 }
 
+/// Where each texel of a synthesis comes from, before any slice is gathered: what a file of
+/// the output can be written from without holding the output (`write_gathered_sectors`).
+#[derive(Debug, Clone)]
+pub struct SynthesisPlan {
+    pub width: u32,
+    pub height: u32,
+    /// Output texel -> exemplar texel index, row-major.
+    pub source: Vec<u32>,
+    /// The patch and overlap used after fitting them to the exemplar.
+    pub patch: u32,
+    pub overlap: u32,
+}
+
+impl SynthesisPlan {
+    /// The output map: every slice of `exemplar` gathered through the plan.
+    pub fn gather(&self, exemplar: &ShadingMap) -> ShadingMap {
+        ShadingMap {
+            slices: exemplar
+                .slices
+                .iter()
+                .map(|slice| LinearImage {
+                    width: self.width,
+                    height: self.height,
+                    pixels: self
+                        .source
+                        .iter()
+                        .map(|&s| slice.pixels[s as usize])
+                        .collect(),
+                })
+                .collect(),
+            metadata: exemplar.metadata.clone(),
+        }
+    }
+}
+
 /// A synthesized map and where each texel came from.
 pub struct Synthesis {
     pub map: ShadingMap,
@@ -137,7 +172,7 @@ pub fn synthesize(
     cancel: &CancelToken,
 ) -> Result<Synthesis> {
     options.validate()?;
-    // The output map and the source index per texel.
+    // The output map as floats, beside the plan.
     crate::memory_budget::check_fits(
         format_args!(
             "a {}x{} synthesis of {} slices",
@@ -152,6 +187,29 @@ pub fn synthesize(
                 1,
                 4,
             )),
+    )?;
+    let plan = plan_synthesis(exemplar, options, mask, progress, cancel)?;
+    Ok(Synthesis {
+        map: plan.gather(exemplar),
+        source: plan.source,
+        patch: plan.patch,
+        overlap: plan.overlap,
+    })
+}
+
+/// [`synthesize`] without gathering the output: where each output texel comes from. It holds
+/// an index per output texel, not the output's slices.
+pub fn plan_synthesis(
+    exemplar: &ShadingMap,
+    options: &SynthesisOptions,
+    mask: Option<&SourceMask>,
+    progress: &dyn Fn(usize, usize),
+    cancel: &CancelToken,
+) -> Result<SynthesisPlan> {
+    options.validate()?;
+    crate::memory_budget::check_fits(
+        format_args!("a {}x{} synthesis", options.width, options.height),
+        crate::memory_budget::grid_bytes(options.width, options.height, 1, 4),
     )?;
     let (src_w, src_h) = (exemplar.width(), exemplar.height());
     // An exemplar smaller than the patch: shrink the patch (and the overlap with it).
@@ -212,20 +270,9 @@ pub fn synthesize(
     )?;
     let shift = border::quietest_border(exemplar, &quilt.source, quilt.width, quilt.height);
     let source = border::shift_source(&quilt.source, quilt.width, quilt.height, shift);
-    let slices = exemplar
-        .slices
-        .iter()
-        .map(|slice| LinearImage {
-            width: quilt.width,
-            height: quilt.height,
-            pixels: source.iter().map(|&s| slice.pixels[s as usize]).collect(),
-        })
-        .collect();
-    Ok(Synthesis {
-        map: ShadingMap {
-            slices,
-            metadata: exemplar.metadata.clone(),
-        },
+    Ok(SynthesisPlan {
+        width: quilt.width,
+        height: quilt.height,
         source,
         patch,
         overlap,
@@ -253,10 +300,46 @@ pub fn synthesize_sectors(
     progress: &dyn Fn(usize, usize),
     cancel: &CancelToken,
 ) -> Result<SectorSynthesis> {
+    options.validate()?;
+    crate::memory_budget::check_fits(
+        format_args!(
+            "a {}x{} synthesis of {} sectors of {} slices",
+            options.width,
+            options.height,
+            exemplar.count(),
+            exemplar.slice_count()
+        ),
+        crate::memory_budget::grid_bytes(
+            options.width,
+            options.height,
+            exemplar.count() * exemplar.slice_count(),
+            12,
+        ),
+    )?;
+    let plan = plan_sector_synthesis(exemplar, options, mask, progress, cancel)?;
+    let tiled = exemplar.maps().iter().map(|map| plan.gather(map)).collect();
+    Ok(SectorSynthesis {
+        sectors: exemplar.with_maps(tiled)?,
+        source: plan.source,
+        patch: plan.patch,
+        overlap: plan.overlap,
+    })
+}
+
+/// [`plan_synthesis`] for maps per sector, matching the vector of every sector's slices.
+pub fn plan_sector_synthesis(
+    exemplar: &AzimuthSectors,
+    options: &SynthesisOptions,
+    mask: Option<&SourceMask>,
+    progress: &dyn Fn(usize, usize),
+    cancel: &CancelToken,
+) -> Result<SynthesisPlan> {
     let maps = exemplar.maps();
-    let slice_count = exemplar.slice_count();
+    if let [map] = maps {
+        return plan_synthesis(map, options, mask, progress, cancel);
+    }
     // The stack of every sector's slices, for matching only: its metadata is sector 0's, and
-    // the result is split back into sectors before anything reads a slice's radiance.
+    // nothing reads a slice's radiance from it.
     let stack = ShadingMap {
         slices: maps
             .iter()
@@ -264,21 +347,7 @@ pub fn synthesize_sectors(
             .collect(),
         metadata: maps[0].metadata.clone(),
     };
-    let synthesis = synthesize(&stack, options, mask, progress, cancel)?;
-    let mut slices = synthesis.map.slices.into_iter();
-    let tiled: Vec<ShadingMap> = maps
-        .iter()
-        .map(|map| ShadingMap {
-            slices: slices.by_ref().take(slice_count).collect(),
-            metadata: map.metadata.clone(),
-        })
-        .collect();
-    Ok(SectorSynthesis {
-        sectors: exemplar.with_maps(tiled)?,
-        source: synthesis.source,
-        patch: synthesis.patch,
-        overlap: synthesis.overlap,
-    })
+    plan_synthesis(&stack, options, mask, progress, cancel)
 }
 
 /// The map repeated `across` x `down` times: to look at a tileable map's seams.

@@ -12,15 +12,16 @@ use shadingmap::io::atomic::{
     replace_folder_atomically,
 };
 use shadingmap::shading_map::slice_images::{holds_only_slice_pngs, write_slice_pngs};
-use shadingmap::synth::metrics::seam_scores;
+use shadingmap::shading_map::write_gathered_sectors;
+use shadingmap::synth::metrics::gathered_seam_scores;
+use shadingmap::synth::plan_sector_synthesis;
 use shadingmap::{
     build_material, error_heat_map, fit_errors, parse_size, read_azimuth_sectors, read_material,
-    smallest_model, synthesize_sectors, tile_map, write_azimuth_sectors, write_compressed_map,
-    write_compressed_sectors, write_exr_rgb, write_png_rgb8, write_sample_capture, AzimuthSectors,
-    BuildOptions, BuildReport, BuildStage, Camera, CancelToken, CaptureOptions, CropRect, Encoding,
-    Light, LightSelection, MapSummary, Material, Project, ProjectRun, Projection, RenderSettings,
-    SampleLighting, SamplePrecision, SourceMask, SynthesisOptions, ToneMapping, DEFAULT_SIZE,
-    DEFAULT_SLICES,
+    smallest_model, tile_map, write_compressed_map, write_compressed_sectors, write_exr_rgb,
+    write_png_rgb8, write_sample_capture, AzimuthSectors, BuildOptions, BuildReport, BuildStage,
+    Camera, CancelToken, CaptureOptions, CropRect, Encoding, Light, LightSelection, MapSummary,
+    Material, Project, ProjectRun, Projection, RenderSettings, SampleLighting, SamplePrecision,
+    SourceMask, SynthesisOptions, ToneMapping, DEFAULT_SIZE, DEFAULT_SLICES,
 };
 
 use crate::args::{
@@ -480,7 +481,9 @@ pub fn synth(args: SynthArgs) -> Result<()> {
         bar.set_length(total as u64);
         bar.set_position(done as u64);
     };
-    let outcome = synthesize_sectors(
+    // The plan alone, then the file gathered from the exemplar: a 4096x4096 output is never
+    // held as floats, only as the file's half floats.
+    let outcome = plan_sector_synthesis(
         &sectors,
         &options,
         mask.as_ref(),
@@ -488,15 +491,21 @@ pub fn synth(args: SynthArgs) -> Result<()> {
         &CancelToken::default(),
     );
     bar.finish_and_clear();
-    let synthesis = outcome?;
+    let plan = outcome?;
     let seconds = started.elapsed().as_secs_f64();
-    write_azimuth_sectors(&args.output, &synthesis.sectors, SamplePrecision::Half)?;
-    let tiled_map = &synthesis.sectors.maps()[0];
-    let seams: Vec<String> = seam_scores(tiled_map)
+    let size = (plan.width, plan.height);
+    write_gathered_sectors(
+        &args.output,
+        &sectors,
+        &plan.source,
+        size,
+        SamplePrecision::Half,
+    )?;
+    let seams: Vec<String> = gathered_seam_scores(exemplar, &plan.source, size)
         .iter()
         .map(|s| format!("{s:.2}"))
         .collect();
-    let sectors_note = match synthesis.sectors.count() {
+    let sectors_note = match sectors.count() {
         1 => String::new(),
         count => format!(" (all {count} azimuth sectors jointly; the first's seams)"),
     };
@@ -505,13 +514,13 @@ pub fn synth(args: SynthArgs) -> Result<()> {
          {seconds:.2} s; wrap seam scores per slice {}; wrote {}",
         exemplar.width(),
         exemplar.height(),
-        synthesis.patch,
-        synthesis.overlap,
+        plan.patch,
+        plan.overlap,
         seams.join(" "),
         args.output.display()
     );
     if let Some(folder) = &args.tiled_preview {
-        let tiled = tile_map(tiled_map, 2, 2);
+        let tiled = tile_map(&plan.gather(exemplar), 2, 2);
         let files = replace_folder_atomically(
             folder,
             (&holds_only_slice_pngs, "slice PNGs"),
