@@ -144,7 +144,11 @@ pub fn shade(
     let r = rho * brdf.evaluate(point.view, point.light) * cos_light;
     let a_max = source.a_max();
     let top = (source.slice_count() - 1) as f32;
-    let azimuth = light_azimuth_deg(point.light);
+    let azimuth = if source.reads_azimuth() {
+        light_azimuth_deg(point.light)
+    } else {
+        0.0
+    };
     let lookup = |r: f32| lookup_toward(source, point.uv, r, azimuth, above);
     let sample_layer = |layer: f32| source.sample_layer_toward(point.uv, layer, azimuth);
     match technique {

@@ -80,4 +80,7 @@ impl ShadingSource for Material {
     fn sample_layer_toward(&self, uv: Vec2, layer: f32, azimuth_deg: f32) -> Vec3 {
         self.source().sample_layer_toward(uv, layer, azimuth_deg)
     }
+    fn reads_azimuth(&self) -> bool {
+        self.source().reads_azimuth()
+    }
 }

@@ -277,6 +277,10 @@ impl<M: SectorMap> ShadingSource for AzimuthSectors<M> {
         sum / self.maps.len() as f32
     }
 
+    fn reads_azimuth(&self) -> bool {
+        self.maps.len() > 1
+    }
+
     /// The two sectors whose centres bracket the light, blended as two slices are.
     fn sample_layer_toward(&self, uv: Vec2, layer: f32, azimuth_deg: f32) -> Vec3 {
         let (lower, upper, weight) = self.bracket(azimuth_deg);

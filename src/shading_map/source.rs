@@ -25,6 +25,11 @@ pub trait ShadingSource: Sync {
         let _ = azimuth_deg;
         self.sample_layer(uv, layer)
     }
+    /// Whether [`Self::sample_layer_toward`] reads the azimuth at all: a renderer skips
+    /// computing it (an atan2 per sample and light) for the paper's map.
+    fn reads_azimuth(&self) -> bool {
+        false
+    }
 }
 
 impl ShadingSource for ShadingMap {
