@@ -218,9 +218,11 @@ fn sizes_are_bounded_on_both_sides_and_against_memory() {
         &["synth", text(&map), "-o", text(&tiled), "--size", "4096"],
         &limit,
     );
+    // The plan's index per texel and the file's half floats: the output is never held as
+    // floats.
     assert_refused(
         &outcome,
-        "a 4096x4096 synthesis of 8 slices would need 1.7 GB",
+        "a 4096x4096 synthesis of 8 slices would need 872.4 MB",
     );
     let render = root.path().join("big.png");
     let outcome = shadingmap_with(

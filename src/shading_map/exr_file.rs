@@ -177,6 +177,29 @@ fn gathered_layers(
         .collect()
 }
 
+/// The precision [`write_gathered_sectors`] stores `sectors` at when `precision` is asked for
+/// (float where any sector needs it), and the bytes of the samples it makes for a
+/// `width` x `height` output: what to check against memory before planning one.
+pub fn gathered_file_bytes(
+    sectors: &AzimuthSectors,
+    (width, height): (u32, u32),
+    precision: SamplePrecision,
+) -> (SamplePrecision, u64) {
+    let precision = sectors
+        .maps()
+        .iter()
+        .map(|map| stored_precision(map, precision))
+        .max_by_key(|stored| *stored == SamplePrecision::Float)
+        .unwrap_or(precision);
+    let sample_bytes = match precision {
+        SamplePrecision::Half => 2,
+        SamplePrecision::Float => 4,
+    };
+    let layers = sectors.count() * sectors.maps()[0].slice_count() * 3;
+    let bytes = crate::memory_budget::grid_bytes(width, height, layers, sample_bytes);
+    (precision, bytes)
+}
+
 /// Writes, atomically, the maps that `source` gathers from `sectors` (output texel, row-major
 /// in `width` x `height` -> exemplar texel, as a synthesis plans them) without holding them:
 /// only the file's samples, half floats where the maps are half, are made. The file is what
@@ -200,11 +223,11 @@ pub fn write_gathered_sectors(
         ));
     }
     // The gathered values are the exemplar's, so the exemplar decides the precision.
-    let precision = maps
-        .iter()
-        .map(|map| stored_precision(map, precision))
-        .max_by_key(|stored| *stored == SamplePrecision::Float)
-        .unwrap_or(precision);
+    let (precision, bytes) = gathered_file_bytes(sectors, (width, height), precision);
+    crate::memory_budget::check_fits(
+        format_args!("writing a {width}x{height} map to {}", path.display()),
+        bytes,
+    )?;
     let one = maps.len() == 1;
     let layers = maps
         .iter()

@@ -11,7 +11,7 @@ pub mod source;
 pub mod summary;
 
 pub use exr_file::{
-    as_stored, read_azimuth_sectors, read_shading_map, write_azimuth_sectors,
+    as_stored, gathered_file_bytes, read_azimuth_sectors, read_shading_map, write_azimuth_sectors,
     write_gathered_sectors, write_shading_map, SamplePrecision,
 };
 pub use linearize::{linearize, linearize_to, Linearization, SliceSource};

@@ -12,7 +12,7 @@ use shadingmap::io::atomic::{
     replace_folder_atomically,
 };
 use shadingmap::shading_map::slice_images::{holds_only_slice_pngs, write_slice_pngs};
-use shadingmap::shading_map::write_gathered_sectors;
+use shadingmap::shading_map::{gathered_file_bytes, write_gathered_sectors};
 use shadingmap::synth::metrics::gathered_seam_scores;
 use shadingmap::synth::plan_sector_synthesis;
 use shadingmap::{
@@ -482,7 +482,16 @@ pub fn synth(args: SynthArgs) -> Result<()> {
         bar.set_position(done as u64);
     };
     // The plan alone, then the file gathered from the exemplar: a 4096x4096 output is never
-    // held as floats, only as the file's half floats.
+    // held as floats, only as the file's half floats (checked against memory with the plan's
+    // index per texel before any work).
+    let (_, file_bytes) = gathered_file_bytes(&sectors, (width, height), SamplePrecision::Half);
+    shadingmap::memory_budget::check_fits(
+        format_args!(
+            "a {width}x{height} synthesis of {} slices",
+            sectors.count() * exemplar.slice_count()
+        ),
+        file_bytes.saturating_add(shadingmap::memory_budget::grid_bytes(width, height, 1, 4)),
+    )?;
     let outcome = plan_sector_synthesis(
         &sectors,
         &options,
