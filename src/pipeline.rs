@@ -576,6 +576,24 @@ pub enum MaterialMaps<'a> {
     Sectors(&'a AzimuthSectors),
 }
 
+impl<'a> MaterialMaps<'a> {
+    /// The one map, or the first sector's: what the record describes (size, slices, a_max).
+    pub fn first(self) -> &'a ShadingMap {
+        match self {
+            MaterialMaps::One(map) => map,
+            MaterialMaps::Sectors(sectors) => &sectors.maps()[0],
+        }
+    }
+
+    /// What a renderer reads.
+    pub fn source(self) -> &'a dyn ShadingSource {
+        match self {
+            MaterialMaps::One(map) => map,
+            MaterialMaps::Sectors(sectors) => sectors,
+        }
+    }
+}
+
 /// Writes a material folder as a whole (see [`fill_material_folder`]); the folder must not
 /// hold the capture it was built from.
 pub fn write_material_folder(

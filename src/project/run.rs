@@ -23,7 +23,7 @@ use crate::pipeline::{
 };
 use crate::render::{render, RenderSettings};
 use crate::shading_map::linearize::Linearization;
-use crate::shading_map::{as_stored, AzimuthSectors, ShadingMap, ShadingSource};
+use crate::shading_map::{as_stored, AzimuthSectors, ShadingMap};
 use crate::synth::{CancelToken, MaskSource, SynthesisOptions};
 
 use super::document::{CompressionSettings, Project};
@@ -150,21 +150,6 @@ impl BuiltMaps {
             BuiltMaps::One(map) => MaterialMaps::One(map),
             BuiltMaps::Sectors(sectors) => MaterialMaps::Sectors(sectors),
         }
-    }
-}
-
-/// What a material folder's maps are, for the stages that read them.
-fn first_map<'a>(maps: MaterialMaps<'a>) -> &'a ShadingMap {
-    match maps {
-        MaterialMaps::One(map) => map,
-        MaterialMaps::Sectors(sectors) => &sectors.maps()[0],
-    }
-}
-
-fn source_of<'a>(maps: MaterialMaps<'a>) -> &'a dyn ShadingSource {
-    match maps {
-        MaterialMaps::One(map) => map,
-        MaterialMaps::Sectors(sectors) => sectors,
     }
 }
 
@@ -324,14 +309,8 @@ impl ProjectRun {
         };
 
         let remade_map = refresh(&mut self.stored, &build.precision, remade, || {
-            let mut report = build_report(
-                capture,
-                build,
-                resampled,
-                linearization,
-                first_map(maps),
-                tile,
-            );
+            let mut report =
+                build_report(capture, build, resampled, linearization, maps.first(), tile);
             let stored = match maps {
                 MaterialMaps::One(map) => Material::Full(as_stored(map, build.precision)),
                 MaterialMaps::Sectors(sectors) => {
@@ -360,7 +339,7 @@ impl ProjectRun {
             if build.preview_size > 0 {
                 progress(ProjectStage::Preview);
             }
-            render_preview(source_of(maps), build.preview_size)
+            render_preview(maps.source(), build.preview_size)
         })?;
         step(
             &mut ran,
