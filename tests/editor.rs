@@ -648,3 +648,40 @@ fn the_preview_turns_shadows_with_the_light_from_azimuth_sectors() {
         change[1]
     );
 }
+
+#[test]
+fn a_dragged_tile_slider_shows_retiled_maps_while_it_moves() {
+    let mut project = small_project();
+    project.build.tile = Some(SynthesisOptions::new(256, 256));
+    let Some(mut harness) = editor(project) else {
+        return;
+    };
+    go_to(&mut harness, Step::Tile);
+    // A drag changes the setting every frame, faster than a retile finishes; runs that take
+    // under `LIVE_RUN_SECONDS` are let finish, so maps arrive while the value moves. (Had
+    // each change cancelled the run before, none would arrive until the drag stopped.)
+    let before = harness.state().results.generation;
+    let started = Instant::now();
+    let mut seeds = 0;
+    while harness.state().results.generation < before + 2 {
+        if let Some(tile) = harness.state_mut().project.build.tile.as_mut() {
+            tile.seed += 1;
+        }
+        seeds += 1;
+        harness.step();
+        assert!(
+            started.elapsed() < Duration::from_secs(60),
+            "no retiled map arrived in {seeds} frames of a moving slider"
+        );
+    }
+    // Shown while moving: the map of a seed the slider has already left.
+    let shown = harness.state().results.run.report.clone().unwrap();
+    let tile = shown.tile.expect("the map was tiled");
+    assert_eq!(tile.size, [256, 256]);
+    let moving_to = harness.state().project.build.tile.as_ref().unwrap().seed;
+    assert!(tile.seed < moving_to);
+    // Once the slider stops, the last value's map is the one shown.
+    settle(&mut harness);
+    let shown = harness.state().results.run.report.clone().unwrap();
+    assert_eq!(shown.tile.unwrap().seed, moving_to);
+}

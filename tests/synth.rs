@@ -8,7 +8,8 @@ use shadingmap::pipeline::{make_shading_map, BuildOptions};
 use shadingmap::shading_map::{ShadingMap, ShadingMapMetadata};
 use shadingmap::synth::metrics::measure;
 use shadingmap::synth::{
-    synthesize, CancelToken, MaskPolygon, PatchSearch, SeamCut, SourceMask, SynthesisOptions,
+    audit_search, synthesize, CancelToken, MaskPolygon, PatchSearch, SeamCut, SearchBreadth,
+    SourceMask, SynthesisOptions,
 };
 use shadingmap::{Error, LinearImage};
 
@@ -165,6 +166,54 @@ fn the_fast_search_keeps_the_exhaustive_search_quality() {
         );
         assert_eq!(fast, measured(PatchSearch::CoarseToFine, 3).0);
     }
+}
+
+/// The quality rule on the objective both searches minimize, placement by placement on the
+/// same canvas (seams and coherence of two whole syntheses differ by more from seed to seed
+/// than the searches do): the fast picks' summed objective within 2% of the exhaustive
+/// optima's, on the samples at their full 512x512, where the search takes its widest blocks
+/// and misses the optimum at some placements (`bench synth-search`).
+#[test]
+fn the_fast_search_is_within_the_rule_of_the_optimum_at_every_placement() {
+    for (sample, name) in [
+        (common::bundled_sample(), "weave"),
+        (common::root().join("assets/captures/leather"), "leather"),
+    ] {
+        let input = built(&sample, 512, 8);
+        let options = SynthesisOptions::new(320, 320);
+        let (plan, fast) = audit_search(&input, &options, SearchBreadth::default()).unwrap();
+        eprintln!(
+            "{name}: objective {:.4} over the optimum, optimum found at {:.1}% of {} \
+             placements, p95 {:.4}",
+            fast.objective_ratio,
+            fast.optimal_share * 100.0,
+            fast.placements,
+            fast.ratio_p95
+        );
+        assert!(fast.placements > 0);
+        // The fast pick is one of the exhaustive search's candidates: never better.
+        assert!(fast.objective_ratio >= 1.0 - 1e-9 && fast.ratio_p95 >= 1.0 - 1e-9);
+        assert!(fast.objective_ratio <= 1.02, "{name}: {fast:?}");
+        // The audited synthesis is the synthesis: auditing changes no pick.
+        assert_eq!(plan.source, run(&input, &options, None).unwrap().source);
+        // The exhaustive search audited against itself finds the optimum everywhere.
+        let exhaustive = SynthesisOptions {
+            search: PatchSearch::Exhaustive,
+            ..options.clone()
+        };
+        let (_, reference) = audit_search(&input, &exhaustive, SearchBreadth::default()).unwrap();
+        assert_eq!(reference.optimal_share, 1.0);
+        assert!((reference.objective_ratio - 1.0).abs() < 1e-12);
+    }
+    // A search that keeps too few candidates misses: the audit sees it.
+    let input = built(&common::bundled_sample(), 320, 8);
+    let narrow = SearchBreadth {
+        kept_per_level: 1,
+        refined: 1,
+    };
+    let (_, missed) = audit_search(&input, &SynthesisOptions::new(192, 192), narrow).unwrap();
+    assert!(missed.optimal_share < 1.0, "{missed:?}");
+    assert!(missed.objective_ratio > 1.0, "{missed:?}");
 }
 
 #[test]

@@ -8,6 +8,7 @@ pub mod memory;
 pub mod plot;
 pub mod render;
 pub mod synth;
+pub mod synth_search;
 pub mod synth_sizes;
 
 use std::path::{Path, PathBuf};

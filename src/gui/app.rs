@@ -15,6 +15,12 @@ use super::worker::{Report, RunOutputs, Worker};
 use crate::project::{Project, ProjectStage};
 use crate::sample::bundled_sample;
 
+/// How long a run for older settings may go on before newer settings cancel it. Cancelling
+/// at once would show nothing while a slider is dragged (every frame's value cancels the run
+/// before), though retiling 512x512 takes about 0.2 s (`bench synth-sizes`): a run this
+/// short is let finish and shown, and the newest value runs next.
+pub const LIVE_RUN_SECONDS: f64 = 0.5;
+
 /// How the editor starts.
 #[derive(Debug, Clone, Default)]
 pub struct EditorOptions {
@@ -216,8 +222,9 @@ impl EditorApp {
                 .is_some_and(|r| same_build(r, &self.project))
     }
 
-    /// Sends a run when the settings that need one changed; a run in flight for older settings
-    /// is cancelled, and the newest settings run when it has stopped.
+    /// Sends a run when the settings that need one changed. A run in flight for older settings
+    /// is let finish while it is quick (under [`LIVE_RUN_SECONDS`]), so a dragged slider shows
+    /// results as it moves; a longer one is cancelled. The newest settings run when it stops.
     fn schedule_run(&mut self) {
         let current = self
             .requested
@@ -227,7 +234,9 @@ impl EditorApp {
             return;
         }
         if self.worker.is_busy() {
-            self.worker.cancel();
+            if self.worker.busy_seconds() > LIVE_RUN_SECONDS {
+                self.worker.cancel();
+            }
             return;
         }
         if let Err(error) = self.project.validate() {

@@ -162,6 +162,8 @@ pub struct Worker {
     reports: Receiver<Report>,
     cancel: Arc<CancelToken>,
     busy: bool,
+    /// When the job in flight was sent.
+    sent: std::time::Instant,
     thread: Option<JoinHandle<()>>,
 }
 
@@ -263,6 +265,7 @@ impl Worker {
             reports,
             cancel: Arc::new(CancelToken::default()),
             busy: false,
+            sent: std::time::Instant::now(),
             thread: Some(thread),
         }
     }
@@ -270,6 +273,7 @@ impl Worker {
     fn send(&mut self, job: Job) {
         self.cancel = Arc::new(CancelToken::default());
         self.busy = true;
+        self.sent = std::time::Instant::now();
         if let Some(jobs) = &self.jobs {
             let _ = jobs.send((job, Arc::clone(&self.cancel)));
         }
@@ -314,6 +318,15 @@ impl Worker {
     /// Whether a job is in flight.
     pub fn is_busy(&self) -> bool {
         self.busy
+    }
+
+    /// How long the job in flight has run (0 when none is).
+    pub fn busy_seconds(&self) -> f64 {
+        if self.busy {
+            self.sent.elapsed().as_secs_f64()
+        } else {
+            0.0
+        }
     }
 
     /// The reports that arrived since the last call.

@@ -13,6 +13,7 @@ pub mod metrics;
 pub mod quilting;
 pub mod seam;
 pub mod search;
+pub mod search_audit;
 
 use std::sync::atomic::{AtomicBool, Ordering};
 
@@ -21,7 +22,8 @@ use crate::linear_image::LinearImage;
 use crate::shading_map::{AzimuthSectors, ShadingMap, ShadingSource};
 pub use mask::{MaskPolygon, MaskSource, SourceMask};
 pub use metrics::SynthesisMetrics;
-pub use search::PatchSearch;
+pub use search::{PatchSearch, SearchBreadth};
+pub use search_audit::{SearchAudit, SearchAuditSummary};
 
 /// Principal components used for matching: enough for the ~10 degrees of freedom of a stack
 /// of 8 slices, few enough to keep the search fast.
@@ -206,6 +208,65 @@ pub fn plan_synthesis(
     progress: &dyn Fn(usize, usize),
     cancel: &CancelToken,
 ) -> Result<SynthesisPlan> {
+    plan_audited(
+        exemplar,
+        options,
+        mask,
+        progress,
+        cancel,
+        SearchBreadth::default(),
+        None,
+    )
+}
+
+/// [`plan_synthesis`] with `options.search`, scoring at every placement the exhaustive
+/// search's best against the same overlap as well (see [`SearchAudit`]): as slow as an
+/// exhaustive synthesis, for the bench and tests.
+pub fn audit_search(
+    exemplar: &ShadingMap,
+    options: &SynthesisOptions,
+    breadth: SearchBreadth,
+) -> Result<(SynthesisPlan, SearchAuditSummary)> {
+    let audit = SearchAudit::default();
+    let plan = plan_audited(
+        exemplar,
+        options,
+        None,
+        &|_, _| {},
+        &CancelToken::default(),
+        breadth,
+        Some(&audit),
+    )?;
+    Ok((plan, audit.summary()))
+}
+
+/// [`plan_synthesis`] with the coarse-to-fine search as wide as `breadth` says: for the
+/// bench's sweep of speed against the search's loss.
+pub fn plan_synthesis_with_breadth(
+    exemplar: &ShadingMap,
+    options: &SynthesisOptions,
+    breadth: SearchBreadth,
+) -> Result<SynthesisPlan> {
+    plan_audited(
+        exemplar,
+        options,
+        None,
+        &|_, _| {},
+        &CancelToken::default(),
+        breadth,
+        None,
+    )
+}
+
+fn plan_audited(
+    exemplar: &ShadingMap,
+    options: &SynthesisOptions,
+    mask: Option<&SourceMask>,
+    progress: &dyn Fn(usize, usize),
+    cancel: &CancelToken,
+    breadth: SearchBreadth,
+    audit: Option<&SearchAudit>,
+) -> Result<SynthesisPlan> {
     options.validate()?;
     crate::memory_budget::check_fits(
         format_args!("a {}x{} synthesis", options.width, options.height),
@@ -267,6 +328,8 @@ pub fn plan_synthesis(
         overlap,
         progress,
         &|| cancel.is_cancelled(),
+        breadth,
+        audit,
     )?;
     let shift = border::quietest_border(exemplar, &quilt.source, quilt.width, quilt.height);
     let source = border::shift_source(&quilt.source, quilt.width, quilt.height, shift);

@@ -16,8 +16,9 @@ use super::graph_cut::graph_cut_mask;
 use super::seam::new_texel_mask;
 use super::search::{
     block_mean_image, block_side, mean_square, OverlapQuery, PatchSearch, PlanarImage,
-    COARSE_CANDIDATES, KEPT_PER_LEVEL, REFINED,
+    SearchBreadth, COARSE_CANDIDATES,
 };
+use super::search_audit::SearchAudit;
 use super::{SeamCut, SynthesisOptions};
 use crate::error::{Error, Result};
 
@@ -64,9 +65,12 @@ pub fn quilt(
     overlap: u32,
     progress: &dyn Fn(usize, usize),
     cancelled: &dyn Fn() -> bool,
+    breadth: SearchBreadth,
+    audit: Option<&SearchAudit>,
 ) -> Result<Quilt> {
     let mut balance = Balance::new(brightness, exemplar.width, exemplar.height);
-    let quilter = Quilter::new(exemplar, allowed_origins, options, patch, overlap, &balance)?;
+    let mut quilter = Quilter::new(exemplar, allowed_origins, options, patch, overlap, &balance)?;
+    quilter.breadth = breadth;
     let columns = grid(options.width, patch - overlap);
     let rows = grid(options.height, patch - overlap);
     let (cells_across, cells_down) = (columns.len() - 1, rows.len() - 1);
@@ -99,7 +103,7 @@ pub fn quilt(
                 let mut rng = ChaCha8Rng::seed_from_u64(
                     options.seed ^ ((l * 65_537 + k) as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15),
                 );
-                let chosen = quilter.choose(footprint, &under, &balance, &mut rng);
+                let chosen = quilter.choose(footprint, &under, &balance, &mut rng, audit, index);
                 (chosen, quilter.cut(footprint, &under, chosen))
             })
             .collect();
@@ -236,6 +240,7 @@ struct Quilter<'a> {
     /// The mean squared appearance vector: the overlap error's normalization.
     appearance_variance: f64,
     pyramid: Option<Pyramid>,
+    breadth: SearchBreadth,
 }
 
 /// The block levels of the coarse-to-fine search, coarsest first: the first is scored on all
@@ -349,6 +354,7 @@ impl<'a> Quilter<'a> {
             origins,
             appearance_variance: mean_square(exemplar),
             pyramid,
+            breadth: SearchBreadth::default(),
         })
     }
 
@@ -360,13 +366,16 @@ impl<'a> Quilter<'a> {
 
     /// The patch's origin: random where nothing is written yet; otherwise the best match of
     /// what is written under the footprint, found as `options.search` says. Ties go to the
-    /// earlier candidate, so any thread count chooses the same.
+    /// earlier candidate, so any thread count chooses the same. With an `audit`, the
+    /// exhaustive search's best on the same query is scored too, for placement `index`.
     fn choose(
         &self,
         footprint: &Footprint,
         under: &[WrittenTexel],
         balance: &Balance,
         rng: &mut ChaCha8Rng,
+        audit: Option<&SearchAudit>,
+        index: usize,
     ) -> (u32, u32) {
         if under.is_empty() {
             return self.origins[rng.random_range(0..self.origins.len())];
@@ -376,9 +385,30 @@ impl<'a> Quilter<'a> {
             query.push(u as u32, v as u32, self.written(from));
         }
         let desired = balance.desired();
-        let Some(pyramid) = &self.pyramid else {
-            return self.best(&self.origins, &query, footprint, balance, &desired);
+        let (score, chosen) = match &self.pyramid {
+            Some(pyramid) => {
+                let around = self.coarse_candidates(pyramid, &query, footprint, balance, &desired);
+                self.best(&around, &query, footprint, balance, &desired)
+            }
+            None => self.best(&self.origins, &query, footprint, balance, &desired),
         };
+        if let Some(audit) = audit {
+            let (optimum, _) = self.best(&self.origins, &query, footprint, balance, &desired);
+            audit.record(index, score, optimum);
+        }
+        chosen
+    }
+
+    /// The origins the coarse-to-fine search scores texel by texel: the coarsest block level
+    /// on every allowed origin of its grid, each finer one around the best of the coarser.
+    fn coarse_candidates(
+        &self,
+        pyramid: &Pyramid,
+        query: &OverlapQuery,
+        footprint: &Footprint,
+        balance: &Balance,
+        desired: &[f64],
+    ) -> Vec<(u32, u32)> {
         let (fw, fh) = (footprint.width, footprint.height);
         // The coarsest level: every allowed origin of its grid.
         let top = &pyramid.levels[0];
@@ -394,14 +424,14 @@ impl<'a> Quilter<'a> {
                 let placement = (y / top.side) as usize * pyramid.across + (x / top.side) as usize;
                 let matching = errors[placement] as f64 / normalization;
                 let means = &pyramid.brightness[i * slices..(i + 1) * slices];
-                let balancing = balance.cost_of_means(means.iter().map(|&m| m as f64), &desired);
+                let balancing = balance.cost_of_means(means.iter().map(|&m| m as f64), desired);
                 ((matching + BALANCE_WEIGHT * balancing) as f32, i)
             })
             .collect();
         let kept = if pyramid.levels.len() > 1 {
-            KEPT_PER_LEVEL
+            self.breadth.kept_per_level
         } else {
-            REFINED
+            self.breadth.refined
         };
         let mut centres: Vec<(u32, u32)> = best_few(scored, kept)
             .into_iter()
@@ -422,22 +452,25 @@ impl<'a> Quilter<'a> {
                 .map(|(i, &(x, y))| {
                     let matching = blocks.squared_error(&level.image, x / side, y / side) as f64
                         / normalization;
-                    let balancing = balance.cost(x, y, fw, fh, &desired);
+                    let balancing = balance.cost(x, y, fw, fh, desired);
                     ((matching + BALANCE_WEIGHT * balancing) as f32, i)
                 })
                 .collect();
             let last = index + 1 == pyramid.levels.len();
-            let kept = if last { REFINED } else { KEPT_PER_LEVEL };
+            let kept = if last {
+                self.breadth.refined
+            } else {
+                self.breadth.kept_per_level
+            };
             centres = best_few(scored, kept)
                 .into_iter()
                 .map(|i| around[i])
                 .collect();
         }
-        let around = self.neighbourhood(&centres, (side / 2) as i64, 1);
-        self.best(&around, &query, footprint, balance, &desired)
+        self.neighbourhood(&centres, (side / 2) as i64, 1)
     }
 
-    /// The best of `candidates` on every written texel and the balance.
+    /// The best of `candidates` on every written texel and the balance, with its score.
     fn best(
         &self,
         candidates: &[(u32, u32)],
@@ -445,7 +478,7 @@ impl<'a> Quilter<'a> {
         footprint: &Footprint,
         balance: &Balance,
         desired: &[f64],
-    ) -> (u32, u32) {
+    ) -> (f64, (u32, u32)) {
         let normalization = query.texels().max(1) as f64 * self.appearance_variance;
         candidates
             .par_iter()
@@ -457,8 +490,8 @@ impl<'a> Quilter<'a> {
                 (matching + BALANCE_WEIGHT * balancing, i)
             })
             .min_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)))
-            .map(|(_, i)| candidates[i])
-            .unwrap_or(self.origins[0])
+            .map(|(score, i)| (score, candidates[i]))
+            .unwrap_or((f64::INFINITY, self.origins[0]))
     }
 
     /// The allowed origins within `radius` of each of `centres` in steps of `step`, sorted,

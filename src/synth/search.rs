@@ -20,9 +20,31 @@ use super::appearance::AppearanceImage;
 /// operations per origin and block.
 pub(super) const COARSE_CANDIDATES: usize = 4_096;
 /// Best candidates of a block level searched again at the next, with blocks half the side.
-pub(super) const KEPT_PER_LEVEL: usize = 64;
+/// With 64 the search audit (`bench synth-search`) found the leather's picks 2.3% above the
+/// exhaustive optima from 512x512 to 320x320 (the rule allows 2%): the optimum had dropped
+/// out at a block level; 128 finds it there, for about a quarter more time at 4096x4096.
+pub(super) const KEPT_PER_LEVEL: usize = 128;
 /// Best candidates of the last block level searched again texel by texel.
 pub(super) const REFINED: usize = 16;
+
+/// How widely the coarse-to-fine search looks: the candidates each block level keeps for the
+/// next, and those of the last level searched texel by texel around them. The defaults are
+/// [`KEPT_PER_LEVEL`] and [`REFINED`]; the bench sweeps others (speed against the
+/// [`SearchAudit`](super::SearchAudit)'s objective ratio).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+pub struct SearchBreadth {
+    pub kept_per_level: usize,
+    pub refined: usize,
+}
+
+impl Default for SearchBreadth {
+    fn default() -> Self {
+        Self {
+            kept_per_level: KEPT_PER_LEVEL,
+            refined: REFINED,
+        }
+    }
+}
 
 /// How a patch's origin is searched.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]

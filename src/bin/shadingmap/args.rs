@@ -122,6 +122,10 @@ pub enum Suite {
     /// Tileable synthesis at production sizes (256 -> 512 up to 1024 -> 4096): seconds, peak
     /// memory and quality, coarse-to-fine against exhaustive, one thread against all.
     SynthSizes,
+    /// The coarse-to-fine search against the exhaustive optimum on the same canvas, placement
+    /// by placement (maps of 256x256 and 512x512 into 512x512), at several search breadths
+    /// with what each costs to 512 and to 4096.
+    SynthSearch,
     /// CPU render time (800x800, 4 spp) and GPU frame times (512 and 1024) on the sample.
     Render,
     /// Builds from generated captures (10 JPEGs up to 6000x4000; 10 and 60 24-megapixel JPEGs

@@ -22,6 +22,7 @@ pub fn bench(args: BenchArgs) -> Result<()> {
         Suite::Compress => compress(args),
         Suite::Synth => synth(args),
         Suite::SynthSizes => synth_sizes(args),
+        Suite::SynthSearch => synth_search(args),
         Suite::Render => render(args),
         Suite::Build => build(args),
     }
@@ -151,6 +152,23 @@ fn synth_sizes(args: BenchArgs) -> Result<()> {
     }
     if let Some(path) = &args.plot {
         shadingmap::bench::plot::plot_seconds_against_texels(&report.rows, path)?;
+    }
+    Ok(())
+}
+
+fn synth_search(args: BenchArgs) -> Result<()> {
+    use shadingmap::bench::synth_search::bench_synth_search;
+    let samples = [SampleKind::Weave, SampleKind::Leather];
+    let small = inputs(&args, 256, &samples)?;
+    let medium = inputs(&args, 512, &samples)?;
+    let report = bench_synth_search(&small, &medium, args.runs, &|row| {
+        progress_line(row.console_line())
+    })?;
+    if let Some(path) = &args.json {
+        write_json(path, &report)?;
+    }
+    if let Some(path) = &args.markdown {
+        shadingmap::io::atomic::write_bytes_atomically(path, report.markdown().as_bytes())?;
     }
     Ok(())
 }
