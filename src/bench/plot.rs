@@ -145,9 +145,13 @@ pub fn plot_seconds_against_texels(rows: &[SizeRow], path: &Path) -> Result<()> 
     };
     let texels = |r: &SizeRow| r.out_width as f64 * r.out_height as f64;
     // The series: rows of the plotted input at square sizes, grouped by search and threads.
+    // Where a size was measured twice (the quality comparison's row, one run per seed, and
+    // the sweep's, the median of runs of one seed), the later row is plotted: taken first
+    // here, it is the one the stable sort and the dedup keep.
     let mut series: Vec<(String, Vec<(f64, f64)>)> = Vec::new();
     for row in rows
         .iter()
+        .rev()
         .filter(|r| r.input == input && r.out_width == r.out_height && r.input_width == 256)
     {
         let name = format!(
