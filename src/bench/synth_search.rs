@@ -129,7 +129,12 @@ fn audit_row(input: &BenchInput, breadth: SearchBreadth, runs: usize) -> Result<
     };
     let timed = |side: u32| -> Result<f64> {
         let (seconds, plan) = median_seconds(runs, || {
-            plan_synthesis_with_breadth(&input.map, &SynthesisOptions::new(side, side), breadth)
+            plan_synthesis_with_breadth(
+                &input.map,
+                &SynthesisOptions::new(side, side),
+                breadth,
+                None,
+            )
         });
         plan.map(|_| seconds)
     };

@@ -228,24 +228,18 @@ pub fn audit_search(
     breadth: SearchBreadth,
 ) -> Result<(SynthesisPlan, SearchAuditSummary)> {
     let audit = SearchAudit::default();
-    let plan = plan_audited(
-        exemplar,
-        options,
-        None,
-        &|_, _| {},
-        &CancelToken::default(),
-        breadth,
-        Some(&audit),
-    )?;
+    let plan = plan_synthesis_with_breadth(exemplar, options, breadth, Some(&audit))?;
     Ok((plan, audit.summary()))
 }
 
-/// [`plan_synthesis`] with the coarse-to-fine search as wide as `breadth` says: for the
-/// bench's sweep of speed against the search's loss.
+/// [`plan_synthesis`] with the coarse-to-fine search as wide as `breadth` says, and each
+/// placement scored into `audit` where one is given: for the bench's sweep of speed against
+/// the search's loss.
 pub fn plan_synthesis_with_breadth(
     exemplar: &ShadingMap,
     options: &SynthesisOptions,
     breadth: SearchBreadth,
+    audit: Option<&SearchAudit>,
 ) -> Result<SynthesisPlan> {
     plan_audited(
         exemplar,
@@ -254,7 +248,7 @@ pub fn plan_synthesis_with_breadth(
         &|_, _| {},
         &CancelToken::default(),
         breadth,
-        None,
+        audit,
     )
 }
 

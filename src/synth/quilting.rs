@@ -69,8 +69,14 @@ pub fn quilt(
     audit: Option<&SearchAudit>,
 ) -> Result<Quilt> {
     let mut balance = Balance::new(brightness, exemplar.width, exemplar.height);
-    let mut quilter = Quilter::new(exemplar, allowed_origins, options, patch, overlap, &balance)?;
-    quilter.breadth = breadth;
+    let quilter = Quilter::new(
+        exemplar,
+        allowed_origins,
+        options,
+        (patch, overlap),
+        breadth,
+        &balance,
+    )?;
     let columns = grid(options.width, patch - overlap);
     let rows = grid(options.height, patch - overlap);
     let (cells_across, cells_down) = (columns.len() - 1, rows.len() - 1);
@@ -327,8 +333,8 @@ impl<'a> Quilter<'a> {
         exemplar: &'a AppearanceImage,
         allowed_origins: &'a [bool],
         options: &'a SynthesisOptions,
-        patch: u32,
-        overlap: u32,
+        (patch, overlap): (u32, u32),
+        breadth: SearchBreadth,
         balance: &Balance,
     ) -> Result<Self> {
         let (src_w, src_h) = (exemplar.width, exemplar.height);
@@ -354,7 +360,7 @@ impl<'a> Quilter<'a> {
             origins,
             appearance_variance: mean_square(exemplar),
             pyramid,
-            breadth: SearchBreadth::default(),
+            breadth,
         })
     }
 
