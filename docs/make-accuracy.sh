@@ -12,10 +12,13 @@ data=../shared/data
 "$shadingmap" eval --json docs/eval-ground-truth.json --out "$pictures"
 mv "$pictures/contact-sheet.png" "$pictures/eval-contact-sheet.png"
 
-"$shadingmap" eval --holdout "$data/loewenkopf" --json docs/eval-holdout-loewenkopf.json
+# The sector tables take 1 to 24 sectors, each made by least squares and by Eq. 1 per sector.
+sectors=1,2,4,8,16,24
+"$shadingmap" eval --holdout "$data/loewenkopf" --azimuth-sectors "$sectors" \
+  --json docs/eval-holdout-loewenkopf.json
 # RealRTI: the numbers go into the README's table; nothing derived from them is committed.
 for item in realrti-item1 realrti-item4; do
-  "$shadingmap" eval --holdout "$data/$item"
+  "$shadingmap" eval --holdout "$data/$item" --azimuth-sectors "$sectors"
 done
 
 # The loewenkopf relief (NeuralRTI, MIT): its shading map and the four lookups on the plane seen

@@ -13,6 +13,7 @@
 //! Everything a user of the library needs is re-exported here, so `use shadingmap::{...}`
 //! with flat names is enough.
 
+pub mod banded_solve;
 pub mod bench;
 pub mod brdf;
 pub mod capture;
@@ -70,7 +71,8 @@ pub use render::{
 pub use sample::{write_sample_capture, SampleKind, SampleLighting};
 pub use shading_map::{
     linearize, linearize_sectors, read_azimuth_sectors, read_shading_map, write_azimuth_sectors,
-    write_shading_map, AzimuthSectors, MapSummary, SamplePrecision, ShadingMap, ShadingSource,
+    write_shading_map, AzimuthSectors, MapSummary, SamplePrecision, SectorFit, ShadingMap,
+    ShadingSource,
 };
 pub use synth::{
     synthesize, synthesize_sectors, tile_map, CancelToken, MaskPolygon, MaskSource, PatchSearch,

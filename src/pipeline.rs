@@ -24,6 +24,7 @@ use crate::render::{render, RenderSettings, ToneMapping};
 use crate::shading_map::linearize::{
     linearize, Linearization, SliceSource, MAX_SLICES, MIN_SLICES,
 };
+use crate::shading_map::sector_fit::{fitted_members, SectorFit};
 use crate::shading_map::sectors::{sector_members, MAX_SECTORS};
 use crate::shading_map::slice_budget::check_error_budget;
 use crate::shading_map::slice_images::write_slice_pngs;
@@ -64,6 +65,8 @@ pub struct BuildOptions {
     /// Shading maps per sector of light azimuth (beyond the paper; 1: the paper's one map).
     /// More than 1 needs lights from every azimuth: `capture.selection` must be `All`.
     pub azimuth_sectors: usize,
+    /// How more than one sector is made from the dome.
+    pub sector_fit: SectorFit,
 }
 
 impl Default for BuildOptions {
@@ -79,6 +82,7 @@ impl Default for BuildOptions {
             tile: None,
             tile_mask: None,
             azimuth_sectors: 1,
+            sector_fit: SectorFit::default(),
         }
     }
 }
@@ -221,8 +225,11 @@ pub struct BuildReport {
 #[derive(Debug, Clone, Serialize)]
 pub struct SectorRecord {
     pub centre_deg: f32,
-    /// Indices into `source_images`.
+    /// Indices into `source_images`: those the sector was linearized from (per sector), or
+    /// those whose lights fall between its centre and a neighbour's (least squares, where the
+    /// others reach it only through its neighbours).
     pub images: Vec<usize>,
+    pub fit: SectorFit,
 }
 
 /// How a map was made tileable.
@@ -412,7 +419,12 @@ pub fn make_material(
     progress(BuildStage::Linearizing);
     let linearization = linearize_as_asked(&resampled.images, options)?;
     let (sectors, records) = if options.azimuth_sectors > 1 {
-        linearize_capture_sectors(&resampled.images, &linearization, options.azimuth_sectors)?
+        linearize_capture_sectors(
+            &resampled.images,
+            &linearization,
+            options.azimuth_sectors,
+            options.sector_fit,
+        )?
     } else {
         (AzimuthSectors::one(linearization.map.clone()), Vec::new())
     };
@@ -469,21 +481,28 @@ impl BuildReport {
     }
 }
 
-/// `count` sectors of the capture, with the slice count `linearization` picked, and what each
-/// was made of.
+/// `count` sectors of the capture made as `fit` says, with the slice count `linearization`
+/// picked, and what each was made of.
 pub fn linearize_capture_sectors(
     images: &[CapturedImage],
     linearization: &Linearization,
     count: usize,
+    fit: SectorFit,
 ) -> Result<(AzimuthSectors, Vec<SectorRecord>)> {
     let references: Vec<&CapturedImage> = images.iter().collect();
-    let sectors = linearize_sectors(&references, linearization.map.slice_count(), count, 0.0)?;
+    let slices = linearization.map.slice_count();
+    let sectors = linearize_sectors(&references, slices, count, 0.0, fit)?;
+    let spacing_deg = 360.0 / count as f32;
     let records = sectors
         .centres_deg()
         .iter()
         .map(|&centre_deg| SectorRecord {
             centre_deg,
-            images: sector_members(&references, centre_deg, 360.0 / count as f32),
+            images: match fit {
+                SectorFit::PerSector => sector_members(&references, centre_deg, spacing_deg),
+                SectorFit::LeastSquares => fitted_members(&references, centre_deg, spacing_deg),
+            },
+            fit,
         })
         .collect();
     Ok((sectors, records))

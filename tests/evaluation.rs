@@ -16,7 +16,8 @@ use shadingmap::evaluation::{
 };
 use shadingmap::ground_truth::photograph::{dome_lights, photograph};
 use shadingmap::ground_truth::{Mesostructure, ProceduralMaterial, SampleKind};
-use shadingmap::CompressionModel;
+use shadingmap::shading_map::sector_fit::sector_map_label;
+use shadingmap::{CompressionModel, SectorFit};
 
 fn small_options() -> GroundTruthOptions {
     GroundTruthOptions {
@@ -183,23 +184,32 @@ fn a_shadowed_material_is_predicted_worse_off_its_arc_and_azimuth_sectors_recove
         .unwrap()
         .median_rms;
     for set in ["arc", "dome"] {
-        for count in [1, 2, 4, 8] {
-            assert!(rms(set, &format!("{count} sectors")).is_finite());
+        for fit in SectorFit::ALL {
+            for count in [1, 2, 4, 8] {
+                assert!(rms(set, &sector_map_label(count, fit)).is_finite());
+            }
         }
     }
     // This dome has three rings of eight azimuths: eight sectors hold one azimuth's three
     // lights each (two, once one is held out), too few to interpolate shadows in elevation,
-    // so the best count is smaller; any count above one must gain on one map of everything.
-    let best = [2, 4, 8]
-        .map(|count| rms("dome", &format!("{count} sectors")))
-        .into_iter()
-        .fold(f64::INFINITY, f64::min);
-    assert!(
-        best < 0.75 * rms("dome", "1 sectors"),
-        "{:?}",
-        report.sectors
-    );
-    assert!(best < 0.75 * arc_map, "{arc_map} {:?}", report.sectors);
+    // so the best count is smaller; any count above one must gain on one map of everything,
+    // however the sectors are made.
+    for fit in SectorFit::ALL {
+        let best = [2, 4, 8]
+            .map(|count| rms("dome", &sector_map_label(count, fit)))
+            .into_iter()
+            .fold(f64::INFINITY, f64::min);
+        assert!(
+            best < 0.75 * rms("dome", "1 sector"),
+            "{fit}: {:?}",
+            report.sectors
+        );
+        assert!(
+            best < 0.75 * arc_map,
+            "{fit}: {arc_map} {:?}",
+            report.sectors
+        );
+    }
 }
 
 #[test]
@@ -281,7 +291,11 @@ fn what_cannot_be_evaluated_says_why() {
     assert!(success, "{stderr}");
     assert!(stdout.contains("| arc | 4 |"), "{stdout}");
     // Sectors across from a single arc take the whole arc, and its lights read the sector
-    // centred on it: every count predicts it alike.
+    // centred on it: every count predicts it alike. Fitted by least squares, the sectors
+    // without lights follow the arc's through the smoothness around the circle (the arc's
+    // own sector, pulled by them, fits its lights a little differently at each count), and
+    // every count predicts this arc better than the paper's map, which interpolates two
+    // images per slice where the fit weighs all of them (0.026 against 0.033).
     let row = |method: &str| {
         stdout
             .lines()
@@ -289,7 +303,16 @@ fn what_cannot_be_evaluated_says_why() {
             .unwrap_or_else(|| panic!("no {method} row: {stdout}"))
             .to_string()
     };
-    assert_eq!(row("1 sectors"), row("8 sectors"));
+    assert_eq!(row("1 sector"), row("8 sectors, Eq. 1 each"));
+    let rms = |method: &str| -> f64 {
+        let cells = row(method);
+        let cell = cells.split('|').next().unwrap();
+        cell.split('/').nth(1).unwrap().trim().parse().unwrap()
+    };
+    for count in [2, 4, 8] {
+        let (fitted, paper) = (rms(&format!("{count} sectors")), rms("1 sector"));
+        assert!(fitted < paper, "{count} sectors: {fitted} against {paper}");
+    }
 }
 
 #[test]

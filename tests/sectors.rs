@@ -8,16 +8,17 @@ mod common;
 use std::path::{Path, PathBuf};
 
 use glam::Vec2;
+use shadingmap::capture::{CapturedImage, LightDirection};
 use shadingmap::evaluation::{evaluate_sector_truth, SectorTruthOptions};
 use shadingmap::ground_truth::SampleKind;
 use shadingmap::pipeline::{make_material, BuildOptions};
-use shadingmap::shading_map::ShadingSource;
+use shadingmap::shading_map::{linearize_sectors, ShadingSource};
 use shadingmap::{
     compress_sectors, read_azimuth_sectors, read_compressed_map, read_compressed_sectors,
     read_material, read_shading_map, render, synthesize_sectors, write_azimuth_sectors,
     write_compressed_sectors, write_sample_capture, write_shading_map, AzimuthSectors, CancelToken,
-    CaptureOptions, CompressionModel, LightSelection, Material, Precision, RenderSettings,
-    SampleLighting, SamplePrecision, SceneKind, SynthesisOptions,
+    CaptureOptions, CompressionModel, LightSelection, LinearImage, Material, Precision,
+    RenderSettings, SampleLighting, SamplePrecision, SceneKind, SectorFit, SynthesisOptions,
 };
 
 /// The weave sample photographed over a dome (the arc and 72 lamps) into `folder`.
@@ -526,4 +527,132 @@ fn a_synthesis_written_from_its_plan_is_the_gathered_file() {
             .to_string()
             .contains("one index per output texel"));
     }
+}
+
+/// One captured image of `width` x `height` texels lit from (`azimuth_deg`, `elevation_deg`),
+/// its texels `value(x, y)`.
+fn captured(
+    azimuth_deg: f32,
+    elevation_deg: f32,
+    (width, height): (u32, u32),
+    value: impl Fn(u32, u32) -> f32,
+) -> CapturedImage {
+    let mut image = LinearImage::new(width, height);
+    for y in 0..height {
+        for x in 0..width {
+            image.pixels[(y * width + x) as usize] = glam::Vec3::splat(value(x, y));
+        }
+    }
+    CapturedImage {
+        path: format!("{azimuth_deg}-{elevation_deg}.exr").into(),
+        light: LightDirection {
+            elevation_deg,
+            azimuth_deg,
+        },
+        image,
+    }
+}
+
+/// Least-squares sectors on the hard cases: every texel finite and never negative, every
+/// slice at its target average (where the fit's undershoot is clamped, scaled back to it),
+/// whatever the lights leave empty, for 2 and 64 slices, up to 64 sectors, 1x1 to odd sizes.
+#[test]
+fn fitted_sectors_stay_finite_and_keep_their_targets_on_hard_captures() {
+    let ring = |size: (u32, u32), value: &dyn Fn(usize, u32, u32) -> f32| -> Vec<CapturedImage> {
+        (0..12)
+            .map(|index| {
+                let (azimuth, elevation) = (index as f32 * 30.0, 15.0 + (index % 4) as f32 * 20.0);
+                captured(azimuth, elevation, size, |x, y| value(index, x, y))
+            })
+            .collect()
+    };
+    let shadowed = |index: usize, x: u32, y: u32| {
+        let lit = !(x + y + index as u32).is_multiple_of(3);
+        (0.1 + 0.05 * (index % 4) as f32) * if lit { 1.0 } else { 0.02 }
+    };
+    let cases: Vec<(&str, Vec<CapturedImage>)> = vec![
+        ("a shadowed ring", ring((5, 3), &shadowed)),
+        ("an all-black image", {
+            let mut images = ring((4, 4), &shadowed);
+            images[5] = captured(150.0, 35.0, (4, 4), |_, _| 0.0);
+            images
+        }),
+        ("one image 500 times brighter", {
+            let mut images = ring((4, 4), &shadowed);
+            images[7] = captured(210.0, 75.0, (4, 4), |x, y| 50.0 * (1 + (x + y) % 2) as f32);
+            images
+        }),
+        (
+            "HDR from 1e-6 to 1e5",
+            ring((3, 5), &|index, x, y| {
+                if (x + y + index as u32).is_multiple_of(2) {
+                    1e5
+                } else {
+                    1e-6
+                }
+            }),
+        ),
+        (
+            "1x1 texels",
+            ring((1, 1), &|index, _, _| 0.1 + index as f32 * 0.01),
+        ),
+        (
+            "lights on one half of the circle",
+            ring((4, 2), &shadowed)
+                .into_iter()
+                .filter(|image| image.light.azimuth_deg < 180.0)
+                .collect(),
+        ),
+        (
+            "a single arc",
+            (0..5)
+                .map(|index| {
+                    captured(40.0, 10.0 + index as f32 * 18.0, (3, 3), |x, _| {
+                        (index + 1) as f32 * 0.1 * (1 + x) as f32
+                    })
+                })
+                .collect(),
+        ),
+    ];
+    for (case, images) in &cases {
+        let references: Vec<&CapturedImage> = images.iter().collect();
+        for (slices, sectors) in [(2, 8), (8, 3), (64, 16), (8, 64)] {
+            let fitted =
+                linearize_sectors(&references, slices, sectors, 0.0, SectorFit::LeastSquares)
+                    .unwrap_or_else(|error| panic!("{case}: {error}"));
+            let a_max = fitted.a_max() as f64;
+            for (sector, map) in fitted.maps().iter().enumerate() {
+                for slice in &map.slices {
+                    assert!(
+                        slice
+                            .pixels
+                            .iter()
+                            .all(|p| p.is_finite() && p.min_element() >= 0.0),
+                        "{case}, {slices} slices, sector {sector}: {:?}",
+                        slice.pixels
+                    );
+                }
+                for (measured, target) in map
+                    .measured_slice_radiances()
+                    .iter()
+                    .zip(&map.metadata.slice_radiances)
+                {
+                    assert!(
+                        (measured - target).abs() <= 1e-4 * a_max,
+                        "{case}, {slices} slices, {sectors} sectors, sector {sector}: slice \
+                         average {measured} against {target}"
+                    );
+                }
+            }
+        }
+    }
+    // Nothing lit: the fit refuses it as Eq. 1 does.
+    let black: Vec<CapturedImage> = (0..4)
+        .map(|index| captured(index as f32 * 90.0, 40.0, (2, 2), |_, _| 0.0))
+        .collect();
+    let references: Vec<&CapturedImage> = black.iter().collect();
+    let refused = linearize_sectors(&references, 8, 4, 0.0, SectorFit::LeastSquares)
+        .unwrap_err()
+        .to_string();
+    assert!(refused.contains("black"), "{refused}");
 }

@@ -22,8 +22,9 @@ use crate::compress::{compress, CompressionModel, Precision};
 use crate::error::{Error, Result};
 use crate::linear_image::LinearImage;
 use crate::lookup::{lookup, AboveMax};
+use crate::shading_map::sector_fit::{sector_map_label, sector_maps_to_evaluate};
 use crate::shading_map::sectors::check_sector_counts;
-use crate::shading_map::{linearize, linearize_sectors, ShadingSource};
+use crate::shading_map::{linearize, linearize_sectors, SectorFit, ShadingSource};
 
 /// The largest map side a held-out capture is resampled to by default.
 pub const DEFAULT_HOLDOUT_SIZE: u32 = 128;
@@ -48,6 +49,8 @@ pub struct HoldoutOptions {
     pub models: Vec<CompressionModel>,
     /// Sector counts of the azimuth-sector table (every image left out of the whole dome).
     pub sector_counts: Vec<usize>,
+    /// How the maps of more than one sector are made (each count is evaluated with each).
+    pub sector_fits: Vec<SectorFit>,
 }
 
 impl HoldoutOptions {
@@ -61,6 +64,7 @@ impl HoldoutOptions {
             slice_counts: vec![4, 6, 8, 12, 16],
             models: super::synthetic::GroundTruthOptions::default().models,
             sector_counts: vec![1, 2, 4, 8],
+            sector_fits: SectorFit::ALL.to_vec(),
         }
     }
 }
@@ -116,7 +120,7 @@ pub struct HoldoutReport {
     pub medians: Vec<MedianRow>,
     pub storage: Vec<StorageMedian>,
     /// Each image left out of the whole dome and predicted by maps of K sectors of light
-    /// azimuth ("K sectors", the first centred on the arc) and by the nearest other image of
+    /// azimuth (named by [`sector_map_label`], the first centred on the arc) and by the nearest other image of
     /// the dome scaled ("nearest scaled (dome)"), on the arc's interior images and off the arc.
     pub sectors: Vec<MedianRow>,
     pub images: Vec<HeldOutImage>,
@@ -336,14 +340,15 @@ fn sector_medians(
     };
     let mut rows = Vec::new();
     for (set, members) in sets {
-        for &count in &options.sector_counts {
-            progress(&format!("{set}: {count} azimuth sectors"));
+        for (count, fit) in sector_maps_to_evaluate(&options.sector_counts, &options.sector_fits) {
+            let label = sector_map_label(count, fit);
+            progress(&format!("{set}: {label}"));
             let errors = members
                 .par_iter()
                 .map(|&index| {
                     let target = &images[index];
                     let sectors =
-                        linearize_sectors(&others(index), options.slices, count, first_deg)?;
+                        linearize_sectors(&others(index), options.slices, count, first_deg, fit)?;
                     let average = target.image.average_radiance() as f32;
                     let azimuth = target.light.azimuth_deg;
                     Ok(lookup_error(target, |uv| {
@@ -351,7 +356,7 @@ fn sector_medians(
                     }))
                 })
                 .collect::<Result<Vec<_>>>()?;
-            rows.extend(median_row(set, &format!("{count} sectors"), &errors));
+            rows.extend(median_row(set, &label, &errors));
         }
         let nearest: Vec<ErrorMeasure> = members
             .par_iter()

@@ -23,8 +23,9 @@ use crate::ground_truth::photograph::{arc_elevations_deg, dome_lights, photograp
 use crate::ground_truth::{ProceduralMaterial, SampleKind};
 use crate::linear_image::LinearImage;
 use crate::lookup::{lookup_toward, AboveMax};
+use crate::shading_map::sector_fit::{sector_map_label, sector_maps_to_evaluate};
 use crate::shading_map::sectors::check_sector_counts;
-use crate::shading_map::{linearize, linearize_sectors, ShadingSource};
+use crate::shading_map::{linearize, linearize_sectors, SectorFit, ShadingSource};
 
 /// What to evaluate.
 #[derive(Debug, Clone)]
@@ -34,6 +35,8 @@ pub struct SectorTruthOptions {
     pub slices: usize,
     pub materials: Vec<SampleKind>,
     pub sector_counts: Vec<usize>,
+    /// How the maps of more than one sector are made (each count is evaluated with each).
+    pub sector_fits: Vec<SectorFit>,
     /// The captured dome: rings of lamps from 10 to 80 degrees, lamps per ring.
     pub rings: u32,
     pub lamps_per_ring: u32,
@@ -46,6 +49,7 @@ impl Default for SectorTruthOptions {
             slices: 8,
             materials: SampleKind::ALL.to_vec(),
             sector_counts: vec![1, 2, 4, 8],
+            sector_fits: SectorFit::ALL.to_vec(),
             rings: 6,
             lamps_per_ring: 12,
         }
@@ -61,7 +65,8 @@ const TEST_AZIMUTHS: u32 = 12;
 #[derive(Debug, Clone, Serialize)]
 pub struct SectorTruthRow {
     pub material: String,
-    /// "arc map on its arc", "arc map off it", "1 sector" or "K sectors".
+    /// "arc map on its arc", "arc map off it", or a map of sectors as
+    /// [`sector_map_label`] names it.
     pub map: String,
     /// Sectors of the map (the arc map: 1).
     pub sectors: usize,
@@ -221,14 +226,11 @@ pub fn evaluate_sector_truth(
 
         let images = capture(&material, &dome);
         let references: Vec<&CapturedImage> = images.iter().collect();
-        for &count in &options.sector_counts {
-            let sectors = linearize_sectors(&references, options.slices, count, 0.0)?;
+        for (count, fit) in sector_maps_to_evaluate(&options.sector_counts, &options.sector_fits) {
+            let sectors = linearize_sectors(&references, options.slices, count, 0.0, fit)?;
             rows.push(row(
                 kind,
-                match count {
-                    1 => "1 sector".into(),
-                    _ => format!("{count} sectors"),
-                },
+                sector_map_label(count, fit),
                 count,
                 &errors(&sectors, &off_arc),
             ));

@@ -23,7 +23,7 @@ use crate::pipeline::{
 };
 use crate::render::{render, RenderSettings};
 use crate::shading_map::linearize::Linearization;
-use crate::shading_map::{as_stored, AzimuthSectors, ShadingMap};
+use crate::shading_map::{as_stored, AzimuthSectors, SectorFit, ShadingMap};
 use crate::synth::{CancelToken, MaskSource, SynthesisOptions};
 
 use super::document::{CompressionSettings, Project};
@@ -126,7 +126,7 @@ pub struct ProjectRun {
     linearization: Option<Kept<(usize, Option<f64>), Linearization>>,
     /// Maps per sector of light azimuth, where the project asks for more than one (the one
     /// map is the linearization's).
-    sectors: Option<Kept<usize, Option<SectorMaps>>>,
+    sectors: Option<Kept<(usize, SectorFit), Option<SectorMaps>>>,
     tiled: Option<Kept<TileSettings, Option<(BuiltMaps, TileRecord)>>>,
     /// The final map (`Material::Full` or `Material::Sectors`) as its file stores it, and the
     /// record of the build.
@@ -254,13 +254,19 @@ impl ProjectRun {
             return Ok(ran);
         }
 
-        let remade = refresh(&mut self.sectors, &build.azimuth_sectors, remade, || {
+        let sector_settings = (build.azimuth_sectors, build.sector_fit);
+        let remade = refresh(&mut self.sectors, &sector_settings, remade, || {
             if build.azimuth_sectors <= 1 {
                 return Ok(None);
             }
             progress(ProjectStage::Linearize);
-            linearize_capture_sectors(&resampled.images, linearization, build.azimuth_sectors)
-                .map(Some)
+            linearize_capture_sectors(
+                &resampled.images,
+                linearization,
+                build.azimuth_sectors,
+                build.sector_fit,
+            )
+            .map(Some)
         })?;
         // Listed once, whether the map or only its sectors were remade.
         let listed = ran.last() == Some(&ProjectStage::Linearize);
@@ -533,7 +539,9 @@ fn stored_map(material: &Material) -> &ShadingMap {
 }
 
 /// The sector records the sector stage kept.
-fn sectors_records(kept: &Option<Kept<usize, Option<SectorMaps>>>) -> Vec<SectorRecord> {
+fn sectors_records(
+    kept: &Option<Kept<(usize, SectorFit), Option<SectorMaps>>>,
+) -> Vec<SectorRecord> {
     kept.as_ref()
         .and_then(|kept| kept.value.as_ref())
         .map(|(_, records)| records.clone())

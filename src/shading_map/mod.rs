@@ -4,6 +4,7 @@
 pub mod exr_file;
 pub mod linearize;
 pub mod map;
+pub mod sector_fit;
 pub mod sectors;
 pub mod slice_budget;
 pub mod slice_images;
@@ -16,6 +17,7 @@ pub use exr_file::{
 };
 pub use linearize::{linearize, linearize_to, Linearization, SliceSource};
 pub use map::{ShadingMap, ShadingMapMetadata};
+pub use sector_fit::SectorFit;
 pub use sectors::{linearize_sectors, AzimuthSectors};
 pub use slice_budget::{fewest_slices, reproduction_error, SliceChoice};
 pub use source::{bilinear_wrapped, sample_bilinear_wrapped, ShadingSource};

@@ -8,6 +8,7 @@
 use glam::{Vec2, Vec3};
 
 use super::linearize::{default_rho, linearize_to};
+use super::sector_fit::{fit_sectors, SectorFit};
 use super::{ShadingMap, ShadingSource};
 use crate::capture::CapturedImage;
 use crate::error::{Error, Result};
@@ -93,12 +94,14 @@ pub fn check_sector_counts(counts: &[usize]) -> Result<()> {
 
 /// Linearizes `images` (lit from above the horizon, of one size) into `count` sectors of
 /// light azimuth, the first centred on `first_deg`, each with `slice_count` slices to the
-/// whole capture's targets. One sector is the map of every image.
+/// whole capture's targets, made as `fit` says. One sector is the paper's map of every image,
+/// whatever the fit.
 pub fn linearize_sectors(
     images: &[&CapturedImage],
     slice_count: usize,
     count: usize,
     first_deg: f32,
+    fit: SectorFit,
 ) -> Result<AzimuthSectors> {
     check_sector_counts(&[count])?;
     if !first_deg.is_finite() {
@@ -108,6 +111,19 @@ pub fn linearize_sectors(
             "a finite angle in degrees",
         ));
     }
+    match fit {
+        SectorFit::LeastSquares if count > 1 => fit_sectors(images, slice_count, count, first_deg),
+        _ => linearize_each_sector(images, slice_count, count, first_deg),
+    }
+}
+
+/// Eq. 1 within each sector, from the images of [`sector_members`].
+fn linearize_each_sector(
+    images: &[&CapturedImage],
+    slice_count: usize,
+    count: usize,
+    first_deg: f32,
+) -> Result<AzimuthSectors> {
     let radiances: Vec<f64> = images
         .iter()
         .map(|image| image.image.average_radiance())
@@ -138,6 +154,20 @@ pub fn linearize_sectors(
         map.metadata = metadata.clone();
     }
     AzimuthSectors::new(centres_deg, maps)
+}
+
+/// Of evenly spaced `centres_deg`, the two that bracket `azimuth_deg` and the weight of the
+/// second: how every renderer blends two sectors.
+pub fn bracket_azimuth(centres_deg: &[f32], azimuth_deg: f32) -> (usize, usize, f32) {
+    let count = centres_deg.len();
+    if count <= 1 || !azimuth_deg.is_finite() {
+        return (0, 0, 0.0);
+    }
+    let width = 360.0 / count as f32;
+    let position = azimuth_difference(centres_deg[0], azimuth_deg).rem_euclid(360.0) / width;
+    let lower = (position.floor() as usize).min(count - 1);
+    let weight = (position - lower as f32).clamp(0.0, 1.0);
+    (lower, (lower + 1) % count, weight)
 }
 
 /// `count` centres 360 / count apart, the first at `first_deg`, in [0, 360).
@@ -234,16 +264,7 @@ impl<M: SectorMap> AzimuthSectors<M> {
 
     /// The two sectors whose centres bracket `azimuth_deg` and the weight of the second.
     pub fn bracket(&self, azimuth_deg: f32) -> (usize, usize, f32) {
-        let count = self.centres_deg.len();
-        if count == 1 || !azimuth_deg.is_finite() {
-            return (0, 0, 0.0);
-        }
-        let width = 360.0 / count as f32;
-        let position =
-            azimuth_difference(self.centres_deg[0], azimuth_deg).rem_euclid(360.0) / width;
-        let lower = (position.floor() as usize).min(count - 1);
-        let weight = (position - lower as f32).clamp(0.0, 1.0);
-        (lower, (lower + 1) % count, weight)
+        bracket_azimuth(&self.centres_deg, azimuth_deg)
     }
 
     /// The lookup S(s, t, r) with the light at `azimuth_deg` (in the map's frame): the two
@@ -340,7 +361,24 @@ mod tests {
             image(180.0, 80.0, 0.25),
         ];
         let references: Vec<&CapturedImage> = images.iter().collect();
-        let sectors = linearize_sectors(&references, 5, 2, 0.0).unwrap();
+        for fit in SectorFit::ALL {
+            let sectors = linearize_sectors(&references, 5, 2, 0.0, fit).unwrap();
+            sectors_share_the_targets(&images, &sectors);
+        }
+        let sectors = linearize_sectors(&references, 5, 2, 0.0, SectorFit::PerSector).unwrap();
+        let uv = Vec2::new(0.25, 0.5);
+        let r = 0.3;
+        let front = sectors.lookup(uv, r, 0.0, AboveMax::Scale);
+        let back = sectors.lookup(uv, r, 180.0, AboveMax::Scale);
+        let side = sectors.lookup(uv, r, 90.0, AboveMax::Scale);
+        assert!((side - (front + back) / 2.0).abs().max_element() < 1e-6);
+        let one = linearize_sectors(&references, 5, 1, 0.0, SectorFit::PerSector).unwrap();
+        assert_eq!(one.maps[0].metadata.source_radiances.len(), images.len());
+        assert!(linearize_sectors(&references, 5, 0, 0.0, SectorFit::PerSector).is_err());
+        assert!(linearize_sectors(&references, 5, 2, f32::NAN, SectorFit::PerSector).is_err());
+    }
+
+    fn sectors_share_the_targets(images: &[CapturedImage], sectors: &AzimuthSectors) {
         assert_eq!(sectors.centres_deg, vec![0.0, 180.0]);
         let a_max = images[2].image.average_radiance();
         for map in &sectors.maps {
@@ -356,16 +394,6 @@ mod tests {
                 );
             }
         }
-        let uv = Vec2::new(0.25, 0.5);
-        let r = 0.3;
-        let front = sectors.lookup(uv, r, 0.0, AboveMax::Scale);
-        let back = sectors.lookup(uv, r, 180.0, AboveMax::Scale);
-        let side = sectors.lookup(uv, r, 90.0, AboveMax::Scale);
-        assert!((side - (front + back) / 2.0).abs().max_element() < 1e-6);
-        let one = linearize_sectors(&references, 5, 1, 0.0).unwrap();
-        assert_eq!(one.maps[0].metadata.source_radiances.len(), images.len());
-        assert!(linearize_sectors(&references, 5, 0, 0.0).is_err());
-        assert!(linearize_sectors(&references, 5, 2, f32::NAN).is_err());
     }
 
     #[test]

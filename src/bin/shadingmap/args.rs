@@ -226,6 +226,10 @@ pub struct EvalArgs {
     /// the whole dome.
     #[arg(long, value_delimiter = ',', default_values_t = [1, 2, 4, 8])]
     pub azimuth_sectors: Vec<usize>,
+    /// How maps of more than one sector are made, comma-separated: least-squares (every slice
+    /// of every sector fitted to every image), per-sector (Eq. 1 within each sector).
+    #[arg(long, value_delimiter = ',', default_values_t = shadingmap::SectorFit::ALL)]
+    pub sector_fit: Vec<shadingmap::SectorFit>,
     /// Compare maps per sector of light azimuth (--azimuth-sectors) with the procedural ground
     /// truth photographed over a dome and lit between its lamps, instead of the four lookups.
     #[arg(long, conflicts_with = "holdout")]
@@ -304,6 +308,11 @@ pub struct BuildArgs {
     /// shadows turn with the light. Takes every light above the horizon. 1: the paper's map.
     #[arg(long, default_value_t = 1, conflicts_with = "azimuth")]
     pub azimuth_sectors: usize,
+    /// How more than one sector is made: least-squares (every slice of every sector fitted at
+    /// once to every image, as the renderers read them) or per-sector (Eq. 1 within each
+    /// sector, from the lights in it).
+    #[arg(long, default_value_t = shadingmap::SectorFit::LeastSquares)]
+    pub sector_fit: shadingmap::SectorFit,
 }
 
 #[derive(clap::Args)]

@@ -83,6 +83,7 @@ fn build_options(args: &BuildArgs) -> Result<BuildOptions> {
         },
         tile,
         azimuth_sectors: args.azimuth_sectors,
+        sector_fit: args.sector_fit,
         ..BuildOptions::default()
     })
 }

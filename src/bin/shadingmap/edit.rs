@@ -45,6 +45,7 @@ fn sample_build() -> BuildArgs {
         tile_size: None,
         save_project: None,
         azimuth_sectors: 1,
+        sector_fit: shadingmap::SectorFit::LeastSquares,
     }
 }
 

@@ -43,6 +43,7 @@ fn sector_truth(args: &EvalArgs) -> Result<()> {
         size: args.size.unwrap_or(SectorTruthOptions::default().size),
         slices: args.slices,
         sector_counts: args.azimuth_sectors.clone(),
+        sector_fits: args.sector_fit.clone(),
         ..SectorTruthOptions::default()
     };
     if let Some(materials) = &args.materials {
@@ -115,6 +116,7 @@ fn holdout(args: &EvalArgs, capture: std::path::PathBuf) -> Result<()> {
         arc_azimuth_deg: args.arc_azimuth,
         arc_tolerance_deg: args.arc_tolerance,
         sector_counts: args.azimuth_sectors.clone(),
+        sector_fits: args.sector_fit.clone(),
         ..HoldoutOptions::for_capture(capture)
     };
     let bar = spinner("held out");

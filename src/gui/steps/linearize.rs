@@ -7,7 +7,7 @@ use crate::gui::app::EditorApp;
 use crate::gui::pictures::color_image;
 use crate::render::ToneMapping;
 use crate::shading_map::linearize::{MAX_SLICES, MIN_SLICES};
-use crate::LightSelection;
+use crate::{LightSelection, SectorFit};
 
 pub fn settings(app: &mut EditorApp, ui: &mut egui::Ui) {
     let mut automatic = app.project.build.max_slice_error.is_some();
@@ -73,6 +73,20 @@ pub fn settings(app: &mut EditorApp, ui: &mut egui::Ui) {
         }
     }
     if sectors > 1 {
+        let fit = &mut app.project.build.sector_fit;
+        egui::ComboBox::from_label("sector fit")
+            .selected_text(sector_fit_label(*fit))
+            .show_ui(ui, |ui| {
+                for choice in SectorFit::ALL {
+                    ui.selectable_value(fit, choice, sector_fit_label(choice));
+                }
+            })
+            .response
+            .on_hover_text(
+                "least squares: every slice of every sector fitted at once to every photograph, \
+                 so sparsely lit azimuths borrow from their neighbours; Eq. 1 per sector: each \
+                 sector interpolated from the lights in it, as the paper's one map",
+            );
         let last = sectors as usize - 1;
         app.views.sector = app.views.sector.min(last);
         ui.add(egui::Slider::new(&mut app.views.sector, 0..=last).text("sector shown"));
@@ -145,4 +159,12 @@ pub fn view(app: &mut EditorApp, ui: &mut egui::Ui) {
         color_image(&map.slices[slice], &ToneMapping::default())
     });
     super::fitted_image(ui, &texture, egui::Sense::hover());
+}
+
+/// How the editor names a sector fit.
+fn sector_fit_label(fit: SectorFit) -> &'static str {
+    match fit {
+        SectorFit::LeastSquares => "least squares",
+        SectorFit::PerSector => "Eq. 1 per sector",
+    }
 }
