@@ -37,6 +37,7 @@ pub mod render;
 pub mod sample;
 pub mod serde_text;
 pub mod shading_map;
+pub mod statistics;
 pub mod synth;
 
 pub use brdf::{BlinnPhong, BrdfModel, Ggx, Lambert, ModifiedPhong};

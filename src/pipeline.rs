@@ -24,6 +24,9 @@ use crate::render::{render, RenderSettings, ToneMapping};
 use crate::shading_map::linearize::{
     linearize, Linearization, SliceSource, MAX_SLICES, MIN_SLICES,
 };
+use crate::shading_map::sector_count::{
+    choose_sector_count, SectorCountChoice, CANDIDATE_SECTOR_COUNTS,
+};
 use crate::shading_map::sector_fit::{fitted_members, SectorFit};
 use crate::shading_map::sectors::{sector_members, MAX_SECTORS};
 use crate::shading_map::slice_budget::check_error_budget;
@@ -67,6 +70,10 @@ pub struct BuildOptions {
     pub azimuth_sectors: usize,
     /// How more than one sector is made from the dome.
     pub sector_fit: SectorFit,
+    /// Pick the sector count instead: the one of [`CANDIDATE_SECTOR_COUNTS`] whose
+    /// least-squares sectors predict each image best from the others (`azimuth_sectors` is
+    /// then ignored). Needs the least-squares fit and every light above the horizon.
+    pub azimuth_sectors_auto: bool,
 }
 
 impl Default for BuildOptions {
@@ -83,11 +90,27 @@ impl Default for BuildOptions {
             tile_mask: None,
             azimuth_sectors: 1,
             sector_fit: SectorFit::default(),
+            azimuth_sectors_auto: false,
         }
     }
 }
 
 impl BuildOptions {
+    /// Whether these options make maps per sector of light azimuth (several, or a count to
+    /// pick), not the paper's one map.
+    pub fn makes_sectors(&self) -> bool {
+        self.azimuth_sectors > 1 || self.azimuth_sectors_auto
+    }
+
+    /// The sector count as a person reads it: "auto" or the number.
+    pub fn describe_sector_count(&self) -> String {
+        if self.azimuth_sectors_auto {
+            "auto".into()
+        } else {
+            self.azimuth_sectors.to_string()
+        }
+    }
+
     /// Checks every setting once, where the options are built or read; the error names the
     /// setting and the range that works.
     pub fn validate(&self) -> Result<()> {
@@ -139,25 +162,32 @@ impl BuildOptions {
                 format!("1 (the paper's one map) to {MAX_SECTORS}"),
             ));
         }
-        if self.azimuth_sectors > 1 && self.max_slice_error.is_some() {
+        if self.azimuth_sectors_auto && self.sector_fit != SectorFit::LeastSquares {
+            return Err(Error::parameter(
+                "sector fit",
+                self.sector_fit,
+                "least-squares to pick the sector count: its leave-one-out error is what picks it",
+            ));
+        }
+        if self.makes_sectors() && self.max_slice_error.is_some() {
             return Err(Error::parameter(
                 "slice count",
                 "the fewest within an error",
                 format!(
                     "a fixed slice count for {} azimuth sectors: the error budget measures one \
                      map of every light, not the sectors",
-                    self.azimuth_sectors
+                    self.describe_sector_count()
                 ),
             ));
         }
-        if self.azimuth_sectors > 1 && self.capture.selection != LightSelection::All {
+        if self.makes_sectors() && self.capture.selection != LightSelection::All {
             return Err(Error::parameter(
                 "light selection",
                 "one arc",
                 format!(
                     "every light above the horizon for {} azimuth sectors (--all-lights): one \
                      arc holds a single azimuth",
-                    self.azimuth_sectors
+                    self.describe_sector_count()
                 ),
             ));
         }
@@ -218,6 +248,9 @@ pub struct BuildReport {
     /// slices `slice_sources` describes).
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub azimuth_sectors: Vec<SectorRecord>,
+    /// How the sector count was picked, where it was (`--azimuth-sectors auto`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub sector_count_choice: Option<SectorCountChoice>,
     pub files: Vec<PathBuf>,
 }
 
@@ -382,6 +415,7 @@ pub fn build_report(
         warnings,
         tile,
         azimuth_sectors: Vec::new(),
+        sector_count_choice: None,
         files: Vec::new(),
     }
 }
@@ -393,10 +427,10 @@ pub fn make_shading_map(
     options: &BuildOptions,
     progress: &dyn Fn(BuildStage),
 ) -> Result<(ShadingMap, BuildReport)> {
-    if options.azimuth_sectors > 1 {
+    if options.makes_sectors() {
         return Err(Error::parameter(
             "azimuth sectors",
-            options.azimuth_sectors,
+            options.describe_sector_count(),
             "1 for one shading map (make_material makes maps per sector)",
         ));
     }
@@ -418,15 +452,14 @@ pub fn make_material(
     let resampled = resample_capture(&capture, options.crop, options.size)?;
     progress(BuildStage::Linearizing);
     let linearization = linearize_as_asked(&resampled.images, options)?;
-    let (sectors, records) = if options.azimuth_sectors > 1 {
-        linearize_capture_sectors(
-            &resampled.images,
-            &linearization,
-            options.azimuth_sectors,
-            options.sector_fit,
-        )?
+    let (sectors, records, count_choice) = if options.makes_sectors() {
+        linearize_capture_sectors(&resampled.images, &linearization, options)?
     } else {
-        (AzimuthSectors::one(linearization.map.clone()), Vec::new())
+        (
+            AzimuthSectors::one(linearization.map.clone()),
+            Vec::new(),
+            None,
+        )
     };
     let (sectors, tile) = match &options.tile {
         Some(tile_options) => {
@@ -450,7 +483,7 @@ pub fn make_material(
         tile,
     );
     if !records.is_empty() {
-        report.describe_sectors(&linearization, records);
+        report.describe_sectors(&linearization, records, count_choice);
     }
     Ok((sectors, report))
 }
@@ -459,12 +492,25 @@ pub fn make_material(
 /// lights to split) makes K copies of one map.
 fn same_images_warning(records: &[SectorRecord]) -> Option<String> {
     let first = &records.first()?.images;
-    (records.len() > 1 && records.iter().all(|record| record.images == *first)).then(|| {
-        format!(
+    if records.len() > 1 && records.iter().all(|record| record.images == *first) {
+        return Some(format!(
             "all {} azimuth sectors hold the same {} images (the lights do not spread in \
              azimuth): the sectors are copies of one map; expected a dome or several arcs",
             records.len(),
             first.len()
+        ));
+    }
+    // Fitted sectors list the lights near each: where two neighbours at most hold them all,
+    // the others only follow those two around the circle.
+    let lit = records
+        .iter()
+        .filter(|record| !record.images.is_empty())
+        .count();
+    (records.len() > 2 && lit <= 2).then(|| {
+        format!(
+            "{lit} of {} azimuth sectors hold lights (the lights do not spread in azimuth): \
+             the others follow them around the circle; expected a dome or several arcs",
+            records.len()
         )
     })
 }
@@ -472,7 +518,13 @@ fn same_images_warning(records: &[SectorRecord]) -> Option<String> {
 impl BuildReport {
     /// Records maps per sector: each sector's images. The one map's slice sources and its
     /// warnings (a dome's lights do not rise in radiance in file order) describe none of them.
-    pub fn describe_sectors(&mut self, linearization: &Linearization, records: Vec<SectorRecord>) {
+    pub fn describe_sectors(
+        &mut self,
+        linearization: &Linearization,
+        records: Vec<SectorRecord>,
+        count_choice: Option<SectorCountChoice>,
+    ) {
+        self.sector_count_choice = count_choice;
         self.slice_sources.clear();
         self.warnings
             .retain(|warning| !linearization.warnings.contains(warning));
@@ -481,16 +533,30 @@ impl BuildReport {
     }
 }
 
-/// `count` sectors of the capture made as `fit` says, with the slice count `linearization`
-/// picked, and what each was made of.
+/// The sectors of the capture that `options` ask for (their count, or the count picked, and
+/// their fit), with the slice count `linearization` picked, what each was made of, and how
+/// the count was picked where it was.
 pub fn linearize_capture_sectors(
     images: &[CapturedImage],
     linearization: &Linearization,
-    count: usize,
-    fit: SectorFit,
-) -> Result<(AzimuthSectors, Vec<SectorRecord>)> {
+    options: &BuildOptions,
+) -> Result<(AzimuthSectors, Vec<SectorRecord>, Option<SectorCountChoice>)> {
     let references: Vec<&CapturedImage> = images.iter().collect();
     let slices = linearization.map.slice_count();
+    let fit = options.sector_fit;
+    let count_choice = if options.azimuth_sectors_auto {
+        Some(choose_sector_count(
+            &references,
+            slices,
+            0.0,
+            &CANDIDATE_SECTOR_COUNTS,
+        )?)
+    } else {
+        None
+    };
+    let count = count_choice
+        .as_ref()
+        .map_or(options.azimuth_sectors, |choice| choice.count);
     let sectors = linearize_sectors(&references, slices, count, 0.0, fit)?;
     let spacing_deg = 360.0 / count as f32;
     let records = sectors
@@ -505,7 +571,7 @@ pub fn linearize_capture_sectors(
             fit,
         })
         .collect();
-    Ok((sectors, records))
+    Ok((sectors, records, count_choice))
 }
 
 /// The material folder's preview: the map on a sphere, modified Phong, light from 45 degrees;

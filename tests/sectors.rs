@@ -455,6 +455,16 @@ fn crafted_sector_files_and_impossible_options_are_refused() {
         report
             .warnings
             .iter()
+            .any(|w| w.contains("of 4 azimuth sectors hold lights (the lights do not spread")),
+        "{:?}",
+        report.warnings
+    );
+    arc.sector_fit = SectorFit::PerSector;
+    let (_, report) = make_material(&common::bundled_sample(), &arc, &|_| {}).unwrap();
+    assert!(
+        report
+            .warnings
+            .iter()
             .any(|w| w.contains("all 4 azimuth sectors hold the same 10 images")),
         "{:?}",
         report.warnings
@@ -655,4 +665,70 @@ fn fitted_sectors_stay_finite_and_keep_their_targets_on_hard_captures() {
         .unwrap_err()
         .to_string();
     assert!(refused.contains("black"), "{refused}");
+}
+
+/// `build --azimuth-sectors auto` picks the count of the least leave-one-out error, says so,
+/// records every candidate's score in material.json and makes that many sectors; it takes
+/// the least-squares fit only, and the editor's project does the same.
+#[test]
+fn the_sector_count_is_picked_by_leave_one_out() {
+    let folder = tempfile::tempdir().unwrap();
+    let capture = dome_capture(folder.path(), 24);
+    let out = folder.path().join("auto");
+    let (ok, stdout, stderr) = common::shadingmap(&[
+        "build",
+        capture.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+        "--size",
+        "24",
+        "--azimuth-sectors",
+        "auto",
+    ]);
+    assert!(ok, "{stderr}");
+    let record: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("material.json")).unwrap()).unwrap();
+    let choice = &record["sector_count_choice"];
+    let scores = choice["scores"].as_array().unwrap();
+    assert_eq!(scores.len(), 5, "{choice}");
+    let best = scores
+        .iter()
+        .min_by(|a, b| {
+            let score = |s: &serde_json::Value| s["leave_one_out_rms"].as_f64().unwrap();
+            score(a).total_cmp(&score(b))
+        })
+        .unwrap();
+    let count = choice["count"].as_u64().unwrap() as usize;
+    assert_eq!(best["count"].as_u64().unwrap() as usize, count);
+    assert!(
+        stdout.contains(&format!("picked {count} azimuth sectors")),
+        "{stdout}"
+    );
+    let sectors = read_azimuth_sectors(&out.join("shading_map.exr")).unwrap();
+    assert_eq!(sectors.count(), count);
+    assert_eq!(record["azimuth_sectors"].as_array().unwrap().len(), count);
+
+    let (ok, _, stderr) = common::shadingmap(&[
+        "build",
+        capture.to_str().unwrap(),
+        "-o",
+        folder.path().join("refused").to_str().unwrap(),
+        "--azimuth-sectors",
+        "auto",
+        "--sector-fit",
+        "per-sector",
+    ]);
+    assert!(
+        !ok && stderr.contains("least-squares to pick the sector count"),
+        "{stderr}"
+    );
+    assert!(!folder.path().join("refused").exists());
+
+    let options = BuildOptions {
+        azimuth_sectors_auto: true,
+        ..sector_options(1, 24)
+    };
+    let (made, report) = make_material(&capture, &options, &|_| {}).unwrap();
+    assert_eq!(made.count(), count);
+    assert_eq!(report.sector_count_choice.unwrap().count, count);
 }

@@ -22,6 +22,7 @@ use crate::compress::{compress, CompressionModel, Precision};
 use crate::error::{Error, Result};
 use crate::linear_image::LinearImage;
 use crate::lookup::{lookup, AboveMax};
+use crate::shading_map::sector_count::{choose_sector_count, CANDIDATE_SECTOR_COUNTS};
 use crate::shading_map::sector_fit::{sector_map_label, sector_maps_to_evaluate};
 use crate::shading_map::sectors::check_sector_counts;
 use crate::shading_map::{linearize, linearize_sectors, SectorFit, ShadingSource};
@@ -49,6 +50,8 @@ pub struct HoldoutOptions {
     pub models: Vec<CompressionModel>,
     /// Sector counts of the azimuth-sector table (every image left out of the whole dome).
     pub sector_counts: Vec<usize>,
+    /// Also least-squares sectors of the count the training images pick by leave-one-out.
+    pub auto_sectors: bool,
     /// How the maps of more than one sector are made (each count is evaluated with each).
     pub sector_fits: Vec<SectorFit>,
 }
@@ -64,6 +67,7 @@ impl HoldoutOptions {
             slice_counts: vec![4, 6, 8, 12, 16],
             models: super::synthetic::GroundTruthOptions::default().models,
             sector_counts: vec![1, 2, 4, 8],
+            auto_sectors: true,
             sector_fits: SectorFit::ALL.to_vec(),
         }
     }
@@ -123,6 +127,9 @@ pub struct HoldoutReport {
     /// azimuth (named by [`sector_map_label`], the first centred on the arc) and by the nearest other image of
     /// the dome scaled ("nearest scaled (dome)"), on the arc's interior images and off the arc.
     pub sectors: Vec<MedianRow>,
+    /// The counts "auto sectors" picked (by leave-one-out on the training images, among
+    /// [`CANDIDATE_SECTOR_COUNTS`]) for each held-out image, per set; empty where not asked.
+    pub sector_picks: Vec<SectorPicks>,
     pub images: Vec<HeldOutImage>,
     pub seconds: f64,
 }
@@ -227,7 +234,7 @@ pub fn evaluate_holdout(
         held_out.push(predict(&images, index, &on_arc, "dome", options.slices)?);
     }
     let interior = &on_arc[1..on_arc.len() - 1];
-    let sectors = sector_medians(
+    let (sectors, sector_picks) = sector_medians(
         &images,
         [("arc", interior), ("dome", &off_arc)],
         arc_azimuth_deg,
@@ -256,6 +263,7 @@ pub fn evaluate_holdout(
         medians,
         storage,
         sectors,
+        sector_picks,
         images: held_out,
         seconds: started.elapsed().as_secs_f64(),
     })
@@ -329,7 +337,7 @@ fn sector_medians(
     first_deg: f32,
     options: &HoldoutOptions,
     progress: &dyn Fn(&str),
-) -> Result<Vec<MedianRow>> {
+) -> Result<(Vec<MedianRow>, Vec<SectorPicks>)> {
     let others = |index: usize| -> Vec<&CapturedImage> {
         images
             .iter()
@@ -339,7 +347,43 @@ fn sector_medians(
             .collect()
     };
     let mut rows = Vec::new();
+    let mut picks = Vec::new();
     for (set, members) in sets {
+        if options.auto_sectors {
+            progress(&format!("{set}: {AUTO_SECTORS}"));
+            let picked = members
+                .par_iter()
+                .map(|&index| {
+                    let target = &images[index];
+                    let training = others(index);
+                    let choice = choose_sector_count(
+                        &training,
+                        options.slices,
+                        first_deg,
+                        &CANDIDATE_SECTOR_COUNTS,
+                    )?;
+                    let sectors = linearize_sectors(
+                        &training,
+                        options.slices,
+                        choice.count,
+                        first_deg,
+                        SectorFit::LeastSquares,
+                    )?;
+                    let average = target.image.average_radiance() as f32;
+                    let azimuth = target.light.azimuth_deg;
+                    let error = lookup_error(target, |uv| {
+                        sectors.lookup(uv, average, azimuth, AboveMax::Scale)
+                    });
+                    Ok((choice.count, error))
+                })
+                .collect::<Result<Vec<_>>>()?;
+            let errors: Vec<ErrorMeasure> = picked.iter().map(|&(_, error)| error).collect();
+            rows.extend(median_row(set, AUTO_SECTORS, &errors));
+            picks.push(SectorPicks {
+                set: set.into(),
+                counts: picked.iter().map(|&(count, _)| count).collect(),
+            });
+        }
         for (count, fit) in sector_maps_to_evaluate(&options.sector_counts, &options.sector_fits) {
             let label = sector_map_label(count, fit);
             progress(&format!("{set}: {label}"));
@@ -372,7 +416,35 @@ fn sector_medians(
             .collect();
         rows.extend(median_row(set, "nearest scaled (dome)", &nearest));
     }
-    Ok(rows)
+    Ok((rows, picks))
+}
+
+/// The label of least-squares sectors whose count each held-out image's training images
+/// picked.
+pub const AUTO_SECTORS: &str = "auto sectors";
+
+/// The sector counts picked for the images of one set, in the set's order.
+#[derive(Debug, Clone, Serialize)]
+pub struct SectorPicks {
+    pub set: String,
+    pub counts: Vec<usize>,
+}
+
+impl SectorPicks {
+    /// "8 x47, 16 x1": each count picked and how often, fewest sectors first.
+    pub fn describe(&self) -> String {
+        let mut counts = self.counts.clone();
+        counts.sort_unstable();
+        counts.dedup();
+        counts
+            .iter()
+            .map(|&count| {
+                let times = self.counts.iter().filter(|&&c| c == count).count();
+                format!("{count} x{times}")
+            })
+            .collect::<Vec<_>>()
+            .join(", ")
+    }
 }
 
 /// Every method's prediction of image `index` from the images `training` (the PTM from every

@@ -16,6 +16,7 @@ use rayon::prelude::*;
 use serde::Serialize;
 
 use super::error_measure::{median, ErrorMeasure, SquaredError};
+use super::holdout::AUTO_SECTORS;
 use super::sweep::PEAK_RADIANCE;
 use crate::capture::{CapturedImage, LightDirection};
 use crate::error::Result;
@@ -23,6 +24,7 @@ use crate::ground_truth::photograph::{arc_elevations_deg, dome_lights, photograp
 use crate::ground_truth::{ProceduralMaterial, SampleKind};
 use crate::linear_image::LinearImage;
 use crate::lookup::{lookup_toward, AboveMax};
+use crate::shading_map::sector_count::{choose_sector_count, CANDIDATE_SECTOR_COUNTS};
 use crate::shading_map::sector_fit::{sector_map_label, sector_maps_to_evaluate};
 use crate::shading_map::sectors::check_sector_counts;
 use crate::shading_map::{linearize, linearize_sectors, SectorFit, ShadingSource};
@@ -37,6 +39,8 @@ pub struct SectorTruthOptions {
     pub sector_counts: Vec<usize>,
     /// How the maps of more than one sector are made (each count is evaluated with each).
     pub sector_fits: Vec<SectorFit>,
+    /// Also least-squares sectors of the count the dome's images pick by leave-one-out.
+    pub auto_sectors: bool,
     /// The captured dome: rings of lamps from 10 to 80 degrees, lamps per ring.
     pub rings: u32,
     pub lamps_per_ring: u32,
@@ -50,6 +54,7 @@ impl Default for SectorTruthOptions {
             materials: SampleKind::ALL.to_vec(),
             sector_counts: vec![1, 2, 4, 8],
             sector_fits: SectorFit::ALL.to_vec(),
+            auto_sectors: true,
             rings: 6,
             lamps_per_ring: 12,
         }
@@ -226,6 +231,23 @@ pub fn evaluate_sector_truth(
 
         let images = capture(&material, &dome);
         let references: Vec<&CapturedImage> = images.iter().collect();
+        if options.auto_sectors {
+            let choice =
+                choose_sector_count(&references, options.slices, 0.0, &CANDIDATE_SECTOR_COUNTS)?;
+            let sectors = linearize_sectors(
+                &references,
+                options.slices,
+                choice.count,
+                0.0,
+                SectorFit::LeastSquares,
+            )?;
+            rows.push(row(
+                kind,
+                AUTO_SECTORS.into(),
+                choice.count,
+                &errors(&sectors, &off_arc),
+            ));
+        }
         for (count, fit) in sector_maps_to_evaluate(&options.sector_counts, &options.sector_fits) {
             let sectors = linearize_sectors(&references, options.slices, count, 0.0, fit)?;
             rows.push(row(
@@ -281,6 +303,15 @@ pub fn sector_truth_table(report: &SectorTruthReport) -> String {
             })
             .collect();
         text.push_str(&format!("| {map} | {} |\n", cells.join(" | ")));
+    }
+    let picked: Vec<String> = report
+        .rows
+        .iter()
+        .filter(|row| row.map == AUTO_SECTORS)
+        .map(|row| format!("{} {}", row.material, row.sectors))
+        .collect();
+    if !picked.is_empty() {
+        text.push_str(&format!("\n{AUTO_SECTORS} picked: {}\n", picked.join(", ")));
     }
     text
 }

@@ -2,7 +2,7 @@
 
 use std::fmt::Write;
 
-use super::holdout::{HoldoutReport, METHODS};
+use super::holdout::{HoldoutReport, AUTO_SECTORS, METHODS};
 use super::sweep::{Predictor, PHONG_EXPONENTS};
 use super::synthetic::GroundTruthReport;
 
@@ -214,6 +214,14 @@ pub fn holdout_sector_table(report: &HoldoutReport) -> String {
             show(find("arc")),
             show(find("dome"))
         );
+    }
+    for picks in &report.sector_picks {
+        let set = if picks.set == "arc" {
+            "on the arc"
+        } else {
+            "off the arc"
+        };
+        let _ = writeln!(text, "\n{AUTO_SECTORS} picked, {set}: {}", picks.describe());
     }
     text
 }

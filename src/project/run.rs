@@ -23,6 +23,7 @@ use crate::pipeline::{
 };
 use crate::render::{render, RenderSettings};
 use crate::shading_map::linearize::Linearization;
+use crate::shading_map::sector_count::SectorCountChoice;
 use crate::shading_map::{as_stored, AzimuthSectors, SectorFit, ShadingMap};
 use crate::synth::{CancelToken, MaskSource, SynthesisOptions};
 
@@ -115,7 +116,9 @@ type TileSettings = (Option<SynthesisOptions>, Option<MaskSource>);
 type ResampleSettings = (Option<CropRect>, Option<u32>);
 
 /// Maps per sector of light azimuth, with each sector's images.
-type SectorMaps = (AzimuthSectors, Vec<SectorRecord>);
+type SectorMaps = (AzimuthSectors, Vec<SectorRecord>, Option<SectorCountChoice>);
+/// What the sector stage depends on: the count, the fit, whether the count is picked.
+type SectorSettings = (usize, SectorFit, bool);
 
 /// The results of a project's stages, kept between runs.
 #[derive(Debug, Default)]
@@ -126,7 +129,7 @@ pub struct ProjectRun {
     linearization: Option<Kept<(usize, Option<f64>), Linearization>>,
     /// Maps per sector of light azimuth, where the project asks for more than one (the one
     /// map is the linearization's).
-    sectors: Option<Kept<(usize, SectorFit), Option<SectorMaps>>>,
+    sectors: Option<Kept<SectorSettings, Option<SectorMaps>>>,
     tiled: Option<Kept<TileSettings, Option<(BuiltMaps, TileRecord)>>>,
     /// The final map (`Material::Full` or `Material::Sectors`) as its file stores it, and the
     /// record of the build.
@@ -254,19 +257,17 @@ impl ProjectRun {
             return Ok(ran);
         }
 
-        let sector_settings = (build.azimuth_sectors, build.sector_fit);
+        let sector_settings = (
+            build.azimuth_sectors,
+            build.sector_fit,
+            build.azimuth_sectors_auto,
+        );
         let remade = refresh(&mut self.sectors, &sector_settings, remade, || {
-            if build.azimuth_sectors <= 1 {
+            if !build.makes_sectors() {
                 return Ok(None);
             }
             progress(ProjectStage::Linearize);
-            linearize_capture_sectors(
-                &resampled.images,
-                linearization,
-                build.azimuth_sectors,
-                build.sector_fit,
-            )
-            .map(Some)
+            linearize_capture_sectors(&resampled.images, linearization, build).map(Some)
         })?;
         // Listed once, whether the map or only its sectors were remade.
         let listed = ran.last() == Some(&ProjectStage::Linearize);
@@ -275,11 +276,11 @@ impl ProjectRun {
             cancel,
             ProjectStage::Linearize,
             remade,
-            build.azimuth_sectors > 1 && !listed,
+            build.makes_sectors() && !listed,
         )?;
         let sectors = &self.sectors.as_ref().expect("just made").value;
         let linearized = match sectors {
-            Some((sectors, _)) => MaterialMaps::Sectors(sectors),
+            Some((sectors, _, _)) => MaterialMaps::Sectors(sectors),
             None => MaterialMaps::One(&linearization.map),
         };
 
@@ -320,8 +321,8 @@ impl ProjectRun {
             let stored = match maps {
                 MaterialMaps::One(map) => Material::Full(as_stored(map, build.precision)),
                 MaterialMaps::Sectors(sectors) => {
-                    let records = sectors_records(&self.sectors);
-                    report.describe_sectors(linearization, records);
+                    let (records, count_choice) = sectors_records(&self.sectors);
+                    report.describe_sectors(linearization, records, count_choice);
                     Material::Sectors(
                         sectors.with_maps(
                             sectors
@@ -519,7 +520,7 @@ impl ProjectRun {
         }
         match &self.sectors {
             Some(Kept {
-                value: Some((sectors, _)),
+                value: Some((sectors, _, _)),
                 ..
             }) => MaterialMaps::Sectors(sectors),
             _ => MaterialMaps::One(&self.linearization.as_ref().expect("ran").value.map),
@@ -538,12 +539,12 @@ fn stored_map(material: &Material) -> &ShadingMap {
     }
 }
 
-/// The sector records the sector stage kept.
+/// The sector records the sector stage kept, and how it picked their count.
 fn sectors_records(
-    kept: &Option<Kept<(usize, SectorFit), Option<SectorMaps>>>,
-) -> Vec<SectorRecord> {
+    kept: &Option<Kept<SectorSettings, Option<SectorMaps>>>,
+) -> (Vec<SectorRecord>, Option<SectorCountChoice>) {
     kept.as_ref()
         .and_then(|kept| kept.value.as_ref())
-        .map(|(_, records)| records.clone())
+        .map(|(_, records, choice)| (records.clone(), choice.clone()))
         .unwrap_or_default()
 }

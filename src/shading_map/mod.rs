@@ -4,6 +4,7 @@
 pub mod exr_file;
 pub mod linearize;
 pub mod map;
+pub mod sector_count;
 pub mod sector_fit;
 pub mod sectors;
 pub mod slice_budget;

@@ -111,7 +111,7 @@ fn unknown(slice: usize, sector: usize, sectors: usize) -> usize {
 
 /// The lookup's weights on the unknowns for a light at `azimuth_deg` of average radiance
 /// `radiance`: the two sectors around it times the two slices around r (at most 4 entries).
-fn lookup_weights(
+pub(super) fn lookup_weights(
     centres_deg: &[f32],
     slice_count: usize,
     a_max: f64,
@@ -153,7 +153,7 @@ fn add_penalty(matrix: &mut BandedMatrix, row: &[(usize, f64)], smoothness: f64)
 }
 
 /// The weight of every image in every slice of every sector: `weights[unknown][image]`.
-fn slice_weights(
+pub(super) fn slice_weights(
     centres_deg: &[f32],
     slice_count: usize,
     a_max: f64,

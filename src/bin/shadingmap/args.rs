@@ -306,8 +306,10 @@ pub struct BuildArgs {
     /// Shading maps per sector of light azimuth, from a dome (beyond the paper): K maps, each
     /// from the lights around its azimuth, blended by the light's azimuth when rendered, so
     /// shadows turn with the light. Takes every light above the horizon. 1: the paper's map.
-    #[arg(long, default_value_t = 1, conflicts_with = "azimuth")]
-    pub azimuth_sectors: usize,
+    /// `auto` picks the count (2, 4, 8, 16 or 24) whose least-squares sectors predict each
+    /// image best from the others.
+    #[arg(long, default_value = "1", conflicts_with = "azimuth", value_parser = parse_sector_count)]
+    pub azimuth_sectors: SectorCount,
     /// How more than one sector is made: least-squares (every slice of every sector fitted at
     /// once to every image, as the renderers read them) or per-sector (Eq. 1 within each
     /// sector, from the lights in it).
@@ -443,4 +445,27 @@ impl std::str::FromStr for ModelChoiceArg {
             model => model.parse().map(ModelChoiceArg::Model),
         }
     }
+}
+
+/// `--azimuth-sectors`: a count, or `auto`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SectorCount {
+    Fixed(usize),
+    Auto,
+}
+
+impl SectorCount {
+    /// Whether it asks for maps per sector rather than the paper's one map.
+    pub fn makes_sectors(self) -> bool {
+        self != SectorCount::Fixed(1)
+    }
+}
+
+fn parse_sector_count(text: &str) -> Result<SectorCount, String> {
+    if text == "auto" {
+        return Ok(SectorCount::Auto);
+    }
+    text.parse().map(SectorCount::Fixed).map_err(|_| {
+        format!("{text:?}: expected a sector count (1 for the paper's one map) or auto")
+    })
 }

@@ -26,7 +26,7 @@ use shadingmap::{
 
 use crate::args::{
     BuildArgs, CompressArgs, GenerateArgs, InfoArgs, ModelChoiceArg, RenderArgs, RunArgs,
-    SliceCount, SynthArgs,
+    SectorCount, SliceCount, SynthArgs,
 };
 use crate::output::{say, tell};
 use crate::spinner;
@@ -50,7 +50,7 @@ fn build_options(args: &BuildArgs) -> Result<BuildOptions> {
             } else {
                 Encoding::Srgb
             },
-            selection: if args.all_lights || args.azimuth_sectors > 1 {
+            selection: if args.all_lights || args.azimuth_sectors.makes_sectors() {
                 LightSelection::All
             } else {
                 LightSelection::Arc {
@@ -82,7 +82,11 @@ fn build_options(args: &BuildArgs) -> Result<BuildOptions> {
             SamplePrecision::Half
         },
         tile,
-        azimuth_sectors: args.azimuth_sectors,
+        azimuth_sectors: match args.azimuth_sectors {
+            SectorCount::Fixed(count) => count,
+            SectorCount::Auto => 1,
+        },
+        azimuth_sectors_auto: args.azimuth_sectors == SectorCount::Auto,
         sector_fit: args.sector_fit,
         ..BuildOptions::default()
     })
@@ -171,6 +175,9 @@ fn print_build(report: &BuildReport, output: &Path, started: Instant) -> Result<
         .iter()
         .filter(|f| f.starts_with("slices"))
         .count();
+    if let Some(choice) = &report.sector_count_choice {
+        say!("picked {}", choice.describe());
+    }
     match report.azimuth_sectors.len() {
         0 => say!("wrote {written} slice PNGs in {}", slices.display()),
         sectors => say!(

@@ -44,7 +44,7 @@ fn sample_build() -> BuildArgs {
         tile: false,
         tile_size: None,
         save_project: None,
-        azimuth_sectors: 1,
+        azimuth_sectors: crate::args::SectorCount::Fixed(1),
         sector_fit: shadingmap::SectorFit::LeastSquares,
     }
 }

@@ -59,46 +59,70 @@ pub fn settings(app: &mut EditorApp, ui: &mut egui::Ui) {
     app.views.slice = app.views.slice.min(top);
     ui.add(egui::Slider::new(&mut app.views.slice, 0..=top).text("slice shown"));
     ui.separator();
-    let mut sectors = app.project.build.azimuth_sectors as u32;
-    let response = super::integer_slider(ui, "Azimuth sectors", &mut sectors, 1..=16)
-        .on_hover_text(
-            "maps per sector of light azimuth, from a dome (beyond the paper): each made from \
-             the lights around its azimuth, so shadows turn with the light in the preview; \
-             more than 1 uses every light above the horizon",
-        );
-    if response.changed() {
-        app.project.build.azimuth_sectors = sectors as usize;
-        if sectors > 1 {
-            app.project.build.capture.selection = LightSelection::All;
+    let build = &mut app.project.build;
+    let mut sectors = build.azimuth_sectors as u32;
+    ui.add_enabled_ui(!build.azimuth_sectors_auto, |ui| {
+        let response = super::integer_slider(ui, "Azimuth sectors", &mut sectors, 1..=16)
+            .on_hover_text(
+                "maps per sector of light azimuth, from a dome (beyond the paper): each made \
+                 from the lights around its azimuth, so shadows turn with the light in the \
+                 preview; more than 1 uses every light above the horizon",
+            );
+        if response.changed() {
+            build.azimuth_sectors = sectors as usize;
+            if sectors > 1 {
+                build.capture.selection = LightSelection::All;
+            }
+        }
+    });
+    let mut auto = build.azimuth_sectors_auto;
+    let picked = ui.checkbox(&mut auto, "pick the count").on_hover_text(
+        "the count of 2, 4, 8, 16 or 24 whose least-squares sectors predict each photograph \
+         best from the others (leave one out)",
+    );
+    if picked.changed() {
+        build.azimuth_sectors_auto = auto;
+        if auto {
+            build.capture.selection = LightSelection::All;
+            build.sector_fit = SectorFit::LeastSquares;
         }
     }
-    if sectors > 1 {
-        let fit = &mut app.project.build.sector_fit;
-        egui::ComboBox::from_label("sector fit")
-            .selected_text(sector_fit_label(*fit))
-            .show_ui(ui, |ui| {
-                for choice in SectorFit::ALL {
-                    ui.selectable_value(fit, choice, sector_fit_label(choice));
-                }
-            })
-            .response
-            .on_hover_text(
-                "least squares: every slice of every sector fitted at once to every photograph, \
-                 so sparsely lit azimuths borrow from their neighbours; Eq. 1 per sector: each \
-                 sector interpolated from the lights in it, as the paper's one map",
-            );
-        let last = sectors as usize - 1;
+    if build.makes_sectors() {
+        ui.add_enabled_ui(!build.azimuth_sectors_auto, |ui| {
+            let fit = &mut build.sector_fit;
+            egui::ComboBox::from_label("sector fit")
+                .selected_text(sector_fit_label(*fit))
+                .show_ui(ui, |ui| {
+                    for choice in SectorFit::ALL {
+                        ui.selectable_value(fit, choice, sector_fit_label(choice));
+                    }
+                })
+                .response
+                .on_hover_text(
+                    "least squares: every slice of every sector fitted at once to every \
+                     photograph, so sparsely lit azimuths borrow from their neighbours; Eq. 1 \
+                     per sector: each sector interpolated from the lights in it, as the \
+                     paper's one map",
+                );
+        });
+        let report = app.results.run.report.as_ref();
+        if let Some(choice) = report.and_then(|r| r.sector_count_choice.as_ref()) {
+            ui.label(format!("picked {}", choice.describe()));
+        }
+        let records = report.map(|r| r.azimuth_sectors.as_slice()).unwrap_or(&[]);
+        let last = match records.len() {
+            0 => build.azimuth_sectors.max(1) - 1,
+            made => made - 1,
+        };
         app.views.sector = app.views.sector.min(last);
         ui.add(egui::Slider::new(&mut app.views.sector, 0..=last).text("sector shown"));
-        if let Some(records) = app.results.run.report.as_ref().map(|r| &r.azimuth_sectors) {
-            if let Some(record) = records.get(app.views.sector) {
-                ui.label(format!(
-                    "sector {}: lights around {:.0} deg, {} images",
-                    app.views.sector,
-                    record.centre_deg,
-                    record.images.len()
-                ));
-            }
+        if let Some(record) = records.get(app.views.sector) {
+            ui.label(format!(
+                "sector {}: lights around {:.0} deg, {} images",
+                app.views.sector,
+                record.centre_deg,
+                record.images.len()
+            ));
         }
     }
     let Some(report) = &app.results.run.report else {
