@@ -649,6 +649,40 @@ fn the_preview_turns_shadows_with_the_light_from_azimuth_sectors() {
     );
 }
 
+/// *pick the count* on a dome: the project asks for the count, every light and the
+/// least-squares fit, the run picks one by leave-one-out, and the step says which.
+#[test]
+fn the_linearize_step_picks_the_sector_count() {
+    let folder = tempfile::tempdir().unwrap().keep();
+    shadingmap::write_sample_capture(
+        shadingmap::SampleKind::Weave,
+        24,
+        shadingmap::SampleLighting::Dome,
+        &folder,
+    )
+    .unwrap();
+    let mut project = Project::for_capture(folder);
+    project.build.size = Some(24);
+    project.build.preview_size = 0;
+    project.build.sector_fit = shadingmap::SectorFit::PerSector;
+    let Some(mut harness) = editor(project) else {
+        return;
+    };
+    go_to(&mut harness, Step::Linearize);
+    harness.get_by_label("pick the count").click();
+    harness.run_steps(2);
+    let build = harness.state().project.build.clone();
+    assert!(build.azimuth_sectors_auto);
+    assert_eq!(build.capture.selection, shadingmap::LightSelection::All);
+    assert_eq!(build.sector_fit, shadingmap::SectorFit::LeastSquares);
+    settle(&mut harness);
+    let report = harness.state().results.run.report.clone().unwrap();
+    let choice = report.sector_count_choice.expect("the count was picked");
+    assert_eq!(report.azimuth_sectors.len(), choice.count);
+    let said = format!("picked {}", choice.describe());
+    harness.get_by_label(&said);
+}
+
 #[test]
 fn a_dragged_tile_slider_shows_retiled_maps_while_it_moves() {
     let mut project = small_project();
