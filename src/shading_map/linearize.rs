@@ -49,27 +49,7 @@ pub fn linearize_to(
     slice_count: usize,
     a_max: Option<f64>,
 ) -> Result<Linearization> {
-    if !(MIN_SLICES..=MAX_SLICES).contains(&slice_count) {
-        return Err(Error::parameter(
-            "slice count",
-            slice_count,
-            format!("{MIN_SLICES} to {MAX_SLICES} (slice 0 is black, so 1 slice holds nothing)"),
-        ));
-    }
-    if images.is_empty() {
-        return Err(Error::parameter("image count", 0, "at least 1 image"));
-    }
-    let radiances: Vec<f64> = images
-        .par_iter()
-        .map(|image| image.image.average_radiance())
-        .collect();
-    let brightest_radiance = radiances.iter().cloned().fold(0.0, f64::max);
-    // Below this a capture is black up to 8-bit rounding noise; dividing by it would blow up.
-    if brightest_radiance < crate::shading_map::map::MIN_A_MAX {
-        return Err(Error::BlackCapture {
-            a_max: brightest_radiance,
-        });
-    }
+    let (radiances, brightest_radiance) = checked_radiances(images, slice_count)?;
     let a_max = a_max.map_or(brightest_radiance, |a_max| a_max.max(brightest_radiance));
 
     let mut warnings = Vec::new();
@@ -121,6 +101,35 @@ pub fn linearize_to(
         warnings,
         slice_choice: None,
     })
+}
+
+/// Checks that `slice_count` slices can be made of `images` (at least one, not all black)
+/// and returns each image's average radiance and the brightest of them: what every way of
+/// linearizing starts from.
+pub(super) fn checked_radiances(
+    images: &[&CapturedImage],
+    slice_count: usize,
+) -> Result<(Vec<f64>, f64)> {
+    if !(MIN_SLICES..=MAX_SLICES).contains(&slice_count) {
+        return Err(Error::parameter(
+            "slice count",
+            slice_count,
+            format!("{MIN_SLICES} to {MAX_SLICES} (slice 0 is black, so 1 slice holds nothing)"),
+        ));
+    }
+    if images.is_empty() {
+        return Err(Error::parameter("image count", 0, "at least 1 image"));
+    }
+    let radiances: Vec<f64> = images
+        .par_iter()
+        .map(|image| image.image.average_radiance())
+        .collect();
+    let brightest = radiances.iter().cloned().fold(0.0, f64::max);
+    // Below this a capture is black up to 8-bit rounding noise; dividing by it would blow up.
+    if brightest < crate::shading_map::map::MIN_A_MAX {
+        return Err(Error::BlackCapture { a_max: brightest });
+    }
+    Ok((radiances, brightest))
 }
 
 /// The knots bracketing `target`: the first knot at or above it and the one before. Since the

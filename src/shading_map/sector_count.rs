@@ -10,7 +10,7 @@
 use rayon::prelude::*;
 use serde::Serialize;
 
-use super::map::MIN_A_MAX;
+use super::linearize::checked_radiances;
 use super::sector_fit::{lookup_weights, slice_weights};
 use super::sectors::{check_sector_counts, evenly_spaced_centres};
 use crate::capture::CapturedImage;
@@ -156,14 +156,7 @@ pub fn choose_sector_count(
             "at least one candidate count and two images (one left out of the others)",
         ));
     }
-    let radiances: Vec<f64> = images
-        .iter()
-        .map(|image| image.image.average_radiance())
-        .collect();
-    let a_max = radiances.iter().cloned().fold(0.0, f64::max);
-    if a_max < MIN_A_MAX {
-        return Err(Error::BlackCapture { a_max });
-    }
+    let (radiances, a_max) = checked_radiances(images, slice_count)?;
     let lights: Vec<(f32, f64)> = images
         .iter()
         .zip(&radiances)

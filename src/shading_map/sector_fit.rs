@@ -18,12 +18,12 @@
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use super::linearize::{default_rho, MAX_SLICES, MIN_SLICES};
-use super::map::{ShadingMap, ShadingMapMetadata, MIN_A_MAX};
+use super::linearize::{checked_radiances, default_rho};
+use super::map::{ShadingMap, ShadingMapMetadata};
 use super::sectors::{azimuth_difference, bracket_azimuth, evenly_spaced_centres, AzimuthSectors};
 use crate::banded_solve::BandedMatrix;
 use crate::capture::CapturedImage;
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::linear_image::LinearImage;
 
 /// How the maps of K > 1 sectors are made (one sector is always the paper's Eq. 1 map).
@@ -233,24 +233,7 @@ pub fn fit_sectors(
     count: usize,
     first_deg: f32,
 ) -> Result<AzimuthSectors> {
-    if !(MIN_SLICES..=MAX_SLICES).contains(&slice_count) {
-        return Err(Error::parameter(
-            "slice count",
-            slice_count,
-            format!("{MIN_SLICES} to {MAX_SLICES} (slice 0 is black, so 1 slice holds nothing)"),
-        ));
-    }
-    if images.is_empty() {
-        return Err(Error::parameter("image count", 0, "at least 1 image"));
-    }
-    let radiances: Vec<f64> = images
-        .par_iter()
-        .map(|image| image.image.average_radiance())
-        .collect();
-    let a_max = radiances.iter().cloned().fold(0.0, f64::max);
-    if a_max < MIN_A_MAX {
-        return Err(Error::BlackCapture { a_max });
-    }
+    let (radiances, a_max) = checked_radiances(images, slice_count)?;
     let centres_deg = evenly_spaced_centres(first_deg, count);
     let lights: Vec<(f32, f64)> = images
         .iter()
