@@ -24,9 +24,7 @@ use crate::render::{render, RenderSettings, ToneMapping};
 use crate::shading_map::linearize::{
     linearize, Linearization, SliceSource, MAX_SLICES, MIN_SLICES,
 };
-use crate::shading_map::sector_count::{
-    choose_sector_count, SectorCountChoice, CANDIDATE_SECTOR_COUNTS,
-};
+use crate::shading_map::sector_count::{fit_picked_sectors, SectorCountChoice};
 use crate::shading_map::sector_fit::{fitted_members, SectorFit};
 use crate::shading_map::sectors::{sector_members, MAX_SECTORS};
 use crate::shading_map::slice_budget::check_error_budget;
@@ -544,21 +542,17 @@ pub fn linearize_capture_sectors(
     let references: Vec<&CapturedImage> = images.iter().collect();
     let slices = linearization.map.slice_count();
     let fit = options.sector_fit;
-    let count_choice = if options.azimuth_sectors_auto {
-        Some(choose_sector_count(
-            &references,
-            slices,
-            0.0,
-            &CANDIDATE_SECTOR_COUNTS,
-        )?)
+    let (sectors, count_choice) = if options.azimuth_sectors_auto {
+        let (sectors, choice) = fit_picked_sectors(&references, slices, 0.0)?;
+        (sectors, Some(choice))
     } else {
-        None
+        let count = options.azimuth_sectors;
+        (
+            linearize_sectors(&references, slices, count, 0.0, fit)?,
+            None,
+        )
     };
-    let count = count_choice
-        .as_ref()
-        .map_or(options.azimuth_sectors, |choice| choice.count);
-    let sectors = linearize_sectors(&references, slices, count, 0.0, fit)?;
-    let spacing_deg = 360.0 / count as f32;
+    let spacing_deg = 360.0 / sectors.count() as f32;
     let records = sectors
         .centres_deg()
         .iter()

@@ -449,26 +449,25 @@ fn crafted_sector_files_and_impossible_options_are_refused() {
 
     let mut arc = sector_options(4, 16);
     arc.capture.selection = LightSelection::All;
-    let (one_arc, report) = make_material(&common::bundled_sample(), &arc, &|_| {}).unwrap();
-    assert_eq!(one_arc.count(), 4);
-    assert!(
-        report
-            .warnings
-            .iter()
-            .any(|w| w.contains("of 4 azimuth sectors hold lights (the lights do not spread")),
-        "{:?}",
-        report.warnings
-    );
-    arc.sector_fit = SectorFit::PerSector;
-    let (_, report) = make_material(&common::bundled_sample(), &arc, &|_| {}).unwrap();
-    assert!(
-        report
-            .warnings
-            .iter()
-            .any(|w| w.contains("all 4 azimuth sectors hold the same 10 images")),
-        "{:?}",
-        report.warnings
-    );
+    for (fit, warning) in [
+        (
+            SectorFit::LeastSquares,
+            "of 4 azimuth sectors hold lights (the lights do not spread",
+        ),
+        (
+            SectorFit::PerSector,
+            "all 4 azimuth sectors hold the same 10 images",
+        ),
+    ] {
+        arc.sector_fit = fit;
+        let (one_arc, report) = make_material(&common::bundled_sample(), &arc, &|_| {}).unwrap();
+        assert_eq!(one_arc.count(), 4);
+        assert!(
+            report.warnings.iter().any(|w| w.contains(warning)),
+            "{fit}: {:?}",
+            report.warnings
+        );
+    }
 }
 
 /// The synthesis's file written from its plan alone (never holding the output as floats) is the

@@ -22,10 +22,10 @@ use crate::compress::{compress, CompressionModel, Precision};
 use crate::error::{Error, Result};
 use crate::linear_image::LinearImage;
 use crate::lookup::{lookup, AboveMax};
-use crate::shading_map::sector_count::{choose_sector_count, CANDIDATE_SECTOR_COUNTS};
+use crate::shading_map::sector_count::fit_picked_sectors;
 use crate::shading_map::sector_fit::{sector_map_label, sector_maps_to_evaluate};
 use crate::shading_map::sectors::check_sector_counts;
-use crate::shading_map::{linearize, linearize_sectors, SectorFit, ShadingSource};
+use crate::shading_map::{linearize, linearize_sectors, AzimuthSectors, SectorFit, ShadingSource};
 
 /// The largest map side a held-out capture is resampled to by default.
 pub const DEFAULT_HOLDOUT_SIZE: u32 = 128;
@@ -128,7 +128,7 @@ pub struct HoldoutReport {
     /// the dome scaled ("nearest scaled (dome)"), on the arc's interior images and off the arc.
     pub sectors: Vec<MedianRow>,
     /// The counts "auto sectors" picked (by leave-one-out on the training images, among
-    /// [`CANDIDATE_SECTOR_COUNTS`]) for each held-out image, per set; empty where not asked.
+    /// [`crate::shading_map::sector_count::CANDIDATE_SECTOR_COUNTS`]) for each held-out image, per set; empty where not asked.
     pub sector_picks: Vec<SectorPicks>,
     pub images: Vec<HeldOutImage>,
     pub seconds: f64,
@@ -346,6 +346,15 @@ fn sector_medians(
             .map(|(_, image)| image)
             .collect()
     };
+    // Image `index` read from `sectors` at its own average radiance and light azimuth.
+    let prediction_error = |index: usize, sectors: &AzimuthSectors| {
+        let target = &images[index];
+        let average = target.image.average_radiance() as f32;
+        let azimuth = target.light.azimuth_deg;
+        lookup_error(target, |uv| {
+            sectors.lookup(uv, average, azimuth, AboveMax::Scale)
+        })
+    };
     let mut rows = Vec::new();
     let mut picks = Vec::new();
     for (set, members) in sets {
@@ -354,27 +363,9 @@ fn sector_medians(
             let picked = members
                 .par_iter()
                 .map(|&index| {
-                    let target = &images[index];
-                    let training = others(index);
-                    let choice = choose_sector_count(
-                        &training,
-                        options.slices,
-                        first_deg,
-                        &CANDIDATE_SECTOR_COUNTS,
-                    )?;
-                    let sectors = linearize_sectors(
-                        &training,
-                        options.slices,
-                        choice.count,
-                        first_deg,
-                        SectorFit::LeastSquares,
-                    )?;
-                    let average = target.image.average_radiance() as f32;
-                    let azimuth = target.light.azimuth_deg;
-                    let error = lookup_error(target, |uv| {
-                        sectors.lookup(uv, average, azimuth, AboveMax::Scale)
-                    });
-                    Ok((choice.count, error))
+                    let (sectors, choice) =
+                        fit_picked_sectors(&others(index), options.slices, first_deg)?;
+                    Ok((choice.count, prediction_error(index, &sectors)))
                 })
                 .collect::<Result<Vec<_>>>()?;
             let errors: Vec<ErrorMeasure> = picked.iter().map(|&(_, error)| error).collect();
@@ -390,14 +381,9 @@ fn sector_medians(
             let errors = members
                 .par_iter()
                 .map(|&index| {
-                    let target = &images[index];
                     let sectors =
                         linearize_sectors(&others(index), options.slices, count, first_deg, fit)?;
-                    let average = target.image.average_radiance() as f32;
-                    let azimuth = target.light.azimuth_deg;
-                    Ok(lookup_error(target, |uv| {
-                        sectors.lookup(uv, average, azimuth, AboveMax::Scale)
-                    }))
+                    Ok(prediction_error(index, &sectors))
                 })
                 .collect::<Result<Vec<_>>>()?;
             rows.extend(median_row(set, &label, &errors));

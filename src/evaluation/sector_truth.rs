@@ -24,7 +24,7 @@ use crate::ground_truth::photograph::{arc_elevations_deg, dome_lights, photograp
 use crate::ground_truth::{ProceduralMaterial, SampleKind};
 use crate::linear_image::LinearImage;
 use crate::lookup::{lookup_toward, AboveMax};
-use crate::shading_map::sector_count::{choose_sector_count, CANDIDATE_SECTOR_COUNTS};
+use crate::shading_map::sector_count::fit_picked_sectors;
 use crate::shading_map::sector_fit::{sector_map_label, sector_maps_to_evaluate};
 use crate::shading_map::sectors::check_sector_counts;
 use crate::shading_map::{linearize, linearize_sectors, SectorFit, ShadingSource};
@@ -232,15 +232,7 @@ pub fn evaluate_sector_truth(
         let images = capture(&material, &dome);
         let references: Vec<&CapturedImage> = images.iter().collect();
         if options.auto_sectors {
-            let choice =
-                choose_sector_count(&references, options.slices, 0.0, &CANDIDATE_SECTOR_COUNTS)?;
-            let sectors = linearize_sectors(
-                &references,
-                options.slices,
-                choice.count,
-                0.0,
-                SectorFit::LeastSquares,
-            )?;
+            let (sectors, choice) = fit_picked_sectors(&references, options.slices, 0.0)?;
             rows.push(row(
                 kind,
                 AUTO_SECTORS.into(),

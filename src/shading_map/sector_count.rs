@@ -11,8 +11,10 @@ use rayon::prelude::*;
 use serde::Serialize;
 
 use super::linearize::checked_radiances;
-use super::sector_fit::{lookup_weights, slice_weights};
-use super::sectors::{check_sector_counts, evenly_spaced_centres};
+use super::sector_fit::{lookup_weights, sector_lights, slice_weights, SectorFit};
+use super::sectors::{
+    check_sector_counts, evenly_spaced_centres, linearize_sectors, AzimuthSectors,
+};
 use crate::capture::CapturedImage;
 use crate::error::{Error, Result};
 use crate::statistics::median;
@@ -157,11 +159,7 @@ pub fn choose_sector_count(
         ));
     }
     let (radiances, a_max) = checked_radiances(images, slice_count)?;
-    let lights: Vec<(f32, f64)> = images
-        .iter()
-        .zip(&radiances)
-        .map(|(image, &radiance)| (image.light.azimuth_deg, radiance))
-        .collect();
+    let lights = sector_lights(images, &radiances);
     let gram = gram_matrix(images);
     let scores = candidates
         .iter()
@@ -174,18 +172,34 @@ pub fn choose_sector_count(
             )
         })
         .collect::<Result<Vec<_>>>()?;
-    let best = scores
+    let count = scores
         .iter()
         .min_by(|a, b| {
             a.leave_one_out_rms
                 .total_cmp(&b.leave_one_out_rms)
                 .then(a.count.cmp(&b.count))
         })
-        .expect("at least one candidate");
-    Ok(SectorCountChoice {
-        count: best.count,
-        scores: scores.clone(),
-    })
+        .expect("at least one candidate")
+        .count;
+    Ok(SectorCountChoice { count, scores })
+}
+
+/// Least-squares sectors of the count [`choose_sector_count`] picks among
+/// [`CANDIDATE_SECTOR_COUNTS`] (`--azimuth-sectors auto`), and how it picked it.
+pub fn fit_picked_sectors(
+    images: &[&CapturedImage],
+    slice_count: usize,
+    first_deg: f32,
+) -> Result<(AzimuthSectors, SectorCountChoice)> {
+    let choice = choose_sector_count(images, slice_count, first_deg, &CANDIDATE_SECTOR_COUNTS)?;
+    let sectors = linearize_sectors(
+        images,
+        slice_count,
+        choice.count,
+        first_deg,
+        SectorFit::LeastSquares,
+    )?;
+    Ok((sectors, choice))
 }
 
 #[cfg(test)]

@@ -18,9 +18,11 @@
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use super::linearize::{checked_radiances, default_rho};
-use super::map::{ShadingMap, ShadingMapMetadata};
-use super::sectors::{azimuth_difference, bracket_azimuth, evenly_spaced_centres, AzimuthSectors};
+use super::linearize::checked_radiances;
+use super::map::ShadingMap;
+use super::sectors::{
+    azimuth_difference, bracket_azimuth, dome_metadata, evenly_spaced_centres, AzimuthSectors,
+};
 use crate::banded_solve::BandedMatrix;
 use crate::capture::CapturedImage;
 use crate::error::Result;
@@ -215,6 +217,15 @@ pub(super) fn slice_weights(
     Ok(weights)
 }
 
+/// Each image's light azimuth and average radiance (`radiances`): all the fit needs of it.
+pub(super) fn sector_lights(images: &[&CapturedImage], radiances: &[f64]) -> Vec<(f32, f64)> {
+    images
+        .iter()
+        .zip(radiances)
+        .map(|(image, &radiance)| (image.light.azimuth_deg, radiance))
+        .collect()
+}
+
 /// The images whose lights the fit weighs directly on the sector at `centre_deg`: those less
 /// than one sector spacing away in azimuth (the others reach it through its neighbours).
 pub fn fitted_members(images: &[&CapturedImage], centre_deg: f32, spacing_deg: f32) -> Vec<usize> {
@@ -235,19 +246,19 @@ pub fn fit_sectors(
 ) -> Result<AzimuthSectors> {
     let (radiances, a_max) = checked_radiances(images, slice_count)?;
     let centres_deg = evenly_spaced_centres(first_deg, count);
-    let lights: Vec<(f32, f64)> = images
-        .iter()
-        .zip(&radiances)
-        .map(|(image, &radiance)| (image.light.azimuth_deg, radiance))
-        .collect();
-    let weights = slice_weights(&centres_deg, slice_count, a_max, &lights)?;
+    let weights = slice_weights(
+        &centres_deg,
+        slice_count,
+        a_max,
+        &sector_lights(images, &radiances),
+    )?;
+    let metadata = dome_metadata(images, radiances, a_max, slice_count);
     let (width, height) = (images[0].image.width, images[0].image.height);
-    let top = (slice_count - 1) as f64;
     let fitted: Vec<LinearImage> = weights
         .par_iter()
         .enumerate()
         .map(|(index, slice_weights)| {
-            let target = (index / count + 1) as f64 * a_max / top;
+            let target = metadata.slice_radiances[index / count + 1];
             let mut slice = weighted_sum(images, slice_weights, width, height);
             // Clamping raised the average where the fit undershot; scaled back to the
             // target, the slice blends with the others as Eq. 1's slices do.
@@ -259,18 +270,6 @@ pub fn fit_sectors(
             slice
         })
         .collect();
-    let brightest = (0..images.len())
-        .max_by(|&a, &b| radiances[a].total_cmp(&radiances[b]).then(b.cmp(&a)))
-        .expect("an empty capture was refused above");
-    let metadata = ShadingMapMetadata {
-        a_max,
-        slice_radiances: (0..slice_count)
-            .map(|slice| slice as f64 * a_max / (slice_count - 1) as f64)
-            .collect(),
-        source_elevations_deg: images.iter().map(|i| i.light.elevation_deg).collect(),
-        source_radiances: radiances,
-        rho: default_rho(a_max, images[brightest].light.elevation_deg),
-    };
     // Unknowns are slice-major (slice 1 of every sector, then slice 2, ...): the i-th
     // fitted image is sector i mod K's next slice.
     let mut maps: Vec<ShadingMap> = (0..count)

@@ -9,7 +9,7 @@ use glam::{Vec2, Vec3};
 
 use super::linearize::{default_rho, linearize_to};
 use super::sector_fit::{fit_sectors, SectorFit};
-use super::{ShadingMap, ShadingSource};
+use super::{ShadingMap, ShadingMapMetadata, ShadingSource};
 use crate::capture::CapturedImage;
 use crate::error::{Error, Result};
 use crate::lookup::{lookup_toward, AboveMax};
@@ -141,19 +141,36 @@ fn linearize_each_sector(
             linearize_to(&members, slice_count, Some(a_max)).map(|linearization| linearization.map)
         })
         .collect::<Result<_>>()?;
-    // One metadata for all: the targets already agree; rho and the sources are the capture's,
-    // so each sector shades as brightly as the whole dome's map would.
-    let brightest = (0..images.len())
-        .max_by(|&a, &b| radiances[a].total_cmp(&radiances[b]).then(b.cmp(&a)))
-        .expect("linearize_to refused an empty capture");
-    let mut metadata = maps[0].metadata.clone();
-    metadata.rho = default_rho(metadata.a_max, images[brightest].light.elevation_deg);
-    metadata.source_elevations_deg = images.iter().map(|i| i.light.elevation_deg).collect();
-    metadata.source_radiances = radiances;
+    // One metadata for all: the targets already agree; rho and the sources are the capture's.
+    let metadata = dome_metadata(images, radiances, a_max, slice_count);
     for map in &mut maps {
         map.metadata = metadata.clone();
     }
     AzimuthSectors::new(centres_deg, maps)
+}
+
+/// The metadata every sector of a dome shares, however the sectors are made: the slice
+/// targets of `a_max` (the brightest of `radiances`, the images' averages), and rho and the
+/// sources of the whole capture, so that each sector shades as brightly as the dome's one
+/// map would.
+pub(super) fn dome_metadata(
+    images: &[&CapturedImage],
+    radiances: Vec<f64>,
+    a_max: f64,
+    slice_count: usize,
+) -> ShadingMapMetadata {
+    let brightest = (0..images.len())
+        .max_by(|&a, &b| radiances[a].total_cmp(&radiances[b]).then(b.cmp(&a)))
+        .expect("an empty capture is refused before its sectors are made");
+    ShadingMapMetadata {
+        a_max,
+        slice_radiances: (0..slice_count)
+            .map(|slice| slice as f64 * a_max / (slice_count - 1) as f64)
+            .collect(),
+        source_elevations_deg: images.iter().map(|i| i.light.elevation_deg).collect(),
+        source_radiances: radiances,
+        rho: default_rho(a_max, images[brightest].light.elevation_deg),
+    }
 }
 
 /// Of evenly spaced `centres_deg`, the two that bracket `azimuth_deg` and the weight of the
