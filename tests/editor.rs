@@ -5,6 +5,8 @@
 #![cfg(feature = "gui")]
 
 mod common;
+#[path = "editor/day.rs"]
+mod day;
 
 use std::path::Path;
 use std::time::{Duration, Instant};
@@ -540,12 +542,7 @@ fn the_budgets_pick_the_fewest_slices_and_the_smallest_model_that_look_the_same(
     let compression = state.project.compression.expect("a model was picked");
     let message = state.status.message.clone().unwrap_or_default();
     assert!(message.contains("the smallest within"), "{message}");
-    let (error, _, _) = state
-        .results
-        .run
-        .fit
-        .as_ref()
-        .expect("the picked model ran");
+    let (error, _, _) = state.results.run.fit.first().expect("the picked model ran");
     assert!(
         error.rms <= state.views.model_budget,
         "{compression:?}: {}",

@@ -34,6 +34,54 @@ pub struct EditorOptions {
     pub step: Option<Step>,
 }
 
+impl EditorOptions {
+    /// Refuses a frame report the editor could not write at exit, or whose writing would
+    /// replace what it edits: a folder, a missing folder, the project it opens, a file in the
+    /// capture folder it opens (the captures are never written). Checked before the window
+    /// opens, as the CLI checks its outputs before the work.
+    pub fn check(&self) -> crate::Result<()> {
+        let Some(report) = &self.frame_report else {
+            return Ok(());
+        };
+        let refuse = |message: String| {
+            Err(crate::Error::Write {
+                path: report.clone(),
+                message,
+            })
+        };
+        if report.is_dir() {
+            return refuse(
+                "it is a folder: expected the path of a JSON file for the frame times".into(),
+            );
+        }
+        let parent = match report.parent() {
+            Some(parent) if !parent.as_os_str().is_empty() => parent,
+            _ => Path::new("."),
+        };
+        if !parent.is_dir() {
+            return refuse(format!(
+                "its folder {} does not exist: expected a file in an existing folder",
+                parent.display()
+            ));
+        }
+        if let Some(open) = &self.open {
+            crate::io::atomic::refuse_overwriting_input(open, report)?;
+            if let (true, Ok(capture), Ok(folder)) =
+                (open.is_dir(), open.canonicalize(), parent.canonicalize())
+            {
+                if folder.starts_with(&capture) {
+                    return refuse(format!(
+                        "it lies in the capture folder {} that the editor opens; the captures \
+                         are never written: choose a file elsewhere",
+                        open.display()
+                    ));
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
 /// What the worker's last run made, as the views show it.
 #[derive(Default)]
 pub struct Results {
@@ -51,15 +99,35 @@ pub struct Results {
 #[derive(Default)]
 pub struct Status {
     pub running: Option<ProjectStage>,
+    /// An error of the user's last action (an open, a save, an export): it stays until it is
+    /// dismissed or replaced, so it cannot scroll away while the artist looks elsewhere.
     pub error: Option<String>,
+    /// Why the last run failed: cleared when a run succeeds (the settings that caused it are
+    /// gone).
+    pub run_error: Option<String>,
     pub message: Option<String>,
+    /// The message tells of the settings the next run makes, so that run keeps it.
+    pub message_leads_to_run: bool,
 }
 
-/// An in-window dialog: a path to open or save, or the question before quitting.
+impl Status {
+    /// Shows the error of an action, on standard error too (a terminal that started the
+    /// editor keeps it after the window has closed).
+    pub fn fail(&mut self, error: impl std::fmt::Display) {
+        let error = error.to_string();
+        eprintln!("error: {error}");
+        self.error = Some(error);
+        self.message = None;
+    }
+}
+
+/// An in-window dialog: a path to open or save, or the question before quitting or before
+/// opening another document over unsaved changes.
 pub enum Dialog {
     Open(String),
     SaveAs(String),
     ConfirmQuit,
+    ConfirmOpen(PathBuf),
 }
 
 /// What eframe keeps between sessions.
@@ -68,7 +136,39 @@ pub enum Dialog {
 struct Remembered {
     last_project: Option<PathBuf>,
     recent_captures: Vec<PathBuf>,
+    /// Where each recent project was left: reopening it returns there.
+    views: Vec<(PathBuf, RememberedView)>,
 }
+
+/// The step and view a project was left on (not part of the document: moving between steps
+/// is no edit).
+#[derive(serde::Serialize, serde::Deserialize, Clone, Debug, PartialEq)]
+#[serde(default)]
+pub struct RememberedView {
+    /// The step's name.
+    pub step: String,
+    pub split: bool,
+    /// The split view's second BRDF, as `--brdf` writes it.
+    pub second_brdf: String,
+    pub slice: usize,
+    pub sector: usize,
+}
+
+impl Default for RememberedView {
+    fn default() -> Self {
+        let preview = steps::preview::PreviewState::default();
+        Self {
+            step: Step::Import.name().into(),
+            split: preview.split,
+            second_brdf: preview.second_brdf.to_string(),
+            slice: 4,
+            sector: 0,
+        }
+    }
+}
+
+/// How many projects' views are remembered.
+const REMEMBERED_VIEWS: usize = 16;
 
 const STORAGE_KEY: &str = "shadingmap-editor";
 
@@ -82,6 +182,13 @@ pub struct EditorApp {
     pub worker: Worker,
     /// The settings the last run was asked for (capture, build, compression).
     requested: Option<Project>,
+    /// Whether the job in flight is that run (not a comparison or an export).
+    run_in_flight: bool,
+    /// Whether the user pressed Cancel on the job in flight.
+    cancel_asked: bool,
+    /// The settings whose run the user cancelled: they are not run again until the settings
+    /// change (the last finished results stay shown meanwhile).
+    cancelled: Option<Project>,
     pub results: Results,
     pub status: Status,
     pub undoer: Undoer<Project>,
@@ -91,10 +198,14 @@ pub struct EditorApp {
     pub file_dialogs: super::file_dialogs::FileDialogs,
     pub views: steps::Views,
     pub recent_captures: Vec<PathBuf>,
+    /// Where recent projects were left, newest first.
+    pub remembered_views: Vec<(PathBuf, RememberedView)>,
     pub gpu: Result<(), String>,
     /// The adapter the preview draws with.
     pub adapter: Option<String>,
     pub target_format: wgpu::TextureFormat,
+    /// eframe's wgpu state, where the preview's renderer keeps its resources and last error.
+    pub render_state: Option<egui_wgpu::RenderState>,
     frames: u64,
     frame_seconds: Vec<f64>,
     /// The frames drawn while the worker ran a job (a build, a synthesis, a fit).
@@ -103,6 +214,8 @@ pub struct EditorApp {
     ui_seconds: Vec<f64>,
     options: EditorOptions,
     allowed_to_close: bool,
+    /// The window's title as last sent: it names the document being edited.
+    window_title: String,
 }
 
 impl EditorApp {
@@ -129,6 +242,9 @@ impl EditorApp {
             step: options.step.unwrap_or(Step::Import),
             worker,
             requested: None,
+            run_in_flight: false,
+            cancel_asked: false,
+            cancelled: None,
             results: Results::default(),
             status: Status::default(),
             undoer: Undoer::default(),
@@ -137,46 +253,88 @@ impl EditorApp {
             file_dialogs: Default::default(),
             views: Default::default(),
             recent_captures: remembered.recent_captures,
+            remembered_views: remembered.views,
             gpu,
             adapter,
             target_format,
+            render_state: cc.wgpu_render_state.clone(),
             frames: 0,
             frame_seconds: Vec::new(),
             busy_frame_seconds: Vec::new(),
             ui_seconds: Vec::new(),
             options: options.clone(),
             allowed_to_close: false,
+            window_title: String::new(),
         };
         let start = options
             .open
             .or(remembered.last_project.filter(|p| p.is_file()));
-        if let Some(path) = start {
-            app.open(&path);
+        if let Some(path) = &start {
+            app.open(path);
+        }
+        if let Some(step) = options.step {
+            app.step = step;
+        }
+        if let Err(error) = app.options.check() {
+            app.status.fail(error);
+            app.options.frame_report = None;
+        }
+        if let (Some(path), Some(report)) = (&start, &app.options.frame_report) {
+            // The remembered project is known only now: the report must not replace it either.
+            if let Err(error) = crate::io::atomic::refuse_overwriting_input(path, report) {
+                app.status.fail(error);
+                app.options.frame_report = None;
+            }
         }
         app
     }
 
-    /// Opens a project file, or a capture folder as a new project. A bad file is a message in
-    /// the status line; the current project stays.
+    /// Opens a project file, or a capture folder as a new project. Over unsaved changes it
+    /// asks first (the open happens when the user answers).
     pub fn open(&mut self, path: &Path) {
-        let path = &capture_folder_or_project(path);
-        if path.is_dir() {
-            self.project = Project::for_capture(path);
-            self.project_path = None;
-            self.saved = self.project.clone();
-            self.remember_capture(path);
-            self.status.message = Some(format!("opened capture {}", file_name(path)));
+        if self.has_unsaved_changes() {
+            self.dialog = Some(Dialog::ConfirmOpen(path.to_path_buf()));
             return;
         }
-        match Project::read(path) {
-            Ok(project) => {
-                self.project = project;
-                self.project_path = Some(path.to_path_buf());
-                self.saved = self.project.clone();
-                self.status.message = Some(format!("opened {}", file_name(path)));
+        self.open_discarding_changes(path);
+    }
+
+    /// Opens `path` as the new document with a history of its own: undo never reaches back
+    /// into the document before, whose settings would then be saved into this one's file. A
+    /// path that cannot be opened changes nothing but the error shown.
+    pub fn open_discarding_changes(&mut self, path: &Path) {
+        let path = capture_folder_or_project(path);
+        let opened = if path.is_dir() {
+            // The capture's light file and image headers are read now, so a folder that is
+            // no capture is refused before it replaces anything.
+            let project = Project::for_capture(&path);
+            crate::capture::load_capture(&path, &project.build.capture).map(|_| (project, None))
+        } else {
+            Project::read(&path).map(|project| (project, Some(path.clone())))
+        };
+        match opened {
+            Ok((project, project_path)) => {
+                self.remember_view();
+                if project_path.is_none() {
+                    self.remember_capture(&path);
+                }
+                if let Some(file) = &project_path {
+                    self.restore_view(file);
+                }
+                self.status.message = Some(match &project_path {
+                    Some(file) => format!("opened {}", file_name(file)),
+                    None => format!("opened capture {}", file_name(&path)),
+                });
                 self.status.error = None;
+                self.project = project;
+                self.saved = self.project.clone();
+                self.project_path = project_path;
+                self.undoer = Undoer::default();
+                self.cancelled = None;
             }
-            Err(error) => self.status.error = Some(error.to_string()),
+            Err(error) => self
+                .status
+                .fail(format!("could not open {}: {error}", path.display())),
         }
     }
 
@@ -192,8 +350,48 @@ impl EditorApp {
                 self.status.message = Some(format!("saved {}", file_name(&path)));
                 self.project_path = Some(path);
             }
-            Err(error) => self.status.error = Some(error.to_string()),
+            Err(error) => self.status.fail(error),
         }
+    }
+
+    /// The user's Cancel: the job stops, the last finished results stay shown, and a cancelled
+    /// run is not started again until a setting changes.
+    pub fn cancel(&mut self) {
+        self.cancel_asked = true;
+        self.worker.cancel();
+    }
+
+    /// Records where the open project was left, for when it is opened again.
+    pub fn remember_view(&mut self) {
+        let Some(path) = self.project_path.clone() else {
+            return;
+        };
+        let view = RememberedView {
+            step: self.step.name().into(),
+            split: self.views.preview.split,
+            second_brdf: self.views.preview.second_brdf.to_string(),
+            slice: self.views.slice,
+            sector: self.views.sector,
+        };
+        self.remembered_views.retain(|(p, _)| *p != path);
+        self.remembered_views.insert(0, (path, view));
+        self.remembered_views.truncate(REMEMBERED_VIEWS);
+    }
+
+    /// Returns to where `path` was left, if it was open before.
+    fn restore_view(&mut self, path: &Path) {
+        let Some((_, view)) = self.remembered_views.iter().find(|(p, _)| p == path) else {
+            return;
+        };
+        if let Some(step) = Step::ALL.into_iter().find(|s| s.name() == view.step) {
+            self.step = step;
+        }
+        self.views.preview.split = view.split;
+        if let Ok(brdf) = view.second_brdf.parse() {
+            self.views.preview.second_brdf = brdf;
+        }
+        self.views.slice = view.slice;
+        self.views.sector = view.sector;
     }
 
     fn remember_capture(&mut self, path: &Path) {
@@ -206,6 +404,17 @@ impl EditorApp {
     pub fn quit(&mut self, ctx: &egui::Context) {
         self.allowed_to_close = true;
         ctx.send_viewport_cmd(egui::ViewportCommand::Close);
+    }
+
+    /// The window's title: the document's file (or that it has none) and whether it has
+    /// unsaved changes.
+    pub fn title(&self) -> String {
+        let name = match &self.project_path {
+            Some(path) => path.display().to_string(),
+            None => format!("unsaved project on {}", file_name(&self.project.capture)),
+        };
+        let marker = if self.has_unsaved_changes() { " *" } else { "" };
+        format!("{name}{marker} — shadingmap")
     }
 
     /// Whether the document differs from its file.
@@ -233,6 +442,12 @@ impl EditorApp {
         if current {
             return;
         }
+        if let Some(cancelled) = &self.cancelled {
+            if same_build(cancelled, &self.project) {
+                return;
+            }
+            self.cancelled = None;
+        }
         if self.worker.is_busy() {
             if self.worker.busy_seconds() > LIVE_RUN_SECONDS {
                 self.worker.cancel();
@@ -241,33 +456,37 @@ impl EditorApp {
         }
         if let Err(error) = self.project.validate() {
             // Nothing runs on settings that cannot work; the status line says why.
-            self.status.error = Some(error.to_string());
+            self.status.run_error = Some(error.to_string());
             return;
         }
         self.requested = Some(self.project.clone());
+        self.run_in_flight = true;
+        // The last job's message (an export's file count) is stale once the next one starts,
+        // unless that job asked for this run (the smallest model found is now compressed).
+        if !std::mem::take(&mut self.status.message_leads_to_run) {
+            self.status.message = None;
+        }
         self.worker.run(self.project.clone());
     }
 
     fn take_reports(&mut self) {
         for report in self.worker.poll() {
+            let ends_the_job = !matches!(report, Report::Stage(_));
+            if ends_the_job {
+                self.status.running = None;
+            }
             match report {
                 Report::Stage(stage) => self.status.running = Some(stage),
                 Report::Finished(_, outputs) => {
-                    self.status.running = None;
-                    self.status.error = None;
+                    self.status.run_error = None;
                     self.collect_results(outputs);
                 }
                 Report::Exported(files) => {
-                    self.status.running = None;
                     self.status.message = Some(format!("exported {} files", files.len()));
                     self.results.exported = files;
                 }
-                Report::Compared(rows) => {
-                    self.status.running = None;
-                    self.results.comparison = rows;
-                }
+                Report::Compared(rows) => self.results.comparison = rows,
                 Report::Smallest(choice) => {
-                    self.status.running = None;
                     self.status.message = Some(format!(
                         "{} at {}: the smallest within RMS {} ({} bytes per texel, RMS {:.5})",
                         choice.model,
@@ -276,20 +495,34 @@ impl EditorApp {
                         choice.bytes_per_texel,
                         choice.rms
                     ));
-                    self.project.compression = Some(crate::project::CompressionSettings {
+                    let compression = Some(crate::project::CompressionSettings {
                         model: choice.model,
                         precision: choice.precision,
                     });
+                    self.status.message_leads_to_run = compression != self.project.compression;
+                    self.project.compression = compression;
                 }
-                Report::Failed(message) => {
-                    self.status.running = None;
-                    if message != crate::Error::Cancelled.to_string() {
-                        self.status.error = Some(message);
+                Report::Failed(message) if message == crate::Error::Cancelled.to_string() => {
+                    if !self.run_in_flight {
+                        self.status.message = Some("cancelled".into());
+                    } else if self.cancel_asked {
+                        // The user's Cancel: the results of the last finished run stay, and
+                        // these settings wait for a change before they run again.
+                        self.cancelled = self.requested.take();
+                        self.status.message = Some("cancelled".into());
                     } else {
                         // Cancelled for newer settings: those run next.
                         self.requested = None;
                     }
                 }
+                Report::Failed(message) if self.run_in_flight => {
+                    self.status.run_error = Some(message)
+                }
+                Report::Failed(message) => self.status.fail(message),
+            }
+            if ends_the_job {
+                self.run_in_flight = false;
+                self.cancel_asked = false;
             }
         }
     }
@@ -297,6 +530,18 @@ impl EditorApp {
     /// Takes what the worker prepared for the views.
     fn collect_results(&mut self, outputs: Arc<RunOutputs>) {
         self.results.generation += 1;
+        let capture = self.requested.as_ref().map(|r| r.capture.clone());
+        if let (Some(report), true) = (&outputs.report, capture != self.views.crop_image_of) {
+            // A new capture's Crop step opens on its brightest image, where the material
+            // shows best (the darkest is nearly black).
+            self.views.crop_image = report
+                .source_images
+                .iter()
+                .enumerate()
+                .max_by(|a, b| a.1.average_radiance.total_cmp(&b.1.average_radiance))
+                .map_or(0, |(index, _)| index);
+            self.views.crop_image_of = capture;
+        }
         self.results.run = outputs;
     }
 
@@ -440,6 +685,11 @@ impl eframe::App for EditorApp {
         self.dropped_files(&ctx);
         self.close_requests(&ctx);
         self.schedule_run();
+        let title = self.title();
+        if title != self.window_title {
+            ctx.send_viewport_cmd(egui::ViewportCommand::Title(title.clone()));
+            self.window_title = title;
+        }
         steps::layout::frame(self, ui);
         super::dialogs::show(self, &ctx);
         super::file_dialogs::show(self, &ctx);
@@ -452,9 +702,11 @@ impl eframe::App for EditorApp {
     }
 
     fn save(&mut self, storage: &mut dyn eframe::Storage) {
+        self.remember_view();
         let remembered = Remembered {
             last_project: self.project_path.clone(),
             recent_captures: self.recent_captures.clone(),
+            views: self.remembered_views.clone(),
         };
         eframe::set_value(storage, STORAGE_KEY, &remembered);
     }

@@ -60,10 +60,12 @@ pub fn show(app: &mut EditorApp, ctx: &egui::Context) {
                 .collapsible(false)
                 .show(ctx, |ui| {
                     let label = ui.label("Project file:");
-                    ui.text_edit_singleline(&mut path).labelled_by(label.id);
+                    let edit = ui.text_edit_singleline(&mut path).labelled_by(label.id);
                     browse_buttons(app, ui, Purpose::SaveAs);
                     ui.horizontal(|ui| {
-                        if ui.button("Save").clicked() {
+                        let entered =
+                            edit.lost_focus() && ui.input(|i| i.key_pressed(egui::Key::Enter));
+                        if ui.button("Save").clicked() || entered {
                             app.save(Some(PathBuf::from(path.trim())));
                             keep = false;
                         }
@@ -95,6 +97,31 @@ pub fn show(app: &mut EditorApp, ctx: &egui::Context) {
                 });
             });
             Dialog::ConfirmQuit
+        }
+        Dialog::ConfirmOpen(path) => {
+            egui::Modal::new(egui::Id::unique("confirm open")).show(ctx, |ui| {
+                ui.label(format!(
+                    "The project has unsaved changes. Open {} anyway?",
+                    super::steps::layout::file_name(&path)
+                ));
+                ui.horizontal(|ui| {
+                    if ui.button("Save and open").clicked() {
+                        app.save(None);
+                        if !app.has_unsaved_changes() {
+                            app.open_discarding_changes(&path);
+                        }
+                        keep = false;
+                    }
+                    if ui.button("Open without saving").clicked() {
+                        app.open_discarding_changes(&path);
+                        keep = false;
+                    }
+                    if ui.button("Cancel").clicked() {
+                        keep = false;
+                    }
+                });
+            });
+            Dialog::ConfirmOpen(path)
         }
     };
     // A dialog that opened another (Save with no file asks for one) gives way to it.

@@ -89,8 +89,11 @@ pub struct RunOutputs {
     /// The map as stored, and the compressed map, as the GPU preview uploads them.
     pub map: Option<Arc<Material>>,
     pub compressed: Option<Arc<Material>>,
-    /// The compressed map's error, and its heat map (RGB, the map's size) with its white point.
-    pub fit: Option<(FitError, Vec<u8>, f32)>,
+    /// The linearized map before tiling, where the project tiles (the Linearize step's view).
+    pub untiled: Option<Arc<Material>>,
+    /// The compressed map's error, and its heat map (RGB, the map's size) with its white point:
+    /// one per sector of light azimuth (one for the paper's map), none where not compressing.
+    pub fit: Vec<(FitError, Vec<u8>, f32)>,
     /// Each chosen capture image shrunk for display, with its file name.
     pub sources: Vec<(String, LinearImage)>,
     /// The capture's full size in pixels.
@@ -99,13 +102,22 @@ pub struct RunOutputs {
 
 impl RunOutputs {
     fn of(run: &ProjectRun) -> Self {
-        let fit = match (run.shading_map(), run.compressed()) {
-            (Some(map), Some(compressed)) => {
-                let (error, per_texel) = fit_errors(map, compressed);
-                let (heat, scale) = error_heat_map(&per_texel);
-                Some((error, heat, scale))
+        let fit_of = |map: &crate::ShadingMap, compressed: &crate::CompressedMap| {
+            let (error, per_texel) = fit_errors(map, compressed);
+            let (heat, scale) = error_heat_map(&per_texel);
+            (error, heat, scale)
+        };
+        let fit = match (run.material(), run.compressed_material()) {
+            (Some(Material::Full(map)), Some(Material::Compressed(compressed))) => {
+                vec![fit_of(map, compressed)]
             }
-            _ => None,
+            (Some(Material::Sectors(maps)), Some(Material::CompressedSectors(compressed))) => maps
+                .maps()
+                .iter()
+                .zip(compressed.maps())
+                .map(|(map, compressed)| fit_of(map, compressed))
+                .collect(),
+            _ => Vec::new(),
         };
         let (sources, source_size) = match (run.capture(), run.resampled()) {
             (Some(capture), Some(resampled)) => {
@@ -131,6 +143,7 @@ impl RunOutputs {
             report: run.report().cloned(),
             map: run.material().cloned().map(Arc::new),
             compressed: run.compressed_material().cloned().map(Arc::new),
+            untiled: run.untiled_material().map(Arc::new),
             fit,
             sources,
             source_size,

@@ -425,6 +425,19 @@ impl ProjectRun {
             .and_then(|kept| kept.value.as_ref())
     }
 
+    /// The linearized map, or maps per sector, before tiling, where the project tiles (None
+    /// where it does not: then the final map is the linearized one). The Linearize step shows
+    /// it, so the slices it shows are the crop's, not the synthesis's.
+    pub fn untiled_material(&self) -> Option<Material> {
+        self.tiled.as_ref()?.value.as_ref()?;
+        match self.sectors.as_ref().and_then(|kept| kept.value.as_ref()) {
+            Some((sectors, _, _)) => Some(Material::Sectors(sectors.clone())),
+            None => Some(Material::Full(
+                self.linearization.as_ref()?.value.map.clone(),
+            )),
+        }
+    }
+
     /// The build's record (without the files, which writing adds).
     pub fn report(&self) -> Option<&BuildReport> {
         self.stored.as_ref().map(|kept| &kept.value.1)

@@ -81,6 +81,9 @@ pub fn linearize_to(
         })
         .collect();
 
+    warnings.extend(rescaled_photograph_warning(images, &slice_sources));
+    warnings.extend(grazing_light_warning(images));
+
     let (width, height) = (images[0].image.width, images[0].image.height);
     let slices: Vec<LinearImage> = slice_sources
         .par_iter()
@@ -130,6 +133,75 @@ pub(super) fn checked_radiances(
         return Err(Error::BlackCapture { a_max: brightest });
     }
     Ok((radiances, brightest))
+}
+
+/// Below this elevation a light rakes the surface: its photograph holds the long shadows the
+/// lowest slices are made of.
+pub const GRAZING_ELEVATION_DEG: f32 = 25.0;
+
+/// Says where two or more slices (other than black) are one photograph times a factor (below
+/// the dimmest photograph or above the brightest): those slices add storage, not shadows.
+fn rescaled_photograph_warning(
+    images: &[&CapturedImage],
+    slice_sources: &[SliceSource],
+) -> Option<String> {
+    let rescaled: Vec<(usize, usize)> = slice_sources
+        .iter()
+        .enumerate()
+        .filter_map(|(slice, source)| match (source.lower, source.upper) {
+            (None, Some(image)) => Some((slice, image)),
+            _ => None,
+        })
+        .collect();
+    let name = |image: usize| {
+        let path = &images[image].path;
+        path.file_name().map_or_else(
+            || path.display().to_string(),
+            |n| n.to_string_lossy().into_owned(),
+        )
+    };
+    let mut described = Vec::new();
+    for image in rescaled
+        .iter()
+        .map(|&(_, image)| image)
+        .collect::<std::collections::BTreeSet<_>>()
+    {
+        let slices: Vec<String> = rescaled
+            .iter()
+            .filter(|&&(_, of)| of == image)
+            .map(|(slice, _)| slice.to_string())
+            .collect();
+        if slices.len() >= 2 {
+            described.push(format!(
+                "slices {} are {} rescaled",
+                slices.join(", "),
+                name(image)
+            ));
+        }
+    }
+    (!described.is_empty()).then(|| {
+        format!(
+            "{}: no photograph lies between their radiances, so they hold one photograph's \
+             shadows; photographs under a lower light (or fewer slices) fill them",
+            described.join("; ")
+        )
+    })
+}
+
+/// Says when no photograph was lit from below [`GRAZING_ELEVATION_DEG`]: the dark slices then
+/// lack the long shadows of a raking light.
+fn grazing_light_warning(images: &[&CapturedImage]) -> Option<String> {
+    let lowest = images
+        .iter()
+        .map(|image| image.light.elevation_deg)
+        .fold(f32::INFINITY, f32::min);
+    (lowest.is_finite() && lowest >= GRAZING_ELEVATION_DEG).then(|| {
+        format!(
+            "no grazing light: the lowest light is at {lowest:.1} deg (none below \
+             {GRAZING_ELEVATION_DEG:.0} deg), so the darkest slices lack the long shadows of a \
+             raking light"
+        )
+    })
 }
 
 /// The knots bracketing `target`: the first knot at or above it and the one before. Since the

@@ -48,11 +48,28 @@ impl SectorCountChoice {
             .iter()
             .map(|score| format!("{}: {:.4}", score.count, score.leave_one_out_rms))
             .collect();
+        let gain = match self.gain_over_smaller() {
+            Some((smaller, gain)) => format!(" ({:.1}% below {smaller} sectors)", gain * 100.0),
+            None => String::new(),
+        };
         format!(
-            "{} azimuth sectors, the least median leave-one-out RMS of {}",
+            "{} azimuth sectors{gain}, the least median leave-one-out RMS of {}",
             self.count,
             scores.join(", ")
         )
+    }
+
+    /// The next smaller candidate count and how much lower the pick's error is than its, as a
+    /// fraction of its error (None where the pick is the smallest candidate).
+    pub fn gain_over_smaller(&self) -> Option<(usize, f64)> {
+        let picked = self.scores.iter().find(|s| s.count == self.count)?;
+        let smaller = self
+            .scores
+            .iter()
+            .filter(|s| s.count < self.count)
+            .max_by_key(|s| s.count)?;
+        let gain = 1.0 - picked.leave_one_out_rms / smaller.leave_one_out_rms;
+        Some((smaller.count, gain))
     }
 }
 

@@ -68,17 +68,19 @@ fn editor(args: &EditArgs) -> Result<std::result::Result<(), String>> {
                 })?,
         ),
     };
-    if !shadingmap::gui::display_available() {
-        return Ok(Err(
-            "no display (neither DISPLAY nor WAYLAND_DISPLAY is set)".into(),
-        ));
-    }
     let options = shadingmap::gui::EditorOptions {
         open: args.open.clone(),
         quit_after_frames: args.quit_after_frames,
         frame_report: args.frame_report.clone(),
         step,
     };
+    // A bad output is the user's error wherever the window could open, display or not.
+    options.check()?;
+    if !shadingmap::gui::display_available() {
+        return Ok(Err(
+            "no display (neither DISPLAY nor WAYLAND_DISPLAY is set)".into(),
+        ));
+    }
     Ok(shadingmap::gui::run_editor(options)
         .map_err(|e| format!("the editor could not start ({e})")))
 }

@@ -44,7 +44,19 @@ pub fn settings(app: &mut EditorApp, ui: &mut egui::Ui) {
     }
     smallest(app, ui);
     comparison(app, ui);
-    let Some((error, _, scale)) = &app.results.run.fit else {
+    let fits = &app.results.run.fit;
+    if fits.len() > 1 {
+        ui.separator();
+        let last = fits.len() - 1;
+        app.views.sector = app.views.sector.min(last);
+        ui.add(egui::Slider::new(&mut app.views.sector, 0..=last).text("sector shown"));
+    }
+    let Some((error, _, scale)) = app
+        .results
+        .run
+        .fit
+        .get(app.views.sector.min(fits.len().max(1) - 1))
+    else {
         return;
     };
     ui.separator();
@@ -58,14 +70,17 @@ pub fn settings(app: &mut EditorApp, ui: &mut egui::Ui) {
         ui.label("PSNR");
         ui.label(format!("{:.2} dB", error.psnr_db));
         ui.end_row();
-        if let (Some(crate::Material::Compressed(map)), Some(report)) = (
-            app.results.run.compressed.as_deref(),
-            &app.results.run.report,
-        ) {
+        let bytes_per_texel = match app.results.run.compressed.as_deref() {
+            Some(crate::Material::Compressed(map)) => Some(map.bytes_per_texel()),
+            Some(crate::Material::CompressedSectors(sectors)) => {
+                Some(sectors.maps()[0].bytes_per_texel())
+            }
+            _ => None,
+        };
+        if let (Some(bytes), Some(report)) = (bytes_per_texel, &app.results.run.report) {
             ui.label("bytes per texel");
             ui.label(format!(
-                "{} (full map at f16: {})",
-                map.bytes_per_texel(),
+                "{bytes} (full map at f16: {})",
                 report.slices * 3 * 2
             ));
             ui.end_row();
@@ -80,7 +95,8 @@ pub fn settings(app: &mut EditorApp, ui: &mut egui::Ui) {
 /// fewest bytes up and the first within the budget becomes the project's compression.
 fn smallest(app: &mut EditorApp, ui: &mut egui::Ui) {
     let map = app.results.run.map.clone();
-    let ready = map.is_some() && !app.worker.is_busy();
+    let refusal = one_map_only(map.as_deref());
+    let ready = map.is_some() && !app.worker.is_busy() && refusal.is_none();
     // One widget a row: the side panel is narrow.
     ui.add(
         egui::DragValue::new(&mut app.views.model_budget)
@@ -94,7 +110,8 @@ fn smallest(app: &mut EditorApp, ui: &mut egui::Ui) {
         .on_hover_text(
             "the model and precision with the fewest bytes per texel whose RMS against the full \
              map is within the budget",
-        );
+        )
+        .on_disabled_hover_text(refusal.unwrap_or("waiting for the worker"));
     if button.clicked() {
         if let Some(map) = map {
             app.worker.pick_smallest(map, app.views.model_budget);
@@ -111,10 +128,12 @@ fn comparison(app: &mut EditorApp, ui: &mut egui::Ui) {
         .map(|c| c.precision)
         .unwrap_or(Precision::F16);
     let map = app.results.run.map.clone();
-    let ready = map.is_some() && !app.worker.is_busy();
+    let refusal = one_map_only(map.as_deref());
+    let ready = map.is_some() && !app.worker.is_busy() && refusal.is_none();
     ui.horizontal(|ui| {
         if ui
             .add_enabled(ready, egui::Button::new("Compare models"))
+            .on_disabled_hover_text(refusal.unwrap_or("waiting for the worker"))
             .clicked()
         {
             if let Some(map) = map {
@@ -143,9 +162,28 @@ fn comparison(app: &mut EditorApp, ui: &mut egui::Ui) {
     });
 }
 
+/// Why a search over models cannot take `material` (None: it can): both fit one map.
+pub(super) fn one_map_only(material: Option<&crate::Material>) -> Option<&'static str> {
+    match material {
+        Some(crate::Material::Sectors(_)) => Some(
+            "works on the paper's one map for now: set Azimuth sectors to 1 in Linearize (the \
+             chosen model still compresses every sector)",
+        ),
+        _ => None,
+    }
+}
+
 pub fn view(app: &mut EditorApp, ui: &mut egui::Ui) {
-    let (Some((_, heat, _)), Some(report)) = (&app.results.run.fit, &app.results.run.report) else {
-        ui.label("No compressed map: tick \"Compress the map\".");
+    let fits = &app.results.run.fit;
+    let shown = fits.get(app.views.sector.min(fits.len().max(1) - 1));
+    let (Some((_, heat, _)), Some(report)) = (shown, &app.results.run.report) else {
+        if app.project.compression.is_none() {
+            ui.label("No compressed map: tick \"Compress the map\".");
+        } else if app.worker.is_busy() {
+            ui.label("Compressing…");
+        } else {
+            ui.label("No compressed map yet: see the status line.");
+        }
         return;
     };
     let [width, height] = report.tile.as_ref().map(|t| t.size).unwrap_or(report.size);

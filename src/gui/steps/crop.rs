@@ -39,23 +39,39 @@ pub fn settings(app: &mut EditorApp, ui: &mut egui::Ui) {
         .crop
         .unwrap_or_else(|| CropRect::centered_square(width.max(1), height.max(1)));
     ui.label(format!("Source images: {width} x {height} px"));
-    let mut changed = false;
+    let mut changed = [false; 4];
     egui::Grid::new("crop numbers").show(ui, |ui| {
-        for (label, value, limit) in [
+        for ((label, value, limit), changed) in [
             ("x", &mut rect.x, width),
             ("y", &mut rect.y, height),
             ("width", &mut rect.width, width),
             ("height", &mut rect.height, height),
-        ] {
+        ]
+        .into_iter()
+        .zip(&mut changed)
+        {
             let label = ui.label(label);
-            changed |= ui
+            *changed = ui
                 .add(egui::DragValue::new(value).range(0..=limit.max(1)))
                 .labelled_by(label.id)
                 .changed();
             ui.end_row();
         }
     });
-    if changed && rect.width > 0 && rect.height > 0 {
+    if app.views.crop_square {
+        // A typed side sets both, within the image from the crop's corner.
+        let most = width
+            .saturating_sub(rect.x)
+            .min(height.saturating_sub(rect.y));
+        if changed[2] {
+            rect.width = rect.width.min(most);
+            rect.height = rect.width;
+        } else if changed[3] {
+            rect.height = rect.height.min(most);
+            rect.width = rect.height;
+        }
+    }
+    if changed.contains(&true) && rect.width > 0 && rect.height > 0 {
         build.crop = Some(rect);
     }
     if ui.button("Largest centred square").clicked() {
@@ -65,6 +81,21 @@ pub fn settings(app: &mut EditorApp, ui: &mut egui::Ui) {
     let mut size = build.size.unwrap_or(crate::DEFAULT_SIZE);
     if super::integer_slider(ui, "Map width (texels)", &mut size, 16..=2048).changed() {
         build.size = Some(size);
+    }
+    // The crop's pixels per texel, as the build warns of it (see `resample_capture`).
+    let crop_width = build.crop.map_or_else(
+        || CropRect::centered_square(width.max(1), height.max(1)).width,
+        |crop| crop.width,
+    );
+    let upscale = size as f64 / crop_width.max(1) as f64;
+    if width > 0 && upscale > 1.0 {
+        ui.colored_label(
+            ui.visuals().warn_fg_color,
+            format!(
+                "the crop is {crop_width} pixels wide: upscaled {upscale:.1}x, the map will look \
+                 blurred (a width of {crop_width} or less keeps every texel a photograph's)"
+            ),
+        );
     }
     ui.separator();
     let polygons = match &build.tile_mask {
@@ -164,7 +195,7 @@ pub fn view(app: &mut EditorApp, ui: &mut egui::Ui) {
     painter.image(texture.id(), image, whole, egui::Color32::WHITE);
 
     match app.views.crop_tool {
-        CropTool::Rectangle => drag_crop(app, &response, to_source),
+        CropTool::Rectangle => drag_crop(app, ui, &response, to_source),
         CropTool::MaskUse | CropTool::MaskAvoid => {
             if response.double_clicked() {
                 close_polygon(app);
@@ -234,6 +265,7 @@ fn zoom_and_pan(
 /// A primary drag draws the crop (square where Square is ticked).
 fn drag_crop(
     app: &mut EditorApp,
+    ui: &egui::Ui,
     response: &egui::Response,
     to_source: impl Fn(egui::Pos2) -> egui::Pos2,
 ) {
@@ -241,7 +273,12 @@ fn drag_crop(
         return;
     }
     if response.drag_started_by(egui::PointerButton::Primary) {
-        app.views.crop_drag_start = response.interact_pointer_pos().map(&to_source);
+        // Where the button went down, not where egui saw a drag (past its threshold, which
+        // on a slow frame is tens of pixels further).
+        let pressed = ui.input(|i| i.pointer.press_origin());
+        app.views.crop_drag_start = pressed
+            .or_else(|| response.interact_pointer_pos())
+            .map(&to_source);
     }
     if let (Some(start), Some(now)) = (
         app.views.crop_drag_start,

@@ -66,9 +66,22 @@ fn engine_export(app: &mut EditorApp, ui: &mut egui::Ui, ready: bool) {
         .filter(|(_, on)| *on)
         .map(|((format, _), _)| *format)
         .collect();
-    let enabled = ready && !formats.is_empty();
+    let sectors = match app.results.run.map.as_deref() {
+        Some(crate::Material::Sectors(sectors)) => Some(sectors.count()),
+        _ => None,
+    };
+    let enabled = ready && !formats.is_empty() && sectors.is_none();
+    let why = match sectors {
+        Some(count) => format!(
+            "engines read one map and this material has {count} sectors of light azimuth: set \
+             Azimuth sectors to 1 in Linearize, or use Export files for the sectors"
+        ),
+        None if formats.is_empty() => "tick at least one format".into(),
+        None => "waiting for the worker".into(),
+    };
     if ui
         .add_enabled(enabled, egui::Button::new("Export for engines"))
+        .on_disabled_hover_text(why)
         .clicked()
     {
         let options = ExportOptions {

@@ -21,11 +21,8 @@ fn shown_path(path: &std::path::Path) -> String {
 pub fn settings(app: &mut EditorApp, ui: &mut egui::Ui) {
     let label = ui.label("Capture folder (or drop one on the window):");
     let shown = shown_path(&app.project.capture);
-    let mut folder = shown.clone();
-    let edit = ui.text_edit_singleline(&mut folder).labelled_by(label.id);
-    if edit.lost_focus() && folder != shown {
-        let path = std::path::PathBuf::from(folder.trim());
-        app.open(&path);
+    if let Some(folder) = super::committed_text_field(ui, "capture folder", &shown, label.id) {
+        app.open(std::path::Path::new(&folder));
     }
     if !app.recent_captures.is_empty() {
         ui.collapsing("Recent captures", |ui| {
@@ -82,6 +79,7 @@ pub fn view(app: &mut EditorApp, ui: &mut egui::Ui) {
             ui.strong("elevation");
             ui.strong("azimuth");
             ui.strong("average radiance");
+            ui.strong("");
             ui.end_row();
             for (index, image) in report.source_images.iter().enumerate() {
                 if let Some((_, picture)) = app.results.run.sources.get(index) {
@@ -116,6 +114,16 @@ pub fn view(app: &mut EditorApp, ui: &mut egui::Ui) {
                     override_for(overrides, &image.file).azimuth_deg = Some(azimuth);
                 }
                 ui.label(format!("{:.5}", image.average_radiance));
+                // A corrected light says so: the capture's file still holds the old angle.
+                let corrected = overrides.iter().any(|o| {
+                    o.file == image.file && (o.elevation_deg.is_some() || o.azimuth_deg.is_some())
+                });
+                if corrected {
+                    ui.colored_label(ui.visuals().warn_fg_color, "overridden")
+                        .on_hover_text("this light's angle is the project's, not the light file's");
+                } else {
+                    ui.label("");
+                }
                 ui.end_row();
             }
         });

@@ -94,7 +94,7 @@ fn status(app: &mut EditorApp, ui: &mut egui::Ui) {
             ui.spinner();
             ui.label(format!("{}…", stage.describe()));
             if ui.button("Cancel").clicked() {
-                app.worker.cancel();
+                app.cancel();
             }
         } else if app.worker.is_busy() {
             ui.spinner();
@@ -103,8 +103,26 @@ fn status(app: &mut EditorApp, ui: &mut egui::Ui) {
             ui.label("ready");
         }
         ui.separator();
-        if let Some(error) = &app.status.error {
-            ui.colored_label(ui.visuals().error_fg_color, format!("error: {error}"));
+        if let Some(error) = app.status.error.clone() {
+            if ui.small_button("Dismiss").clicked() {
+                app.status.error = None;
+            }
+            // Long errors wrap inside the window instead of running off its edge.
+            ui.add(
+                egui::Label::new(
+                    egui::RichText::new(format!("error: {error}"))
+                        .color(ui.visuals().error_fg_color),
+                )
+                .wrap(),
+            );
+        } else if let Some(error) = &app.status.run_error {
+            ui.add(
+                egui::Label::new(
+                    egui::RichText::new(format!("error: {error}"))
+                        .color(ui.visuals().error_fg_color),
+                )
+                .wrap(),
+            );
         } else if let Some(message) = &app.status.message {
             ui.label(message.as_str());
         }

@@ -59,8 +59,18 @@ pub fn settings(app: &mut EditorApp, ui: &mut egui::Ui) {
     app.views.slice = app.views.slice.min(top);
     ui.add(egui::Slider::new(&mut app.views.slice, 0..=top).text("slice shown"));
     ui.separator();
+    let picked = app
+        .results
+        .run
+        .report
+        .as_ref()
+        .and_then(|r| r.sector_count_choice.clone())
+        .filter(|_| app.project.build.azimuth_sectors_auto);
     let build = &mut app.project.build;
-    let mut sectors = build.azimuth_sectors as u32;
+    // While the count is picked, the slider shows the pick.
+    let mut sectors = picked
+        .as_ref()
+        .map_or(build.azimuth_sectors, |choice| choice.count) as u32;
     ui.add_enabled_ui(!build.azimuth_sectors_auto, |ui| {
         let response = super::integer_slider(ui, "Azimuth sectors", &mut sectors, 1..=16)
             .on_hover_text(
@@ -76,15 +86,18 @@ pub fn settings(app: &mut EditorApp, ui: &mut egui::Ui) {
         }
     });
     let mut auto = build.azimuth_sectors_auto;
-    let picked = ui.checkbox(&mut auto, "pick the count").on_hover_text(
+    let picked_box = ui.checkbox(&mut auto, "pick the count").on_hover_text(
         "the count of 2, 4, 8, 16 or 24 whose least-squares sectors predict each photograph \
          best from the others (leave one out)",
     );
-    if picked.changed() {
+    if picked_box.changed() {
         build.azimuth_sectors_auto = auto;
         if auto {
             build.capture.selection = LightSelection::All;
             build.sector_fit = SectorFit::LeastSquares;
+        } else if let Some(choice) = &picked {
+            // Unticked, the count stays where the pick left it, now the artist's to move.
+            build.azimuth_sectors = choice.count;
         }
     }
     if build.makes_sectors() {
@@ -106,7 +119,7 @@ pub fn settings(app: &mut EditorApp, ui: &mut egui::Ui) {
                 );
         });
         let report = app.results.run.report.as_ref();
-        if let Some(choice) = report.and_then(|r| r.sector_count_choice.as_ref()) {
+        if let Some(choice) = picked.as_ref().filter(|_| build.azimuth_sectors_auto) {
             ui.label(format!("picked {}", choice.describe()));
         }
         let records = report.map(|r| r.azimuth_sectors.as_slice()).unwrap_or(&[]);
@@ -130,18 +143,16 @@ pub fn settings(app: &mut EditorApp, ui: &mut egui::Ui) {
     };
     ui.separator();
     ui.label(format!("a_max {:.5}, rho {:.4}", report.a_max, report.rho));
-    egui::Grid::new("slice sources")
-        .striped(true)
-        .show(ui, |ui| {
-            ui.strong("slice");
-            ui.strong("target r_i");
-            ui.end_row();
-            for (index, target) in report.slice_radiances.iter().enumerate() {
-                ui.label(index.to_string());
-                ui.label(format!("{target:.5}"));
-                ui.end_row();
-            }
-        });
+    ui.strong("Each slice: its target r_i, and the photographs it blends");
+    for (index, target) in report.slice_radiances.iter().enumerate() {
+        let source = report.slice_sources.get(index);
+        ui.label(format!("{index}: r = {target:.5}"));
+        // Two lines a slice: the side panel is narrow.
+        ui.weak(format!(
+            "    {}",
+            source.map_or_else(String::new, |s| slice_recipe(report, s))
+        ));
+    }
 }
 
 pub fn view(app: &mut EditorApp, ui: &mut egui::Ui) {
@@ -157,16 +168,24 @@ pub fn view(app: &mut EditorApp, ui: &mut egui::Ui) {
         .collect();
     Plot::new("radiance against elevation")
         .height(height)
-        .legend(Legend::default())
+        // The points rise to the right, so the legend's corner stays clear of them.
+        .legend(Legend::default().position(egui_plot::Corner::RightBottom))
         .x_axis_label("light elevation (deg)")
         .y_axis_label("average radiance")
         .show(ui, |plot| {
             plot.points(Points::new("captured images", captured).radius(4.0));
-            for (index, target) in report.slice_radiances.iter().enumerate() {
-                plot.hline(HLine::new(format!("r_{index}"), *target).width(0.5));
+            // One legend entry for every target: items of one name share it.
+            for target in &report.slice_radiances {
+                plot.hline(
+                    HLine::new("slice targets r_i", *target)
+                        .width(0.5)
+                        .color(egui::Color32::from_gray(140)),
+                );
             }
         });
-    let Some(map) = app.results.run.map.clone() else {
+    // The slices as linearized from the crop, before any tiling.
+    let run = &app.results.run;
+    let Some(map) = run.untiled.clone().or_else(|| run.map.clone()) else {
         return;
     };
     let Some(map) = super::shown_map(&map, app.views.sector) else {
@@ -183,6 +202,33 @@ pub fn view(app: &mut EditorApp, ui: &mut egui::Ui) {
         color_image(&map.slices[slice], &ToneMapping::default())
     });
     super::fitted_image(ui, &texture, egui::Sense::hover());
+}
+
+/// Which photographs a slice of Eq. 1 blends, with their weights ("light_03 0.62 + light_04
+/// 0.38"; black where the slice lies below every photograph).
+fn slice_recipe(report: &crate::BuildReport, source: &crate::shading_map::SliceSource) -> String {
+    let name = |index: usize| {
+        report.source_images.get(index).map_or_else(
+            || format!("image {index}"),
+            |image| {
+                image.file.file_stem().map_or_else(
+                    || image.file.display().to_string(),
+                    |stem| stem.to_string_lossy().into_owned(),
+                )
+            },
+        )
+    };
+    let weight = source.weight as f64;
+    match (source.lower, source.upper) {
+        (_, None) => "black".into(),
+        (None, Some(upper)) => format!("{} x {weight:.2}", name(upper)),
+        (Some(lower), Some(upper)) => format!(
+            "{} {:.2} + {} {weight:.2}",
+            name(lower),
+            1.0 - weight,
+            name(upper)
+        ),
+    }
 }
 
 /// How the editor names a sector fit.

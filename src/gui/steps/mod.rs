@@ -14,6 +14,8 @@ pub mod tile;
 pub struct Views {
     /// The capture image the crop is drawn on.
     pub crop_image: usize,
+    /// The capture `crop_image` was chosen for (a new capture starts on its brightest image).
+    pub crop_image_of: Option<std::path::PathBuf>,
     /// Keep the crop square while dragging.
     pub crop_square: bool,
     /// Where a crop drag started, in source pixels.
@@ -25,6 +27,8 @@ pub struct Views {
     pub crop_pan: egui::Vec2,
     /// The mask polygon being drawn, in source pixels.
     pub mask_points: Vec<egui::Pos2>,
+    /// Whether the tile's width and height move together.
+    pub tile_sides_linked: bool,
     /// The slice the linearize and tile views show.
     pub slice: usize,
     /// The sector of light azimuth they show, where the map has several.
@@ -50,12 +54,14 @@ impl Default for Views {
     fn default() -> Self {
         Self {
             crop_image: 0,
+            crop_image_of: None,
             crop_square: true,
             crop_drag_start: None,
             crop_tool: crop::CropTool::Rectangle,
             crop_zoom: 1.0,
             crop_pan: egui::Vec2::ZERO,
             mask_points: Vec::new(),
+            tile_sides_linked: true,
             slice: 4,
             sector: 0,
             preview: preview::PreviewState::default(),
@@ -102,6 +108,33 @@ impl Step {
             Step::Export => "Export",
         }
     }
+}
+
+/// A one-line text field over a value kept elsewhere (a path in the project): what is typed
+/// goes into a buffer kept by the field's id while it has focus, so the stored value, shown
+/// when the field is idle, never overwrites the typing. The text comes back once, on Enter or
+/// when the focus leaves, where it differs from `current`; Escape drops it.
+pub(super) fn committed_text_field(
+    ui: &mut egui::Ui,
+    id_salt: &str,
+    current: &str,
+    label: egui::Id,
+) -> Option<String> {
+    let id = ui.make_persistent_id(id_salt);
+    let mut buffer = ui
+        .data_mut(|d| d.get_temp::<String>(id))
+        .unwrap_or_else(|| current.to_owned());
+    let response = ui
+        .add(egui::TextEdit::singleline(&mut buffer).id(id.with("field")))
+        .labelled_by(label);
+    if response.has_focus() {
+        ui.data_mut(|d| d.insert_temp(id, buffer));
+        return None;
+    }
+    ui.data_mut(|d| d.remove::<String>(id));
+    let escaped = ui.input(|i| i.key_pressed(egui::Key::Escape));
+    (response.lost_focus() && !escaped && buffer.trim() != current.trim())
+        .then(|| buffer.trim().to_owned())
 }
 
 /// A slider over an integer setting, named by `label`.

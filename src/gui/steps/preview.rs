@@ -172,7 +172,12 @@ pub fn settings(app: &mut EditorApp, ui: &mut egui::Ui) {
     });
     ui.separator();
     let state = &mut app.views.preview;
-    ui.checkbox(&mut state.compressed, "Show the compressed map");
+    let has_compressed = app.results.run.compressed.is_some();
+    ui.add_enabled(
+        has_compressed,
+        egui::Checkbox::new(&mut state.compressed, "Show the compressed map"),
+    )
+    .on_disabled_hover_text("nothing is compressed: tick Compress the map in Compress");
     ui.add(egui::Slider::new(&mut state.samples, 1..=16).text("samples per pixel"));
     ui.checkbox(&mut state.split, "Split view: compare a second BRDF");
     if state.split {
@@ -281,5 +286,21 @@ pub fn view(app: &mut EditorApp, ui: &mut egui::Ui) {
         };
         ui.painter()
             .add(egui_wgpu::Callback::new_paint_callback(rect, callback));
+    }
+    // The renderer's refusal (a map beyond what the adapter holds) is said where the sphere
+    // would be, not left as an empty view.
+    if let Some(error) = crate::gui::viewport::last_error(app.render_state.as_ref()) {
+        let painter = ui.painter_at(available);
+        let galley = painter.layout(
+            format!("The preview cannot draw this material: {error}"),
+            egui::FontId::proportional(15.0),
+            ui.visuals().error_fg_color,
+            (available.width() - 32.0).max(32.0),
+        );
+        painter.galley(
+            available.min + egui::vec2(16.0, 16.0),
+            galley,
+            egui::Color32::RED,
+        );
     }
 }

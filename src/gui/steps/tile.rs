@@ -17,8 +17,15 @@ pub fn settings(app: &mut EditorApp, ui: &mut egui::Ui) {
         });
     }
     if let Some(options) = &mut build.tile {
-        super::integer_slider(ui, "Width", &mut options.width, 8..=4096);
-        super::integer_slider(ui, "Height", &mut options.height, 8..=4096);
+        let linked = &mut app.views.tile_sides_linked;
+        let width = super::integer_slider(ui, "Width", &mut options.width, 8..=4096).changed();
+        let height = super::integer_slider(ui, "Height", &mut options.height, 8..=4096).changed();
+        ui.checkbox(linked, "Width and height linked");
+        if *linked && width {
+            options.height = options.width;
+        } else if *linked && height {
+            options.width = options.height;
+        }
         super::integer_slider(ui, "Patch", &mut options.patch, 8..=256);
         let most = (options.patch / 2).max(1);
         super::integer_slider(ui, "Overlap", &mut options.overlap, 1..=most);
@@ -42,7 +49,7 @@ pub fn settings(app: &mut EditorApp, ui: &mut egui::Ui) {
             });
     }
     if app.worker.is_busy() && ui.button("Cancel").clicked() {
-        app.worker.cancel();
+        app.cancel();
     }
     if let Some(tile) = app
         .results
@@ -60,6 +67,11 @@ pub fn settings(app: &mut EditorApp, ui: &mut egui::Ui) {
     }
     let shown = app.results.run.map.as_deref();
     if let Some(map) = shown.and_then(|material| super::shown_map(material, app.views.sector)) {
+        ui.separator();
+        // Slice 0 is black by Eq. 1: the view starts at 1.
+        let top = map.slice_count() - 1;
+        app.views.slice = app.views.slice.clamp(1, top.max(1));
+        ui.add(egui::Slider::new(&mut app.views.slice, 1..=top.max(1)).text("slice shown"));
         let worst = map
             .metadata
             .slice_radiances
