@@ -4,6 +4,8 @@
 
 pub mod build;
 pub mod compress;
+#[cfg(feature = "gui")]
+pub mod editor;
 pub mod memory;
 pub mod plot;
 pub mod render;

@@ -32,6 +32,9 @@ pub struct EditorOptions {
     pub frame_report: Option<PathBuf>,
     /// The step to show first.
     pub step: Option<Step>,
+    /// The Crop view's zoom at start (1: the image fits; `bench editor` measures it at the
+    /// most).
+    pub crop_zoom: Option<f32>,
 }
 
 impl EditorOptions {
@@ -206,12 +209,8 @@ pub struct EditorApp {
     pub target_format: wgpu::TextureFormat,
     /// eframe's wgpu state, where the preview's renderer keeps its resources and last error.
     pub render_state: Option<egui_wgpu::RenderState>,
-    frames: u64,
-    frame_seconds: Vec<f64>,
-    /// The frames drawn while the worker ran a job (a build, a synthesis, a fit).
-    busy_frame_seconds: Vec<f64>,
-    /// Seconds spent building each frame's UI (the rest of a frame is drawing and presenting).
-    ui_seconds: Vec<f64>,
+    /// Frame times, for `--frame-report`.
+    pub clock: super::frame_clock::FrameClock,
     options: EditorOptions,
     allowed_to_close: bool,
     /// The window's title as last sent: it names the document being edited.
@@ -258,10 +257,7 @@ impl EditorApp {
             adapter,
             target_format,
             render_state: cc.wgpu_render_state.clone(),
-            frames: 0,
-            frame_seconds: Vec::new(),
-            busy_frame_seconds: Vec::new(),
-            ui_seconds: Vec::new(),
+            clock: Default::default(),
             options: options.clone(),
             allowed_to_close: false,
             window_title: String::new(),
@@ -274,6 +270,9 @@ impl EditorApp {
         }
         if let Some(step) = options.step {
             app.step = step;
+        }
+        if let Some(zoom) = options.crop_zoom {
+            app.views.crop_zoom = zoom.clamp(1.0, steps::crop::MAX_ZOOM);
         }
         if let Err(error) = app.options.check() {
             app.status.fail(error);
@@ -594,7 +593,7 @@ impl EditorApp {
 
     fn close_requests(&mut self, ctx: &egui::Context) {
         if let Some(limit) = self.options.quit_after_frames {
-            if self.frames >= limit {
+            if self.clock.frames() >= limit {
                 self.allowed_to_close = true;
                 ctx.send_viewport_cmd(egui::ViewportCommand::Close);
             }
@@ -608,32 +607,9 @@ impl EditorApp {
         }
     }
 
-    /// Frame-time statistics: frames, median and worst seconds, as `--frame-report` writes.
-    pub fn frame_statistics(&self) -> serde_json::Value {
-        let statistics = |seconds: &[f64]| {
-            let mut sorted = seconds.to_vec();
-            sorted.sort_by(f64::total_cmp);
-            let at = |q: f64| {
-                sorted
-                    .get(((sorted.len().max(1) - 1) as f64 * q) as usize)
-                    .copied()
-                    .unwrap_or(0.0)
-                    * 1000.0
-            };
-            serde_json::json!({
-                "median_ms": at(0.5),
-                "p95_ms": at(0.95),
-                "max_ms": at(1.0),
-            })
-        };
-        serde_json::json!({
-            "frames": self.frame_seconds.len(),
-            "step": self.step.name(),
-            "frame": statistics(&self.frame_seconds),
-            "frames_while_working": self.busy_frame_seconds.len(),
-            "frame_while_working": statistics(&self.busy_frame_seconds),
-            "ui": statistics(&self.ui_seconds),
-        })
+    /// Frame-time statistics, as `--frame-report` writes them.
+    pub fn frame_statistics(&self) -> super::frame_clock::FrameReport {
+        self.clock.report(self.step.name())
     }
 }
 
@@ -668,18 +644,9 @@ impl eframe::App for EditorApp {
     fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
         let ctx = ui.ctx().clone();
         let started = std::time::Instant::now();
-        self.frames += 1;
-        if self.options.quit_after_frames.is_some() || self.options.frame_report.is_some() {
-            // Measured runs draw continuously: the time between frames is the frame time.
-            ctx.request_repaint();
-            if self.frames > 1 {
-                let seconds = ctx.input(|i| i.unstable_dt) as f64;
-                self.frame_seconds.push(seconds);
-                if self.worker.is_busy() {
-                    self.busy_frame_seconds.push(seconds);
-                }
-            }
-        }
+        let measuring =
+            self.options.quit_after_frames.is_some() || self.options.frame_report.is_some();
+        self.clock.tick(&ctx, measuring, self.worker.is_busy());
         self.take_reports();
         self.shortcuts(&ctx);
         self.dropped_files(&ctx);
@@ -698,7 +665,7 @@ impl eframe::App for EditorApp {
         if self.worker.is_busy() {
             ctx.request_repaint_after(std::time::Duration::from_millis(100));
         }
-        self.ui_seconds.push(started.elapsed().as_secs_f64());
+        self.clock.ui_built(started);
     }
 
     fn save(&mut self, storage: &mut dyn eframe::Storage) {
@@ -713,11 +680,7 @@ impl eframe::App for EditorApp {
 
     fn on_exit(&mut self) {
         if let Some(path) = &self.options.frame_report {
-            let json = serde_json::to_string_pretty(&self.frame_statistics())
-                .expect("plain data serializes");
-            if let Err(error) = crate::io::atomic::write_bytes_atomically(path, json.as_bytes()) {
-                eprintln!("error: {error}");
-            }
+            self.clock.write_report(self.step.name(), path);
         }
     }
 }

@@ -3,9 +3,11 @@
 //! renderer on eframe's device.
 
 pub mod app;
+pub mod bare_window;
 pub(crate) mod dialogs;
 pub mod file_dialogs;
 mod fonts;
+pub mod frame_clock;
 pub mod pictures;
 pub mod steps;
 pub mod viewport;
@@ -26,9 +28,18 @@ pub fn display_available() -> bool {
 
 /// Opens the editor window and runs it until it closes.
 pub fn run_editor(options: EditorOptions) -> crate::Result<()> {
+    let measured = options.frame_report.is_some();
+    run_native_window(
+        measured,
+        Box::new(move |cc| Ok(Box::new(EditorApp::new(cc, options)))),
+    )
+}
+
+/// Runs `app` in the editor's window (its size, title and wgpu renderer); a `measured` run
+/// draws without waiting for the display's refresh, so its frame times are the frames' own.
+fn run_native_window(measured: bool, app: eframe::AppCreator<'static>) -> crate::Result<()> {
     let mut wgpu_options = egui_wgpu::WgpuConfiguration::default();
-    if options.frame_report.is_some() {
-        // A frame report measures the frame, not the wait for the display's refresh.
+    if measured {
         wgpu_options.surface.present_mode = wgpu::PresentMode::AutoNoVsync;
     }
     let native = eframe::NativeOptions {
@@ -40,12 +51,7 @@ pub fn run_editor(options: EditorOptions) -> crate::Result<()> {
         renderer: eframe::Renderer::Wgpu,
         ..Default::default()
     };
-    eframe::run_native(
-        "shadingmap",
-        native,
-        Box::new(move |cc| Ok(Box::new(EditorApp::new(cc, options)))),
-    )
-    .map_err(|e| crate::Error::Gpu {
+    eframe::run_native("shadingmap", native, app).map_err(|e| crate::Error::Gpu {
         adapter: "the window's".into(),
         operation: "editor start",
         message: e.to_string(),

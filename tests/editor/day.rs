@@ -351,3 +351,35 @@ fn a_frame_report_onto_the_opened_project_or_a_folder_is_refused() {
     }
     assert_eq!(std::fs::read(&project).unwrap(), before);
 }
+
+#[test]
+fn reopening_a_project_returns_to_its_step_and_view() {
+    let Some(mut harness) = editor(small_project()) else {
+        return;
+    };
+    let first = harness.state().project_path.clone().unwrap();
+    go_to(&mut harness, Step::Preview);
+    harness
+        .get_by_label("Split view: compare a second BRDF")
+        .click();
+    harness.run_steps(2);
+    harness.state_mut().views.preview.second_brdf = "ggx:roughness=0.2".parse().unwrap();
+    let folder = tempfile::tempdir().unwrap();
+    let (other, _) = other_project(folder.path());
+    harness.state_mut().open(&other);
+    harness.run_steps(2);
+    go_to(&mut harness, Step::Crop);
+    harness.state_mut().open(&first);
+    harness.run_steps(2);
+    let state = harness.state();
+    assert_eq!(state.project_path.as_ref(), Some(&first));
+    assert_eq!(state.step, Step::Preview);
+    assert!(state.views.preview.split);
+    assert_eq!(
+        state.views.preview.second_brdf.to_string(),
+        "ggx:roughness=0.2"
+            .parse::<shadingmap::BrdfModel>()
+            .unwrap()
+            .to_string()
+    );
+}

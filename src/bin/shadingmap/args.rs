@@ -64,6 +64,13 @@ pub struct EditArgs {
     /// The step to show first: import, crop, linearize, tile, compress, preview or export.
     #[arg(long)]
     pub step: Option<String>,
+    /// The Crop view's zoom at start, 1 (fits) to 32 (`bench editor`).
+    #[arg(long, hide = true)]
+    pub crop_zoom: Option<f32>,
+    /// Open a bare window with one empty panel instead of the editor: the yardstick of
+    /// `bench editor`.
+    #[arg(long, hide = true)]
+    pub bare: bool,
 }
 
 #[derive(clap::Args)]
@@ -131,6 +138,9 @@ pub enum Suite {
     /// Builds from generated captures (10 JPEGs up to 6000x4000; 10 and 60 24-megapixel JPEGs
     /// and 16-bit PNGs into 512 and 2048 maps): seconds, the decoding floor and peak memory.
     Build,
+    /// The editor's frame times (Preview, Tile, Crop at full zoom, while the worker builds)
+    /// against a bare eframe window's, each in a window of its own; needs a display (xvfb-run).
+    Editor,
 }
 
 #[derive(clap::Args)]

@@ -25,7 +25,39 @@ pub fn bench(args: BenchArgs) -> Result<()> {
         Suite::SynthSearch => synth_search(args),
         Suite::Render => render(args),
         Suite::Build => build(args),
+        Suite::Editor => editor(args),
     }
+}
+
+#[cfg(feature = "gui")]
+fn editor(args: BenchArgs) -> Result<()> {
+    use shadingmap::bench::editor::{bench_editor, EditorRow};
+    let scratch = tempfile_folder()?;
+    let exe = std::env::current_exe()?;
+    say!("{}", EditorRow::console_header());
+    // 300 frames a window: the worker's build at start takes some, the step the rest.
+    let frames = 300 * args.runs.max(1) as u64 / 3;
+    let report = bench_editor(&exe, &scratch, frames.max(100), &|row| {
+        progress_line(row.console_line())
+    });
+    let _ = std::fs::remove_dir_all(&scratch);
+    let report = report?;
+    say!(
+        "steps within {}x of the bare window: {}; worker frames within {}x: {}",
+        shadingmap::bench::editor::STEP_MEDIAN_TARGET,
+        report.steps_within_target,
+        shadingmap::bench::editor::WORKER_MAX_TARGET,
+        report.worker_within_target
+    );
+    if let Some(path) = &args.json {
+        write_json(path, &report)?;
+    }
+    Ok(())
+}
+
+#[cfg(not(feature = "gui"))]
+fn editor(_: BenchArgs) -> Result<()> {
+    anyhow::bail!("bench editor needs the editor: build with the `gui` feature")
 }
 
 fn build(args: BenchArgs) -> Result<()> {

@@ -73,6 +73,7 @@ fn editor(args: &EditArgs) -> Result<std::result::Result<(), String>> {
         quit_after_frames: args.quit_after_frames,
         frame_report: args.frame_report.clone(),
         step,
+        crop_zoom: args.crop_zoom,
     };
     // A bad output is the user's error wherever the window could open, display or not.
     options.check()?;
@@ -80,6 +81,13 @@ fn editor(args: &EditArgs) -> Result<std::result::Result<(), String>> {
         return Ok(Err(
             "no display (neither DISPLAY nor WAYLAND_DISPLAY is set)".into(),
         ));
+    }
+    if args.bare {
+        let frames = args.quit_after_frames.unwrap_or(300);
+        return Ok(
+            shadingmap::gui::bare_window::run_bare_window(frames, options.frame_report)
+                .map_err(|e| format!("the bare window could not start ({e})")),
+        );
     }
     Ok(shadingmap::gui::run_editor(options)
         .map_err(|e| format!("the editor could not start ({e})")))

@@ -9,6 +9,9 @@ use crate::gui::pictures::color_image;
 use crate::render::ToneMapping;
 use crate::synth::{MaskPolygon, MaskSource};
 
+/// The crop view's closest zoom (32 screen points a source pixel at a fitted 512).
+pub const MAX_ZOOM: f32 = 32.0;
+
 /// What a primary drag or click on the image does.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum CropTool {
@@ -249,7 +252,7 @@ fn zoom_and_pan(
     }
     let scroll = ui.input(|i| i.smooth_scroll_delta.y);
     if let (true, Some(pointer)) = (scroll != 0.0 && response.hovered(), response.hover_pos()) {
-        let zoom = (views.crop_zoom * (scroll * 0.004).exp()).clamp(1.0, 32.0);
+        let zoom = (views.crop_zoom * (scroll * 0.004).exp()).clamp(1.0, MAX_ZOOM);
         let factor = zoom / views.crop_zoom;
         // The pointer's offset from the image's centre scales with the zoom.
         let centre = area.center() + views.crop_pan;
