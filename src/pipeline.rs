@@ -34,10 +34,12 @@ use crate::shading_map::{
     SamplePrecision, ShadingMap, ShadingSource, SliceChoice,
 };
 use crate::synth::metrics::seam_scores;
+use crate::synth::Repetition;
 use crate::synth::{synthesize, synthesize_sectors, CancelToken, MaskSource, SynthesisOptions};
 
 pub use crate::capture::stack::{
-    resample_capture, resample_capture_with_previews, Resampled, DEFAULT_SIZE, MAX_SIZE,
+    default_width, resample_capture, resample_capture_with_previews, Resampled, DEFAULT_SIZE,
+    MAX_SIZE,
 };
 
 /// The default slice count, as the paper resamples ten images to eight slices.
@@ -50,7 +52,8 @@ pub struct BuildOptions {
     pub capture: CaptureOptions,
     /// `None`: the largest centred square.
     pub crop: Option<CropRect>,
-    /// Width of the result (height follows the crop's aspect). `None`: [`DEFAULT_SIZE`].
+    /// Width of the result (height follows the crop's aspect). `None`: [`DEFAULT_SIZE`], or
+    /// the crop's width where smaller ([`default_width`]).
     pub size: Option<u32>,
     pub slices: usize,
     /// When set, the fewest slices whose map reproduces the photographs within this RMS (in
@@ -272,6 +275,8 @@ pub struct TileRecord {
     pub seed: u64,
     /// Wrap seam score per slice (1.0: like the interior).
     pub seam_scores: Vec<f64>,
+    /// How evenly the tile's copies spread over the source.
+    pub repetition: crate::synth::Repetition,
 }
 
 impl TileRecord {
@@ -279,12 +284,13 @@ impl TileRecord {
     pub fn describe(&self) -> String {
         let scores: Vec<String> = self.seam_scores.iter().map(|s| format!("{s:.2}")).collect();
         format!(
-            "made tileable at {}x{} (patch {}, overlap {}); wrap seam scores {}",
+            "made tileable at {}x{} (patch {}, overlap {}); wrap seam scores {}; {}",
             self.size[0],
             self.size[1],
             self.patch,
             self.overlap,
-            scores.join(" ")
+            scores.join(" "),
+            self.repetition.describe()
         )
     }
 }
@@ -315,6 +321,7 @@ pub fn tile_shading_map(
         overlap: synthesis.overlap,
         seed: options.seed,
         seam_scores: seam_scores(&synthesis.map),
+        repetition: Repetition::of(&synthesis.source, map.width(), map.height()),
     };
     Ok((synthesis.map, record))
 }
@@ -345,6 +352,7 @@ pub fn tile_sectors(
         overlap: synthesis.overlap,
         seed: options.seed,
         seam_scores,
+        repetition: Repetition::of(&synthesis.source, first.width(), first.height()),
     };
     Ok((synthesis.sectors, record))
 }

@@ -690,15 +690,24 @@ fn the_sector_count_is_picked_by_leave_one_out() {
     let choice = &record["sector_count_choice"];
     let scores = choice["scores"].as_array().unwrap();
     assert_eq!(scores.len(), 5, "{choice}");
+    let value = |s: &serde_json::Value, key: &str| s[key].as_f64().unwrap();
     let best = scores
         .iter()
-        .min_by(|a, b| {
-            let score = |s: &serde_json::Value| s["leave_one_out_rms"].as_f64().unwrap();
-            score(a).total_cmp(&score(b))
-        })
+        .min_by(|a, b| value(a, "leave_one_out_rms").total_cmp(&value(b, "leave_one_out_rms")))
+        .unwrap();
+    let least = choice["least_error_count"].as_u64().unwrap();
+    assert_eq!(best["count"].as_u64().unwrap(), least);
+    // The pick: the smallest count no worse than the least one's beyond the noise.
+    let within_noise = scores
+        .iter()
+        .filter(|s| s["count"].as_u64().unwrap() <= least)
+        .filter(|s| value(s, "excess_over_least") <= value(s, "noise"))
+        .map(|s| s["count"].as_u64().unwrap())
+        .min()
         .unwrap();
     let count = choice["count"].as_u64().unwrap() as usize;
-    assert_eq!(best["count"].as_u64().unwrap() as usize, count);
+    assert_eq!(within_noise as usize, count, "{choice}");
+    assert_eq!(value(best, "excess_over_least"), 0.0);
     assert!(
         stdout.contains(&format!("picked {count} azimuth sectors")),
         "{stdout}"

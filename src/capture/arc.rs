@@ -56,8 +56,7 @@ impl SelectionSummary {
     pub fn describe(&self) -> String {
         match (self.azimuth_deg, self.tolerance_deg) {
             (Some(azimuth), Some(tolerance)) => format!(
-                "using {} of {} images: the arc at azimuth {azimuth:.1} deg (+-{tolerance} deg), \
-                 sorted by elevation",
+                "using {} of {} images: the arc at azimuth {azimuth:.1} deg (+-{tolerance} deg)",
                 self.chosen.len(),
                 self.available
             ),

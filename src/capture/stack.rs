@@ -38,11 +38,18 @@ pub struct Resampled {
     pub warnings: Vec<String>,
 }
 
-/// The map's size for a crop and a requested width (default [`DEFAULT_SIZE`]): the height
+/// The map's width where none is asked for: [`DEFAULT_SIZE`], or the crop's width where that is
+/// smaller, so a build left to its defaults never upscales the photographs (an upscaled map
+/// holds no more detail, only blur, in more bytes).
+pub fn default_width(crop_rect: CropRect) -> u32 {
+    DEFAULT_SIZE.min(crop_rect.width).max(2)
+}
+
+/// The map's size for a crop and a requested width (default [`default_width`]): the height
 /// follows the crop's aspect, and both sides must lie in 2..=[`MAX_SIZE`] (a thin crop must not
 /// make the height explode).
 pub fn map_size(crop_rect: CropRect, size: Option<u32>) -> Result<[u32; 2]> {
-    let width = size.unwrap_or(DEFAULT_SIZE);
+    let width = size.unwrap_or_else(|| default_width(crop_rect));
     if !(2..=MAX_SIZE).contains(&width) {
         return Err(Error::parameter(
             "size",
@@ -238,4 +245,31 @@ fn preview_of(file: &DecodedImage, capture: &Capture) -> LinearImage {
         preview_width,
         preview_height,
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_default_width_never_upscales_the_crop_but_an_asked_one_may() {
+        let small = CropRect {
+            x: 10,
+            y: 0,
+            width: 300,
+            height: 150,
+        };
+        assert_eq!(map_size(small, None).unwrap(), [300, 150]);
+        assert_eq!(map_size(small, Some(512)).unwrap(), [512, 256]);
+        let large = CropRect::centered_square(2000, 1500);
+        assert_eq!(map_size(large, None).unwrap(), [DEFAULT_SIZE, DEFAULT_SIZE]);
+        // A crop a pixel wide still makes a map the build can take (2 texels at least).
+        let thin = CropRect {
+            x: 0,
+            y: 0,
+            width: 1,
+            height: 1,
+        };
+        assert_eq!(default_width(thin), 2);
+    }
 }

@@ -15,6 +15,12 @@ use super::worker::{Report, RunOutputs, Worker};
 use crate::project::{Project, ProjectStage};
 use crate::sample::bundled_sample;
 
+/// The status line after the user's Cancel: the views are the last finished run's, not the
+/// settings shown.
+pub const CANCELLED_MESSAGE: &str =
+    "cancelled: the views show the last finished run, not these settings (change a setting to \
+     run again)";
+
 /// How long a run for older settings may go on before newer settings cancel it. Cancelling
 /// at once would show nothing while a slider is dragged (every frame's value cancels the run
 /// before), though retiling 512x512 takes about 0.2 s (`bench synth-sizes`): a run this
@@ -330,6 +336,9 @@ impl EditorApp {
                 self.project_path = project_path;
                 self.undoer = Undoer::default();
                 self.cancelled = None;
+                // The last export was the other document's.
+                self.results.exported.clear();
+                self.results.comparison.clear();
             }
             Err(error) => self
                 .status
@@ -508,7 +517,7 @@ impl EditorApp {
                         // The user's Cancel: the results of the last finished run stay, and
                         // these settings wait for a change before they run again.
                         self.cancelled = self.requested.take();
-                        self.status.message = Some("cancelled".into());
+                        self.status.message = Some(CANCELLED_MESSAGE.into());
                     } else {
                         // Cancelled for newer settings: those run next.
                         self.requested = None;

@@ -66,7 +66,12 @@ pub fn show(app: &mut EditorApp, ctx: &egui::Context) {
                         let entered =
                             edit.lost_focus() && ui.input(|i| i.key_pressed(egui::Key::Enter));
                         if ui.button("Save").clicked() || entered {
-                            app.save(Some(PathBuf::from(path.trim())));
+                            // A project is a .json file; a bare name gets the extension.
+                            let mut file = PathBuf::from(path.trim());
+                            if file.extension().is_none() {
+                                file.set_extension("json");
+                            }
+                            app.save(Some(file));
                             keep = false;
                         }
                         if ui.button("Cancel").clicked() {

@@ -26,17 +26,27 @@ pub const CANDIDATE_SECTOR_COUNTS: [usize; 5] = [2, 4, 8, 16, 24];
 /// it picks one number among a few, and the Gram matrix costs images^2 x texels.
 const SCORED_TEXELS: usize = 4096;
 
-/// One candidate count and its median leave-one-out RMS (the capture's radiance).
+/// One candidate count and its median leave-one-out RMS (the capture's radiance), with how
+/// far it lies above the least one, image by image, against the noise of that measurement.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct SectorCountScore {
     pub count: usize,
     pub leave_one_out_rms: f64,
+    /// The median over the images of this count's error less the least median's count's (0
+    /// for that count itself).
+    pub excess_over_least: f64,
+    /// The standard error of that median (1.2533 sd / sqrt(images)): what the images' spread
+    /// leaves uncertain.
+    pub noise: f64,
 }
 
 /// The count picked and every candidate's score, in the order given.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct SectorCountChoice {
     pub count: usize,
+    /// The count of the least median leave-one-out RMS; `count` is smaller where the gain of
+    /// this one over it is within the measurement's noise.
+    pub least_error_count: usize,
     pub scores: Vec<SectorCountScore>,
 }
 
@@ -48,6 +58,23 @@ impl SectorCountChoice {
             .iter()
             .map(|score| format!("{}: {:.4}", score.count, score.leave_one_out_rms))
             .collect();
+        if self.count != self.least_error_count {
+            let least = self
+                .scores
+                .iter()
+                .find(|s| s.count == self.count)
+                .map_or((0.0, 0.0), |s| (s.excess_over_least, s.noise));
+            return format!(
+                "{} azimuth sectors: {} scored least, but {} is only {:.5} worse image by \
+                 image, within the noise ({:.5}); the median leave-one-out RMS of {}",
+                self.count,
+                self.least_error_count,
+                self.count,
+                least.0,
+                least.1,
+                scores.join(", ")
+            );
+        }
         let gain = match self.gain_over_smaller() {
             Some((smaller, gain)) => format!(" ({:.1}% below {smaller} sectors)", gain * 100.0),
             None => String::new(),
@@ -113,16 +140,16 @@ fn gram_matrix(images: &[&CapturedImage]) -> Vec<f64> {
         .collect()
 }
 
-/// The median over the images of each one's leave-one-out RMS, for least-squares sectors of
-/// `count`; `gram` is [`gram_matrix`] (mean products per value).
-fn leave_one_out_rms(
+/// Each image's leave-one-out RMS, for least-squares sectors of `count`; `gram` is
+/// [`gram_matrix`] (mean products per value).
+fn leave_one_out_errors(
     lights: &[(f32, f64)],
     gram: &[f64],
     slice_count: usize,
     count: usize,
     first_deg: f32,
     a_max: f64,
-) -> Result<f64> {
+) -> Result<Vec<f64>> {
     let centres_deg = evenly_spaced_centres(first_deg, count);
     let weights = slice_weights(&centres_deg, slice_count, a_max, lights)?;
     let images = lights.len();
@@ -155,12 +182,40 @@ fn leave_one_out_rms(
             squared.max(0.0).sqrt() / (1.0 - own).abs().max(1e-6)
         })
         .collect();
-    Ok(median(&errors).unwrap_or(f64::INFINITY))
+    Ok(errors)
+}
+
+/// The smallest count no larger than `least` whose excess over it is within its noise
+/// (`least` itself has none).
+fn smallest_within_noise(scores: &[SectorCountScore], least: usize) -> usize {
+    scores
+        .iter()
+        .filter(|score| score.count <= least)
+        .filter(|score| score.excess_over_least <= score.noise)
+        .map(|score| score.count)
+        .min()
+        .unwrap_or(least)
+}
+
+/// The median of `values` and its standard error: 1.2533 sigma / sqrt(count), the median's
+/// of a normal sample, with sigma estimated robustly (1.4826 times the median absolute
+/// deviation), since a few images with large errors would otherwise make every gain look like
+/// noise.
+fn median_and_noise(values: &[f64]) -> (f64, f64) {
+    let finite: Vec<f64> = values.iter().copied().filter(|v| v.is_finite()).collect();
+    let Some(middle) = median(&finite) else {
+        return (f64::INFINITY, 0.0);
+    };
+    let deviations: Vec<f64> = finite.iter().map(|v| (v - middle).abs()).collect();
+    let sigma = 1.4826 * median(&deviations).unwrap_or(0.0);
+    (middle, 1.2533 * sigma / (finite.len() as f64).sqrt())
 }
 
 /// Of `candidates` (each 1 to 64), the sector count whose least-squares sectors of
 /// `slice_count` slices (the first centred on `first_deg`) predict each image of `images`
-/// best from the others, by the median RMS; the smaller count where two tie.
+/// best from the others, by the median RMS; but the smallest count whose errors, image by
+/// image, lie above that count's by no more than the noise of their median difference: a
+/// gain the measurement cannot tell from chance buys no sectors.
 pub fn choose_sector_count(
     images: &[&CapturedImage],
     slice_count: usize,
@@ -178,27 +233,42 @@ pub fn choose_sector_count(
     let (radiances, a_max) = checked_radiances(images, slice_count)?;
     let lights = sector_lights(images, &radiances);
     let gram = gram_matrix(images);
-    let scores = candidates
+    let errors = candidates
         .iter()
-        .map(|&count| {
-            leave_one_out_rms(&lights, &gram, slice_count, count, first_deg, a_max).map(
-                |leave_one_out_rms| SectorCountScore {
-                    count,
-                    leave_one_out_rms,
-                },
-            )
-        })
+        .map(|&count| leave_one_out_errors(&lights, &gram, slice_count, count, first_deg, a_max))
         .collect::<Result<Vec<_>>>()?;
-    let count = scores
-        .iter()
-        .min_by(|a, b| {
-            a.leave_one_out_rms
-                .total_cmp(&b.leave_one_out_rms)
-                .then(a.count.cmp(&b.count))
+    let medians: Vec<f64> = errors.iter().map(|e| median_and_noise(e).0).collect();
+    let least = (0..candidates.len())
+        .min_by(|&a, &b| {
+            medians[a]
+                .total_cmp(&medians[b])
+                .then(candidates[a].cmp(&candidates[b]))
         })
-        .expect("at least one candidate")
-        .count;
-    Ok(SectorCountChoice { count, scores })
+        .expect("at least one candidate");
+    let scores: Vec<SectorCountScore> = candidates
+        .iter()
+        .zip(&errors)
+        .zip(&medians)
+        .map(|((&count, own), &leave_one_out_rms)| {
+            // Paired, image by image: the images' own spread (bright and dark, dense and
+            // sparse azimuths) cancels, and what is left is the counts' difference.
+            let differences: Vec<f64> =
+                own.iter().zip(&errors[least]).map(|(a, b)| a - b).collect();
+            let (excess_over_least, noise) = median_and_noise(&differences);
+            SectorCountScore {
+                count,
+                leave_one_out_rms,
+                excess_over_least,
+                noise,
+            }
+        })
+        .collect();
+    let count = smallest_within_noise(&scores, candidates[least]);
+    Ok(SectorCountChoice {
+        count,
+        least_error_count: candidates[least],
+        scores,
+    })
 }
 
 /// Least-squares sectors of the count [`choose_sector_count`] picks among
@@ -222,6 +292,42 @@ pub fn fit_picked_sectors(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    fn score(count: usize, excess_over_least: f64, noise: f64) -> SectorCountScore {
+        SectorCountScore {
+            count,
+            leave_one_out_rms: 0.01 + excess_over_least,
+            excess_over_least,
+            noise,
+        }
+    }
+
+    /// A gain within the noise buys no sectors; one beyond it does; a larger count than the
+    /// least one's is never taken, however noisy.
+    #[test]
+    fn a_gain_within_the_noise_picks_the_smaller_count() {
+        let scores = [
+            score(2, 0.004, 0.001),
+            score(4, 0.0008, 0.001),
+            score(8, 0.0, 0.0),
+            score(16, 0.0001, 0.01),
+        ];
+        assert_eq!(smallest_within_noise(&scores, 8), 4);
+        let clear = [
+            score(2, 0.004, 0.001),
+            score(4, 0.002, 0.001),
+            score(8, 0.0, 0.0),
+        ];
+        assert_eq!(smallest_within_noise(&clear, 8), 8);
+        let (middle, noise) = median_and_noise(&[1.0, 2.0, 3.0, f64::NAN]);
+        assert_eq!(middle, 2.0);
+        // Deviations 1, 0, 1: their median 1, so sigma 1.4826.
+        assert!(
+            (noise - 1.2533 * 1.4826 / 3f64.sqrt()).abs() < 1e-12,
+            "{noise}"
+        );
+        assert_eq!(median_and_noise(&[]), (f64::INFINITY, 0.0));
+    }
 
     /// The hat matrix's leave-one-out residual is the residual of the fit made without the
     /// image (at the same slice targets), for every image.
@@ -258,7 +364,8 @@ mod tests {
                 prediction[held] -= 1.0;
                 refitted.push(prediction.iter().map(|p| p * p).sum::<f64>().sqrt());
             }
-            let all = leave_one_out_rms(&lights, &gram, 6, count, 12.0, a_max).unwrap();
+            let all = median(&leave_one_out_errors(&lights, &gram, 6, count, 12.0, a_max).unwrap())
+                .unwrap();
             let median_refitted = median(&refitted).unwrap();
             assert!(
                 (all - median_refitted).abs() < 1e-9 * median_refitted.max(1.0),

@@ -11,6 +11,7 @@ pub mod graph_cut;
 pub mod mask;
 pub mod metrics;
 pub mod quilting;
+pub mod repetition;
 pub mod seam;
 pub mod search;
 pub mod search_audit;
@@ -22,6 +23,7 @@ use crate::linear_image::LinearImage;
 use crate::shading_map::{AzimuthSectors, ShadingMap, ShadingSource};
 pub use mask::{MaskPolygon, MaskSource, SourceMask};
 pub use metrics::SynthesisMetrics;
+pub use repetition::Repetition;
 pub use search::{PatchSearch, SearchBreadth};
 pub use search_audit::{SearchAudit, SearchAuditSummary};
 

@@ -144,8 +144,14 @@ fn cancel_stops_the_run_and_keeps_the_last_results_until_a_setting_changes() {
         state.results.run.report.as_ref().unwrap().size,
         finished.size
     );
-    assert_eq!(state.status.message.as_deref(), Some("cancelled"));
-    assert!(harness.query_by_label("cancelled").is_some());
+    assert_eq!(
+        state.status.message.as_deref(),
+        Some(shadingmap::gui::app::CANCELLED_MESSAGE)
+    );
+    assert!(harness
+        .query_all_by_label_contains("cancelled")
+        .next()
+        .is_some());
     // A new setting runs.
     harness.state_mut().project.build.tile = None;
     settle(&mut harness);

@@ -275,7 +275,8 @@ pub struct BuildArgs {
     /// Output folder: shading_map.exr, material.json, slices/, preview.png.
     #[arg(short, long)]
     pub output: PathBuf,
-    /// Width of the map in texels; the height follows the crop's aspect [default: 512].
+    /// Width of the map in texels; the height follows the crop's aspect [default: 512, or the
+    /// crop's width where that is smaller: a default build never upscales the photographs].
     #[arg(long)]
     pub size: Option<u32>,
     /// Number of slices N (slice 0 is black), or `auto`: the fewest whose map reproduces the

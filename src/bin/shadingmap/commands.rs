@@ -536,6 +536,12 @@ pub fn synth(args: SynthArgs) -> Result<()> {
         seams.join(" "),
         args.output.display()
     );
+    let repetition =
+        shadingmap::synth::Repetition::of(&plan.source, exemplar.width(), exemplar.height());
+    say!("{}", repetition.describe());
+    if repetition.repeats() {
+        tell!("warning: the tile repeats one motif or leaves much of the source out");
+    }
     if let Some(folder) = &args.tiled_preview {
         let tiled = tile_map(&plan.gather(exemplar), 2, 2);
         let files = replace_folder_atomically(

@@ -166,8 +166,8 @@ fn comparison(app: &mut EditorApp, ui: &mut egui::Ui) {
 pub(super) fn one_map_only(material: Option<&crate::Material>) -> Option<&'static str> {
     match material {
         Some(crate::Material::Sectors(_)) => Some(
-            "works on the paper's one map for now: set Azimuth sectors to 1 in Linearize (the \
-             chosen model still compresses every sector)",
+            "works on a single map for now (Azimuth sectors 1 in Linearize); the model chosen \
+             above still compresses every sector",
         ),
         _ => None,
     }

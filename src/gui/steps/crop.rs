@@ -81,15 +81,12 @@ pub fn settings(app: &mut EditorApp, ui: &mut egui::Ui) {
         build.crop = None;
     }
     ui.separator();
-    let mut size = build.size.unwrap_or(crate::DEFAULT_SIZE);
+    let crop_width = crop_or_default(build.crop, [width, height]).width;
+    let mut size = map_width(build, [width, height]);
     if super::integer_slider(ui, "Map width (texels)", &mut size, 16..=2048).changed() {
         build.size = Some(size);
     }
     // The crop's pixels per texel, as the build warns of it (see `resample_capture`).
-    let crop_width = build.crop.map_or_else(
-        || CropRect::centered_square(width.max(1), height.max(1)).width,
-        |crop| crop.width,
-    );
     let upscale = size as f64 / crop_width.max(1) as f64;
     if width > 0 && upscale > 1.0 {
         ui.colored_label(
@@ -134,6 +131,19 @@ pub fn settings(app: &mut EditorApp, ui: &mut egui::Ui) {
     );
 }
 
+/// The crop, or the largest centred square of images of `source` pixels the build takes
+/// without one.
+fn crop_or_default(crop: Option<CropRect>, [width, height]: [u32; 2]) -> CropRect {
+    crop.unwrap_or_else(|| CropRect::centered_square(width.max(1), height.max(1)))
+}
+
+/// The map's width as the build makes it: the project's, or the default for its crop.
+pub(super) fn map_width(build: &crate::BuildOptions, source: [u32; 2]) -> u32 {
+    build
+        .size
+        .unwrap_or_else(|| crate::pipeline::default_width(crop_or_default(build.crop, source)))
+}
+
 /// Ends the polygon being drawn: its corners, from source pixels into the map's texels (the
 /// synthesis reads masks on the map), join the project's tiling mask.
 fn close_polygon(app: &mut EditorApp) {
@@ -143,10 +153,8 @@ fn close_polygon(app: &mut EditorApp) {
     }
     let [width, height] = app.results.run.source_size;
     let build = &mut app.project.build;
-    let crop = build
-        .crop
-        .unwrap_or_else(|| CropRect::centered_square(width.max(1), height.max(1)));
-    let texels_per_pixel = build.size.unwrap_or(crate::DEFAULT_SIZE) as f64 / crop.width as f64;
+    let crop = crop_or_default(build.crop, [width, height]);
+    let texels_per_pixel = map_width(build, [width, height]) as f64 / crop.width as f64;
     let polygon = MaskPolygon {
         points: points
             .iter()
@@ -327,7 +335,7 @@ fn draw_masks(
     to_screen: &dyn Fn(egui::Pos2) -> egui::Pos2,
 ) {
     let pixels_per_texel =
-        crop.width as f64 / app.project.build.size.unwrap_or(crate::DEFAULT_SIZE) as f64;
+        crop.width as f64 / map_width(&app.project.build, app.results.run.source_size) as f64;
     if let Some(MaskSource::Polygons(polygons)) = &app.project.build.tile_mask {
         for polygon in polygons {
             let colour = if polygon.include {

@@ -8,6 +8,10 @@ pub fn settings(app: &mut EditorApp, ui: &mut egui::Ui) {
     let label = ui.label("Folder:");
     ui.text_edit_singleline(&mut app.views.export_folder)
         .labelled_by(label.id);
+    // Where a relative folder lands: the folder the editor was started in.
+    if let Ok(absolute) = std::path::absolute(app.views.export_folder.trim()) {
+        ui.weak(absolute.display().to_string());
+    }
     crate::gui::dialogs::browse_buttons(app, ui, crate::gui::file_dialogs::Purpose::ExportFolder);
     ui.label("Always shading_map.exr and material.json (which lists every file), and:");
     let choice = &mut app.views.export_choice;

@@ -144,14 +144,21 @@ pub fn settings(app: &mut EditorApp, ui: &mut egui::Ui) {
     ui.separator();
     ui.label(format!("a_max {:.5}, rho {:.4}", report.a_max, report.rho));
     ui.strong("Each slice: its target r_i, and the photographs it blends");
+    if !report.azimuth_sectors.is_empty() {
+        // Least squares fits every slice of every sector to all the photographs at once; Eq.
+        // 1 per sector blends a sector's own: the one map's blends describe neither.
+        ui.weak(
+            "    with azimuth sectors each slice is fitted from many photographs: the sector's \
+             images are listed above",
+        );
+    }
     for (index, target) in report.slice_radiances.iter().enumerate() {
         let source = report.slice_sources.get(index);
         ui.label(format!("{index}: r = {target:.5}"));
         // Two lines a slice: the side panel is narrow.
-        ui.weak(format!(
-            "    {}",
-            source.map_or_else(String::new, |s| slice_recipe(report, s))
-        ));
+        if let Some(source) = source {
+            ui.weak(format!("    {}", slice_recipe(report, source)));
+        }
     }
 }
 
@@ -175,11 +182,13 @@ pub fn view(app: &mut EditorApp, ui: &mut egui::Ui) {
         .show(ui, |plot| {
             plot.points(Points::new("captured images", captured).radius(4.0));
             // One legend entry for every target: items of one name share it.
+            // Dashed and coloured, so the targets do not read as grid lines.
             for target in &report.slice_radiances {
                 plot.hline(
                     HLine::new("slice targets r_i", *target)
-                        .width(0.5)
-                        .color(egui::Color32::from_gray(140)),
+                        .width(1.0)
+                        .style(egui_plot::LineStyle::dashed_loose())
+                        .color(egui::Color32::from_rgb(90, 170, 240)),
                 );
             }
         });

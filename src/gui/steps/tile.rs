@@ -8,11 +8,12 @@ use crate::render::ToneMapping;
 use crate::synth::{SeamCut, SynthesisOptions};
 
 pub fn settings(app: &mut EditorApp, ui: &mut egui::Ui) {
+    let source = app.results.run.source_size;
     let build = &mut app.project.build;
     let mut tiling = build.tile.is_some();
     if ui.checkbox(&mut tiling, "Make it tileable").changed() {
         build.tile = tiling.then(|| {
-            let side = build.size.unwrap_or(crate::DEFAULT_SIZE);
+            let side = super::crop::map_width(build, source);
             SynthesisOptions::new(side, side)
         });
     }
@@ -64,6 +65,14 @@ pub fn settings(app: &mut EditorApp, ui: &mut egui::Ui) {
         ui.label(format!(
             "worst seam {worst:.2} (1.0: like any other pair of neighbours)"
         ));
+        // The description above says how the copies spread; a lattice is warned about.
+        if tile.repetition.repeats() {
+            ui.colored_label(
+                ui.visuals().warn_fg_color,
+                "it repeats one motif (or leaves much of the source out): a larger crop, a \
+                 smaller patch or another seed may spread it better",
+            );
+        }
     }
     let shown = app.results.run.map.as_deref();
     if let Some(map) = shown.and_then(|material| super::shown_map(material, app.views.sector)) {
@@ -80,7 +89,10 @@ pub fn settings(app: &mut EditorApp, ui: &mut egui::Ui) {
             .skip(1)
             .map(|(target, measured)| ((measured - target) / target).abs())
             .fold(0.0f64, f64::max);
-        ui.label(format!("slice radiance error: {:.2}%", worst * 100.0));
+        ui.label(format!(
+            "slice radiance error, worst slice: {:.2}%",
+            worst * 100.0
+        ));
     }
 }
 
