@@ -22,6 +22,8 @@ pub(super) struct Balance {
     inverse_variances: Vec<f64>,
     written_sums: Vec<f64>,
     written_count: f64,
+    /// How often each exemplar texel has been copied: the cost that spreads the copies.
+    occurrence: super::occurrence::Occurrence,
 }
 
 impl Balance {
@@ -60,6 +62,7 @@ impl Balance {
             targets,
             inverse_variances,
             written_count: 0.0,
+            occurrence: super::occurrence::Occurrence::new(width, height),
         }
     }
 
@@ -111,12 +114,27 @@ impl Balance {
     }
 
     /// How far a patch at (x, y) of w x h is from [`desired`](Self::desired).
+    /// With the cost of copying its source again ([`Self::occurrence_cost`]).
     pub(super) fn cost(&self, x: u32, y: u32, w: usize, h: usize, desired: &[f64]) -> f64 {
         self.cost_of_means(self.rectangle_mean(x, y, w, h), desired)
+            + self.occurrence_cost(x, y, w, h)
+    }
+
+    /// How much more than a uniform spread the w x h rectangle at (x, y) has been copied, as
+    /// a cost (see `occurrence.rs`).
+    pub(super) fn occurrence_cost(&self, x: u32, y: u32, w: usize, h: usize) -> f64 {
+        self.occurrence.cost(x, y, w, h)
+    }
+
+    /// Makes the copies written in this wave the next wave's (the brightness sums are seen
+    /// at once: each wave's choices read [`Self::desired`] before any of them writes).
+    pub(super) fn end_wave(&mut self) {
+        self.occurrence.end_wave();
     }
 
     /// Texel `from` of the exemplar replaces `previous` (None: an empty texel) in the output.
     pub(super) fn write(&mut self, brightness: &[Vec<f32>], previous: Option<usize>, from: usize) {
+        self.occurrence.write(previous, from);
         match previous {
             None => self.written_count += 1.0,
             Some(previous) => {

@@ -10,6 +10,7 @@ pub mod border;
 pub mod graph_cut;
 pub mod mask;
 pub mod metrics;
+mod occurrence;
 pub mod quilting;
 pub mod repetition;
 pub mod seam;

@@ -125,6 +125,7 @@ pub fn quilt(
             done += 1;
             progress(done, total);
         }
+        balance.end_wave();
     }
     Ok(Quilt {
         width: options.width,
@@ -430,7 +431,8 @@ impl<'a> Quilter<'a> {
                 let placement = (y / top.side) as usize * pyramid.across + (x / top.side) as usize;
                 let matching = errors[placement] as f64 / normalization;
                 let means = &pyramid.brightness[i * slices..(i + 1) * slices];
-                let balancing = balance.cost_of_means(means.iter().map(|&m| m as f64), desired);
+                let balancing = balance.cost_of_means(means.iter().map(|&m| m as f64), desired)
+                    + balance.occurrence_cost(x, y, fw, fh);
                 ((matching + BALANCE_WEIGHT * balancing) as f32, i)
             })
             .collect();
