@@ -61,6 +61,23 @@ fn small_project() -> Project {
     project
 }
 
+/// A project on the generated weave photographed over a dome, `side` texels, without the
+/// preview render: what the sector tests build.
+fn dome_project(side: u32) -> Project {
+    let folder = tempfile::tempdir().unwrap().keep();
+    shadingmap::write_sample_capture(
+        shadingmap::SampleKind::Weave,
+        side,
+        shadingmap::SampleLighting::Dome,
+        &folder,
+    )
+    .unwrap();
+    let mut project = Project::for_capture(folder);
+    project.build.size = Some(side);
+    project.build.preview_size = 0;
+    project
+}
+
 /// Steps the app until the worker is idle and the results match the settings.
 fn settle(harness: &mut Harness<'_, EditorApp>) {
     let started = Instant::now();
@@ -595,17 +612,7 @@ fn export_for_engines_writes_the_formats_engines_read() {
 /// one azimuth from another.
 #[test]
 fn the_preview_turns_shadows_with_the_light_from_azimuth_sectors() {
-    let folder = tempfile::tempdir().unwrap().keep();
-    shadingmap::write_sample_capture(
-        shadingmap::SampleKind::Weave,
-        48,
-        shadingmap::SampleLighting::Dome,
-        &folder,
-    )
-    .unwrap();
-    let mut project = Project::for_capture(folder);
-    project.build.size = Some(48);
-    project.build.preview_size = 0;
+    let mut project = dome_project(48);
     project.build.capture.selection = shadingmap::LightSelection::All;
     project.render.scene = shadingmap::SceneKind::Plane;
     project.render.camera = shadingmap::Camera {
@@ -650,17 +657,7 @@ fn the_preview_turns_shadows_with_the_light_from_azimuth_sectors() {
 /// least-squares fit, the run picks one by leave-one-out, and the step says which.
 #[test]
 fn the_linearize_step_picks_the_sector_count() {
-    let folder = tempfile::tempdir().unwrap().keep();
-    shadingmap::write_sample_capture(
-        shadingmap::SampleKind::Weave,
-        24,
-        shadingmap::SampleLighting::Dome,
-        &folder,
-    )
-    .unwrap();
-    let mut project = Project::for_capture(folder);
-    project.build.size = Some(24);
-    project.build.preview_size = 0;
+    let mut project = dome_project(24);
     project.build.sector_fit = shadingmap::SectorFit::PerSector;
     let Some(mut harness) = editor(project) else {
         return;

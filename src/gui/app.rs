@@ -164,14 +164,15 @@ pub struct RememberedView {
 }
 
 impl Default for RememberedView {
+    /// Where a project never opened before starts: the views' defaults.
     fn default() -> Self {
-        let preview = steps::preview::PreviewState::default();
+        let views = steps::Views::default();
         Self {
             step: Step::Import.name().into(),
-            split: preview.split,
-            second_brdf: preview.second_brdf.to_string(),
-            slice: 4,
-            sector: 0,
+            split: views.preview.split,
+            second_brdf: views.preview.second_brdf.to_string(),
+            slice: views.slice,
+            sector: views.sector,
         }
     }
 }

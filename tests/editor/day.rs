@@ -280,17 +280,7 @@ fn a_failed_open_changes_nothing_and_its_error_stays_until_dismissed() {
 
 #[test]
 fn a_sector_material_compresses_and_the_controls_that_cannot_take_it_say_why() {
-    let folder = tempfile::tempdir().unwrap().keep();
-    shadingmap::write_sample_capture(
-        shadingmap::SampleKind::Weave,
-        32,
-        shadingmap::SampleLighting::Dome,
-        &folder,
-    )
-    .unwrap();
-    let mut project = Project::for_capture(folder);
-    project.build.size = Some(32);
-    project.build.preview_size = 0;
+    let mut project = dome_project(32);
     project.build.capture.selection = shadingmap::LightSelection::All;
     project.build.azimuth_sectors = 4;
     let Some(mut harness) = editor(project) else {

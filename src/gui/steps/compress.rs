@@ -51,12 +51,7 @@ pub fn settings(app: &mut EditorApp, ui: &mut egui::Ui) {
         app.views.sector = app.views.sector.min(last);
         ui.add(egui::Slider::new(&mut app.views.sector, 0..=last).text("sector shown"));
     }
-    let Some((error, _, scale)) = app
-        .results
-        .run
-        .fit
-        .get(app.views.sector.min(fits.len().max(1) - 1))
-    else {
+    let Some((error, _, scale)) = shown_fit(app) else {
         return;
     };
     ui.separator();
@@ -162,6 +157,12 @@ fn comparison(app: &mut EditorApp, ui: &mut egui::Ui) {
     });
 }
 
+/// The fit of the sector the views show (the one map's where there is one).
+fn shown_fit(app: &EditorApp) -> Option<&(crate::FitError, Vec<u8>, f32)> {
+    let fits = &app.results.run.fit;
+    fits.get(app.views.sector.min(fits.len().max(1) - 1))
+}
+
 /// Why a search over models cannot take `material` (None: it can): both fit one map.
 pub(super) fn one_map_only(material: Option<&crate::Material>) -> Option<&'static str> {
     match material {
@@ -174,9 +175,7 @@ pub(super) fn one_map_only(material: Option<&crate::Material>) -> Option<&'stati
 }
 
 pub fn view(app: &mut EditorApp, ui: &mut egui::Ui) {
-    let fits = &app.results.run.fit;
-    let shown = fits.get(app.views.sector.min(fits.len().max(1) - 1));
-    let (Some((_, heat, _)), Some(report)) = (shown, &app.results.run.report) else {
+    let (Some((_, heat, _)), Some(report)) = (shown_fit(app), &app.results.run.report) else {
         if app.project.compression.is_none() {
             ui.label("No compressed map: tick \"Compress the map\".");
         } else if app.worker.is_busy() {

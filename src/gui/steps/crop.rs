@@ -38,9 +38,7 @@ pub fn settings(app: &mut EditorApp, ui: &mut egui::Ui) {
     ui.checkbox(&mut app.views.crop_square, "Square");
     let [width, height] = app.results.run.source_size;
     let build = &mut app.project.build;
-    let mut rect = build
-        .crop
-        .unwrap_or_else(|| CropRect::centered_square(width.max(1), height.max(1)));
+    let mut rect = crop_or_default(build.crop, [width, height]);
     ui.label(format!("Source images: {width} x {height} px"));
     let mut changed = [false; 4];
     egui::Grid::new("crop numbers").show(ui, |ui| {
@@ -218,11 +216,7 @@ pub fn view(app: &mut EditorApp, ui: &mut egui::Ui) {
         }
     }
 
-    let rect = app
-        .project
-        .build
-        .crop
-        .unwrap_or_else(|| CropRect::centered_square(width.max(1), height.max(1)));
+    let rect = crop_or_default(app.project.build.crop, [width, height]);
     let shown = egui::Rect::from_min_max(
         to_screen(egui::pos2(rect.x as f32, rect.y as f32)),
         to_screen(egui::pos2(

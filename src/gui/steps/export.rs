@@ -6,11 +6,16 @@ use crate::gui::app::EditorApp;
 
 pub fn settings(app: &mut EditorApp, ui: &mut egui::Ui) {
     let label = ui.label("Folder:");
+    // Where a relative folder lands (the folder the editor was started in) on hover: shown
+    // always, it would make every screenshot depend on that folder.
+    let absolute = std::path::absolute(app.views.export_folder.trim())
+        .map(|path| path.display().to_string())
+        .unwrap_or_default();
     ui.text_edit_singleline(&mut app.views.export_folder)
-        .labelled_by(label.id);
-    // Where a relative folder lands: the folder the editor was started in.
-    if let Ok(absolute) = std::path::absolute(app.views.export_folder.trim()) {
-        ui.weak(absolute.display().to_string());
+        .labelled_by(label.id)
+        .on_hover_text(absolute);
+    if std::path::Path::new(app.views.export_folder.trim()).is_relative() {
+        ui.weak("relative to the folder the editor was started in (hover for the full path)");
     }
     crate::gui::dialogs::browse_buttons(app, ui, crate::gui::file_dialogs::Purpose::ExportFolder);
     ui.label("Always shading_map.exr and material.json (which lists every file), and:");

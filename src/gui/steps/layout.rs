@@ -107,22 +107,9 @@ fn status(app: &mut EditorApp, ui: &mut egui::Ui) {
             if ui.small_button("Dismiss").clicked() {
                 app.status.error = None;
             }
-            // Long errors wrap inside the window instead of running off its edge.
-            ui.add(
-                egui::Label::new(
-                    egui::RichText::new(format!("error: {error}"))
-                        .color(ui.visuals().error_fg_color),
-                )
-                .wrap(),
-            );
+            error_label(ui, &error);
         } else if let Some(error) = &app.status.run_error {
-            ui.add(
-                egui::Label::new(
-                    egui::RichText::new(format!("error: {error}"))
-                        .color(ui.visuals().error_fg_color),
-                )
-                .wrap(),
-            );
+            error_label(ui, error);
         } else if let Some(message) = &app.status.message {
             ui.label(message.as_str());
         }
@@ -131,4 +118,10 @@ fn status(app: &mut EditorApp, ui: &mut egui::Ui) {
             ui.colored_label(ui.visuals().warn_fg_color, error.as_str());
         }
     });
+}
+
+/// An error in the status line, wrapped inside the window instead of running off its edge.
+fn error_label(ui: &mut egui::Ui, error: &str) {
+    let text = egui::RichText::new(format!("error: {error}")).color(ui.visuals().error_fg_color);
+    ui.add(egui::Label::new(text).wrap());
 }
