@@ -14,9 +14,8 @@ pub fn settings(app: &mut EditorApp, ui: &mut egui::Ui) {
     ui.text_edit_singleline(&mut app.views.export_folder)
         .labelled_by(label.id)
         .on_hover_text(absolute);
-    if std::path::Path::new(app.views.export_folder.trim()).is_relative() {
-        ui.weak("relative to the folder the editor was started in (hover for the full path)");
-    }
+    // Always there, so the buttons below do not move as the path is typed.
+    ui.weak("a relative folder is taken from where the editor started (hover: the full path)");
     crate::gui::dialogs::browse_buttons(app, ui, crate::gui::file_dialogs::Purpose::ExportFolder);
     ui.label("Always shading_map.exr and material.json (which lists every file), and:");
     let choice = &mut app.views.export_choice;

@@ -119,6 +119,7 @@ pub fn settings(app: &mut EditorApp, ui: &mut egui::Ui) {
                 );
         });
         let report = app.results.run.report.as_ref();
+        // Not once unticked this frame (`picked` was read before the box).
         if let Some(choice) = picked.as_ref().filter(|_| build.azimuth_sectors_auto) {
             ui.label(format!("picked {}", choice.describe()));
         }
@@ -214,7 +215,7 @@ pub fn view(app: &mut EditorApp, ui: &mut egui::Ui) {
 }
 
 /// Which photographs a slice of Eq. 1 blends, with their weights ("light_03 0.62 + light_04
-/// 0.38"; black where the slice lies below every photograph).
+/// 0.38"; one photograph times a factor beyond the photographs' radiances; black for slice 0).
 fn slice_recipe(report: &crate::BuildReport, source: &crate::shading_map::SliceSource) -> String {
     let name = |index: usize| {
         report.source_images.get(index).map_or_else(
