@@ -25,16 +25,29 @@ fn editor(project: Project) -> Option<Harness<'static, EditorApp>> {
 /// [`editor`], where `tofu` lets text draw glyphs no font has as boxes (egui_file's titles start
 /// with an emoji that egui's bundled fonts lack) instead of failing the test.
 fn editor_with(project: Project, tofu: bool) -> Option<Harness<'static, EditorApp>> {
-    if shadingmap::GpuContext::headless().unwrap().is_none() {
-        if std::env::var_os("SHADINGMAP_CI").is_some() {
-            panic!("no GPU adapter: CI installs Mesa's lavapipe, so one must exist");
-        }
-        eprintln!("SKIPPED: no GPU adapter (install mesa-vulkan-drivers for lavapipe)");
+    if !adapter_exists() {
         return None;
     }
     let folder = tempfile::tempdir().unwrap().keep();
     let path = folder.join("project.json");
     project.write(&path).unwrap();
+    Some(editor_opening_path(path, tofu))
+}
+
+/// Whether a GPU adapter exists (in CI one must; elsewhere its absence skips, with a message).
+fn adapter_exists() -> bool {
+    if shadingmap::GpuContext::headless().unwrap().is_none() {
+        if std::env::var_os("SHADINGMAP_CI").is_some() {
+            panic!("no GPU adapter: CI installs Mesa's lavapipe, so one must exist");
+        }
+        eprintln!("SKIPPED: no GPU adapter (install mesa-vulkan-drivers for lavapipe)");
+        return false;
+    }
+    true
+}
+
+/// The editor started on `path` as `shadingmap edit PATH` starts it, 1280x800, settled.
+fn editor_opening_path(path: std::path::PathBuf, tofu: bool) -> Harness<'static, EditorApp> {
     let mut builder = Harness::builder().with_size(egui::vec2(1280.0, 800.0));
     if tofu {
         builder = builder.allow_missing_glyphs();
@@ -49,7 +62,7 @@ fn editor_with(project: Project, tofu: bool) -> Option<Harness<'static, EditorAp
         )
     });
     settle(&mut harness);
-    Some(harness)
+    harness
 }
 
 /// A small project on the bundled sample, so every stage runs in well under a second.

@@ -212,29 +212,7 @@ fn a_crop_drag_starts_where_the_button_went_down() {
 
 /// The editor started as `shadingmap edit PATH` would start it.
 fn editor_opening(path: &Path) -> Option<Harness<'static, EditorApp>> {
-    if shadingmap::GpuContext::headless().unwrap().is_none() {
-        assert!(
-            std::env::var_os("SHADINGMAP_CI").is_none(),
-            "no GPU adapter in CI"
-        );
-        eprintln!("SKIPPED: no GPU adapter (install mesa-vulkan-drivers for lavapipe)");
-        return None;
-    }
-    let path = path.to_path_buf();
-    let mut harness = Harness::builder()
-        .with_size(egui::vec2(1280.0, 800.0))
-        .wgpu()
-        .build_eframe(move |cc| {
-            EditorApp::new(
-                cc,
-                EditorOptions {
-                    open: Some(path),
-                    ..EditorOptions::default()
-                },
-            )
-        });
-    settle(&mut harness);
-    Some(harness)
+    adapter_exists().then(|| editor_opening_path(path.to_path_buf(), false))
 }
 
 #[test]
