@@ -4,7 +4,7 @@
 use std::path::Path;
 
 use shadingmap::{
-    make_shading_map, render, write_png_rgb8, BrdfModel, BuildOptions, RenderSettings, ToneMapping,
+    make_material, render, write_png_rgb8, BrdfModel, BuildOptions, RenderSettings, ToneMapping,
 };
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -13,7 +13,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         size: Some(256),
         ..BuildOptions::default()
     };
-    let (map, report) = make_shading_map(&capture, &options, &|_| {})?;
+    // The paper's material: one sector (the map renders the same whatever the light's azimuth).
+    let (map, report) = make_material(&capture, &options, &|_| {})?;
     println!("{}; a_max {:.4}", report.selection.describe(), report.a_max);
 
     let output = Path::new("out/examples");

@@ -6,7 +6,8 @@
 //! r = rho * f_r * cos(theta_i). Data flows one way: [`capture`] -> [`shading_map`] ->
 //! [`synth`] -> [`compress`] -> [`lookup`] -> [`render`], over the low layers [`io`],
 //! [`color`], [`linear_image`] and [`principal_components`]; no module imports one later in
-//! the flow; [`ground_truth`], [`evaluation`] and [`bench`] stand outside it and measure it.
+//! the flow; [`ground_truth`] (the procedural materials the samples photograph) and, with the
+//! `lab` feature, `evaluation` and `bench` stand outside it and measure it.
 //! [`pipeline`] runs the build's stages end to end and [`project`] runs a whole
 //! project, keeping each stage's result; the CLI and the editor are thin shells over both.
 //!
@@ -14,12 +15,14 @@
 //! with flat names is enough.
 
 pub mod banded_solve;
+#[cfg(feature = "lab")]
 pub mod bench;
 pub mod brdf;
 pub mod capture;
 pub mod color;
 pub mod compress;
 pub mod error;
+#[cfg(feature = "lab")]
 pub mod evaluation;
 pub mod export;
 pub mod ground_truth;
@@ -47,9 +50,8 @@ pub use capture::{
     SelectionSummary,
 };
 pub use compress::{
-    compress, compress_sectors, error_heat_map, fit_errors, read_compressed_map,
-    read_compressed_sectors, smallest_model, write_compressed_map, write_compressed_sectors,
-    CompressedMap, CompressionModel, FitError, ModelChoice, Precision,
+    compress, error_heat_map, fit_errors, read_compressed_map, smallest_model,
+    write_compressed_map, CompressedMap, CompressionModel, FitError, ModelChoice, Precision,
 };
 pub use error::{Error, Result};
 pub use io::exr_image::write_exr_rgb;
@@ -57,12 +59,10 @@ pub use io::png_image::write_png_rgb8;
 pub use linear_image::LinearImage;
 pub use lookup::{lookup, lookup_toward, AboveMax, Technique};
 pub use material::{read_material, Material};
-pub use pipeline::{
-    build_material, make_material, make_shading_map, BuildOptions, BuildReport, BuildStage,
-    TileRecord, DEFAULT_SIZE, DEFAULT_SLICES,
-};
+pub use pipeline::{BuildOptions, BuildReport, TileRecord, DEFAULT_SIZE, DEFAULT_SLICES};
 pub use project::{
-    CompressionSettings, ExportChoice, Project, ProjectOutputs, ProjectRun, ProjectStage,
+    build_material, make_material, CompressionSettings, ExportChoice, Project, ProjectOutputs,
+    ProjectRun, ProjectStage,
 };
 #[cfg(feature = "gpu")]
 pub use render::gpu::{GpuContext, GpuMaterial, GpuRenderer};
@@ -71,11 +71,10 @@ pub use render::{
 };
 pub use sample::{write_sample_capture, SampleKind, SampleLighting};
 pub use shading_map::{
-    linearize, linearize_sectors, read_azimuth_sectors, read_shading_map, write_azimuth_sectors,
-    write_shading_map, AzimuthSectors, MapSummary, SamplePrecision, SectorFit, ShadingMap,
-    ShadingSource,
+    linearize, linearize_sectors, read_shading_map, write_shading_map, AsSectors, AzimuthSectors,
+    MapSummary, SamplePrecision, SectorFit, ShadingMap, ShadingSource,
 };
 pub use synth::{
-    synthesize, synthesize_sectors, tile_map, CancelToken, MaskPolygon, MaskSource, PatchSearch,
-    SeamCut, SourceMask, SynthesisOptions,
+    synthesize, tile_map, CancelToken, MaskPolygon, MaskSource, PatchSearch, SeamCut, SourceMask,
+    SynthesisOptions,
 };

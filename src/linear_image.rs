@@ -1,6 +1,6 @@
 //! A linear-radiance RGB image: the unit every stage passes along (captures, slices, renders).
 
-use glam::Vec3;
+use glam::{Vec3, Vec3A};
 
 /// Row-major RGB pixels in linear radiance (top row first).
 #[derive(Debug, Clone, PartialEq)]
@@ -73,5 +73,32 @@ impl LinearImage {
             .map(|p| p.dot(LUMINANCE_WEIGHTS) as f64)
             .sum();
         sum / self.pixels.len() as f64
+    }
+}
+
+/// Appends the averages of consecutive runs of `factor` pixels to `out` (the last run may be
+/// shorter): how a row source (an image decoder) hands the resampler
+/// (`capture::crop`) a row it asks for pre-averaged.
+pub fn append_box_averages(
+    out: &mut Vec<Vec3A>,
+    factor: usize,
+    pixels: impl Iterator<Item = Vec3A>,
+) {
+    if factor <= 1 {
+        out.extend(pixels);
+        return;
+    }
+    let reciprocal = 1.0 / factor as f32;
+    let (mut sum, mut count) = (Vec3A::ZERO, 0);
+    for pixel in pixels {
+        sum += pixel;
+        count += 1;
+        if count == factor {
+            out.push(sum * reciprocal);
+            (sum, count) = (Vec3A::ZERO, 0);
+        }
+    }
+    if count > 0 {
+        out.push(sum / count as f32);
     }
 }

@@ -1,66 +1,94 @@
-//! A material as renderers read it: a full shading map, a compressed one, or maps per sector of
-//! light azimuth, from one file.
+//! A material as renderers read it: K >= 1 sectors of light azimuth (one is the paper's map,
+//! section 3), each a full shading map or a compressed one (section 5). The two are independent
+//! axes: every stage takes a material of any number of sectors, full or compressed.
 
 use std::path::Path;
 
 use glam::{Vec2, Vec3};
 
-use crate::compress::file::{is_compressed_map, read_compressed_sectors};
+use crate::compress::file::{is_compressed_map, read_compressed_map};
 use crate::compress::CompressedMap;
 use crate::error::Result;
-use crate::shading_map::{read_azimuth_sectors, AzimuthSectors, ShadingMap, ShadingSource};
+use crate::shading_map::{read_shading_map, AzimuthSectors, ShadingMap, ShadingSource};
 
-/// Any kind of map.
+/// Sectors of full maps or of compressed ones.
 #[derive(Debug, Clone)]
 pub enum Material {
-    Full(ShadingMap),
-    Compressed(CompressedMap),
-    /// Two or more sectors of light azimuth (one sector is a `Full` map).
-    Sectors(AzimuthSectors),
-    /// Two or more compressed sectors (one is a `Compressed` map).
-    CompressedSectors(AzimuthSectors<CompressedMap>),
+    Full(AzimuthSectors),
+    Compressed(AzimuthSectors<CompressedMap>),
 }
 
-/// Reads a shading map, a compressed map or a map per sector of light azimuth, whichever the
-/// file holds.
+/// Reads a shading map or a compressed map, of one sector or several, whichever the file holds.
 pub fn read_material(path: &Path) -> Result<Material> {
     if is_compressed_map(path) {
-        let sectors = read_compressed_sectors(path)?;
-        return Ok(if sectors.count() == 1 {
-            Material::Compressed(sectors.into_maps().1.remove(0))
-        } else {
-            Material::CompressedSectors(sectors)
-        });
-    }
-    let sectors = read_azimuth_sectors(path)?;
-    if sectors.count() == 1 {
-        Ok(Material::Full(sectors.into_maps().1.remove(0)))
+        Ok(Material::Compressed(read_compressed_map(path)?))
     } else {
-        Ok(Material::Sectors(sectors))
+        Ok(Material::Full(read_shading_map(path)?))
     }
 }
 
 impl Material {
     fn source(&self) -> &dyn ShadingSource {
         match self {
-            Material::Full(map) => map,
-            Material::Compressed(map) => map,
-            Material::Sectors(sectors) => sectors,
-            Material::CompressedSectors(sectors) => sectors,
+            Material::Full(sectors) => sectors,
+            Material::Compressed(sectors) => sectors,
         }
     }
 
     /// Width and height in texels.
     pub fn size(&self) -> (u32, u32) {
         match self {
-            Material::Full(map) => (map.width(), map.height()),
-            Material::Compressed(map) => (map.metadata.width, map.metadata.height),
-            Material::Sectors(sectors) => (sectors.maps()[0].width(), sectors.maps()[0].height()),
-            Material::CompressedSectors(sectors) => {
-                let metadata = &sectors.maps()[0].metadata;
-                (metadata.width, metadata.height)
-            }
+            Material::Full(sectors) => sectors.size(),
+            Material::Compressed(sectors) => sectors.size(),
         }
+    }
+
+    /// Sectors of light azimuth (1: the paper's one map).
+    pub fn sector_count(&self) -> usize {
+        match self {
+            Material::Full(sectors) => sectors.count(),
+            Material::Compressed(sectors) => sectors.count(),
+        }
+    }
+
+    /// The full maps, where the material is not compressed.
+    pub fn full(&self) -> Option<&AzimuthSectors> {
+        match self {
+            Material::Full(sectors) => Some(sectors),
+            Material::Compressed(_) => None,
+        }
+    }
+
+    /// The compressed maps, where the material is compressed.
+    pub fn compressed(&self) -> Option<&AzimuthSectors<CompressedMap>> {
+        match self {
+            Material::Full(_) => None,
+            Material::Compressed(sectors) => Some(sectors),
+        }
+    }
+}
+
+impl From<ShadingMap> for Material {
+    fn from(map: ShadingMap) -> Self {
+        Material::Full(AzimuthSectors::one(map))
+    }
+}
+
+impl From<CompressedMap> for Material {
+    fn from(map: CompressedMap) -> Self {
+        Material::Compressed(AzimuthSectors::one(map))
+    }
+}
+
+impl From<AzimuthSectors> for Material {
+    fn from(sectors: AzimuthSectors) -> Self {
+        Material::Full(sectors)
+    }
+}
+
+impl From<AzimuthSectors<CompressedMap>> for Material {
+    fn from(sectors: AzimuthSectors<CompressedMap>) -> Self {
+        Material::Compressed(sectors)
     }
 }
 

@@ -1,8 +1,8 @@
-//! The build, capture to material folder, as the stages of DESIGN section 3: load, crop and
-//! resample, linearize (Eq. 1), make tileable, then write the map, its record, its slices and a
-//! preview. Each stage is a function of its own, so `build_material` runs them in one go and a
-//! project (`crate::project`) runs them one by one, keeping each result until a setting it
-//! depends on changes.
+//! The build's stages, capture to material folder, as DESIGN section 3 orders them: load, crop
+//! and resample, linearize (Eq. 1), make tileable, then write the map, its record, its slices
+//! and a preview. Each stage is a function of its own; the one runner that calls them in order,
+//! keeping each result until a setting it depends on changes, is `crate::project`'s
+//! (`build_material` is that runner through the preview, then [`write_material_folder`]).
 
 use std::path::{Path, PathBuf};
 
@@ -10,8 +10,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::capture::crop::CropRect;
 use crate::capture::{
-    load_capture, Capture, CaptureOptions, CapturedImage, Encoding, LightSelection,
-    SelectionSummary,
+    Capture, CaptureOptions, CapturedImage, Encoding, LightSelection, SelectionSummary,
 };
 use crate::error::{Error, Result};
 use crate::io::atomic::{
@@ -30,12 +29,12 @@ use crate::shading_map::sectors::{sector_members, MAX_SECTORS};
 use crate::shading_map::slice_budget::check_error_budget;
 use crate::shading_map::slice_images::write_slice_pngs;
 use crate::shading_map::{
-    fewest_slices, linearize_sectors, write_azimuth_sectors, write_shading_map, AzimuthSectors,
-    SamplePrecision, ShadingMap, ShadingSource, SliceChoice,
+    fewest_slices, linearize_sectors, write_shading_map, AzimuthSectors, SamplePrecision,
+    ShadingMap, ShadingSource, SliceChoice,
 };
 use crate::synth::metrics::seam_scores;
 use crate::synth::Repetition;
-use crate::synth::{synthesize, synthesize_sectors, CancelToken, MaskSource, SynthesisOptions};
+use crate::synth::{synthesize, CancelToken, MaskSource, SynthesisOptions};
 
 pub use crate::capture::stack::{
     default_width, resample_capture, resample_capture_with_previews, Resampled, DEFAULT_SIZE,
@@ -196,31 +195,6 @@ impl BuildOptions {
     }
 }
 
-/// The stages of a build, reported as they start.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum BuildStage {
-    Loading,
-    Resampling,
-    Linearizing,
-    Writing,
-    Previewing,
-    Tiling,
-}
-
-impl BuildStage {
-    /// What the stage does, for a progress line.
-    pub fn describe(self) -> &'static str {
-        match self {
-            BuildStage::Loading => "loading capture",
-            BuildStage::Resampling => "cropping and resampling",
-            BuildStage::Linearizing => "linearizing",
-            BuildStage::Previewing => "rendering preview",
-            BuildStage::Writing => "writing",
-            BuildStage::Tiling => "making it tile",
-        }
-    }
-}
-
 /// What `material.json` records: what was done, with which parameters, from which images.
 #[derive(Debug, Clone, Serialize)]
 pub struct BuildReport {
@@ -304,43 +278,19 @@ pub struct SourceImage {
     pub average_radiance: f64,
 }
 
-/// Makes a map tileable, and records how well its wrap seams came out.
-pub fn tile_shading_map(
-    map: &ShadingMap,
-    options: &SynthesisOptions,
-    mask: Option<&MaskSource>,
-    cancel: &CancelToken,
-) -> Result<(ShadingMap, TileRecord)> {
-    let mask = mask
-        .map(|source| source.load(map.width(), map.height()))
-        .transpose()?;
-    let synthesis = synthesize(map, options, mask.as_ref(), &|_, _| {}, cancel)?;
-    let record = TileRecord {
-        size: [options.width, options.height],
-        patch: synthesis.patch,
-        overlap: synthesis.overlap,
-        seed: options.seed,
-        seam_scores: seam_scores(&synthesis.map),
-        repetition: Repetition::of(&synthesis.source, map.width(), map.height()),
-    };
-    Ok((synthesis.map, record))
-}
-
-/// Makes maps per sector of light azimuth tileable jointly ([`synthesize_sectors`]), and
-/// records how well their wrap seams came out: per slice, the worst sector's score.
-pub fn tile_sectors(
-    sectors: &AzimuthSectors,
+/// Makes a material tileable (every sector jointly, [`synthesize`]), and records how well its
+/// wrap seams came out: per slice, the worst sector's score.
+pub fn tile_material(
+    material: &AzimuthSectors,
     options: &SynthesisOptions,
     mask: Option<&MaskSource>,
     cancel: &CancelToken,
 ) -> Result<(AzimuthSectors, TileRecord)> {
-    let first = &sectors.maps()[0];
-    let mask = mask
-        .map(|source| source.load(first.width(), first.height()))
-        .transpose()?;
-    let synthesis = synthesize_sectors(sectors, options, mask.as_ref(), &|_, _| {}, cancel)?;
+    let (width, height) = material.size();
+    let mask = mask.map(|source| source.load(width, height)).transpose()?;
+    let synthesis = synthesize(material, options, mask.as_ref(), &|_, _| {}, cancel)?;
     let seam_scores = synthesis
-        .sectors
+        .material
         .maps()
         .iter()
         .map(seam_scores)
@@ -352,9 +302,9 @@ pub fn tile_sectors(
         overlap: synthesis.overlap,
         seed: options.seed,
         seam_scores,
-        repetition: Repetition::of(&synthesis.source, first.width(), first.height()),
+        repetition: Repetition::of(&synthesis.source, width, height),
     };
-    Ok((synthesis.sectors, record))
+    Ok((synthesis.material, record))
 }
 
 /// Linearizes with the slice count the options ask for: a fixed one, or the fewest within an
@@ -424,74 +374,6 @@ pub fn build_report(
         sector_count_choice: None,
         files: Vec::new(),
     }
-}
-
-/// Loads, crops, resamples, linearizes and (where asked) tiles a capture: everything but the
-/// writing. Refuses options for several azimuth sectors: [`make_material`] makes those.
-pub fn make_shading_map(
-    capture_folder: &Path,
-    options: &BuildOptions,
-    progress: &dyn Fn(BuildStage),
-) -> Result<(ShadingMap, BuildReport)> {
-    if options.makes_sectors() {
-        return Err(Error::parameter(
-            "azimuth sectors",
-            options.describe_sector_count(),
-            "1 for one shading map (make_material makes maps per sector)",
-        ));
-    }
-    let (sectors, report) = make_material(capture_folder, options, progress)?;
-    Ok((sectors.into_maps().1.remove(0), report))
-}
-
-/// [`make_shading_map`] for any number of azimuth sectors: the maps (one for the paper's
-/// method) and the record.
-pub fn make_material(
-    capture_folder: &Path,
-    options: &BuildOptions,
-    progress: &dyn Fn(BuildStage),
-) -> Result<(AzimuthSectors, BuildReport)> {
-    options.validate()?;
-    progress(BuildStage::Loading);
-    let capture = load_capture(capture_folder, &options.capture)?;
-    progress(BuildStage::Resampling);
-    let resampled = resample_capture(&capture, options.crop, options.size)?;
-    progress(BuildStage::Linearizing);
-    let linearization = linearize_as_asked(&resampled.images, options)?;
-    let (sectors, records, count_choice) = if options.makes_sectors() {
-        linearize_capture_sectors(&resampled.images, &linearization, options)?
-    } else {
-        (
-            AzimuthSectors::one(linearization.map.clone()),
-            Vec::new(),
-            None,
-        )
-    };
-    let (sectors, tile) = match &options.tile {
-        Some(tile_options) => {
-            progress(BuildStage::Tiling);
-            let (sectors, record) = tile_sectors(
-                &sectors,
-                tile_options,
-                options.tile_mask.as_ref(),
-                &CancelToken::default(),
-            )?;
-            (sectors, Some(record))
-        }
-        None => (sectors, None),
-    };
-    let mut report = build_report(
-        &capture,
-        options,
-        &resampled,
-        &linearization,
-        &sectors.maps()[0],
-        tile,
-    );
-    if !records.is_empty() {
-        report.describe_sectors(&linearization, records, count_choice);
-    }
-    Ok((sectors, report))
 }
 
 /// The warning where every sector took the same images: a capture of one arc (or too few
@@ -617,30 +499,17 @@ pub fn replace_material_folder<T>(
 /// (last, listing the others, relative to the folder, in `report.files`).
 pub fn fill_material_folder(
     folder: &Path,
-    (maps, precision): (MaterialMaps, SamplePrecision),
+    (material, precision): (&AzimuthSectors, SamplePrecision),
     preview: Option<&LinearImage>,
     with_slices: bool,
     report: &mut BuildReport,
 ) -> Result<()> {
     let relative = |path: &Path| path.strip_prefix(folder).unwrap_or(path).to_path_buf();
     let map_path = folder.join("shading_map.exr");
-    match maps {
-        MaterialMaps::One(map) => write_shading_map(&map_path, map, precision)?,
-        MaterialMaps::Sectors(sectors) => write_azimuth_sectors(&map_path, sectors, precision)?,
-    }
+    write_shading_map(&map_path, material, precision)?;
     report.files.push(relative(&map_path));
     if with_slices {
-        let slices = match maps {
-            MaterialMaps::One(map) => write_slice_pngs(map, &folder.join("slices"), 1.0)?,
-            MaterialMaps::Sectors(sectors) => {
-                let mut written = Vec::new();
-                for (index, map) in sectors.maps().iter().enumerate() {
-                    let sector_folder = folder.join("slices").join(format!("sector_{index:02}"));
-                    written.extend(write_slice_pngs(map, &sector_folder, 1.0)?);
-                }
-                written
-            }
-        };
+        let slices = write_slice_pngs(material, &folder.join("slices"), 1.0)?;
         report.files.extend(slices.iter().map(|p| relative(p)));
     }
     if let Some(preview) = preview {
@@ -655,72 +524,17 @@ pub fn fill_material_folder(
     write_bytes_atomically(&record_path, json.as_bytes())
 }
 
-/// The maps a material folder holds: the paper's one map, or maps per sector of light azimuth
-/// (where there is one sector, its map is written as `One`'s).
-#[derive(Debug, Clone, Copy)]
-pub enum MaterialMaps<'a> {
-    One(&'a ShadingMap),
-    Sectors(&'a AzimuthSectors),
-}
-
-impl<'a> MaterialMaps<'a> {
-    /// The one map, or the first sector's: what the record describes (size, slices, a_max).
-    pub fn first(self) -> &'a ShadingMap {
-        match self {
-            MaterialMaps::One(map) => map,
-            MaterialMaps::Sectors(sectors) => &sectors.maps()[0],
-        }
-    }
-
-    /// What a renderer reads.
-    pub fn source(self) -> &'a dyn ShadingSource {
-        match self {
-            MaterialMaps::One(map) => map,
-            MaterialMaps::Sectors(sectors) => sectors,
-        }
-    }
-}
-
 /// Writes a material folder as a whole (see [`fill_material_folder`]); the folder must not
 /// hold the capture it was built from.
 pub fn write_material_folder(
     output_folder: &Path,
-    maps: MaterialMaps,
+    material: &AzimuthSectors,
     precision: SamplePrecision,
     preview: Option<&LinearImage>,
     report: &mut BuildReport,
 ) -> Result<()> {
     refuse_folder_holding_input(&report.capture, output_folder)?;
     replace_material_folder(output_folder, |folder| {
-        fill_material_folder(folder, (maps, precision), preview, true, report)
+        fill_material_folder(folder, (material, precision), preview, true, report)
     })
-}
-
-/// Builds a material folder: `shading_map.exr`, `material.json`, `slices/*.png`, `preview.png`.
-/// Nothing is written unless every stage succeeds, and the folder changes as a whole.
-pub fn build_material(
-    capture_folder: &Path,
-    output_folder: &Path,
-    options: &BuildOptions,
-    progress: &dyn Fn(BuildStage),
-) -> Result<BuildReport> {
-    refuse_folder_holding_input(capture_folder, output_folder)?;
-    let (sectors, mut report) = make_material(capture_folder, options, progress)?;
-    if options.preview_size > 0 {
-        progress(BuildStage::Previewing);
-    }
-    let preview = render_preview(&sectors, options.preview_size)?;
-    progress(BuildStage::Writing);
-    let maps = match sectors.maps() {
-        [map] => MaterialMaps::One(map),
-        _ => MaterialMaps::Sectors(&sectors),
-    };
-    write_material_folder(
-        output_folder,
-        maps,
-        options.precision,
-        preview.as_ref(),
-        &mut report,
-    )?;
-    Ok(report)
 }

@@ -14,7 +14,7 @@ use shadingmap::compress::power_fit::{
 use shadingmap::compress::{
     compress, read_compressed_map, write_compressed_map, CompressionModel, Precision,
 };
-use shadingmap::pipeline::{make_shading_map, BuildOptions};
+use shadingmap::pipeline::BuildOptions;
 use shadingmap::shading_map::{ShadingMap, ShadingMapMetadata};
 use shadingmap::{read_material, render, LinearImage, RenderSettings, ShadingSource, ToneMapping};
 
@@ -23,7 +23,7 @@ fn sample_map(size: u32) -> ShadingMap {
         size: Some(size),
         ..BuildOptions::default()
     };
-    make_shading_map(&common::bundled_sample(), &options, &|_| {})
+    common::one_map(&common::bundled_sample(), &options, &|_| {})
         .unwrap()
         .0
 }
@@ -81,7 +81,7 @@ fn every_model_stays_finite_and_in_range_on_the_hard_cases() {
         models.retain(|m| !matches!(m, CompressionModel::Pca { components } if *components > n));
         for model in models {
             for precision in Precision::ALL {
-                let compressed = compress(&map, model, precision).unwrap();
+                let compressed = common::compress_one(&map, model, precision).unwrap();
                 for plane in &compressed.planes {
                     assert!(
                         plane.iter().all(|v| v.is_finite()),
@@ -265,12 +265,15 @@ fn compressed_files_round_trip_and_render() {
     let folder = tempfile::tempdir().unwrap();
     for model in CompressionModel::all() {
         for precision in Precision::ALL {
-            let compressed = compress(&map, model, precision).unwrap();
+            let compressed = common::compress_one(&map, model, precision).unwrap();
             let path = folder
                 .path()
                 .join(format!("{model}-{precision}.exr").replace(':', "_"));
             write_compressed_map(&path, &compressed).unwrap();
-            let back = read_compressed_map(&path).unwrap();
+            let back = read_compressed_map(&path)
+                .unwrap()
+                .into_one("one map")
+                .unwrap();
             assert_eq!(back.metadata, compressed.metadata, "{model} {precision}");
             for (a, b) in back.planes.iter().zip(&compressed.planes) {
                 for (x, y) in a.iter().zip(b) {

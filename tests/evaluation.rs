@@ -351,7 +351,7 @@ fn the_budgets_pick_the_fewest_slices_and_the_smallest_model_that_meet_them() {
     let map = &linearization.map;
     let (compressed, model) = shadingmap::smallest_model(map, 0.004).unwrap();
     assert!(model.rms <= 0.004);
-    assert_eq!(compressed.bytes_per_texel(), model.bytes_per_texel);
+    assert_eq!(compressed.first().bytes_per_texel(), model.bytes_per_texel);
     let (last, earlier) = model.tried.split_last().unwrap();
     assert_eq!(last.1, model.bytes_per_texel);
     assert!(earlier

@@ -10,7 +10,7 @@ use shadingmap::capture::{CapturedImage, LightDirection};
 use shadingmap::color::srgb_to_linear;
 use shadingmap::export::mip_chain::level_count;
 use shadingmap::export::{map_texture, parameter_texture, MapEncoding};
-use shadingmap::{compress, linearize, CompressionModel, Precision, ShadingMap};
+use shadingmap::{linearize, CompressionModel, Precision, ShadingMap};
 
 fn small_map(width: u32, height: u32) -> ShadingMap {
     let images: Vec<CapturedImage> = [(0.1, 15.0), (0.4, 40.0), (0.7, 65.0), (0.9, 88.0)]
@@ -149,7 +149,7 @@ fn parameters_are_stored_in_their_precision_with_their_scales() {
             Format::R32G32B32A32_SFLOAT,
         ),
     ] {
-        let compressed = compress(&map, model, precision).unwrap();
+        let compressed = common::compress_one(&map, model, precision).unwrap();
         let bytes = parameter_texture(&compressed).encode().unwrap();
         let reader = Reader::new(bytes.as_slice()).unwrap();
         let header = reader.header();
@@ -237,7 +237,10 @@ fn the_export_folder_holds_every_format_each_read_by_its_own_reader() {
             file["bytes"].as_u64().unwrap()
         );
     }
-    let map = shadingmap::read_shading_map(&map_path).unwrap();
+    let map = shadingmap::read_shading_map(&map_path)
+        .unwrap()
+        .into_one("one map")
+        .unwrap();
 
     let bytes = std::fs::read(export.join("shading_map.ktx2")).unwrap();
     let reader = Reader::new(bytes.as_slice()).unwrap();
@@ -409,7 +412,7 @@ fn the_shader_snippets_parse_and_validate_for_every_brdf() {
         (CompressionModel::Quadratic, Precision::F32),
         (CompressionModel::Pca { components: 3 }, Precision::U8),
     ] {
-        let compressed = compress(&map, model, precision).unwrap();
+        let compressed = common::compress_one(&map, model, precision).unwrap();
         let source = SnippetSource::Compressed(&compressed);
         let what = format!("{model} {precision}");
         let wgsl = shader_snippet(source, &brdf, None, 1.0, ShaderLanguage::Wgsl);

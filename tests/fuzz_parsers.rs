@@ -137,12 +137,16 @@ proptest! {
         let (map, compressed) = map_files();
         for input in [mutated(&map, &flips, keep), mutated(&compressed, &flips, keep), bytes] {
             if let Ok(read) = with_file("map.exr", &input, read_shading_map) {
-                prop_assert!(read.metadata.check().is_ok());
-                prop_assert!(read.slices.iter().all(|s| s.pixels.iter().all(|p| p.is_finite())));
+                for map in read.maps() {
+                    prop_assert!(map.metadata.check().is_ok());
+                    prop_assert!(map.slices.iter().all(|s| s.pixels.iter().all(|p| p.is_finite())));
+                }
             }
             if let Ok(read) = with_file("map.exr", &input, read_compressed_map) {
-                prop_assert!(read.metadata.check().is_ok());
-                prop_assert!(read.planes.iter().flatten().all(|v| v.is_finite()));
+                for map in read.maps() {
+                    prop_assert!(map.metadata.check().is_ok());
+                    prop_assert!(map.planes.iter().flatten().all(|v| v.is_finite()));
+                }
             }
         }
     }

@@ -9,7 +9,7 @@ use shadingmap::capture::{CapturedImage, LightDirection};
 use shadingmap::lookup::{lookup, shade, ShadingPoint};
 use shadingmap::shading_map::{fewest_slices, reproduction_error};
 use shadingmap::{
-    compress, linearize, render, AboveMax, BrdfModel, Camera, CompressionModel, Light, LinearImage,
+    linearize, render, AboveMax, BrdfModel, Camera, CompressionModel, Light, LinearImage,
     Precision, Projection, RenderSettings, SceneKind, ShadingMap, ShadingSource, Technique,
 };
 
@@ -98,7 +98,7 @@ fn through_the_pipeline(images: &[CapturedImage], slices: usize, what: &str) -> 
     models.extend((1..=slices.min(4)).map(|components| CompressionModel::Pca { components }));
     for model in models {
         for precision in Precision::ALL {
-            match compress(&map, model, precision) {
+            match shadingmap::compress(&map, model, precision).and_then(|c| c.into_one("one map")) {
                 Ok(compressed) => {
                     for layer in [0.0, 0.5, (slices - 1) as f32] {
                         for texel in 0..(map.width() * map.height()) as usize {

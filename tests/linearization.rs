@@ -5,7 +5,7 @@ mod common;
 
 use glam::Vec3;
 use shadingmap::capture::{CapturedImage, LightDirection};
-use shadingmap::pipeline::{make_shading_map, BuildOptions};
+use shadingmap::pipeline::BuildOptions;
 use shadingmap::shading_map::linearize;
 use shadingmap::{Error, LinearImage, ShadingMap};
 
@@ -45,7 +45,7 @@ fn the_bundled_sample_linearizes() {
         size: Some(128),
         ..BuildOptions::default()
     };
-    let (map, report) = make_shading_map(&common::bundled_sample(), &options, &|_| {}).unwrap();
+    let (map, report) = common::one_map(&common::bundled_sample(), &options, &|_| {}).unwrap();
     assert_eq!(report.source_images.len(), 10);
     assert_eq!(map.slice_count(), 8);
     assert_linear(&map);
@@ -58,7 +58,7 @@ fn the_leather_sample_linearizes() {
         size: Some(96),
         ..BuildOptions::default()
     };
-    let (map, report) = make_shading_map(&folder, &options, &|_| {}).unwrap();
+    let (map, report) = common::one_map(&folder, &options, &|_| {}).unwrap();
     assert_eq!(report.source_images.len(), 10);
     assert_linear(&map);
 }
@@ -72,7 +72,7 @@ fn a_real_dome_capture_linearizes_along_one_arc() {
         size: Some(128),
         ..BuildOptions::default()
     };
-    let (map, report) = make_shading_map(&folder, &options, &|_| {}).unwrap();
+    let (map, report) = common::one_map(&folder, &options, &|_| {}).unwrap();
     assert_eq!(
         report.selection.mode,
         shadingmap::capture::SelectionMode::Arc
@@ -84,7 +84,7 @@ fn a_real_dome_capture_linearizes_along_one_arc() {
             slices,
             ..options.clone()
         };
-        let (map, _) = make_shading_map(&folder, &options, &|_| {}).unwrap();
+        let (map, _) = common::one_map(&folder, &options, &|_| {}).unwrap();
         assert_eq!(map.slice_count(), slices);
         assert_linear(&map);
     }

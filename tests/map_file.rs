@@ -2,7 +2,7 @@
 
 mod common;
 
-use shadingmap::pipeline::{make_shading_map, BuildOptions};
+use shadingmap::pipeline::BuildOptions;
 use shadingmap::shading_map::{read_shading_map, write_shading_map, SamplePrecision};
 use shadingmap::ShadingMap;
 
@@ -12,7 +12,7 @@ fn sample_map() -> ShadingMap {
         slices: 6,
         ..BuildOptions::default()
     };
-    make_shading_map(&common::bundled_sample(), &options, &|_| {})
+    common::one_map(&common::bundled_sample(), &options, &|_| {})
         .unwrap()
         .0
 }
@@ -23,7 +23,10 @@ fn a_float_file_round_trips_bit_for_bit() {
     let folder = tempfile::tempdir().unwrap();
     let path = folder.path().join("map.exr");
     write_shading_map(&path, &map, SamplePrecision::Float).unwrap();
-    let back = read_shading_map(&path).unwrap();
+    let back = read_shading_map(&path)
+        .unwrap()
+        .into_one("one map")
+        .unwrap();
     assert_eq!(back, map);
 }
 
@@ -33,7 +36,10 @@ fn a_half_file_round_trips_exactly_once_quantized() {
     let folder = tempfile::tempdir().unwrap();
     let first = folder.path().join("first.exr");
     write_shading_map(&first, &map, SamplePrecision::Half).unwrap();
-    let quantized = read_shading_map(&first).unwrap();
+    let quantized = read_shading_map(&first)
+        .unwrap()
+        .into_one("one map")
+        .unwrap();
     assert_eq!(quantized.metadata, map.metadata);
     for (a, b) in quantized.slices.iter().zip(&map.slices) {
         for (p, q) in a.pixels.iter().zip(&b.pixels) {
@@ -43,7 +49,13 @@ fn a_half_file_round_trips_exactly_once_quantized() {
     }
     let second = folder.path().join("second.exr");
     write_shading_map(&second, &quantized, SamplePrecision::Half).unwrap();
-    assert_eq!(read_shading_map(&second).unwrap(), quantized);
+    assert_eq!(
+        read_shading_map(&second)
+            .unwrap()
+            .into_one("one map")
+            .unwrap(),
+        quantized
+    );
 }
 
 #[test]
@@ -72,5 +84,11 @@ fn values_beyond_the_half_range_are_kept_by_writing_floats() {
     let folder = tempfile::tempdir().unwrap();
     let path = folder.path().join("hdr.exr");
     write_shading_map(&path, &map, SamplePrecision::Half).unwrap();
-    assert_eq!(read_shading_map(&path).unwrap(), map);
+    assert_eq!(
+        read_shading_map(&path)
+            .unwrap()
+            .into_one("one map")
+            .unwrap(),
+        map
+    );
 }

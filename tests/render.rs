@@ -6,7 +6,7 @@ mod common;
 use std::path::PathBuf;
 
 use shadingmap::brdf::BrdfModel;
-use shadingmap::pipeline::{make_shading_map, BuildOptions};
+use shadingmap::pipeline::BuildOptions;
 use shadingmap::render::scene::{Camera, Light, Projection};
 use shadingmap::{render, RenderSettings, SceneKind, ShadingMap, Technique, ToneMapping};
 
@@ -15,7 +15,7 @@ fn sample_map() -> ShadingMap {
         size: Some(128),
         ..BuildOptions::default()
     };
-    make_shading_map(&common::bundled_sample(), &options, &|_| {})
+    common::one_map(&common::bundled_sample(), &options, &|_| {})
         .unwrap()
         .0
 }

@@ -4,6 +4,11 @@
 //! measured against the procedural ground truth.
 
 mod common;
+#[path = "sectors/fitting.rs"]
+mod fitting;
+#[cfg(feature = "gpu")]
+#[path = "sectors/gpu.rs"]
+mod gpu;
 
 use std::path::{Path, PathBuf};
 
@@ -11,12 +16,12 @@ use glam::Vec2;
 use shadingmap::capture::{CapturedImage, LightDirection};
 use shadingmap::evaluation::{evaluate_sector_truth, SectorTruthOptions};
 use shadingmap::ground_truth::SampleKind;
-use shadingmap::pipeline::{make_material, BuildOptions};
+use shadingmap::pipeline::BuildOptions;
+use shadingmap::project::make_material;
 use shadingmap::shading_map::{linearize_sectors, ShadingSource};
 use shadingmap::{
-    compress_sectors, read_azimuth_sectors, read_compressed_map, read_compressed_sectors,
-    read_material, read_shading_map, render, synthesize_sectors, write_azimuth_sectors,
-    write_compressed_sectors, write_sample_capture, write_shading_map, AzimuthSectors, CancelToken,
+    compress, read_compressed_map, read_material, read_shading_map, render, synthesize,
+    write_compressed_map, write_sample_capture, write_shading_map, AzimuthSectors, CancelToken,
     CaptureOptions, CompressionModel, LightSelection, LinearImage, Material, Precision,
     RenderSettings, SampleLighting, SamplePrecision, SceneKind, SectorFit, SynthesisOptions,
 };
@@ -48,38 +53,57 @@ fn built(count: usize, size: u32) -> AzimuthSectors {
 }
 
 #[test]
-fn a_sector_file_reads_back_and_one_map_readers_refuse_it_clearly() {
+fn a_sector_file_reads_back_and_every_command_takes_it() {
     let sectors = built(4, 24);
     assert_eq!(sectors.centres_deg(), &[0.0, 90.0, 180.0, 270.0]);
     let folder = tempfile::tempdir().unwrap();
     let path = folder.path().join("sectors.exr");
-    write_azimuth_sectors(&path, &sectors, SamplePrecision::Float).unwrap();
-    assert_eq!(read_azimuth_sectors(&path).unwrap(), sectors);
+    write_shading_map(&path, &sectors, SamplePrecision::Float).unwrap();
+    assert_eq!(read_shading_map(&path).unwrap(), sectors);
     match read_material(&path).unwrap() {
-        Material::Sectors(read) => assert_eq!(read.count(), 4),
-        other => panic!("expected sectors, read {other:?}"),
+        Material::Full(read) => assert_eq!(read.count(), 4),
+        other => panic!("expected full sectors, read {other:?}"),
     }
-    let refused = read_shading_map(&path).unwrap_err().to_string();
-    assert!(
-        refused.contains("4 azimuth sectors") && refused.contains("expected a map of one sector"),
-        "{refused}"
-    );
-    let (ok, _, stderr) = common::shadingmap(&[
+    // The smallest model within a budget, with its error map, over every sector: one model
+    // for all, as the file holds them, within the budget over all their texels.
+    let (compressed_path, heat_path) =
+        (folder.path().join("c.exr"), folder.path().join("heat.png"));
+    let (ok, stdout, stderr) = common::shadingmap(&[
         "compress",
         path.to_str().unwrap(),
         "--model",
         "auto",
         "--max-error",
         "0.01",
+        "--error-map",
+        heat_path.to_str().unwrap(),
         "-o",
-        folder.path().join("c.exr").to_str().unwrap(),
+        compressed_path.to_str().unwrap(),
     ]);
-    assert!(!ok && stderr.contains("4 azimuth sectors"), "{stderr}");
+    assert!(ok, "{stderr}");
+    assert!(stdout.contains("per sector, 4 sectors"), "{stdout}");
+    let compressed = read_compressed_map(&compressed_path).unwrap();
+    assert_eq!(compressed.count(), 4);
+    let (error, per_texel) = shadingmap::fit_errors(&sectors, &compressed);
+    assert!(error.rms <= 0.01, "rms {}", error.rms);
+    assert_eq!(per_texel.len(), 24 * 24);
+    assert_eq!(image::image_dimensions(&heat_path).unwrap(), (24, 24));
+    // Each sector's error counts: the per-texel RMS over all sectors is at least each
+    // sector's own RMS over them divided by the sector count's root.
+    for (map, fitted) in sectors.maps().iter().zip(compressed.maps()) {
+        let (own, _) = shadingmap::fit_errors(map, fitted);
+        assert!(
+            own.rms <= error.rms * 2.0 + 1e-9,
+            "{} vs {}",
+            own.rms,
+            error.rms
+        );
+    }
 
     // One sector is the paper's map, in the paper's file, byte for byte.
     let one = built(1, 24);
     let (sector_path, map_path) = (folder.path().join("one.exr"), folder.path().join("map.exr"));
-    write_azimuth_sectors(&sector_path, &one, SamplePrecision::Half).unwrap();
+    write_shading_map(&sector_path, &one, SamplePrecision::Half).unwrap();
     write_shading_map(&map_path, &one.maps()[0], SamplePrecision::Half).unwrap();
     assert_eq!(
         std::fs::read(&sector_path).unwrap(),
@@ -180,18 +204,19 @@ fn every_compressed_model_fits_per_sector() {
     let full = render(&sectors, &settings).unwrap();
     for model in ["power", "power-free", "quadratic", "pca:3"] {
         let model = model.parse::<CompressionModel>().unwrap();
-        let compressed = compress_sectors(&sectors, model, Precision::F16).unwrap();
+        let compressed = compress(&sectors, model, Precision::F16).unwrap();
         for (fitted, map) in compressed.maps().iter().zip(sectors.maps()) {
             assert_eq!(
-                *fitted,
-                shadingmap::compress(map, model, Precision::F16).unwrap()
+                fitted,
+                compress(map, model, Precision::F16).unwrap().first()
             );
         }
-        write_compressed_sectors(&path, &compressed).unwrap();
-        assert_eq!(read_compressed_sectors(&path).unwrap(), compressed);
-        let Material::CompressedSectors(read) = read_material(&path).unwrap() else {
+        write_compressed_map(&path, &compressed).unwrap();
+        assert_eq!(read_compressed_map(&path).unwrap(), compressed);
+        let Material::Compressed(read) = read_material(&path).unwrap() else {
             panic!("{model}: expected compressed sectors");
         };
+        assert_eq!(read.count(), 4);
         let image = render(&read, &settings).unwrap();
         let error = (full.pixels.iter().zip(&image.pixels))
             .map(|(a, b)| (*a - *b).length_squared() as f64)
@@ -199,11 +224,6 @@ fn every_compressed_model_fits_per_sector() {
             / full.pixels.len() as f64;
         assert!(error.sqrt() < 0.05, "{model}: rms {}", error.sqrt());
     }
-    let refused = read_compressed_map(&path).unwrap_err().to_string();
-    assert!(
-        refused.contains("4 compressed azimuth sectors"),
-        "{refused}"
-    );
 }
 
 /// Joint synthesis: every output texel takes one exemplar texel in all sectors, and the result
@@ -216,7 +236,7 @@ fn sectors_are_made_tileable_jointly() {
         overlap: 4,
         ..SynthesisOptions::new(48, 40)
     };
-    let synthesis = synthesize_sectors(
+    let synthesis = synthesize(
         &sectors,
         &options,
         None,
@@ -224,8 +244,8 @@ fn sectors_are_made_tileable_jointly() {
         &CancelToken::default(),
     )
     .unwrap();
-    assert_eq!(synthesis.sectors.centres_deg(), sectors.centres_deg());
-    for (tiled, exemplar) in synthesis.sectors.maps().iter().zip(sectors.maps()) {
+    assert_eq!(synthesis.material.centres_deg(), sectors.centres_deg());
+    for (tiled, exemplar) in synthesis.material.maps().iter().zip(sectors.maps()) {
         assert_eq!((tiled.width(), tiled.height()), (48, 40));
         assert_eq!(tiled.metadata, exemplar.metadata);
         for (slice_tiled, slice_exemplar) in tiled.slices.iter().zip(&exemplar.slices) {
@@ -233,6 +253,48 @@ fn sectors_are_made_tileable_jointly() {
                 assert_eq!(*texel, slice_exemplar.pixels[source as usize]);
             }
         }
+    }
+}
+
+/// `synth --tiled-preview` of a sector map writes each sector's slices tiled 2x2 in a folder of
+/// its own, and a second run replaces them.
+#[test]
+fn a_tiled_preview_of_sectors_has_a_folder_per_sector() {
+    let sectors = built(4, 24);
+    let folder = tempfile::tempdir().unwrap();
+    let map = folder.path().join("sectors.exr");
+    write_shading_map(&map, &sectors, SamplePrecision::Half).unwrap();
+    let preview = folder.path().join("preview");
+    for run in 0..2 {
+        let seed = run.to_string();
+        let (ok, stdout, stderr) = common::shadingmap(&[
+            "synth",
+            map.to_str().unwrap(),
+            "-o",
+            folder.path().join("tiled.exr").to_str().unwrap(),
+            "--size",
+            "32",
+            "--patch",
+            "12",
+            "--overlap",
+            "3",
+            "--seed",
+            &seed,
+            "--tiled-preview",
+            preview.to_str().unwrap(),
+        ]);
+        assert!(ok, "run {run}: {stderr}");
+        assert!(stdout.contains("a folder per sector of 4"), "{stdout}");
+    }
+    let tiled = read_shading_map(&folder.path().join("tiled.exr")).unwrap();
+    assert_eq!(tiled.count(), 4);
+    for sector in 0..4 {
+        let slice = preview.join(format!("sector_{sector:02}/slice_07.png"));
+        assert_eq!(
+            image::image_dimensions(&slice).unwrap(),
+            (64, 64),
+            "{slice:?}"
+        );
     }
 }
 
@@ -272,65 +334,6 @@ fn eight_sectors_beat_one_map_against_ground_truth() {
     }
 }
 
-#[cfg(feature = "gpu")]
-#[test]
-fn the_gpu_preview_blends_sectors_as_the_cpu_does() {
-    use shadingmap::render::gpu::{GpuContext, GpuRenderer};
-    let Some(context) = GpuContext::headless().expect("a GPU device") else {
-        if std::env::var_os("SHADINGMAP_CI").is_some() {
-            panic!("no GPU adapter: CI installs Mesa's lavapipe, so one must exist");
-        }
-        eprintln!("SKIPPED: no GPU adapter (install mesa-vulkan-drivers for lavapipe)");
-        return;
-    };
-    let sectors = built(4, 64);
-    let renderer = GpuRenderer::new(&context).unwrap();
-    let material = renderer.upload_sectors(&sectors).unwrap();
-    // Every compressed model, each sector decoded in the shader with its own scales and basis.
-    let compressed: Vec<_> = ["power", "quadratic", "pca:3"]
-        .iter()
-        .map(|model| {
-            let model = model.parse::<CompressionModel>().unwrap();
-            let sectors = compress_sectors(&sectors, model, Precision::U8).unwrap();
-            let material = renderer.upload_compressed_sectors(&sectors).unwrap();
-            (sectors, material)
-        })
-        .collect();
-    let tone = shadingmap::ToneMapping::default();
-    let cases = [20.0, 75.0, 135.0, 200.0, 250.0, 330.0].map(|azimuth| (azimuth, None));
-    let compressed_cases = [(75.0, Some(0)), (200.0, Some(1)), (300.0, Some(2))];
-    for (azimuth, model) in cases.into_iter().chain(compressed_cases) {
-        let settings = RenderSettings {
-            width: 160,
-            height: 160,
-            lights: vec![shadingmap::Light::directional(35.0, azimuth)],
-            ..RenderSettings::default()
-        };
-        let (cpu, gpu) = match model {
-            Some(index) => {
-                let (sectors, material) = &compressed[index];
-                (
-                    render(sectors, &settings),
-                    renderer.render(material, &settings),
-                )
-            }
-            None => (
-                render(&sectors, &settings),
-                renderer.render(&material, &settings),
-            ),
-        };
-        let (cpu, gpu) = (tone.to_srgb8(&cpu.unwrap()), tone.to_srgb8(&gpu.unwrap()));
-        let mut differences: Vec<u8> = cpu.iter().zip(&gpu).map(|(a, b)| a.abs_diff(*b)).collect();
-        let mean = differences.iter().map(|&d| d as f64).sum::<f64>() / differences.len() as f64;
-        differences.sort_unstable();
-        let p99 = differences[(differences.len() - 1) * 99 / 100];
-        assert!(
-            mean <= 1.0 && p99 <= 4,
-            "light azimuth {azimuth} (compressed model {model:?}): mean {mean:.3}/255, p99 {p99}/255"
-        );
-    }
-}
-
 /// A project of 4 sectors runs through every stage and writes what `build` writes, with the
 /// compressed sectors beside it; export for engines refuses it clearly.
 #[test]
@@ -363,13 +366,25 @@ fn a_project_of_sectors_writes_what_build_writes() {
         &|_| {},
     )
     .unwrap();
-    let read = |name: &str| read_azimuth_sectors(&folder.path().join(name).join("shading_map.exr"));
+    let read = |name: &str| read_shading_map(&folder.path().join(name).join("shading_map.exr"));
     let written = read("run").unwrap();
     assert_eq!(written, read("build").unwrap());
     assert_eq!(written.count(), 4);
     assert_eq!(written.maps()[0].width(), 32);
-    let compressed = read_compressed_sectors(&folder.path().join("run/compressed.exr")).unwrap();
+    let compressed = read_compressed_map(&folder.path().join("run/compressed.exr")).unwrap();
     assert_eq!(compressed.count(), 4);
+    let exported = folder.path().join("engines");
+    let (ok, _, stderr) = common::shadingmap(&[
+        "export",
+        folder.path().join("run/shading_map.exr").to_str().unwrap(),
+        "-o",
+        exported.to_str().unwrap(),
+    ]);
+    assert!(
+        !ok && stderr.contains("4 sectors of light azimuth"),
+        "{stderr}"
+    );
+    assert!(!exported.exists());
 }
 
 /// Sector files whose metadata disagrees with their layers or with itself are refused with a
@@ -381,7 +396,7 @@ fn crafted_sector_files_and_impossible_options_are_refused() {
     let sectors = built(4, 16);
     let folder = tempfile::tempdir().unwrap();
     let honest = folder.path().join("honest.exr");
-    write_azimuth_sectors(&honest, &sectors, SamplePrecision::Half).unwrap();
+    write_shading_map(&honest, &sectors, SamplePrecision::Half).unwrap();
     let image = read()
         .no_deep_data()
         .largest_resolution_level()
@@ -427,7 +442,6 @@ fn crafted_sector_files_and_impossible_options_are_refused() {
         let path = folder.path().join(format!("crafted-{index}.exr"));
         crafted.write().to_file(&path).unwrap();
         for refused in [
-            read_azimuth_sectors(&path).map(|_| ()),
             read_material(&path).map(|_| ()),
             read_shading_map(&path).map(|_| ()),
         ] {
@@ -474,9 +488,9 @@ fn crafted_sector_files_and_impossible_options_are_refused() {
 /// file of the gathered maps, byte for byte, for one map and for sectors; its seam scores too.
 #[test]
 fn a_synthesis_written_from_its_plan_is_the_gathered_file() {
-    use shadingmap::shading_map::write_gathered_sectors;
+    use shadingmap::shading_map::write_gathered_map;
     use shadingmap::synth::metrics::{gathered_seam_scores, seam_scores};
-    use shadingmap::synth::plan_sector_synthesis;
+    use shadingmap::synth::plan_synthesis;
     let folder = tempfile::tempdir().unwrap();
     let options = SynthesisOptions {
         patch: 12,
@@ -485,7 +499,7 @@ fn a_synthesis_written_from_its_plan_is_the_gathered_file() {
     };
     for count in [1, 4] {
         let sectors = built(count, 28);
-        let plan = plan_sector_synthesis(
+        let plan = plan_synthesis(
             &sectors,
             &options,
             None,
@@ -493,7 +507,7 @@ fn a_synthesis_written_from_its_plan_is_the_gathered_file() {
             &CancelToken::default(),
         )
         .unwrap();
-        let synthesis = synthesize_sectors(
+        let synthesis = synthesize(
             &sectors,
             &options,
             None,
@@ -506,7 +520,7 @@ fn a_synthesis_written_from_its_plan_is_the_gathered_file() {
             folder.path().join("planned.exr"),
             folder.path().join("gathered.exr"),
         );
-        write_gathered_sectors(
+        write_gathered_map(
             &planned,
             &sectors,
             &plan.source,
@@ -514,7 +528,7 @@ fn a_synthesis_written_from_its_plan_is_the_gathered_file() {
             SamplePrecision::Half,
         )
         .unwrap();
-        write_azimuth_sectors(&gathered, &synthesis.sectors, SamplePrecision::Half).unwrap();
+        write_shading_map(&gathered, &synthesis.material, SamplePrecision::Half).unwrap();
         assert_eq!(
             std::fs::read(&planned).unwrap(),
             std::fs::read(&gathered).unwrap(),
@@ -522,9 +536,9 @@ fn a_synthesis_written_from_its_plan_is_the_gathered_file() {
         );
         assert_eq!(
             gathered_seam_scores(&sectors.maps()[0], &plan.source, (50, 36)),
-            seam_scores(&synthesis.sectors.maps()[0])
+            seam_scores(&synthesis.material.maps()[0])
         );
-        let wrong = write_gathered_sectors(
+        let wrong = write_gathered_map(
             &planned,
             &sectors,
             &plan.source[1..],
@@ -536,207 +550,4 @@ fn a_synthesis_written_from_its_plan_is_the_gathered_file() {
             .to_string()
             .contains("one index per output texel"));
     }
-}
-
-/// One captured image of `width` x `height` texels lit from (`azimuth_deg`, `elevation_deg`),
-/// its texels `value(x, y)`.
-fn captured(
-    azimuth_deg: f32,
-    elevation_deg: f32,
-    (width, height): (u32, u32),
-    value: impl Fn(u32, u32) -> f32,
-) -> CapturedImage {
-    let mut image = LinearImage::new(width, height);
-    for y in 0..height {
-        for x in 0..width {
-            image.pixels[(y * width + x) as usize] = glam::Vec3::splat(value(x, y));
-        }
-    }
-    CapturedImage {
-        path: format!("{azimuth_deg}-{elevation_deg}.exr").into(),
-        light: LightDirection {
-            elevation_deg,
-            azimuth_deg,
-        },
-        image,
-    }
-}
-
-/// Least-squares sectors on the hard cases: every texel finite and never negative, every
-/// slice at its target average (where the fit's undershoot is clamped, scaled back to it),
-/// whatever the lights leave empty, for 2 and 64 slices, up to 64 sectors, 1x1 to odd sizes.
-#[test]
-fn fitted_sectors_stay_finite_and_keep_their_targets_on_hard_captures() {
-    let ring = |size: (u32, u32), value: &dyn Fn(usize, u32, u32) -> f32| -> Vec<CapturedImage> {
-        (0..12)
-            .map(|index| {
-                let (azimuth, elevation) = (index as f32 * 30.0, 15.0 + (index % 4) as f32 * 20.0);
-                captured(azimuth, elevation, size, |x, y| value(index, x, y))
-            })
-            .collect()
-    };
-    let shadowed = |index: usize, x: u32, y: u32| {
-        let lit = !(x + y + index as u32).is_multiple_of(3);
-        (0.1 + 0.05 * (index % 4) as f32) * if lit { 1.0 } else { 0.02 }
-    };
-    let cases: Vec<(&str, Vec<CapturedImage>)> = vec![
-        ("a shadowed ring", ring((5, 3), &shadowed)),
-        ("an all-black image", {
-            let mut images = ring((4, 4), &shadowed);
-            images[5] = captured(150.0, 35.0, (4, 4), |_, _| 0.0);
-            images
-        }),
-        ("one image 500 times brighter", {
-            let mut images = ring((4, 4), &shadowed);
-            images[7] = captured(210.0, 75.0, (4, 4), |x, y| 50.0 * (1 + (x + y) % 2) as f32);
-            images
-        }),
-        (
-            "HDR from 1e-6 to 1e5",
-            ring((3, 5), &|index, x, y| {
-                if (x + y + index as u32).is_multiple_of(2) {
-                    1e5
-                } else {
-                    1e-6
-                }
-            }),
-        ),
-        (
-            "1x1 texels",
-            ring((1, 1), &|index, _, _| 0.1 + index as f32 * 0.01),
-        ),
-        (
-            "lights on one half of the circle",
-            ring((4, 2), &shadowed)
-                .into_iter()
-                .filter(|image| image.light.azimuth_deg < 180.0)
-                .collect(),
-        ),
-        (
-            "a single arc",
-            (0..5)
-                .map(|index| {
-                    captured(40.0, 10.0 + index as f32 * 18.0, (3, 3), |x, _| {
-                        (index + 1) as f32 * 0.1 * (1 + x) as f32
-                    })
-                })
-                .collect(),
-        ),
-    ];
-    for (case, images) in &cases {
-        let references: Vec<&CapturedImage> = images.iter().collect();
-        for (slices, sectors) in [(2, 8), (8, 3), (64, 16), (8, 64)] {
-            let fitted =
-                linearize_sectors(&references, slices, sectors, 0.0, SectorFit::LeastSquares)
-                    .unwrap_or_else(|error| panic!("{case}: {error}"));
-            let a_max = fitted.a_max() as f64;
-            for (sector, map) in fitted.maps().iter().enumerate() {
-                for slice in &map.slices {
-                    assert!(
-                        slice
-                            .pixels
-                            .iter()
-                            .all(|p| p.is_finite() && p.min_element() >= 0.0),
-                        "{case}, {slices} slices, sector {sector}: {:?}",
-                        slice.pixels
-                    );
-                }
-                for (measured, target) in map
-                    .measured_slice_radiances()
-                    .iter()
-                    .zip(&map.metadata.slice_radiances)
-                {
-                    assert!(
-                        (measured - target).abs() <= 1e-4 * a_max,
-                        "{case}, {slices} slices, {sectors} sectors, sector {sector}: slice \
-                         average {measured} against {target}"
-                    );
-                }
-            }
-        }
-    }
-    // Nothing lit: the fit refuses it as Eq. 1 does.
-    let black: Vec<CapturedImage> = (0..4)
-        .map(|index| captured(index as f32 * 90.0, 40.0, (2, 2), |_, _| 0.0))
-        .collect();
-    let references: Vec<&CapturedImage> = black.iter().collect();
-    let refused = linearize_sectors(&references, 8, 4, 0.0, SectorFit::LeastSquares)
-        .unwrap_err()
-        .to_string();
-    assert!(refused.contains("black"), "{refused}");
-}
-
-/// `build --azimuth-sectors auto` picks the count of the least leave-one-out error, says so,
-/// records every candidate's score in material.json and makes that many sectors; it takes
-/// the least-squares fit only, and the editor's project does the same.
-#[test]
-fn the_sector_count_is_picked_by_leave_one_out() {
-    let folder = tempfile::tempdir().unwrap();
-    let capture = dome_capture(folder.path(), 24);
-    let out = folder.path().join("auto");
-    let (ok, stdout, stderr) = common::shadingmap(&[
-        "build",
-        capture.to_str().unwrap(),
-        "-o",
-        out.to_str().unwrap(),
-        "--size",
-        "24",
-        "--azimuth-sectors",
-        "auto",
-    ]);
-    assert!(ok, "{stderr}");
-    let record: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("material.json")).unwrap()).unwrap();
-    let choice = &record["sector_count_choice"];
-    let scores = choice["scores"].as_array().unwrap();
-    assert_eq!(scores.len(), 5, "{choice}");
-    let value = |s: &serde_json::Value, key: &str| s[key].as_f64().unwrap();
-    let best = scores
-        .iter()
-        .min_by(|a, b| value(a, "leave_one_out_rms").total_cmp(&value(b, "leave_one_out_rms")))
-        .unwrap();
-    let least = choice["least_error_count"].as_u64().unwrap();
-    assert_eq!(best["count"].as_u64().unwrap(), least);
-    // The pick: the smallest count no worse than the least one's beyond the noise.
-    let within_noise = scores
-        .iter()
-        .filter(|s| s["count"].as_u64().unwrap() <= least)
-        .filter(|s| value(s, "excess_over_least") <= value(s, "noise"))
-        .map(|s| s["count"].as_u64().unwrap())
-        .min()
-        .unwrap();
-    let count = choice["count"].as_u64().unwrap() as usize;
-    assert_eq!(within_noise as usize, count, "{choice}");
-    assert_eq!(value(best, "excess_over_least"), 0.0);
-    assert!(
-        stdout.contains(&format!("picked {count} azimuth sectors")),
-        "{stdout}"
-    );
-    let sectors = read_azimuth_sectors(&out.join("shading_map.exr")).unwrap();
-    assert_eq!(sectors.count(), count);
-    assert_eq!(record["azimuth_sectors"].as_array().unwrap().len(), count);
-
-    let (ok, _, stderr) = common::shadingmap(&[
-        "build",
-        capture.to_str().unwrap(),
-        "-o",
-        folder.path().join("refused").to_str().unwrap(),
-        "--azimuth-sectors",
-        "auto",
-        "--sector-fit",
-        "per-sector",
-    ]);
-    assert!(
-        !ok && stderr.contains("least-squares to pick the sector count"),
-        "{stderr}"
-    );
-    assert!(!folder.path().join("refused").exists());
-
-    let options = BuildOptions {
-        azimuth_sectors_auto: true,
-        ..sector_options(1, 24)
-    };
-    let (made, report) = make_material(&capture, &options, &|_| {}).unwrap();
-    assert_eq!(made.count(), count);
-    assert_eq!(report.sector_count_choice.unwrap().count, count);
 }

@@ -4,7 +4,7 @@
 mod common;
 
 use glam::Vec3;
-use shadingmap::pipeline::{make_shading_map, BuildOptions};
+use shadingmap::pipeline::BuildOptions;
 use shadingmap::shading_map::{ShadingMap, ShadingMapMetadata};
 use shadingmap::synth::metrics::measure;
 use shadingmap::synth::{
@@ -19,7 +19,7 @@ fn built(folder: &std::path::Path, size: u32, slices: usize) -> ShadingMap {
         slices,
         ..BuildOptions::default()
     };
-    make_shading_map(folder, &options, &|_| {}).unwrap().0
+    common::one_map(folder, &options, &|_| {}).unwrap().0
 }
 
 fn run(
@@ -35,10 +35,13 @@ fn run(
 fn assert_tileable(input: &ShadingMap, options: &SynthesisOptions) {
     let synthesis = run(input, options, None).unwrap();
     assert_eq!(
-        (synthesis.map.width(), synthesis.map.height()),
+        (
+            synthesis.material.first().width(),
+            synthesis.material.first().height()
+        ),
         (options.width, options.height)
     );
-    let metrics = measure(input, &synthesis.map, &synthesis.source, 7);
+    let metrics = measure(input, &synthesis.material.first(), &synthesis.source, 7);
     assert!(
         metrics.worst_seam() <= 1.1,
         "seams {:?}",
@@ -142,7 +145,7 @@ fn the_fast_search_keeps_the_exhaustive_search_quality() {
                 .build()
                 .unwrap()
                 .install(|| run(&input, &options, None).unwrap());
-            let metrics = measure(&input, &synthesis.map, &synthesis.source, 7);
+            let metrics = measure(&input, &synthesis.material.first(), &synthesis.source, 7);
             (synthesis.source, metrics.worst_seam(), metrics.coherence)
         };
         let (reference, reference_seam, reference_coherence) = measured(PatchSearch::Exhaustive, 2);
@@ -263,7 +266,7 @@ fn odd_sizes_small_exemplars_uniform_exemplars_and_two_slices_work() {
         )
         .unwrap();
         assert_eq!(
-            synthesis.map.slices[1].pixels.len(),
+            synthesis.material.first().slices[1].pixels.len(),
             (width * height) as usize
         );
         assert!(synthesis.source.iter().all(|&s| s < 64 * 64));
@@ -296,7 +299,7 @@ fn odd_sizes_small_exemplars_uniform_exemplars_and_two_slices_work() {
     };
     let first = run(&uniform, &options, None).unwrap();
     assert_eq!(first.source, run(&uniform, &options, None).unwrap().source);
-    assert!(first.map.slices[2]
+    assert!(first.material.first().slices[2]
         .pixels
         .iter()
         .all(|p| *p == Vec3::splat(0.4)));

@@ -13,7 +13,8 @@ use super::memory::{megabytes, peak_memory, release_free_memory, reset_peak_memo
 use crate::capture::description::{CaptureDescription, DescribedImage};
 use crate::error::{Error, Result};
 use crate::io::image_file::DecodedImage;
-use crate::pipeline::{build_material, BuildOptions};
+use crate::pipeline::BuildOptions;
+use crate::project::build_material;
 
 /// The format of a generated capture's files.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]

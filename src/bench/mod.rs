@@ -17,7 +17,8 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use crate::error::Result;
-use crate::pipeline::{make_shading_map, BuildOptions};
+use crate::pipeline::BuildOptions;
+use crate::project::make_material;
 use crate::sample::SampleKind;
 use crate::shading_map::{read_shading_map, ShadingMap};
 
@@ -59,7 +60,7 @@ pub fn default_inputs(
         return Ok((
             vec![BenchInput {
                 name,
-                map: read_shading_map(path)?,
+                map: read_shading_map(path)?.into_one("the bench")?,
             }],
             notes,
         ));
@@ -91,7 +92,8 @@ pub fn default_inputs(
     let inputs = captures
         .into_iter()
         .map(|(name, folder)| {
-            let (map, _) = make_shading_map(&folder, &options, &|_| {})?;
+            let (material, _) = make_material(&folder, &options, &|_| {})?;
+            let map = material.into_one("the bench")?;
             Ok(BenchInput { name, map })
         })
         .collect::<Result<_>>()?;

@@ -10,7 +10,7 @@ use crate::error::{Error, Result};
 use crate::io::atomic::write_atomically;
 
 /// Where the plot's font is read from (Debian's fonts-dejavu-core).
-pub const FONT_PATH: &str = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
+pub const FONT_PATH: &str = crate::io::DEJAVU_SANS_PATH;
 
 /// Registers the plot's font with plotters (it keeps registered fonts for the life of the
 /// process); `path` names the plot in the error.

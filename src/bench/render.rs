@@ -105,7 +105,8 @@ pub fn bench_sectors(
     progress: &dyn Fn(&SectorRow),
 ) -> Result<Vec<SectorRow>> {
     use crate::capture::{CaptureOptions, LightSelection};
-    use crate::pipeline::{make_material, BuildOptions};
+    use crate::pipeline::BuildOptions;
+    use crate::project::make_material;
     let mut rows = Vec::new();
     for &count in counts {
         let options = BuildOptions {
@@ -157,10 +158,7 @@ fn sector_frame_seconds(
         return Ok((None, 0));
     };
     let renderer = GpuRenderer::new(&context)?;
-    let material = match sectors.maps() {
-        [map] => renderer.upload(map),
-        _ => renderer.upload_sectors(sectors)?,
-    };
+    let material = renderer.upload_full(sectors)?;
     let settings = RenderSettings {
         width: 1024,
         height: 1024,
@@ -259,7 +257,7 @@ fn gpu_rows(
         return Ok(());
     };
     let renderer = GpuRenderer::new(&context)?;
-    let material = renderer.upload(&input.map);
+    let material = renderer.upload_full(&input.map)?;
     for side in [512u32, 1024] {
         let settings = RenderSettings {
             width: side,

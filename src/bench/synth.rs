@@ -128,7 +128,7 @@ fn ours(
         synthesize(map, options, None, &|_, _| {}, &CancelToken::default())
     });
     let synthesis = synthesis?;
-    let metrics = measure(map, &synthesis.map, &synthesis.source, 11);
+    let metrics = measure(map, synthesis.material.first(), &synthesis.source, 11);
     Ok(SynthRow {
         input: input.into(),
         method: method.into(),

@@ -261,7 +261,7 @@ fn measure_case(case: &Case) -> Result<SizeRow> {
     let seconds = times[times.len() / 2];
     let metrics: Vec<_> = syntheses
         .iter()
-        .map(|s| measure(map, &s.map, &s.source, 11))
+        .map(|s| measure(map, s.material.first(), &s.source, 11))
         .collect();
     let mean = |value: &dyn Fn(&crate::synth::SynthesisMetrics) -> f64| {
         metrics.iter().map(value).sum::<f64>() / metrics.len() as f64

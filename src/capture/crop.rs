@@ -6,7 +6,7 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result};
-use crate::linear_image::LinearImage;
+use crate::linear_image::{append_box_averages, LinearImage};
 
 /// A rectangle in pixels of the source images.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -242,32 +242,6 @@ pub fn resample_rows(
         width: width as u32,
         height,
         pixels: pixels.into_iter().map(Vec3::from).collect(),
-    }
-}
-
-/// Appends the averages of consecutive runs of `factor` pixels to `out` (the last run may be
-/// shorter): how a row source hands [`resample_rows`] a row it asks for pre-averaged.
-pub fn append_box_averages(
-    out: &mut Vec<Vec3A>,
-    factor: usize,
-    pixels: impl Iterator<Item = Vec3A>,
-) {
-    if factor <= 1 {
-        out.extend(pixels);
-        return;
-    }
-    let reciprocal = 1.0 / factor as f32;
-    let (mut sum, mut count) = (Vec3A::ZERO, 0);
-    for pixel in pixels {
-        sum += pixel;
-        count += 1;
-        if count == factor {
-            out.push(sum * reciprocal);
-            (sum, count) = (Vec3A::ZERO, 0);
-        }
-    }
-    if count > 0 {
-        out.push(sum / count as f32);
     }
 }
 

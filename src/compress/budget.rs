@@ -8,6 +8,7 @@ use super::compressed_map::{compress, CompressedMap};
 use super::fit_error::fit_errors;
 use super::model::{CompressionModel, Precision};
 use crate::error::{Error, Result};
+use crate::shading_map::sectors::{AsSectors, AzimuthSectors};
 use crate::shading_map::slice_budget::check_error_budget;
 use crate::shading_map::ShadingMap;
 
@@ -57,18 +58,22 @@ pub fn candidates(slices: usize) -> Vec<(CompressionModel, Precision)> {
         .collect()
 }
 
-/// The smallest model and precision whose RMS against `map` (every texel, slice and channel)
-/// is at most `max_rms`.
-pub fn smallest_model(map: &ShadingMap, max_rms: f64) -> Result<(CompressedMap, ModelChoice)> {
+/// The smallest model and precision whose RMS against `material` (every sector, texel, slice
+/// and channel; one model for every sector, as the file and the renderers hold them) is at
+/// most `max_rms`.
+pub fn smallest_model(
+    material: &impl AsSectors<ShadingMap>,
+    max_rms: f64,
+) -> Result<(AzimuthSectors<CompressedMap>, ModelChoice)> {
     check_error_budget("max error", max_rms, "the map's radiance")?;
     let mut tried = Vec::new();
-    for (model, precision) in candidates(map.slice_count()) {
+    for (model, precision) in candidates(material.sector_maps()[0].slice_count()) {
         // A candidate whose parameters overflow its precision is no candidate.
-        let Ok(compressed) = compress(map, model, precision) else {
+        let Ok(compressed) = compress(material, model, precision) else {
             continue;
         };
-        let rms = fit_errors(map, &compressed).0.rms;
-        let bytes_per_texel = compressed.bytes_per_texel();
+        let rms = fit_errors(material, &compressed).0.rms;
+        let bytes_per_texel = compressed.first().bytes_per_texel();
         tried.push((format!("{model} {precision}"), bytes_per_texel, rms));
         if rms <= max_rms {
             return Ok((

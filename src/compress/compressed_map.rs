@@ -12,7 +12,7 @@ use super::power_fit::{fit_paper, fit_power_free, PowerFit, PowerTables};
 use super::quantize::{quantize_plane, PlaneScale};
 use crate::error::{Error, Result};
 use crate::principal_components::{leading_eigenvectors, second_moment};
-use crate::shading_map::sectors::AzimuthSectors;
+use crate::shading_map::sectors::{AsSectors, AzimuthSectors};
 use crate::shading_map::{bilinear_wrapped, ShadingMap, ShadingSource};
 
 /// What a compressed map's file stores beside its parameter planes.
@@ -98,23 +98,24 @@ pub struct CompressedMap {
     pub planes: Vec<Vec<f32>>,
 }
 
-/// Compresses maps per sector of light azimuth, each sector fitted alone with `model` at
-/// `precision` (its own plane scales, and for PCA its own basis).
-pub fn compress_sectors(
-    sectors: &AzimuthSectors,
+/// Compresses a material of any number of sectors of light azimuth (a lone map is one): each
+/// sector fitted alone with `model` at `precision` (its own plane scales, and for PCA its own
+/// basis), as the file and the renderers decode each sector.
+pub fn compress(
+    material: &impl AsSectors<ShadingMap>,
     model: CompressionModel,
     precision: Precision,
 ) -> Result<AzimuthSectors<CompressedMap>> {
-    let maps = sectors
-        .maps()
+    let maps = material
+        .sector_maps()
         .iter()
-        .map(|map| compress(map, model, precision))
+        .map(|map| compress_map(map, model, precision))
         .collect::<Result<Vec<_>>>()?;
-    sectors.with_maps(maps)
+    AzimuthSectors::new(material.sector_centres_deg().to_vec(), maps)
 }
 
-/// Fits every texel of `map` with `model`, then rounds the parameters to `precision`.
-pub fn compress(
+/// One sector's map: fits every texel with `model`, then rounds the parameters to `precision`.
+fn compress_map(
     map: &ShadingMap,
     model: CompressionModel,
     precision: Precision,

@@ -15,7 +15,7 @@ use super::model::Precision;
 use super::quantize::{decode_code, stored_code};
 use crate::error::{Error, Result as LibResult};
 use crate::io::exr_image::{named_layer, read_layered_exr, text_attribute, write_layered_exr};
-use crate::shading_map::sectors::{AzimuthSectors, MAX_SECTORS};
+use crate::shading_map::sectors::{AsSectors, AzimuthSectors, MAX_SECTORS};
 
 pub const COMPRESSED_ATTRIBUTE: &str = "shadingmap-compressed";
 
@@ -31,38 +31,30 @@ struct FileMetadata {
     other_sectors: Vec<CompressedMetadata>,
 }
 
-/// Writes a compressed map, atomically.
-pub fn write_compressed_map(path: &Path, map: &CompressedMap) -> LibResult<()> {
-    write_maps(path, &[], std::slice::from_ref(map))
-}
-
-/// Writes compressed maps per sector of light azimuth, atomically, in one file; one sector is
-/// written as [`write_compressed_map`] writes its map.
-pub fn write_compressed_sectors(
+/// Writes a compressed material atomically, in one file: a lone map (or one sector) as the
+/// paper's one map, several sectors with their layers prefixed and their centres recorded.
+pub fn write_compressed_map(
     path: &Path,
-    sectors: &AzimuthSectors<CompressedMap>,
+    material: &impl AsSectors<CompressedMap>,
 ) -> LibResult<()> {
-    match sectors.maps() {
-        [map] => write_compressed_map(path, map),
-        maps => write_maps(path, sectors.centres_deg(), maps),
-    }
-}
-
-/// One map (no centres) or several sectors' maps in one file.
-fn write_maps(path: &Path, centres_deg: &[f32], maps: &[CompressedMap]) -> LibResult<()> {
-    let one = centres_deg.is_empty();
+    let maps = material.sector_maps();
+    let one = maps.len() == 1;
     let layers = maps
         .iter()
         .enumerate()
         .flat_map(|(sector, map)| {
             parameter_layers(map, |parameter| {
-                parameter_layer_name(if one { None } else { Some(sector) }, parameter)
+                parameter_layer_name((!one).then_some(sector), parameter)
             })
         })
         .collect();
     let metadata = FileMetadata {
         first: maps[0].metadata.clone(),
-        azimuth_sectors_deg: centres_deg.to_vec(),
+        azimuth_sectors_deg: if one {
+            Vec::new()
+        } else {
+            material.sector_centres_deg().to_vec()
+        },
         other_sectors: maps[1..].iter().map(|map| map.metadata.clone()).collect(),
     };
     write_layered_exr(
@@ -123,25 +115,8 @@ pub fn is_compressed_map(path: &Path) -> bool {
         .unwrap_or(false)
 }
 
-/// Reads a compressed map, checking it is complete and finite; a file of several azimuth
-/// sectors is refused with a message that says so (see [`read_compressed_sectors`]).
-pub fn read_compressed_map(path: &Path) -> LibResult<CompressedMap> {
-    let sectors = read_compressed_sectors(path)?;
-    if sectors.count() > 1 {
-        return Err(Error::MapFile {
-            path: path.to_path_buf(),
-            message: format!(
-                "it holds {} compressed azimuth sectors: expected a compressed map of one sector",
-                sectors.count()
-            ),
-        });
-    }
-    Ok(sectors.into_maps().1.remove(0))
-}
-
-/// Reads compressed maps per sector of light azimuth (or one compressed map, as one sector),
-/// checking they are complete and finite.
-pub fn read_compressed_sectors(path: &Path) -> LibResult<AzimuthSectors<CompressedMap>> {
+/// Reads a compressed material (one map is one sector), checking it is complete and finite.
+pub fn read_compressed_map(path: &Path) -> LibResult<AzimuthSectors<CompressedMap>> {
     let error = |message: String| Error::MapFile {
         path: path.to_path_buf(),
         message,

@@ -5,6 +5,7 @@ use rayon::prelude::*;
 use serde::Serialize;
 
 use super::compressed_map::CompressedMap;
+use crate::shading_map::sectors::AsSectors;
 use crate::shading_map::ShadingMap;
 
 /// Errors of a compressed map against its source, at the slices' own layers.
@@ -16,29 +17,41 @@ pub struct FitError {
     pub psnr_db: f64,
 }
 
-/// Per-texel RMS over slices and channels (for heat maps), and the totals.
-pub fn fit_errors(map: &ShadingMap, compressed: &CompressedMap) -> (FitError, Vec<f32>) {
+/// Per-texel RMS over sectors, slices and channels (for heat maps), and the totals, of a
+/// compressed material against its full one (a lone map is one sector).
+pub fn fit_errors(
+    full: &impl AsSectors<ShadingMap>,
+    compressed: &impl AsSectors<CompressedMap>,
+) -> (FitError, Vec<f32>) {
+    let pairs: Vec<(&ShadingMap, &CompressedMap)> = full
+        .sector_maps()
+        .iter()
+        .zip(compressed.sector_maps())
+        .collect();
+    let map = pairs[0].0;
     let texels = map.width() as usize * map.height() as usize;
-    let n = map.slice_count();
+    let values = pairs.len() * map.slice_count() * 3;
     let per_texel: Vec<(f64, f64, f64)> = (0..texels)
         .into_par_iter()
         .map(|texel| {
             let (mut squares, mut worst, mut peak) = (0.0f64, 0.0f64, 0.0f64);
-            for (layer, slice) in map.slices.iter().enumerate() {
-                let full = slice.pixels[texel];
-                for channel in 0..3 {
-                    let decoded = compressed.decode(texel, channel, layer as f32) as f64;
-                    let difference = decoded - full[channel] as f64;
-                    squares += difference * difference;
-                    worst = worst.max(difference.abs());
-                    peak = peak.max(full[channel] as f64);
+            for (map, compressed) in &pairs {
+                for (layer, slice) in map.slices.iter().enumerate() {
+                    let full = slice.pixels[texel];
+                    for channel in 0..3 {
+                        let decoded = compressed.decode(texel, channel, layer as f32) as f64;
+                        let difference = decoded - full[channel] as f64;
+                        squares += difference * difference;
+                        worst = worst.max(difference.abs());
+                        peak = peak.max(full[channel] as f64);
+                    }
                 }
             }
             (squares, worst, peak)
         })
         .collect();
     let total: f64 = per_texel.iter().map(|t| t.0).sum();
-    let rms = (total / (texels * n * 3) as f64).sqrt();
+    let rms = (total / (texels * values) as f64).sqrt();
     let max_error = per_texel.iter().map(|t| t.1).fold(0.0, f64::max);
     let peak = per_texel.iter().map(|t| t.2).fold(0.0, f64::max);
     let psnr_db = if rms > 0.0 && peak > 0.0 {
@@ -48,7 +61,7 @@ pub fn fit_errors(map: &ShadingMap, compressed: &CompressedMap) -> (FitError, Ve
     };
     let heat = per_texel
         .iter()
-        .map(|t| (t.0 / (n * 3) as f64).sqrt() as f32)
+        .map(|t| (t.0 / values as f64).sqrt() as f32)
         .collect();
     (
         FitError {

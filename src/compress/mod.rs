@@ -12,11 +12,7 @@ pub mod power_fit;
 pub mod quantize;
 
 pub use budget::{smallest_model, ModelChoice};
-pub use compressed_map::{
-    compress, compress_sectors, fit, CompressedMap, CompressedMetadata, FittedMap,
-};
-pub use file::{
-    read_compressed_map, read_compressed_sectors, write_compressed_map, write_compressed_sectors,
-};
+pub use compressed_map::{compress, fit, CompressedMap, CompressedMetadata, FittedMap};
+pub use file::{read_compressed_map, write_compressed_map};
 pub use fit_error::{error_heat_map, fit_errors, FitError};
 pub use model::{CompressionModel, Precision};

@@ -291,7 +291,7 @@ fn storage_predictions(
     let map = linearize(&owned, options.slices)?.map;
     for &model in &options.models {
         for precision in Precision::ALL {
-            let compressed = compress(&map, model, precision)?;
+            let compressed = compress(&map, model, precision)?.into_one("the evaluation")?;
             rows.push((
                 format!("{model} {precision}"),
                 compressed.bytes_per_texel(),
@@ -352,7 +352,7 @@ fn sector_medians(
         let average = target.image.average_radiance() as f32;
         let azimuth = target.light.azimuth_deg;
         lookup_error(target, |uv| {
-            sectors.lookup(uv, average, azimuth, AboveMax::Scale)
+            crate::lookup::lookup_toward(sectors, uv, average, azimuth, AboveMax::Scale)
         })
     };
     let mut rows = Vec::new();

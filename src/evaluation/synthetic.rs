@@ -390,7 +390,7 @@ fn evaluate_pair(
     }
     for &model in &options.models {
         for precision in Precision::ALL {
-            let compressed = compress(&map, model, precision)?;
+            let compressed = compress(&map, model, precision)?.into_one("the evaluation")?;
             result.storage.push((
                 format!("{model} {precision}"),
                 options.slices,

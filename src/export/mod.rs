@@ -29,7 +29,7 @@ use crate::compress::{CompressedMap, CompressedMetadata};
 use crate::error::{Error, Result};
 use crate::io::atomic::{replace_folder_atomically, write_bytes_atomically};
 use crate::pipeline::{is_material_folder, MATERIAL_RECORD};
-use crate::shading_map::{ShadingMap, ShadingMapMetadata};
+use crate::shading_map::{AzimuthSectors, ShadingMap, ShadingMapMetadata};
 use snippet::{shader_snippet, ShaderLanguage, SnippetSource};
 
 /// A format of the export.
@@ -114,14 +114,36 @@ pub struct ExportManifest {
     pub files: Vec<ExportedFile>,
 }
 
-/// Writes the export into `folder`, as a whole or not at all; replaces an earlier material
-/// folder there, never anything else.
+/// Why a material of `sector_count` sectors of light azimuth cannot be exported for engines,
+/// or `None` where it can: the one place that says so, for the CLI and the editor. The
+/// engines' snippets read one map (they do not blend sectors around the light yet).
+pub fn engine_export_refusal(sector_count: usize) -> Option<String> {
+    (sector_count > 1).then(|| {
+        format!(
+            "engines read one map and this material has {sector_count} sectors of light \
+             azimuth: the export's textures and shader snippets hold one sector; build with \
+             one sector (Azimuth sectors 1) for engines, or write the sectors' material \
+             folder (`shadingmap run`, the editor's Export files)"
+        )
+    })
+}
+
+/// Writes the export of `material` (and its compressed maps) into `folder`, as a whole or not
+/// at all; replaces an earlier material folder there, never anything else. A material of
+/// several sectors is refused ([`engine_export_refusal`]).
 pub fn export_material(
-    map: &ShadingMap,
-    compressed: Option<&CompressedMap>,
+    material: &AzimuthSectors,
+    compressed: Option<&AzimuthSectors<CompressedMap>>,
     options: &ExportOptions,
     folder: &Path,
 ) -> Result<ExportManifest> {
+    if let Some(why) = engine_export_refusal(material.count()) {
+        return Err(Error::parameter(
+            "engine export",
+            format!("{} azimuth sectors", material.count()),
+            why,
+        ));
+    }
     if options.formats.is_empty() {
         return Err(Error::parameter(
             "export formats",
@@ -129,6 +151,7 @@ pub fn export_material(
             "at least one of ktx2, exr, png",
         ));
     }
+    let (map, compressed) = (material.first(), compressed.map(AzimuthSectors::first));
     replace_folder_atomically(
         folder,
         (&is_material_folder, "a material (material.json)"),

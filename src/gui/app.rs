@@ -8,7 +8,9 @@ use std::sync::Arc;
 
 use egui::util::undoer::Undoer;
 
+use super::options::EditorOptions;
 use super::pictures::Textures;
+use super::remembered::{Remembered, RememberedView, REMEMBERED_VIEWS, STORAGE_KEY};
 use super::steps::layout::file_name;
 use super::steps::{self, Step};
 use super::worker::{Report, RunOutputs, Worker};
@@ -26,70 +28,6 @@ pub const CANCELLED_MESSAGE: &str =
 /// before), though retiling 512x512 takes about 0.2 s (`bench synth-sizes`): a run this
 /// short is let finish and shown, and the newest value runs next.
 pub const LIVE_RUN_SECONDS: f64 = 0.5;
-
-/// How the editor starts.
-#[derive(Debug, Clone, Default)]
-pub struct EditorOptions {
-    /// A project file or a capture folder (None: the last project, or the bundled sample).
-    pub open: Option<PathBuf>,
-    /// Close after this many frames (the smoke test).
-    pub quit_after_frames: Option<u64>,
-    /// Write frame-time statistics here at exit.
-    pub frame_report: Option<PathBuf>,
-    /// The step to show first.
-    pub step: Option<Step>,
-    /// The Crop view's zoom at start (1: the image fits; `bench editor` measures it at the
-    /// most).
-    pub crop_zoom: Option<f32>,
-}
-
-impl EditorOptions {
-    /// Refuses a frame report the editor could not write at exit, or whose writing would
-    /// replace what it edits: a folder, a missing folder, the project it opens, a file in the
-    /// capture folder it opens (the captures are never written). Checked before the window
-    /// opens, as the CLI checks its outputs before the work.
-    pub fn check(&self) -> crate::Result<()> {
-        let Some(report) = &self.frame_report else {
-            return Ok(());
-        };
-        let refuse = |message: String| {
-            Err(crate::Error::Write {
-                path: report.clone(),
-                message,
-            })
-        };
-        if report.is_dir() {
-            return refuse(
-                "it is a folder: expected the path of a JSON file for the frame times".into(),
-            );
-        }
-        let parent = match report.parent() {
-            Some(parent) if !parent.as_os_str().is_empty() => parent,
-            _ => Path::new("."),
-        };
-        if !parent.is_dir() {
-            return refuse(format!(
-                "its folder {} does not exist: expected a file in an existing folder",
-                parent.display()
-            ));
-        }
-        if let Some(open) = &self.open {
-            crate::io::atomic::refuse_overwriting_input(open, report)?;
-            if let (true, Ok(capture), Ok(folder)) =
-                (open.is_dir(), open.canonicalize(), parent.canonicalize())
-            {
-                if folder.starts_with(&capture) {
-                    return refuse(format!(
-                        "it lies in the capture folder {} that the editor opens; the captures \
-                         are never written: choose a file elsewhere",
-                        open.display()
-                    ));
-                }
-            }
-        }
-        Ok(())
-    }
-}
 
 /// What the worker's last run made, as the views show it.
 #[derive(Default)]
@@ -138,49 +76,6 @@ pub enum Dialog {
     ConfirmQuit,
     ConfirmOpen(PathBuf),
 }
-
-/// What eframe keeps between sessions.
-#[derive(serde::Serialize, serde::Deserialize, Default)]
-#[serde(default)]
-struct Remembered {
-    last_project: Option<PathBuf>,
-    recent_captures: Vec<PathBuf>,
-    /// Where each recent project was left: reopening it returns there.
-    views: Vec<(PathBuf, RememberedView)>,
-}
-
-/// The step and view a project was left on (not part of the document: moving between steps
-/// is no edit).
-#[derive(serde::Serialize, serde::Deserialize, Clone, Debug, PartialEq)]
-#[serde(default)]
-pub struct RememberedView {
-    /// The step's name.
-    pub step: String,
-    pub split: bool,
-    /// The split view's second BRDF, as `--brdf` writes it.
-    pub second_brdf: String,
-    pub slice: usize,
-    pub sector: usize,
-}
-
-impl Default for RememberedView {
-    /// Where a project never opened before starts: the views' defaults.
-    fn default() -> Self {
-        let views = steps::Views::default();
-        Self {
-            step: Step::Import.name().into(),
-            split: views.preview.split,
-            second_brdf: views.preview.second_brdf.to_string(),
-            slice: views.slice,
-            sector: views.sector,
-        }
-    }
-}
-
-/// How many projects' views are remembered.
-const REMEMBERED_VIEWS: usize = 16;
-
-const STORAGE_KEY: &str = "shadingmap-editor";
 
 /// The editor.
 pub struct EditorApp {

@@ -82,10 +82,12 @@ pub fn show(app: &mut EditorApp, ctx: &egui::Context) {
             Dialog::SaveAs(path)
         }
         Dialog::ConfirmQuit => {
-            egui::Modal::new(egui::Id::unique("confirm quit")).show(ctx, |ui| {
+            let modal = egui::Modal::new(egui::Id::unique("confirm quit")).show(ctx, |ui| {
                 ui.label("The project has unsaved changes.");
+                // Enter takes the choice that loses nothing, as the first button says.
+                let enter = consume_enter(ui);
                 ui.horizontal(|ui| {
-                    if ui.button("Save and quit").clicked() {
+                    if ui.button("Save and quit").clicked() || enter {
                         app.save(None);
                         if !app.has_unsaved_changes() {
                             app.quit(ctx);
@@ -100,17 +102,20 @@ pub fn show(app: &mut EditorApp, ctx: &egui::Context) {
                         keep = false;
                     }
                 });
+                ui.weak("Enter: save and quit. Escape: cancel.");
             });
+            keep &= !modal.should_close();
             Dialog::ConfirmQuit
         }
         Dialog::ConfirmOpen(path) => {
-            egui::Modal::new(egui::Id::unique("confirm open")).show(ctx, |ui| {
+            let modal = egui::Modal::new(egui::Id::unique("confirm open")).show(ctx, |ui| {
                 ui.label(format!(
                     "The project has unsaved changes. Open {} anyway?",
                     super::steps::layout::file_name(&path)
                 ));
+                let enter = consume_enter(ui);
                 ui.horizontal(|ui| {
-                    if ui.button("Save and open").clicked() {
+                    if ui.button("Save and open").clicked() || enter {
                         app.save(None);
                         if !app.has_unsaved_changes() {
                             app.open_discarding_changes(&path);
@@ -125,7 +130,9 @@ pub fn show(app: &mut EditorApp, ctx: &egui::Context) {
                         keep = false;
                     }
                 });
+                ui.weak("Enter: save and open. Escape: cancel.");
             });
+            keep &= !modal.should_close();
             Dialog::ConfirmOpen(path)
         }
     };
@@ -133,4 +140,9 @@ pub fn show(app: &mut EditorApp, ctx: &egui::Context) {
     if keep && app.dialog.is_none() {
         app.dialog = Some(next);
     }
+}
+
+/// Whether Enter was pressed this frame, taken so no widget under the dialog sees it too.
+fn consume_enter(ui: &mut egui::Ui) -> bool {
+    ui.input_mut(|input| input.consume_key(egui::Modifiers::NONE, egui::Key::Enter))
 }

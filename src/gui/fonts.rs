@@ -3,8 +3,7 @@
 
 use std::sync::Arc;
 
-/// Where Debian's fonts-dejavu-core puts DejaVu Sans (the bench's plots read it too).
-const FALLBACK_FONT: &str = crate::bench::plot::FONT_PATH;
+const FALLBACK_FONT: &str = crate::io::DEJAVU_SANS_PATH;
 
 /// Adds the fallback font to every family, after egui's own; without the file, nothing changes.
 pub fn install_fallback(ctx: &egui::Context) {

@@ -8,12 +8,15 @@ pub(crate) mod dialogs;
 pub mod file_dialogs;
 mod fonts;
 pub mod frame_clock;
+pub mod options;
 pub mod pictures;
+pub mod remembered;
 pub mod steps;
 pub mod viewport;
 pub mod worker;
 
-pub use app::{EditorApp, EditorOptions};
+pub use app::EditorApp;
+pub use options::EditorOptions;
 
 /// Whether a display is there to open a window on (X11 or Wayland; other systems always have
 /// one).

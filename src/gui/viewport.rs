@@ -69,7 +69,7 @@ impl CallbackTrait for PreviewCallback {
             return Vec::new();
         };
         if preview.uploaded.as_ref().map(|(key, _)| *key) != Some(self.material_key) {
-            match preview.renderer.upload_material(&self.material) {
+            match preview.renderer.upload(&self.material) {
                 Ok(uploaded) => preview.uploaded = Some((self.material_key, uploaded)),
                 Err(error) => {
                     preview.error = Some(error.to_string());

@@ -51,7 +51,7 @@ fn compare(
     cancel: &CancelToken,
 ) -> Report {
     let Material::Full(map) = material else {
-        return Report::Failed("the comparison needs the full shading map".into());
+        return Report::Failed("the comparison needs the full shading maps".into());
     };
     let mut rows = Vec::new();
     let mut models: Vec<CompressionModel> = CompressionModel::all()
@@ -74,7 +74,7 @@ fn compare(
         rows.push(ModelComparison {
             model,
             rms: error.rms,
-            bytes_per_texel: compressed.bytes_per_texel(),
+            bytes_per_texel: compressed.first().bytes_per_texel(),
             seconds,
         });
     }
@@ -107,11 +107,8 @@ impl RunOutputs {
             let (heat, scale) = error_heat_map(&per_texel);
             (error, heat, scale)
         };
-        let fit = match (run.material(), run.compressed_material()) {
-            (Some(Material::Full(map)), Some(Material::Compressed(compressed))) => {
-                vec![fit_of(map, compressed)]
-            }
-            (Some(Material::Sectors(maps)), Some(Material::CompressedSectors(compressed))) => maps
+        let fit = match (run.shading_map(), run.compressed()) {
+            (Some(maps), Some(compressed)) => maps
                 .maps()
                 .iter()
                 .zip(compressed.maps())
@@ -204,7 +201,9 @@ impl Worker {
                                 Ok((_, choice)) => Report::Smallest(choice),
                                 Err(error) => Report::Failed(error.to_string()),
                             },
-                            _ => Report::Failed("the search needs one full shading map".into()),
+                            Material::Compressed(_) => {
+                                Report::Failed("the search needs the full shading maps".into())
+                            }
                         });
                         continue;
                     }
@@ -217,14 +216,6 @@ impl Worker {
                                 &cancel,
                             )
                             .and_then(|_| {
-                                if let Some(Material::Sectors(sectors)) = run.material() {
-                                    return Err(crate::Error::parameter(
-                                        "export for engines",
-                                        format!("{} azimuth sectors", sectors.count()),
-                                        "one shading map (engines read one map; save the \
-                                         project's folder for the sectors)",
-                                    ));
-                                }
                                 let map = run.shading_map().expect("the run made the map");
                                 export_material(map, run.compressed(), options, folder)
                             });

@@ -6,10 +6,9 @@ use std::sync::Mutex;
 use glam::{Vec3, Vec3A};
 use image::ImageDecoder;
 
-use crate::capture::crop::append_box_averages;
 use crate::color::{linear_u16_table, linear_u8_table, srgb_u16_table, srgb_u8_table};
 use crate::error::{Error, Result};
-use crate::linear_image::LinearImage;
+use crate::linear_image::{append_box_averages, LinearImage};
 
 /// How 8/16-bit codes map to radiance.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]

@@ -6,3 +6,7 @@ pub mod atomic;
 pub mod exr_image;
 pub mod image_file;
 pub mod png_image;
+
+/// Where Debian's fonts-dejavu-core puts DejaVu Sans: the editor's fallback for symbols egui's
+/// fonts lack, and the bench's plots.
+pub const DEJAVU_SANS_PATH: &str = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";

@@ -8,9 +8,7 @@ use std::path::{Path, PathBuf};
 
 use crate::capture::crop::CropRect;
 use crate::capture::{load_capture, Capture, CaptureOptions};
-use crate::compress::{
-    compress, compress_sectors, write_compressed_map, write_compressed_sectors, CompressedMap,
-};
+use crate::compress::{compress, write_compressed_map, CompressedMap};
 use crate::error::{Error, Result};
 use crate::io::atomic::refuse_folder_holding_input;
 use crate::io::png_image::write_png_rgb8;
@@ -18,13 +16,13 @@ use crate::linear_image::LinearImage;
 use crate::material::Material;
 use crate::pipeline::{
     build_report, fill_material_folder, linearize_as_asked, linearize_capture_sectors,
-    render_preview, replace_material_folder, resample_capture_with_previews, tile_sectors,
-    tile_shading_map, BuildReport, MaterialMaps, Resampled, SectorRecord, TileRecord,
+    render_preview, replace_material_folder, resample_capture, resample_capture_with_previews,
+    tile_material, BuildReport, Resampled, SectorRecord, TileRecord,
 };
 use crate::render::{render, RenderSettings};
 use crate::shading_map::linearize::Linearization;
 use crate::shading_map::sector_count::SectorCountChoice;
-use crate::shading_map::{as_stored, AzimuthSectors, SectorFit, ShadingMap};
+use crate::shading_map::{as_stored, AzimuthSectors, SectorFit};
 use crate::synth::{CancelToken, MaskSource, SynthesisOptions};
 
 use super::document::{CompressionSettings, Project};
@@ -46,6 +44,8 @@ pub enum ProjectStage {
     Compress,
     /// Rendering the project's scene.
     Render,
+    /// Writing the material folder (reported by the writers, never run by [`ProjectRun`]).
+    Write,
 }
 
 impl ProjectStage {
@@ -59,6 +59,7 @@ impl ProjectStage {
             ProjectStage::Preview => "rendering preview",
             ProjectStage::Compress => "compressing",
             ProjectStage::Render => "rendering",
+            ProjectStage::Write => "writing",
         }
     }
 }
@@ -115,7 +116,8 @@ type TileSettings = (Option<SynthesisOptions>, Option<MaskSource>);
 /// The settings resampling depends on: the crop and the width.
 type ResampleSettings = (Option<CropRect>, Option<u32>);
 
-/// Maps per sector of light azimuth, with each sector's images.
+/// The linearized material (one sector: the linearization's map), with each sector's images
+/// where there are several, and how their count was picked.
 type SectorMaps = (AzimuthSectors, Vec<SectorRecord>, Option<SectorCountChoice>);
 /// What the sector stage depends on: the count, the fit, whether the count is picked.
 type SectorSettings = (usize, SectorFit, bool);
@@ -123,37 +125,23 @@ type SectorSettings = (usize, SectorFit, bool);
 /// The results of a project's stages, kept between runs.
 #[derive(Debug, Default)]
 pub struct ProjectRun {
+    /// Whether resampling keeps a preview of each whole image (the editor's crop view).
+    previews: bool,
     capture: Option<Kept<(PathBuf, CaptureOptions), Capture>>,
     resampled: Option<Kept<ResampleSettings, Resampled>>,
     /// Kept for the slice count and the slice error budget.
     linearization: Option<Kept<(usize, Option<f64>), Linearization>>,
-    /// Maps per sector of light azimuth, where the project asks for more than one (the one
-    /// map is the linearization's).
-    sectors: Option<Kept<SectorSettings, Option<SectorMaps>>>,
-    tiled: Option<Kept<TileSettings, Option<(BuiltMaps, TileRecord)>>>,
-    /// The final map (`Material::Full` or `Material::Sectors`) as its file stores it, and the
-    /// record of the build.
+    /// The linearized material: the linearization's map, or maps per sector of light azimuth
+    /// where the project asks for several.
+    sectors: Option<Kept<SectorSettings, SectorMaps>>,
+    tiled: Option<Kept<TileSettings, Option<(AzimuthSectors, TileRecord)>>>,
+    /// The final material (`Material::Full`) as its file stores it, and the record of the
+    /// build.
     stored: Option<Kept<crate::shading_map::SamplePrecision, (Material, BuildReport)>>,
     preview: Option<Kept<u32, Option<LinearImage>>>,
-    /// `Material::Compressed` or `Material::CompressedSectors`.
+    /// `Material::Compressed`, where the project compresses.
     compressed: Option<Kept<Option<CompressionSettings>, Option<Material>>>,
     rendered: Option<Kept<RenderSettings, LinearImage>>,
-}
-
-/// The maps a stage made: the paper's one map, or maps per sector of light azimuth.
-#[derive(Debug, Clone)]
-enum BuiltMaps {
-    One(ShadingMap),
-    Sectors(AzimuthSectors),
-}
-
-impl BuiltMaps {
-    fn as_maps(&self) -> MaterialMaps<'_> {
-        match self {
-            BuiltMaps::One(map) => MaterialMaps::One(map),
-            BuiltMaps::Sectors(sectors) => MaterialMaps::Sectors(sectors),
-        }
-    }
 }
 
 /// Which of a run's outputs to write; the map and its `material.json` always are.
@@ -191,7 +179,16 @@ pub struct ProjectOutputs {
 }
 
 impl ProjectRun {
+    /// A run for the editor and `run`: resampling keeps previews of the whole images.
     pub fn new() -> Self {
+        Self {
+            previews: true,
+            ..Self::default()
+        }
+    }
+
+    /// A run for `build`: no previews of the whole images (about a tenth of the resampling).
+    pub fn for_build() -> Self {
         Self::default()
     }
 
@@ -237,7 +234,11 @@ impl ProjectRun {
             remade,
             || {
                 progress(ProjectStage::Resample);
-                resample_capture_with_previews(capture, build.crop, build.size)
+                if self.previews {
+                    resample_capture_with_previews(capture, build.crop, build.size)
+                } else {
+                    resample_capture(capture, build.crop, build.size)
+                }
             },
         )?;
         let remade = step(&mut ran, cancel, ProjectStage::Resample, remade, true)?;
@@ -264,10 +265,11 @@ impl ProjectRun {
         );
         let remade = refresh(&mut self.sectors, &sector_settings, remade, || {
             if !build.makes_sectors() {
-                return Ok(None);
+                let one = AzimuthSectors::one(linearization.map.clone());
+                return Ok((one, Vec::new(), None));
             }
             progress(ProjectStage::Linearize);
-            linearize_capture_sectors(&resampled.images, linearization, build).map(Some)
+            linearize_capture_sectors(&resampled.images, linearization, build)
         })?;
         // Listed once, whether the map or only its sectors were remade.
         let listed = ran.last() == Some(&ProjectStage::Linearize);
@@ -278,11 +280,8 @@ impl ProjectRun {
             remade,
             build.makes_sectors() && !listed,
         )?;
-        let sectors = &self.sectors.as_ref().expect("just made").value;
-        let linearized = match sectors {
-            Some((sectors, _, _)) => MaterialMaps::Sectors(sectors),
-            None => MaterialMaps::One(&linearization.map),
-        };
+        let (linearized, sector_records, count_choice) =
+            &self.sectors.as_ref().expect("just made").value;
 
         let tile_settings = (build.tile.clone(), build.tile_mask.clone());
         let remade = refresh(&mut self.tiled, &tile_settings, remade, || {
@@ -291,16 +290,7 @@ impl ProjectRun {
             };
             progress(ProjectStage::Tile);
             let mask = build.tile_mask.as_ref();
-            Ok(Some(match linearized {
-                MaterialMaps::One(map) => {
-                    let (map, record) = tile_shading_map(map, options, mask, cancel)?;
-                    (BuiltMaps::One(map), record)
-                }
-                MaterialMaps::Sectors(sectors) => {
-                    let (sectors, record) = tile_sectors(sectors, options, mask, cancel)?;
-                    (BuiltMaps::Sectors(sectors), record)
-                }
-            }))
+            tile_material(linearized, options, mask, cancel).map(Some)
         })?;
         let remade = step(
             &mut ran,
@@ -310,31 +300,29 @@ impl ProjectRun {
             build.tile.is_some(),
         )?;
         let tiled = &self.tiled.as_ref().expect("just made").value;
-        let (maps, tile) = match tiled {
-            Some((maps, record)) => (maps.as_maps(), Some(record.clone())),
+        let (built, tile) = match tiled {
+            Some((built, record)) => (built, Some(record.clone())),
             None => (linearized, None),
         };
 
         let remade_map = refresh(&mut self.stored, &build.precision, remade, || {
-            let mut report =
-                build_report(capture, build, resampled, linearization, maps.first(), tile);
-            let stored = match maps {
-                MaterialMaps::One(map) => Material::Full(as_stored(map, build.precision)),
-                MaterialMaps::Sectors(sectors) => {
-                    let (records, count_choice) = sectors_records(&self.sectors);
-                    report.describe_sectors(linearization, records, count_choice);
-                    Material::Sectors(
-                        sectors.with_maps(
-                            sectors
-                                .maps()
-                                .iter()
-                                .map(|map| as_stored(map, build.precision))
-                                .collect(),
-                        )?,
-                    )
-                }
-            };
-            Ok((stored, report))
+            let mut report = build_report(
+                capture,
+                build,
+                resampled,
+                linearization,
+                built.first(),
+                tile,
+            );
+            if built.count() > 1 {
+                report.describe_sectors(
+                    linearization,
+                    sector_records.clone(),
+                    count_choice.clone(),
+                );
+            }
+            let stored = built.map_each(|map| Ok(as_stored(map, build.precision)))?;
+            Ok((Material::Full(stored), report))
         })?;
         let stored = &self.stored.as_ref().expect("just made").value.0;
         if last <= ProjectStage::Tile {
@@ -346,7 +334,7 @@ impl ProjectRun {
             if build.preview_size > 0 {
                 progress(ProjectStage::Preview);
             }
-            render_preview(maps.source(), build.preview_size)
+            render_preview(built, build.preview_size)
         })?;
         step(
             &mut ran,
@@ -365,13 +353,9 @@ impl ProjectRun {
                     return Ok(None);
                 };
                 progress(ProjectStage::Compress);
-                let (model, precision) = (settings.model, settings.precision);
-                Ok(Some(match stored {
-                    Material::Sectors(sectors) => {
-                        Material::CompressedSectors(compress_sectors(sectors, model, precision)?)
-                    }
-                    stored => Material::Compressed(compress(stored_map(stored), model, precision)?),
-                }))
+                let full = stored.full().expect("the stored stage holds full maps");
+                let compressed = compress(full, settings.model, settings.precision)?;
+                Ok(Some(Material::Compressed(compressed)))
             },
         )?;
         let remade = step(
@@ -405,37 +389,31 @@ impl ProjectRun {
         self.resampled.as_ref().map(|kept| &kept.value)
     }
 
-    /// The final shading map as its file stores it (after the last [`run`](Self::run)); of
-    /// maps per sector of light azimuth, the first sector's (see [`Self::material`]).
-    pub fn shading_map(&self) -> Option<&ShadingMap> {
-        self.material().map(stored_map)
+    /// The final material as its file stores it (after the last [`run`](Self::run)): its
+    /// full maps, one sector or several of light azimuth.
+    pub fn shading_map(&self) -> Option<&AzimuthSectors> {
+        self.material().and_then(Material::full)
     }
 
-    /// The final map as its file stores it: `Material::Full`, or `Material::Sectors` where the
-    /// project asks for several sectors of light azimuth.
+    /// The final material as its file stores it: always `Material::Full`.
     pub fn material(&self) -> Option<&Material> {
         self.stored.as_ref().map(|kept| &kept.value.0)
     }
 
-    /// The compressed map (`Material::Compressed` or `Material::CompressedSectors`), where the
-    /// project compresses.
+    /// The compressed material (`Material::Compressed`), where the project compresses.
     pub fn compressed_material(&self) -> Option<&Material> {
         self.compressed
             .as_ref()
             .and_then(|kept| kept.value.as_ref())
     }
 
-    /// The linearized map, or maps per sector, before tiling, where the project tiles (None
-    /// where it does not: then the final map is the linearized one). The Linearize step shows
-    /// it, so the slices it shows are the crop's, not the synthesis's.
+    /// The linearized material before tiling, where the project tiles (None where it does
+    /// not: then the final material is the linearized one). The Linearize step shows it, so
+    /// the slices it shows are the crop's, not the synthesis's.
     pub fn untiled_material(&self) -> Option<Material> {
         self.tiled.as_ref()?.value.as_ref()?;
-        match self.sectors.as_ref().and_then(|kept| kept.value.as_ref()) {
-            Some((sectors, _, _)) => Some(Material::Sectors(sectors.clone())),
-            None => Some(Material::Full(
-                self.linearization.as_ref()?.value.map.clone(),
-            )),
-        }
+        let (linearized, _, _) = &self.sectors.as_ref()?.value;
+        Some(Material::Full(linearized.clone()))
     }
 
     /// The build's record (without the files, which writing adds).
@@ -443,13 +421,9 @@ impl ProjectRun {
         self.stored.as_ref().map(|kept| &kept.value.1)
     }
 
-    /// The compressed map, where the project compresses one map (none for sectors: see
-    /// [`Self::compressed_material`]).
-    pub fn compressed(&self) -> Option<&CompressedMap> {
-        match self.compressed_material() {
-            Some(Material::Compressed(map)) => Some(map),
-            _ => None,
-        }
+    /// The compressed maps, where the project compresses.
+    pub fn compressed(&self) -> Option<&AzimuthSectors<CompressedMap>> {
+        self.compressed_material().and_then(Material::compressed)
     }
 
     /// The project's render in linear radiance.
@@ -488,23 +462,15 @@ impl ProjectRun {
             let preview = preview.value.as_ref().filter(|_| choice.preview);
             fill_material_folder(
                 folder,
-                (self.built_maps(), project.build.precision),
+                (self.built_material(), project.build.precision),
                 preview,
                 choice.slices,
                 &mut report,
             )?;
             let mut files = report.files.clone();
-            if let (Some(compressed), true) = (self.compressed_material(), choice.compressed) {
+            if let (Some(compressed), true) = (self.compressed(), choice.compressed) {
                 let path = folder.join("compressed.exr");
-                match compressed {
-                    Material::CompressedSectors(sectors) => {
-                        write_compressed_sectors(&path, sectors)?
-                    }
-                    Material::Compressed(map) => write_compressed_map(&path, map)?,
-                    Material::Full(_) | Material::Sectors(_) => {
-                        unreachable!("the compress stage makes compressed maps")
-                    }
-                }
+                write_compressed_map(&path, compressed)?;
                 files.push("compressed.exr".into());
             }
             if choice.render {
@@ -522,42 +488,22 @@ impl ProjectRun {
         Ok(ProjectOutputs { report, files })
     }
 
-    /// The final maps as built (before storage rounding): what the material folder writes.
-    fn built_maps(&self) -> MaterialMaps<'_> {
+    /// The material folder's preview sphere, where the project renders one (after a run
+    /// through [`ProjectStage::Preview`]).
+    pub fn preview(&self) -> Option<&LinearImage> {
+        self.preview.as_ref().and_then(|kept| kept.value.as_ref())
+    }
+
+    /// The final material as built (before storage rounding): what the material folder
+    /// writes. Panics before a run through [`ProjectStage::Linearize`].
+    pub fn built_material(&self) -> &AzimuthSectors {
         if let Some(Kept {
             value: Some((tiled, _)),
             ..
         }) = &self.tiled
         {
-            return tiled.as_maps();
+            return tiled;
         }
-        match &self.sectors {
-            Some(Kept {
-                value: Some((sectors, _, _)),
-                ..
-            }) => MaterialMaps::Sectors(sectors),
-            _ => MaterialMaps::One(&self.linearization.as_ref().expect("ran").value.map),
-        }
+        &self.sectors.as_ref().expect("ran").value.0
     }
-}
-
-/// The one map of a stored `Material::Full`, or the first sector's.
-fn stored_map(material: &Material) -> &ShadingMap {
-    match material {
-        Material::Full(map) => map,
-        Material::Sectors(sectors) => &sectors.maps()[0],
-        Material::Compressed(_) | Material::CompressedSectors(_) => {
-            unreachable!("the stored stage holds full maps")
-        }
-    }
-}
-
-/// The sector records the sector stage kept, and how it picked their count.
-fn sectors_records(
-    kept: &Option<Kept<SectorSettings, Option<SectorMaps>>>,
-) -> (Vec<SectorRecord>, Option<SectorCountChoice>) {
-    kept.as_ref()
-        .and_then(|kept| kept.value.as_ref())
-        .map(|(_, records, choice)| (records.clone(), choice.clone()))
-        .unwrap_or_default()
 }

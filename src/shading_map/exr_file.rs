@@ -10,7 +10,7 @@ use exr::prelude::*;
 use glam::Vec3;
 
 use super::map::{ShadingMap, ShadingMapMetadata};
-use super::sectors::AzimuthSectors;
+use super::sectors::{AsSectors, AzimuthSectors};
 use crate::error::{Error, Result as LibResult};
 use crate::io::exr_image::{named_layer, read_layered_exr, text_attribute, write_layered_exr};
 use crate::linear_image::LinearImage;
@@ -82,54 +82,27 @@ pub fn as_stored(map: &ShadingMap, precision: SamplePrecision) -> ShadingMap {
     }
 }
 
-/// Writes a shading map, atomically.
+/// Writes a material of full shading maps atomically, in one file: a lone map (or one sector)
+/// as the paper's map, several sectors of light azimuth with their layers prefixed and their
+/// centres recorded. Every sector is stored at one precision: float where any sector needs it.
 pub fn write_shading_map(
     path: &Path,
-    map: &ShadingMap,
+    material: &impl AsSectors<ShadingMap>,
     precision: SamplePrecision,
 ) -> LibResult<()> {
-    let precision = stored_precision(map, precision);
-    let layers = slice_layers(map, precision, slice_layer_name);
-    let metadata = FileMetadata {
-        map: map.metadata.clone(),
-        azimuth_sectors_deg: Vec::new(),
-    };
-    write_layered_exr(
-        path,
-        (map.width() as usize, map.height() as usize),
-        METADATA_ATTRIBUTE,
-        &metadata,
-        layers,
-    )
-}
-
-/// Writes maps per sector of light azimuth, atomically, in one file; one sector is written as
-/// [`write_shading_map`] writes its map. Every sector is stored at one precision: float where
-/// any sector needs it.
-pub fn write_azimuth_sectors(
-    path: &Path,
-    sectors: &AzimuthSectors,
-    precision: SamplePrecision,
-) -> LibResult<()> {
-    let maps = sectors.maps();
-    if maps.len() == 1 {
-        return write_shading_map(path, &maps[0], precision);
-    }
-    let precision = maps
-        .iter()
-        .map(|map| stored_precision(map, precision))
-        .max_by_key(|stored| *stored == SamplePrecision::Float)
-        .unwrap_or(precision);
+    let maps = material.sector_maps();
+    let one = maps.len() == 1;
+    let precision = sectors_precision(maps, precision);
     let layers = maps
         .iter()
         .enumerate()
         .flat_map(|(sector, map)| {
-            slice_layers(map, precision, |slice| sector_layer_name(sector, slice))
+            slice_layers(map, precision, |slice| layer_name(one, sector, slice))
         })
         .collect();
     let metadata = FileMetadata {
         map: maps[0].metadata.clone(),
-        azimuth_sectors_deg: sectors.centres_deg().to_vec(),
+        azimuth_sectors_deg: centres_recorded(material),
     };
     write_layered_exr(
         path,
@@ -138,6 +111,31 @@ pub fn write_azimuth_sectors(
         &metadata,
         layers,
     )
+}
+
+/// The precision every sector is stored at: float where any sector needs it.
+fn sectors_precision(maps: &[ShadingMap], precision: SamplePrecision) -> SamplePrecision {
+    maps.iter()
+        .map(|map| stored_precision(map, precision))
+        .max_by_key(|stored| *stored == SamplePrecision::Float)
+        .unwrap_or(precision)
+}
+
+/// The centres a file records: none for one sector, whose file is the paper's one map.
+fn centres_recorded(material: &impl AsSectors<ShadingMap>) -> Vec<f32> {
+    match material.sector_maps() {
+        [_] => Vec::new(),
+        _ => material.sector_centres_deg().to_vec(),
+    }
+}
+
+/// A slice's layer: `slice_NN` in a file of one sector, `sector_SS_slice_NN` otherwise.
+fn layer_name(one: bool, sector: usize, slice: usize) -> String {
+    if one {
+        slice_layer_name(slice)
+    } else {
+        sector_layer_name(sector, slice)
+    }
 }
 
 /// A map's slices as EXR layers named by `name(slice)`.
@@ -177,41 +175,37 @@ fn gathered_layers(
         .collect()
 }
 
-/// The precision [`write_gathered_sectors`] stores `sectors` at when `precision` is asked for
+/// The precision [`write_gathered_map`] stores `material` at when `precision` is asked for
 /// (float where any sector needs it), and the bytes of the samples it makes for a
 /// `width` x `height` output: what to check against memory before planning one.
 pub fn gathered_file_bytes(
-    sectors: &AzimuthSectors,
+    material: &impl AsSectors<ShadingMap>,
     (width, height): (u32, u32),
     precision: SamplePrecision,
 ) -> (SamplePrecision, u64) {
-    let precision = sectors
-        .maps()
-        .iter()
-        .map(|map| stored_precision(map, precision))
-        .max_by_key(|stored| *stored == SamplePrecision::Float)
-        .unwrap_or(precision);
+    let maps = material.sector_maps();
+    let precision = sectors_precision(maps, precision);
     let sample_bytes = match precision {
         SamplePrecision::Half => 2,
         SamplePrecision::Float => 4,
     };
-    let layers = sectors.count() * sectors.maps()[0].slice_count() * 3;
+    let layers = maps.len() * maps[0].slice_count() * 3;
     let bytes = crate::memory_budget::grid_bytes(width, height, layers, sample_bytes);
     (precision, bytes)
 }
 
-/// Writes, atomically, the maps that `source` gathers from `sectors` (output texel, row-major
+/// Writes, atomically, the maps that `source` gathers from `material` (output texel, row-major
 /// in `width` x `height` -> exemplar texel, as a synthesis plans them) without holding them:
 /// only the file's samples, half floats where the maps are half, are made. The file is what
-/// [`write_azimuth_sectors`] writes of the gathered maps.
-pub fn write_gathered_sectors(
+/// [`write_shading_map`] writes of the gathered maps.
+pub fn write_gathered_map(
     path: &Path,
-    sectors: &AzimuthSectors,
+    material: &impl AsSectors<ShadingMap>,
     source: &[u32],
     (width, height): (u32, u32),
     precision: SamplePrecision,
 ) -> LibResult<()> {
-    let maps = sectors.maps();
+    let maps = material.sector_maps();
     let texels = maps[0].slices[0].pixels.len();
     if source.len() != width as usize * height as usize
         || source.iter().any(|&s| s as usize >= texels)
@@ -223,7 +217,7 @@ pub fn write_gathered_sectors(
         ));
     }
     // The gathered values are the exemplar's, so the exemplar decides the precision.
-    let (precision, bytes) = gathered_file_bytes(sectors, (width, height), precision);
+    let (precision, bytes) = gathered_file_bytes(material, (width, height), precision);
     crate::memory_budget::check_fits(
         format_args!("writing a {width}x{height} map to {}", path.display()),
         bytes,
@@ -234,21 +228,13 @@ pub fn write_gathered_sectors(
         .enumerate()
         .flat_map(|(sector, map)| {
             gathered_layers(map, Some(source), precision, |slice| {
-                if one {
-                    slice_layer_name(slice)
-                } else {
-                    sector_layer_name(sector, slice)
-                }
+                layer_name(one, sector, slice)
             })
         })
         .collect();
     let metadata = FileMetadata {
         map: maps[0].metadata.clone(),
-        azimuth_sectors_deg: if one {
-            Vec::new()
-        } else {
-            sectors.centres_deg().to_vec()
-        },
+        azimuth_sectors_deg: centres_recorded(material),
     };
     write_layered_exr(
         path,
@@ -267,28 +253,9 @@ fn slice_layer_name(index: usize) -> String {
     format!("slice_{index:02}")
 }
 
-/// Reads a shading map written by [`write_shading_map`], checking that it is complete and that
-/// every sample is finite and non-negative. A file of several azimuth sectors is refused with
-/// a message that says so: read it with [`read_azimuth_sectors`].
-pub fn read_shading_map(path: &Path) -> LibResult<ShadingMap> {
-    let sectors = read_azimuth_sectors(path)?;
-    if sectors.count() > 1 {
-        return Err(Error::MapFile {
-            path: path.to_path_buf(),
-            message: format!(
-                "it holds {} azimuth sectors (a map per direction of light): expected a map of \
-                 one sector here (`render`, `info`, `synth` and `compress` read sector maps; or \
-                 rebuild without --azimuth-sectors)",
-                sectors.count()
-            ),
-        });
-    }
-    Ok(sectors.into_maps().1.remove(0))
-}
-
-/// Reads a file written by [`write_azimuth_sectors`] or [`write_shading_map`] (one sector),
-/// checking that it is complete and that every sample is finite and non-negative.
-pub fn read_azimuth_sectors(path: &Path) -> LibResult<AzimuthSectors> {
+/// Reads a file written by [`write_shading_map`] (one map is one sector), checking that it is
+/// complete and that every sample is finite and non-negative.
+pub fn read_shading_map(path: &Path) -> LibResult<AzimuthSectors> {
     let error = |message: String| Error::MapFile {
         path: path.to_path_buf(),
         message,
@@ -337,13 +304,7 @@ pub fn read_azimuth_sectors(path: &Path) -> LibResult<AzimuthSectors> {
     }
     let mut maps = Vec::with_capacity(sector_count);
     for sector in 0..sector_count {
-        let name = |slice: usize| {
-            if azimuth_sectors_deg.is_empty() {
-                slice_layer_name(slice)
-            } else {
-                sector_layer_name(sector, slice)
-            }
-        };
+        let name = |slice: usize| layer_name(azimuth_sectors_deg.is_empty(), sector, slice);
         let slices = read_slices(&image, path, slice_count, name)?;
         maps.push(ShadingMap {
             slices,

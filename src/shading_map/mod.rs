@@ -13,13 +13,13 @@ pub mod source;
 pub mod summary;
 
 pub use exr_file::{
-    as_stored, gathered_file_bytes, read_azimuth_sectors, read_shading_map, write_azimuth_sectors,
-    write_gathered_sectors, write_shading_map, SamplePrecision,
+    as_stored, gathered_file_bytes, read_shading_map, write_gathered_map, write_shading_map,
+    SamplePrecision,
 };
 pub use linearize::{linearize, linearize_to, Linearization, SliceSource};
 pub use map::{ShadingMap, ShadingMapMetadata};
 pub use sector_fit::SectorFit;
-pub use sectors::{linearize_sectors, AzimuthSectors};
+pub use sectors::{linearize_sectors, AsSectors, AzimuthSectors};
 pub use slice_budget::{fewest_slices, reproduction_error, SliceChoice};
 pub use source::{bilinear_wrapped, sample_bilinear_wrapped, ShadingSource};
 pub use summary::MapSummary;

@@ -12,7 +12,6 @@ use super::sector_fit::{fit_sectors, SectorFit};
 use super::{ShadingMap, ShadingMapMetadata, ShadingSource};
 use crate::capture::CapturedImage;
 use crate::error::{Error, Result};
-use crate::lookup::{lookup_toward, AboveMax};
 
 /// The most sectors a capture may be split into.
 pub const MAX_SECTORS: usize = 64;
@@ -47,6 +46,33 @@ impl SectorMap for ShadingMap {
 
     fn agrees_with(&self, other: &Self) -> bool {
         self.metadata == other.metadata
+    }
+}
+
+/// Maps of type `M` seen as sectors of light azimuth: a lone map is the paper's material of one
+/// sector, so every stage takes either without a copy.
+pub trait AsSectors<M> {
+    /// The maps, sector by sector.
+    fn sector_maps(&self) -> &[M];
+    /// The sectors' centres in degrees (a lone map's: 0).
+    fn sector_centres_deg(&self) -> &[f32];
+}
+
+impl<M: SectorMap> AsSectors<M> for M {
+    fn sector_maps(&self) -> &[M] {
+        std::slice::from_ref(self)
+    }
+    fn sector_centres_deg(&self) -> &[f32] {
+        &[0.0]
+    }
+}
+
+impl<M: SectorMap> AsSectors<M> for AzimuthSectors<M> {
+    fn sector_maps(&self) -> &[M] {
+        &self.maps
+    }
+    fn sector_centres_deg(&self) -> &[f32] {
+        &self.centres_deg
     }
 }
 
@@ -255,6 +281,40 @@ impl<M: SectorMap> AzimuthSectors<M> {
         }
     }
 
+    /// Each sector's map made by `make`, at the same centres (tiling, storage, compression).
+    pub fn map_each<N: SectorMap>(
+        &self,
+        make: impl FnMut(&M) -> Result<N>,
+    ) -> Result<AzimuthSectors<N>> {
+        let maps = self.maps.iter().map(make).collect::<Result<Vec<_>>>()?;
+        self.with_maps(maps)
+    }
+
+    /// The one map of a material of one sector. This is where a feature that cannot serve
+    /// several sectors refuses them: `feature` says which, and the refusal says why.
+    pub fn into_one(self, feature: &'static str) -> Result<M> {
+        if self.maps.len() != 1 {
+            return Err(Error::parameter(
+                feature,
+                format!("{} azimuth sectors", self.maps.len()),
+                "a material of one sector (the paper's one map): rebuild without \
+                 --azimuth-sectors (Azimuth sectors 1 in the editor)",
+            ));
+        }
+        Ok(self.maps.into_iter().next().expect("one map"))
+    }
+
+    /// The first sector's map, the paper's one map where there is one sector: what the
+    /// records describe (size, slice count, a_max and rho are every sector's).
+    pub fn first(&self) -> &M {
+        &self.maps[0]
+    }
+
+    /// Width and height in texels, every sector's.
+    pub fn size(&self) -> (u32, u32) {
+        self.maps[0].size()
+    }
+
     pub fn centres_deg(&self) -> &[f32] {
         &self.centres_deg
     }
@@ -283,11 +343,12 @@ impl<M: SectorMap> AzimuthSectors<M> {
     pub fn bracket(&self, azimuth_deg: f32) -> (usize, usize, f32) {
         bracket_azimuth(&self.centres_deg, azimuth_deg)
     }
+}
 
-    /// The lookup S(s, t, r) with the light at `azimuth_deg` (in the map's frame): the two
-    /// sectors around it, each read at r as the paper reads its one map, blended.
-    pub fn lookup(&self, uv: Vec2, r: f32, azimuth_deg: f32, above: AboveMax) -> Vec3 {
-        lookup_toward(self, uv, r, azimuth_deg, above)
+impl<M: SectorMap> From<M> for AzimuthSectors<M> {
+    /// The paper's map: one sector.
+    fn from(map: M) -> Self {
+        Self::one(map)
     }
 }
 
@@ -335,6 +396,7 @@ mod tests {
     use super::*;
     use crate::capture::LightDirection;
     use crate::linear_image::LinearImage;
+    use crate::lookup::{lookup_toward, AboveMax};
 
     fn image(azimuth_deg: f32, elevation_deg: f32, value: f32) -> CapturedImage {
         CapturedImage {
@@ -385,9 +447,9 @@ mod tests {
         let sectors = linearize_sectors(&references, 5, 2, 0.0, SectorFit::PerSector).unwrap();
         let uv = Vec2::new(0.25, 0.5);
         let r = 0.3;
-        let front = sectors.lookup(uv, r, 0.0, AboveMax::Scale);
-        let back = sectors.lookup(uv, r, 180.0, AboveMax::Scale);
-        let side = sectors.lookup(uv, r, 90.0, AboveMax::Scale);
+        let front = lookup_toward(&sectors, uv, r, 0.0, AboveMax::Scale);
+        let back = lookup_toward(&sectors, uv, r, 180.0, AboveMax::Scale);
+        let side = lookup_toward(&sectors, uv, r, 90.0, AboveMax::Scale);
         assert!((side - (front + back) / 2.0).abs().max_element() < 1e-6);
         let one = linearize_sectors(&references, 5, 1, 0.0, SectorFit::PerSector).unwrap();
         assert_eq!(one.maps[0].metadata.source_radiances.len(), images.len());

@@ -3,7 +3,8 @@
 
 use serde::Serialize;
 
-use super::{AzimuthSectors, ShadingMap};
+use super::sectors::AsSectors;
+use super::ShadingMap;
 
 /// A shading map described, as text or as JSON.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -29,8 +30,11 @@ pub struct MapSummary {
 }
 
 impl MapSummary {
-    pub fn of(map: &ShadingMap) -> Self {
-        Self {
+    /// A material of full maps, of any number of sectors (a lone map is one).
+    pub fn of(material: &impl AsSectors<ShadingMap>) -> Self {
+        let maps = material.sector_maps();
+        let map = &maps[0];
+        let mut summary = Self {
             width: map.width(),
             height: map.height(),
             slices: map.slice_count(),
@@ -42,17 +46,11 @@ impl MapSummary {
             source_radiances: map.metadata.source_radiances.clone(),
             azimuth_sectors_deg: Vec::new(),
             sector_measured_slice_radiances: Vec::new(),
-        }
-    }
-
-    /// Maps per sector (one sector is [`Self::of`] its map).
-    pub fn of_sectors(sectors: &AzimuthSectors) -> Self {
-        let mut summary = Self::of(&sectors.maps()[0]);
-        if sectors.count() == 1 {
+        };
+        if maps.len() == 1 {
             return summary;
         }
-        let per_sector: Vec<Vec<f64>> = sectors
-            .maps()
+        let per_sector: Vec<Vec<f64>> = maps
             .iter()
             .map(ShadingMap::measured_slice_radiances)
             .collect();
@@ -65,7 +63,7 @@ impl MapSummary {
                     / per_sector.len() as f64
             })
             .collect();
-        summary.azimuth_sectors_deg = sectors.centres_deg().to_vec();
+        summary.azimuth_sectors_deg = material.sector_centres_deg().to_vec();
         summary.sector_measured_slice_radiances = per_sector;
         summary
     }

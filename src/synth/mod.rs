@@ -17,11 +17,12 @@ pub mod seam;
 pub mod search;
 pub mod search_audit;
 
+use std::borrow::Cow;
 use std::sync::atomic::{AtomicBool, Ordering};
 
 use crate::error::{Error, Result};
 use crate::linear_image::LinearImage;
-use crate::shading_map::{AzimuthSectors, ShadingMap, ShadingSource};
+use crate::shading_map::{AsSectors, AzimuthSectors, ShadingMap};
 pub use mask::{MaskPolygon, MaskSource, SourceMask};
 pub use metrics::SynthesisMetrics;
 pub use repetition::Repetition;
@@ -110,7 +111,7 @@ impl Default for SynthesisOptions {
 }
 
 /// Where each texel of a synthesis comes from, before any slice is gathered: what a file of
-/// the output can be written from without holding the output (`write_gathered_sectors`).
+/// the output can be written from without holding the output (`write_gathered_map`).
 #[derive(Debug, Clone)]
 pub struct SynthesisPlan {
     pub width: u32,
@@ -123,8 +124,19 @@ pub struct SynthesisPlan {
 }
 
 impl SynthesisPlan {
-    /// The output map: every slice of `exemplar` gathered through the plan.
-    pub fn gather(&self, exemplar: &ShadingMap) -> ShadingMap {
+    /// The output material: every slice of every sector of `exemplar` gathered through the
+    /// plan, at the exemplar's sector centres.
+    pub fn gather(&self, exemplar: &impl AsSectors<ShadingMap>) -> Result<AzimuthSectors> {
+        let maps = exemplar
+            .sector_maps()
+            .iter()
+            .map(|map| self.gather_map(map))
+            .collect();
+        AzimuthSectors::new(exemplar.sector_centres_deg().to_vec(), maps)
+    }
+
+    /// One sector's map gathered through the plan.
+    fn gather_map(&self, exemplar: &ShadingMap) -> ShadingMap {
         ShadingMap {
             slices: exemplar
                 .slices
@@ -144,9 +156,10 @@ impl SynthesisPlan {
     }
 }
 
-/// A synthesized map and where each texel came from.
+/// A synthesized material (every sector of light azimuth tiled alike) and where each texel
+/// came from.
 pub struct Synthesis {
-    pub map: ShadingMap,
+    pub material: AzimuthSectors,
     /// Output texel -> exemplar texel index, row-major.
     pub source: Vec<u32>,
     /// The patch and overlap used after fitting them to the exemplar.
@@ -167,35 +180,38 @@ impl CancelToken {
     }
 }
 
-/// Synthesizes a tileable map of `options.width` x `options.height` from `exemplar`, taking
-/// patches only where `mask` allows. `progress(done, total)` hears each placed patch.
+/// Synthesizes a tileable material of `options.width` x `options.height` from `exemplar` (a
+/// lone map is one sector), taking patches only where `mask` allows. Of several sectors of
+/// light azimuth (beyond the paper), a texel is the vector of every sector's slices, matched
+/// in the appearance space of all of them, and each output texel takes one exemplar texel in
+/// every sector; patches are only moved, never turned, so the sectors' azimuth frame holds
+/// across the tile. `progress(done, total)` hears each placed patch.
 pub fn synthesize(
-    exemplar: &ShadingMap,
+    exemplar: &impl AsSectors<ShadingMap>,
     options: &SynthesisOptions,
     mask: Option<&SourceMask>,
     progress: &dyn Fn(usize, usize),
     cancel: &CancelToken,
 ) -> Result<Synthesis> {
     options.validate()?;
-    // The output map as floats, beside the plan.
+    let maps = exemplar.sector_maps();
+    let slices = maps.len() * maps[0].slice_count();
+    // The output maps as floats, beside the plan.
     crate::memory_budget::check_fits(
         format_args!(
-            "a {}x{} synthesis of {} slices",
+            "a {}x{} synthesis of {} sector(s) of {} slices",
             options.width,
             options.height,
-            exemplar.slice_count()
+            maps.len(),
+            maps[0].slice_count()
         ),
-        crate::memory_budget::grid_bytes(options.width, options.height, exemplar.slice_count(), 12)
-            .saturating_add(crate::memory_budget::grid_bytes(
-                options.width,
-                options.height,
-                1,
-                4,
-            )),
+        crate::memory_budget::grid_bytes(options.width, options.height, slices, 12).saturating_add(
+            crate::memory_budget::grid_bytes(options.width, options.height, 1, 4),
+        ),
     )?;
     let plan = plan_synthesis(exemplar, options, mask, progress, cancel)?;
     Ok(Synthesis {
-        map: plan.gather(exemplar),
+        material: plan.gather(exemplar)?,
         source: plan.source,
         patch: plan.patch,
         overlap: plan.overlap,
@@ -205,14 +221,14 @@ pub fn synthesize(
 /// [`synthesize`] without gathering the output: where each output texel comes from. It holds
 /// an index per output texel, not the output's slices.
 pub fn plan_synthesis(
-    exemplar: &ShadingMap,
+    exemplar: &impl AsSectors<ShadingMap>,
     options: &SynthesisOptions,
     mask: Option<&SourceMask>,
     progress: &dyn Fn(usize, usize),
     cancel: &CancelToken,
 ) -> Result<SynthesisPlan> {
     plan_audited(
-        exemplar,
+        &matching_stack(exemplar.sector_maps()),
         options,
         mask,
         progress,
@@ -220,6 +236,21 @@ pub fn plan_synthesis(
         SearchBreadth::default(),
         None,
     )
+}
+
+/// The slices a synthesis matches: a lone map's, or every sector's one after another. Only
+/// for matching: its metadata is sector 0's, and nothing reads a slice's radiance from it.
+fn matching_stack(maps: &[ShadingMap]) -> Cow<'_, ShadingMap> {
+    match maps {
+        [map] => Cow::Borrowed(map),
+        _ => Cow::Owned(ShadingMap {
+            slices: maps
+                .iter()
+                .flat_map(|map| map.slices.iter().cloned())
+                .collect(),
+            metadata: maps[0].metadata.clone(),
+        }),
+    }
 }
 
 /// [`plan_synthesis`] with `options.search`, scoring at every placement the exhaustive
@@ -337,77 +368,6 @@ fn plan_audited(
         patch,
         overlap,
     })
-}
-
-/// Maps per sector of light azimuth made tileable jointly (beyond the paper): the output and
-/// the exemplar texel each output texel came from, one for every sector.
-#[derive(Debug, Clone)]
-pub struct SectorSynthesis {
-    pub sectors: AzimuthSectors,
-    pub source: Vec<u32>,
-    pub patch: u32,
-    pub overlap: u32,
-}
-
-/// [`synthesize`] for maps per sector of light azimuth: a texel is the vector of every sector's
-/// slices, matched in the appearance space of all of them, and each output texel takes one
-/// exemplar texel in every sector. Patches are only moved, never turned, so the sectors'
-/// azimuth frame holds across the tile. One sector is [`synthesize`] of its map.
-pub fn synthesize_sectors(
-    exemplar: &AzimuthSectors,
-    options: &SynthesisOptions,
-    mask: Option<&SourceMask>,
-    progress: &dyn Fn(usize, usize),
-    cancel: &CancelToken,
-) -> Result<SectorSynthesis> {
-    options.validate()?;
-    crate::memory_budget::check_fits(
-        format_args!(
-            "a {}x{} synthesis of {} sectors of {} slices",
-            options.width,
-            options.height,
-            exemplar.count(),
-            exemplar.slice_count()
-        ),
-        crate::memory_budget::grid_bytes(
-            options.width,
-            options.height,
-            exemplar.count() * exemplar.slice_count(),
-            12,
-        ),
-    )?;
-    let plan = plan_sector_synthesis(exemplar, options, mask, progress, cancel)?;
-    let tiled = exemplar.maps().iter().map(|map| plan.gather(map)).collect();
-    Ok(SectorSynthesis {
-        sectors: exemplar.with_maps(tiled)?,
-        source: plan.source,
-        patch: plan.patch,
-        overlap: plan.overlap,
-    })
-}
-
-/// [`plan_synthesis`] for maps per sector, matching the vector of every sector's slices.
-pub fn plan_sector_synthesis(
-    exemplar: &AzimuthSectors,
-    options: &SynthesisOptions,
-    mask: Option<&SourceMask>,
-    progress: &dyn Fn(usize, usize),
-    cancel: &CancelToken,
-) -> Result<SynthesisPlan> {
-    let maps = exemplar.maps();
-    if let [map] = maps {
-        return plan_synthesis(map, options, mask, progress, cancel);
-    }
-    // The stack of every sector's slices, for matching only: its metadata is sector 0's, and
-    // nothing reads a slice's radiance from it.
-    let stack = ShadingMap {
-        slices: maps
-            .iter()
-            .flat_map(|map| map.slices.iter().cloned())
-            .collect(),
-        metadata: maps[0].metadata.clone(),
-    };
-    plan_synthesis(&stack, options, mask, progress, cancel)
 }
 
 /// The map repeated `across` x `down` times: to look at a tileable map's seams.

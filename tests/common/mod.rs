@@ -165,3 +165,23 @@ pub fn write_exr_capture(folder: &Path, level: f32) {
     let description = format!("{{\"images\": [{}]}}", images.join(","));
     std::fs::write(folder.join("capture.json"), description).unwrap();
 }
+
+/// The paper's one map of a capture, built with `options` (one sector): what most tests look
+/// at, through the library's one `make_material`.
+pub fn one_map(
+    capture_folder: &Path,
+    options: &shadingmap::BuildOptions,
+    progress: &dyn Fn(shadingmap::ProjectStage),
+) -> shadingmap::Result<(shadingmap::ShadingMap, shadingmap::BuildReport)> {
+    let (material, report) = shadingmap::make_material(capture_folder, options, progress)?;
+    Ok((material.into_one("a test of one map")?, report))
+}
+
+/// One map compressed: the one sector of `shadingmap::compress`'s material.
+pub fn compress_one(
+    map: &shadingmap::ShadingMap,
+    model: shadingmap::CompressionModel,
+    precision: shadingmap::Precision,
+) -> shadingmap::Result<shadingmap::CompressedMap> {
+    shadingmap::compress(map, model, precision)?.into_one("a test of one map")
+}

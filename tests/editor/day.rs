@@ -72,6 +72,40 @@ fn opening_over_unsaved_work_asks_and_starts_a_history_of_its_own() {
     assert_eq!(std::fs::read(&first_path).unwrap(), first_on_disk);
 }
 
+/// Enter takes the choice that loses nothing (save, then open); Escape cancels.
+#[test]
+fn enter_in_the_unsaved_changes_question_saves_then_opens_and_escape_cancels() {
+    let Some(mut harness) = editor(small_project()) else {
+        return;
+    };
+    let first_path = harness.state().project_path.clone().unwrap();
+    edit_and_pause(&mut harness, |p| p.build.slices = 6);
+    let folder = tempfile::tempdir().unwrap();
+    let (other_path, other) = other_project(folder.path());
+    harness.state_mut().open(&other_path);
+    harness.run_steps(2);
+    harness.key_press(egui::Key::Escape);
+    harness.run_steps(2);
+    assert!(
+        harness.state().dialog.is_none(),
+        "Escape closes the question"
+    );
+    assert_eq!(harness.state().project_path.as_ref(), Some(&first_path));
+    assert_eq!(harness.state().project.build.slices, 6);
+
+    harness.state_mut().open(&other_path);
+    harness.run_steps(2);
+    harness.key_press(egui::Key::Enter);
+    harness.run_steps(3);
+    assert_eq!(
+        Project::read(&first_path).unwrap().build.slices,
+        6,
+        "saved first"
+    );
+    assert_eq!(harness.state().project_path.as_ref(), Some(&other_path));
+    assert_eq!(harness.state().project, other);
+}
+
 #[test]
 fn the_capture_folder_field_keeps_what_is_typed_and_opens_it_on_enter() {
     let Some(mut harness) = editor(small_project()) else {
@@ -257,7 +291,7 @@ fn a_failed_open_changes_nothing_and_its_error_stays_until_dismissed() {
 }
 
 #[test]
-fn a_sector_material_compresses_and_the_controls_that_cannot_take_it_say_why() {
+fn a_sector_material_compresses_compares_and_searches_and_engine_export_says_why_not() {
     let mut project = dome_project(32);
     project.build.capture.selection = shadingmap::LightSelection::All;
     project.build.azimuth_sectors = 4;
@@ -281,17 +315,29 @@ fn a_sector_material_compresses_and_the_controls_that_cannot_take_it_say_why() {
         .next()
         .is_none());
     assert!(harness.query_by_label("rms").is_some());
-    for button in ["Compare models", "Smallest that looks the same"] {
-        assert!(
-            harness.get_by_label(button).accesskit_node().is_disabled(),
-            "{button} is offered for sectors"
-        );
-    }
+    // The comparison and the search fit every sector, as the compression does.
+    harness.get_by_label("Compare models").click();
+    settle_or_fail(&mut harness);
+    let rows = &harness.state().results.comparison;
+    assert!(
+        rows.len() >= 4,
+        "{rows:?} ({:?})",
+        harness.state().status.error
+    );
+    assert!(rows.iter().all(|row| row.rms.is_finite() && row.rms > 0.0));
+    harness.state_mut().views.model_budget = 0.02;
+    harness.get_by_label("Smallest that looks the same").click();
+    settle_or_fail(&mut harness);
+    let message = harness.state().status.message.clone().unwrap_or_default();
+    assert!(
+        message.contains("the smallest within RMS 0.02"),
+        "{message:?}"
+    );
+    settle(&mut harness);
+    assert_eq!(harness.state().results.run.fit.len(), 4);
     go_to(&mut harness, Step::Export);
-    assert!(harness
-        .get_by_label("Export for engines")
-        .accesskit_node()
-        .is_disabled());
+    let engines = harness.get_by_label("Export for engines");
+    assert!(engines.accesskit_node().is_disabled());
     go_to(&mut harness, Step::Preview);
     assert!(!harness
         .get_by_label("Show the compressed map")

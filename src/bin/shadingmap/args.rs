@@ -42,10 +42,12 @@ pub enum Command {
     /// Compress a shading map into a few parameters per texel and channel (paper section 5).
     Compress(CompressArgs),
     /// Measure speed against error: `bench compress`.
+    #[cfg(feature = "lab")]
     Bench(BenchArgs),
     /// Make a shading map tile seamlessly, at any size, by joint patch-based synthesis.
     Synth(SynthArgs),
     /// Measure accuracy: the four lookups against ground truth, or held-out real photographs.
+    #[cfg(feature = "lab")]
     Eval(EvalArgs),
     /// Export a map or a project's material for engines and tools: KTX2, OpenEXR, PNG.
     Export(ExportArgs),
@@ -120,6 +122,7 @@ pub struct SynthArgs {
     pub tiled_preview: Option<PathBuf>,
 }
 
+#[cfg(feature = "lab")]
 #[derive(Clone, Copy, ValueEnum)]
 pub enum Suite {
     /// Every compression model and precision on each input (maps of 512x512).
@@ -143,6 +146,7 @@ pub enum Suite {
     Editor,
 }
 
+#[cfg(feature = "lab")]
 #[derive(clap::Args)]
 pub struct BenchArgs {
     #[arg(value_enum)]
@@ -203,6 +207,7 @@ pub struct ExportArgs {
     pub png_bits: u8,
 }
 
+#[cfg(feature = "lab")]
 #[derive(clap::Args)]
 pub struct EvalArgs {
     /// Hold out the images of this real capture (a folder with dirs.lp) in turn, instead of

@@ -12,16 +12,16 @@ use shadingmap::io::atomic::{
     replace_folder_atomically,
 };
 use shadingmap::shading_map::slice_images::{holds_only_slice_pngs, write_slice_pngs};
-use shadingmap::shading_map::{gathered_file_bytes, write_gathered_sectors};
+use shadingmap::shading_map::{gathered_file_bytes, write_gathered_map};
 use shadingmap::synth::metrics::gathered_seam_scores;
-use shadingmap::synth::plan_sector_synthesis;
+use shadingmap::synth::plan_synthesis;
 use shadingmap::{
-    build_material, error_heat_map, fit_errors, parse_size, read_azimuth_sectors, read_material,
-    smallest_model, tile_map, write_compressed_map, write_compressed_sectors, write_exr_rgb,
-    write_png_rgb8, write_sample_capture, AzimuthSectors, BuildOptions, BuildReport, BuildStage,
-    Camera, CancelToken, CaptureOptions, CropRect, Encoding, Light, LightSelection, MapSummary,
-    Material, Project, ProjectRun, Projection, RenderSettings, SampleLighting, SamplePrecision,
-    SourceMask, SynthesisOptions, ToneMapping, DEFAULT_SIZE, DEFAULT_SLICES,
+    build_material, error_heat_map, fit_errors, parse_size, read_material, read_shading_map,
+    smallest_model, tile_map, write_compressed_map, write_exr_rgb, write_png_rgb8,
+    write_sample_capture, BuildOptions, BuildReport, Camera, CancelToken, CaptureOptions, CropRect,
+    Encoding, Light, LightSelection, MapSummary, Material, Project, ProjectRun, ProjectStage,
+    Projection, RenderSettings, SampleLighting, SamplePrecision, ShadingSource, SourceMask,
+    SynthesisOptions, ToneMapping, DEFAULT_SIZE, DEFAULT_SLICES,
 };
 
 use crate::args::{
@@ -107,7 +107,7 @@ pub fn build(args: BuildArgs) -> Result<()> {
     }
     let started = Instant::now();
     let bar = spinner("loading capture");
-    let progress = |stage: BuildStage| bar.set_message(stage.describe());
+    let progress = |stage: ProjectStage| bar.set_message(stage.describe());
     let outcome = build_material(&args.capture, &args.output, &options, &progress);
     bar.finish_and_clear();
     let report = outcome.map_err(|e| naming(e.into(), "cannot build", &args.capture))?;
@@ -316,7 +316,7 @@ fn render_gpu(_: &Material, _: &RenderSettings) -> Result<(shadingmap::LinearIma
 }
 
 pub fn info(args: InfoArgs) -> Result<()> {
-    let summary = MapSummary::of_sectors(&read_azimuth_sectors(&args.map)?);
+    let summary = MapSummary::of(&read_shading_map(&args.map)?);
     if args.json {
         say!("{}", serde_json::to_string_pretty(&summary)?);
     } else {
@@ -342,22 +342,22 @@ pub fn compress(args: CompressArgs) -> Result<()> {
         refuse_overwriting_input(&args.map, path)?;
         refuse_one_path_for_two_outputs(&args.output, path)?;
     }
-    let sectors = read_azimuth_sectors(&args.map)?;
-    if sectors.count() > 1 {
-        return compress_sectors(&args, &sectors);
-    }
-    let map = sectors.into_maps().1.remove(0);
+    let material = read_shading_map(&args.map)?;
+    let sectors = material.count();
     let started = Instant::now();
     let compressed = match (args.model, args.max_error) {
         (ModelChoiceArg::Model(model), None) => {
-            let bar = spinner(&format!("fitting {model}"));
-            let compressed = shadingmap::compress(&map, model, args.precision);
+            let bar = spinner(&match sectors {
+                1 => format!("fitting {model}"),
+                _ => format!("fitting {model} to {sectors} sectors"),
+            });
+            let compressed = shadingmap::compress(&material, model, args.precision);
             bar.finish_and_clear();
             compressed?
         }
         (ModelChoiceArg::Auto, Some(max_rms)) => {
             let bar = spinner("trying models from the smallest");
-            let chosen = smallest_model(&map, max_rms);
+            let chosen = smallest_model(&material, max_rms);
             bar.finish_and_clear();
             let (compressed, choice) = chosen?;
             say!(
@@ -380,68 +380,35 @@ pub fn compress(args: CompressArgs) -> Result<()> {
             anyhow::bail!("--max-error goes with --model auto; a chosen model needs none")
         }
     };
-    let (model, precision) = (compressed.metadata.model, compressed.metadata.precision);
+    let first = compressed.first();
+    let (model, precision) = (first.metadata.model, first.metadata.precision);
     let seconds = started.elapsed().as_secs_f64();
-    let (error, per_texel) = fit_errors(&map, &compressed);
+    let (error, per_texel) = fit_errors(&material, &compressed);
     // The side output only once the main one is in place.
     write_compressed_map(&args.output, &compressed)?;
     if let Some(path) = &args.error_map {
         let (heat, scale) = error_heat_map(&per_texel);
-        write_png_rgb8(path, map.width(), map.height(), &heat)?;
-        say!("wrote {} (white at RMS {scale:.5})", path.display());
+        let (width, height) = material.size();
+        write_png_rgb8(path, width, height, &heat)?;
+        let over = if sectors > 1 {
+            " over every sector"
+        } else {
+            ""
+        };
+        say!("wrote {} (white at RMS {scale:.5}{over})", path.display());
     }
+    let per_sector = match sectors {
+        1 => String::new(),
+        count => format!(" per sector, {count} sectors fitted alone"),
+    };
     say!(
-        "{model} at {precision}: {} bytes per texel (full map at f16: {}), rms {:.6}, max error {:.6}, \
-         PSNR {:.2} dB, fitted in {seconds:.3} s; wrote {}",
-        compressed.bytes_per_texel(),
-        map.slice_count() * 3 * 2,
+        "{model} at {precision}: {} bytes per texel{per_sector} (full map at f16: {}), rms {:.6}, \
+         max error {:.6}, PSNR {:.2} dB, fitted in {seconds:.3} s; wrote {}",
+        first.bytes_per_texel(),
+        material.slice_count() * 3 * 2,
         error.rms,
         error.max_error,
         error.psnr_db,
-        args.output.display()
-    );
-    Ok(())
-}
-
-/// `compress` of maps per sector of light azimuth: each sector fitted alone with one model.
-fn compress_sectors(args: &CompressArgs, sectors: &AzimuthSectors) -> Result<()> {
-    let ModelChoiceArg::Model(model) = args.model else {
-        anyhow::bail!(
-            "--model auto takes a map of one sector, and {} holds {} azimuth sectors; expected a \
-             named model (power, quadratic, pca:K ...)",
-            args.map.display(),
-            sectors.count()
-        );
-    };
-    if args.max_error.is_some() || args.error_map.is_some() {
-        anyhow::bail!(
-            "--max-error and --error-map take a map of one sector; {} holds {} azimuth sectors",
-            args.map.display(),
-            sectors.count()
-        );
-    }
-    let started = Instant::now();
-    let bar = spinner(&format!("fitting {model} to {} sectors", sectors.count()));
-    let compressed = shadingmap::compress_sectors(sectors, model, args.precision);
-    bar.finish_and_clear();
-    let compressed = compressed?;
-    let seconds = started.elapsed().as_secs_f64();
-    let worst = sectors
-        .maps()
-        .iter()
-        .zip(compressed.maps())
-        .map(|(map, fitted)| fit_errors(map, fitted).0)
-        .max_by(|a, b| a.rms.total_cmp(&b.rms))
-        .expect("at least one sector");
-    write_compressed_sectors(&args.output, &compressed)?;
-    say!(
-        "{model} at {}: {} bytes per texel per sector, {} sectors fitted alone in {seconds:.3} s; \
-         worst sector rms {:.6}, max error {:.6}; wrote {}",
-        args.precision,
-        compressed.maps()[0].bytes_per_texel(),
-        sectors.count(),
-        worst.rms,
-        worst.max_error,
         args.output.display()
     );
     Ok(())
@@ -452,16 +419,8 @@ pub fn synth(args: SynthArgs) -> Result<()> {
     if let Some(folder) = &args.tiled_preview {
         refuse_folder_holding_input(&args.map, folder)?;
     }
-    let sectors = read_azimuth_sectors(&args.map)?;
-    if sectors.count() > 1 && args.tiled_preview.is_some() {
-        anyhow::bail!(
-            "--tiled-preview writes one map's slices, and {} holds {} azimuth sectors; expected \
-             a map of one sector with it",
-            args.map.display(),
-            sectors.count()
-        );
-    }
-    let exemplar = &sectors.maps()[0];
+    let sectors = read_shading_map(&args.map)?;
+    let exemplar = sectors.first();
     let (width, height) = match (&args.size, args.same_size) {
         (Some(size), _) => parse_size(size)?,
         _ => (exemplar.width(), exemplar.height()),
@@ -500,7 +459,7 @@ pub fn synth(args: SynthArgs) -> Result<()> {
         ),
         file_bytes.saturating_add(shadingmap::memory_budget::grid_bytes(width, height, 1, 4)),
     )?;
-    let outcome = plan_sector_synthesis(
+    let outcome = plan_synthesis(
         &sectors,
         &options,
         mask.as_ref(),
@@ -511,7 +470,7 @@ pub fn synth(args: SynthArgs) -> Result<()> {
     let plan = outcome?;
     let seconds = started.elapsed().as_secs_f64();
     let size = (plan.width, plan.height);
-    write_gathered_sectors(
+    write_gathered_map(
         &args.output,
         &sectors,
         &plan.source,
@@ -543,14 +502,20 @@ pub fn synth(args: SynthArgs) -> Result<()> {
         tell!("warning: the tile repeats one motif or leaves much of the source out");
     }
     if let Some(folder) = &args.tiled_preview {
-        let tiled = tile_map(&plan.gather(exemplar), 2, 2);
+        let tiled = plan
+            .gather(&sectors)?
+            .map_each(|map| Ok(tile_map(map, 2, 2)))?;
         let files = replace_folder_atomically(
             folder,
             (&holds_only_slice_pngs, "slice PNGs"),
             |temporary| write_slice_pngs(&tiled, temporary, 1.0),
         )?;
+        let per_sector = match sectors.count() {
+            1 => String::new(),
+            count => format!(" (a folder per sector of {count})"),
+        };
         say!(
-            "wrote {} tiled slices into {}",
+            "wrote {} tiled slices into {}{per_sector}",
             files.len(),
             folder.display()
         );

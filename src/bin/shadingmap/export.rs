@@ -3,7 +3,9 @@
 use std::path::Path;
 
 use anyhow::{bail, Context, Result};
-use shadingmap::export::{export_material, ExportOptions, MapEncoding, PngDepth};
+use shadingmap::export::{
+    engine_export_refusal, export_material, ExportOptions, MapEncoding, PngDepth,
+};
 use shadingmap::io::atomic::refuse_folder_holding_input;
 use shadingmap::{compress, read_shading_map, CancelToken, Project, ProjectRun, ProjectStage};
 
@@ -19,6 +21,9 @@ pub fn export(args: ExportArgs) -> Result<()> {
     } else {
         (read_shading_map(&args.input)?, None, None)
     };
+    if let Some(why) = engine_export_refusal(map.count()) {
+        bail!("cannot export {}: {why}", args.input.display());
+    }
     // --model chooses (or replaces) the compression; a project's own applies otherwise.
     let compressed = match (args.model, compressed) {
         (Some(model), _) => Some(compress(&map, model, args.precision)?),
@@ -58,8 +63,8 @@ pub fn export(args: ExportArgs) -> Result<()> {
 /// What a project gives the export: its map as stored, its compressed map (if any) and its
 /// render settings (the BRDF and rho of the snippets).
 type ProjectMaterial = (
-    shadingmap::ShadingMap,
-    Option<shadingmap::CompressedMap>,
+    shadingmap::AzimuthSectors,
+    Option<shadingmap::AzimuthSectors<shadingmap::CompressedMap>>,
     Option<shadingmap::RenderSettings>,
 );
 
@@ -76,14 +81,6 @@ fn project_material(path: &Path) -> Result<ProjectMaterial> {
     );
     bar.finish_and_clear();
     outcome.with_context(|| format!("cannot run {}", path.display()))?;
-    if let Some(shadingmap::Material::Sectors(sectors)) = run.material() {
-        anyhow::bail!(
-            "cannot export {}: it makes {} azimuth sectors, and export writes one shading map \
-             (expected a project of one sector; `shadingmap run` writes the sectors' folder)",
-            path.display(),
-            sectors.count()
-        );
-    }
     let map = run.shading_map().expect("the run made the map").clone();
     Ok((map, run.compressed().cloned(), Some(project.render)))
 }

@@ -2,9 +2,11 @@
 //! the library and prints what came back; the editor is the other shell over the same calls.
 
 mod args;
+#[cfg(feature = "lab")]
 mod bench;
 mod commands;
 mod edit;
+#[cfg(feature = "lab")]
 mod eval;
 mod export;
 mod output;
@@ -34,8 +36,10 @@ fn main() {
         Command::Info(args) => commands::info(args),
         Command::Generate(args) => commands::generate(args),
         Command::Compress(args) => commands::compress(args),
+        #[cfg(feature = "lab")]
         Command::Bench(args) => bench::bench(args),
         Command::Synth(args) => commands::synth(args),
+        #[cfg(feature = "lab")]
         Command::Eval(args) => eval::eval(args),
         Command::Export(args) => export::export(args),
     };

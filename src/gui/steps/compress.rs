@@ -65,13 +65,13 @@ pub fn settings(app: &mut EditorApp, ui: &mut egui::Ui) {
         ui.label("PSNR");
         ui.label(format!("{:.2} dB", error.psnr_db));
         ui.end_row();
-        let bytes_per_texel = match app.results.run.compressed.as_deref() {
-            Some(crate::Material::Compressed(map)) => Some(map.bytes_per_texel()),
-            Some(crate::Material::CompressedSectors(sectors)) => {
-                Some(sectors.maps()[0].bytes_per_texel())
-            }
-            _ => None,
-        };
+        let bytes_per_texel = app
+            .results
+            .run
+            .compressed
+            .as_deref()
+            .and_then(crate::Material::compressed)
+            .map(|sectors| sectors.first().bytes_per_texel());
         if let (Some(bytes), Some(report)) = (bytes_per_texel, &app.results.run.report) {
             ui.label("bytes per texel");
             ui.label(format!(
@@ -90,8 +90,7 @@ pub fn settings(app: &mut EditorApp, ui: &mut egui::Ui) {
 /// fewest bytes up and the first within the budget becomes the project's compression.
 fn smallest(app: &mut EditorApp, ui: &mut egui::Ui) {
     let map = app.results.run.map.clone();
-    let refusal = one_map_only(map.as_deref());
-    let ready = map.is_some() && !app.worker.is_busy() && refusal.is_none();
+    let ready = map.is_some() && !app.worker.is_busy();
     // One widget a row: the side panel is narrow.
     ui.add(
         egui::DragValue::new(&mut app.views.model_budget)
@@ -104,9 +103,9 @@ fn smallest(app: &mut EditorApp, ui: &mut egui::Ui) {
         .add_enabled(ready, egui::Button::new("Smallest that looks the same"))
         .on_hover_text(
             "the model and precision with the fewest bytes per texel whose RMS against the full \
-             map is within the budget",
+             map (every sector's) is within the budget",
         )
-        .on_disabled_hover_text(refusal.unwrap_or("waiting for the worker"));
+        .on_disabled_hover_text("waiting for the worker");
     if button.clicked() {
         if let Some(map) = map {
             app.worker.pick_smallest(map, app.views.model_budget);
@@ -123,12 +122,11 @@ fn comparison(app: &mut EditorApp, ui: &mut egui::Ui) {
         .map(|c| c.precision)
         .unwrap_or(Precision::F16);
     let map = app.results.run.map.clone();
-    let refusal = one_map_only(map.as_deref());
-    let ready = map.is_some() && !app.worker.is_busy() && refusal.is_none();
+    let ready = map.is_some() && !app.worker.is_busy();
     ui.horizontal(|ui| {
         if ui
             .add_enabled(ready, egui::Button::new("Compare models"))
-            .on_disabled_hover_text(refusal.unwrap_or("waiting for the worker"))
+            .on_disabled_hover_text("waiting for the worker")
             .clicked()
         {
             if let Some(map) = map {
@@ -161,17 +159,6 @@ fn comparison(app: &mut EditorApp, ui: &mut egui::Ui) {
 fn shown_fit(app: &EditorApp) -> Option<&(crate::FitError, Vec<u8>, f32)> {
     let fits = &app.results.run.fit;
     fits.get(app.views.sector.min(fits.len().max(1) - 1))
-}
-
-/// Why a search over models cannot take `material` (None: it can): both fit one map.
-pub(super) fn one_map_only(material: Option<&crate::Material>) -> Option<&'static str> {
-    match material {
-        Some(crate::Material::Sectors(_)) => Some(
-            "works on a single map for now (Azimuth sectors 1 in Linearize); the model chosen \
-             above still compresses every sector",
-        ),
-        _ => None,
-    }
 }
 
 pub fn view(app: &mut EditorApp, ui: &mut egui::Ui) {

@@ -1,7 +1,7 @@
 //! Export: the project's outputs into a folder (the material folder, the compressed map and a
 //! render), the same files `shadingmap run` writes for the saved project.
 
-use crate::export::{ExportFormat, ExportOptions};
+use crate::export::{engine_export_refusal, ExportFormat, ExportOptions};
 use crate::gui::app::EditorApp;
 
 pub fn settings(app: &mut EditorApp, ui: &mut egui::Ui) {
@@ -74,16 +74,15 @@ fn engine_export(app: &mut EditorApp, ui: &mut egui::Ui, ready: bool) {
         .filter(|(_, on)| *on)
         .map(|((format, _), _)| *format)
         .collect();
-    let sectors = match app.results.run.map.as_deref() {
-        Some(crate::Material::Sectors(sectors)) => Some(sectors.count()),
-        _ => None,
-    };
-    let enabled = ready && !formats.is_empty() && sectors.is_none();
-    let why = match sectors {
-        Some(count) => format!(
-            "engines read one map and this material has {count} sectors of light azimuth: set \
-             Azimuth sectors to 1 in Linearize, or use Export files for the sectors"
-        ),
+    let refusal = app
+        .results
+        .run
+        .map
+        .as_deref()
+        .and_then(|material| engine_export_refusal(material.sector_count()));
+    let enabled = ready && !formats.is_empty() && refusal.is_none();
+    let why = match refusal {
+        Some(why) => why,
         None if formats.is_empty() => "tick at least one format".into(),
         None => "waiting for the worker".into(),
     };

@@ -150,11 +150,8 @@ pub(super) fn integer_slider(
 /// The map a view of slices shows: the one map, or sector `sector` of maps per sector (None
 /// for a compressed material).
 pub(super) fn shown_map(material: &crate::Material, sector: usize) -> Option<&crate::ShadingMap> {
-    match material {
-        crate::Material::Full(map) => Some(map),
-        crate::Material::Sectors(sectors) => Some(&sectors.maps()[sector.min(sectors.count() - 1)]),
-        _ => None,
-    }
+    let sectors = material.full()?;
+    Some(&sectors.maps()[sector.min(sectors.count() - 1)])
 }
 
 /// An image fitted inside the available space, keeping its aspect; returns its rectangle.

@@ -210,10 +210,7 @@ pub fn view(app: &mut EditorApp, ui: &mut egui::Ui) {
         ui.label(format!("No GPU preview: {error}"));
         return;
     }
-    let compressed = matches!(
-        *material,
-        Material::Compressed(_) | Material::CompressedSectors(_)
-    );
+    let compressed = matches!(*material, Material::Compressed(_));
     let key = app.results.generation * 2 + compressed as u64;
     let available = ui.available_rect_before_wrap();
     let response = ui.allocate_rect(available, egui::Sense::drag());

@@ -9,28 +9,22 @@ use half::f16;
 
 use super::material::{GpuMaterial, MaterialKind};
 use super::renderer::{array_view, GpuRenderer};
-use super::uniforms::{BASIS_VECTORS, MAX_PARAMETERS};
 use crate::compress::quantize::stored_code;
 use crate::compress::{CompressedMap, Precision};
 use crate::error::{Error, Result};
 use crate::render::texture_memory::compressed_map_bytes;
-use crate::shading_map::AzimuthSectors;
+use crate::shading_map::AsSectors;
 
 impl GpuRenderer {
-    /// Uploads a compressed map, decoded in the shader.
-    pub fn upload_compressed(&self, map: &CompressedMap) -> Result<GpuMaterial> {
-        self.upload_compressed_maps(&[map], 0.0)
-    }
-
-    /// Uploads compressed maps per sector of light azimuth: every sector's parameter layers in
-    /// one array, sector after sector, each decoded in the shader with its own scales (and PCA
-    /// basis), as the CPU decodes each sector.
-    pub fn upload_compressed_sectors(
+    /// Uploads a compressed material (a lone map is one sector), decoded in the shader: every
+    /// sector's parameter layers in one array, sector after sector, each decoded with its own
+    /// scales (and PCA basis), as the CPU decodes each sector.
+    pub fn upload_compressed(
         &self,
-        sectors: &AzimuthSectors<CompressedMap>,
+        material: &impl AsSectors<CompressedMap>,
     ) -> Result<GpuMaterial> {
-        let maps: Vec<&CompressedMap> = sectors.maps().iter().collect();
-        self.upload_compressed_maps(&maps, sectors.centres_deg()[0])
+        let maps: Vec<&CompressedMap> = material.sector_maps().iter().collect();
+        self.upload_compressed_maps(&maps, material.sector_centres_deg()[0])
     }
 
     /// Maps of one size, model and precision (one, or one per sector).
@@ -42,21 +36,15 @@ impl GpuRenderer {
         let metadata = &maps[0].metadata;
         let per_channel = metadata.model.parameters_per_channel();
         let layers = per_channel * maps.len();
-        let basis_values = maps.len() * metadata.basis.len() * metadata.slice_count;
-        if basis_values > BASIS_VECTORS * 4 || layers > MAX_PARAMETERS {
+        let most = self.context.device.limits().max_texture_array_layers as usize;
+        if layers > most {
             return Err(Error::parameter(
                 "compressed map on the GPU",
                 format!(
-                    "{} sector(s) of {per_channel} parameters per channel, a basis of {} \
-                     components of {} slices",
-                    maps.len(),
-                    metadata.basis.len(),
-                    metadata.slice_count
+                    "{} sector(s) of {per_channel} parameters per channel, {layers} layers",
+                    maps.len()
                 ),
-                format!(
-                    "at most {MAX_PARAMETERS} parameter layers and {} basis values in all",
-                    BASIS_VECTORS * 4
-                ),
+                format!("at most {most} parameter layers, what this GPU holds in one array"),
             ));
         }
         let precision = metadata.precision;
@@ -67,13 +55,12 @@ impl GpuRenderer {
             Precision::U8 => wgpu::TextureFormat::Rgba8Unorm,
         };
         let texels = maps[0].texel_count();
-        let mut parameter_scale = [[0.0f32; 4]; MAX_PARAMETERS];
-        let mut parameter_offset = [[0.0f32; 4]; MAX_PARAMETERS];
+        let mut parameter_scale = vec![[0.0f32; 4]; layers];
+        let mut parameter_offset = vec![[0.0f32; 4]; layers];
         let bytes = maps.len() as u64
             * compressed_map_bytes(metadata.width, metadata.height, per_channel, precision);
         let mut data = Vec::with_capacity(bytes as usize);
-        let mut basis = [[0.0f32; 4]; BASIS_VECTORS];
-        let mut basis_index = 0;
+        let mut basis: Vec<f32> = Vec::new();
         for (sector, map) in maps.iter().enumerate() {
             let metadata = &map.metadata;
             for parameter in 0..per_channel {
@@ -99,10 +86,7 @@ impl GpuRenderer {
                     push_code(&mut data, 0.0, precision);
                 }
             }
-            for value in metadata.basis.iter().flatten() {
-                basis[basis_index / 4][basis_index % 4] = *value;
-                basis_index += 1;
-            }
+            basis.extend(metadata.basis.iter().flatten());
         }
         debug_assert_eq!(data.len() as u64, bytes);
         let parameters = self.parameter_layers(
@@ -110,6 +94,14 @@ impl GpuRenderer {
             format,
             &data,
         );
+        // Scales, offsets, then the basis four to a texel: the table preview.wgsl reads.
+        let mut decoding = parameter_scale;
+        decoding.extend(parameter_offset);
+        decoding.extend(basis.chunks(4).map(|chunk| {
+            let mut texel = [0.0f32; 4];
+            texel[..chunk.len()].copy_from_slice(chunk);
+            texel
+        }));
         let placeholder = self.half_placeholder();
         Ok(GpuMaterial {
             view: array_view(&placeholder),
@@ -118,9 +110,8 @@ impl GpuRenderer {
             kind: MaterialKind::of_model(metadata.model),
             parameters_per_channel: per_channel,
             size: [metadata.width, metadata.height],
-            basis,
-            parameter_scale,
-            parameter_offset,
+            decoding: self.decoding_table(&decoding)?,
+            parameter_layers: layers,
             bytes,
             a_max: metadata.a_max as f32,
             rho: metadata.rho,

@@ -2,11 +2,18 @@
 // compressed maps decoded per texel, as compress::CompressedMap decodes them; the
 // parameter layers and their scales are uploaded by compressed.rs.
 
+// Texel `index` of the decoding table (preview.wgsl's `decoding`).
+fn decoding_entry(index: u32) -> vec4<f32> {
+    let width = textureDimensions(decoding).x;
+    return textureLoad(decoding, vec2<i32>(i32(index % width), i32(index / width)), 0);
+}
+
 // Sample `sample` of basis curve `component` of sector `sector`'s map.
 fn basis_value(sector: u32, component: u32, sample: u32) -> f32 {
     let components = u32(params.compressed.y);
     let index = (sector * components + component) * u32(params.material.y) + sample;
-    return params.basis[index / 4u][index % 4u];
+    let layers = u32(params.compressed.x);
+    return decoding_entry(2u * layers + index / 4u)[index % 4u];
 }
 
 // One parameter of a texel of sector `sector`'s map (its parameter layers follow the sectors
@@ -14,7 +21,8 @@ fn basis_value(sector: u32, component: u32, sample: u32) -> f32 {
 fn parameter(texel: vec2<i32>, sector: u32, index: u32) -> vec3<f32> {
     let layer = sector * u32(params.compressed.y) + index;
     let stored = textureLoad(parameters, texel, i32(layer), 0).rgb;
-    return stored * params.parameter_scale[layer].xyz + params.parameter_offset[layer].xyz;
+    let layers = u32(params.compressed.x);
+    return stored * decoding_entry(layer).xyz + decoding_entry(layers + layer).xyz;
 }
 
 // compress::CompressedMap::decode: one texel's value at fractional `layer`.

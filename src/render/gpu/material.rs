@@ -7,13 +7,12 @@ use wgpu::util::DeviceExt;
 use super::context::GpuContext;
 use super::mipmaps;
 use super::renderer::{array_view, GpuRenderer};
-use super::uniforms::{BASIS_VECTORS, MAX_PARAMETERS};
 use crate::compress::CompressionModel;
 use crate::error::{Error, Result};
 use crate::linear_image::LinearImage;
 use crate::material::Material;
 use crate::render::texture_memory;
-use crate::shading_map::{AzimuthSectors, ShadingMap, ShadingSource};
+use crate::shading_map::{AsSectors, ShadingMap, ShadingSource};
 
 /// What a material's texels hold, and so which decoder its pipelines carry.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -53,10 +52,12 @@ pub struct GpuMaterial {
     pub(super) parameters_per_channel: usize,
     /// Width and height in texels.
     pub size: [u32; 2],
-    pub(super) basis: [[f32; 4]; BASIS_VECTORS],
-    /// Per parameter layer, per channel: value = stored * scale + offset.
-    pub(super) parameter_scale: [[f32; 4]; MAX_PARAMETERS],
-    pub(super) parameter_offset: [[f32; 4]; MAX_PARAMETERS],
+    /// The decoding table (preview.wgsl's `decoding`): per parameter layer and channel the
+    /// scale and offset of value = stored * scale + offset, then the PCA basis.
+    pub(super) decoding: wgpu::TextureView,
+    /// Parameter layers of a compressed map, sectors x parameters per channel (0 for a full
+    /// map).
+    pub(super) parameter_layers: usize,
     /// Bytes of texture memory it takes.
     pub bytes: u64,
     pub(super) a_max: f32,
@@ -114,40 +115,35 @@ fn upload_slices(context: &GpuContext, slices: &[&LinearImage]) -> wgpu::Texture
 }
 
 impl GpuRenderer {
-    /// Uploads a shading map as a texture array of half floats.
-    pub fn upload(&self, map: &ShadingMap) -> GpuMaterial {
-        let slices: Vec<&LinearImage> = map.slices.iter().collect();
-        self.upload_layers(&slices, map, MaterialKind::FullMap, (1, 0.0))
+    /// Uploads a material of any number of sectors, full or compressed.
+    pub fn upload(&self, material: &Material) -> Result<GpuMaterial> {
+        match material {
+            Material::Full(sectors) => self.upload_full(sectors),
+            Material::Compressed(sectors) => self.upload_compressed(sectors),
+        }
     }
 
-    /// Uploads maps per sector of light azimuth as one texture array of K x N layers; the
-    /// shader blends the two sectors around the light. Refused where the device holds fewer
-    /// layers in an array.
-    pub fn upload_sectors(&self, sectors: &AzimuthSectors) -> Result<GpuMaterial> {
-        let slices: Vec<&LinearImage> = sectors.maps().iter().flat_map(|m| &m.slices).collect();
-        self.upload_sector_slices(&slices, sectors)
-    }
-
-    fn upload_sector_slices(
-        &self,
-        slices: &[&LinearImage],
-        sectors: &AzimuthSectors,
-    ) -> Result<GpuMaterial> {
+    /// Uploads full maps (a lone map is one sector) as one texture array of half floats, K x N
+    /// layers, sector after sector; the shader blends the two sectors around the light.
+    /// Refused where the device holds fewer layers in an array.
+    pub fn upload_full(&self, material: &impl AsSectors<ShadingMap>) -> Result<GpuMaterial> {
+        let maps = material.sector_maps();
+        let slices: Vec<&LinearImage> = maps.iter().flat_map(|m| &m.slices).collect();
         let layers = slices.len();
         let most = self.context.device.limits().max_texture_array_layers as usize;
         if layers > most {
             return Err(Error::parameter(
                 "azimuth sectors x slices",
-                format!("{} x {} = {layers}", sectors.count(), sectors.slice_count()),
+                format!("{} x {} = {layers}", maps.len(), maps[0].slice_count()),
                 format!("at most {most} texture layers, what this GPU holds in one array"),
             ));
         }
-        Ok(self.upload_layers(
-            slices,
-            sectors,
+        self.upload_layers(
+            &slices,
+            &maps[0],
             MaterialKind::FullMap,
-            (sectors.count(), sectors.centres_deg()[0]),
-        ))
+            (maps.len(), material.sector_centres_deg()[0]),
+        )
     }
 
     /// `slices` (N per sector, sector after sector) with the scalars of `source`.
@@ -157,10 +153,10 @@ impl GpuRenderer {
         source: &dyn ShadingSource,
         kind: MaterialKind,
         (sector_count, first_sector_deg): (usize, f32),
-    ) -> GpuMaterial {
+    ) -> Result<GpuMaterial> {
         let (width, height) = (slices[0].width, slices[0].height);
         let texture = upload_slices(&self.context, slices);
-        GpuMaterial {
+        Ok(GpuMaterial {
             view: array_view(&texture),
             view_level0: texture.create_view(&wgpu::TextureViewDescriptor {
                 dimension: Some(wgpu::TextureViewDimension::D2Array),
@@ -175,26 +171,56 @@ impl GpuRenderer {
             kind,
             parameters_per_channel: 0,
             size: [width, height],
-            basis: [[0.0; 4]; BASIS_VECTORS],
-            parameter_scale: [[0.0; 4]; MAX_PARAMETERS],
-            parameter_offset: [[0.0; 4]; MAX_PARAMETERS],
+            decoding: self.decoding_table(&[[0.0; 4]])?,
+            parameter_layers: 0,
             bytes: texture_memory::full_map_bytes(width, height, slices.len()),
             a_max: source.a_max(),
             rho: source.rho(),
             slice_count: source.slice_count(),
             sector_count,
             first_sector_deg,
-        }
+        })
     }
 
-    /// Uploads either kind of material.
-    pub fn upload_material(&self, material: &Material) -> Result<GpuMaterial> {
-        match material {
-            Material::Full(map) => Ok(self.upload(map)),
-            Material::Compressed(map) => self.upload_compressed(map),
-            Material::Sectors(sectors) => self.upload_sectors(sectors),
-            Material::CompressedSectors(sectors) => self.upload_compressed_sectors(sectors),
+    /// The decoding table of `entries` as an Rgba32Float texture, texel i at
+    /// (i % width, i / width), its width the widest this device allows: a map's scales and
+    /// basis grow with its sectors and components, not with a constant of the shader.
+    pub(super) fn decoding_table(&self, entries: &[[f32; 4]]) -> Result<wgpu::TextureView> {
+        let largest = self.context.device.limits().max_texture_dimension_2d as usize;
+        let width = entries.len().clamp(1, largest);
+        let height = entries.len().div_ceil(width).max(1);
+        if height > largest {
+            return Err(Error::parameter(
+                "compressed map on the GPU",
+                format!("a decoding table of {} entries", entries.len()),
+                format!(
+                    "at most {} entries, a {largest}x{largest} table on this GPU",
+                    largest * largest
+                ),
+            ));
         }
+        let mut texels = entries.to_vec();
+        texels.resize(width * height, [0.0; 4]);
+        let texture = self.context.device.create_texture_with_data(
+            &self.context.queue,
+            &wgpu::TextureDescriptor {
+                label: Some("decoding table"),
+                size: wgpu::Extent3d {
+                    width: width as u32,
+                    height: height as u32,
+                    depth_or_array_layers: 1,
+                },
+                mip_level_count: 1,
+                sample_count: 1,
+                dimension: wgpu::TextureDimension::D2,
+                format: wgpu::TextureFormat::Rgba32Float,
+                usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
+                view_formats: &[],
+            },
+            wgpu::util::TextureDataOrder::LayerMajor,
+            bytemuck::cast_slice(&texels),
+        );
+        Ok(texture.create_view(&wgpu::TextureViewDescriptor::default()))
     }
 
     /// A texture array of `layers` layers of `width` x `height` texels of `format`, from

@@ -44,7 +44,7 @@ pub fn render_material_headless(
         return Ok(None);
     };
     let renderer = GpuRenderer::new(&context)?;
-    let uploaded = renderer.upload_material(material)?;
+    let uploaded = renderer.upload(material)?;
     let image = renderer.render(&uploaded, settings)?;
     Ok(Some((image, context.describe())))
 }
@@ -56,6 +56,6 @@ pub fn render_on_gpu(
     settings: &RenderSettings,
 ) -> Result<LinearImage> {
     let renderer = GpuRenderer::new(context)?;
-    let material = renderer.upload(map);
+    let material = renderer.upload_full(map)?;
     renderer.render(&material, settings)
 }

@@ -27,20 +27,13 @@ struct Params {
     background: vec4<f32>,
     lights: array<Light, 4>,
     offsets: array<vec4<f32>, 64>, // xy: sample positions inside the pixel
-    // x: unused (the material kind is MATERIAL_KIND); y: parameters per channel; z, w: width
-    // and height in texels.
+    // x: parameter layers L of a compressed map (sectors x parameters per channel; the
+    // material kind is MATERIAL_KIND); y: parameters per channel; z, w: width and height in
+    // texels.
     compressed: vec4<f32>,
-    // PCA basis curves, sector-major then component-major, N samples each, packed four to a
-    // vec4.
-    basis: array<vec4<f32>, 128>,
     // For display output: x: the exposure's factor 2^stops, y: the tone curve (0 filmic,
     // 1 clamp); zw: where the preview's pixel (0, 0) lies in the target (a viewport's origin).
     display: vec4<f32>,
-    // Per parameter layer of a compressed map, per channel: value = stored * scale + offset
-    // (f16 layers: the plane's power-of-two scale; u8 layers, read as code / 255: 255 times
-    // the plane's scale, and its offset; f32: 1 and 0).
-    parameter_scale: array<vec4<f32>, 64>,
-    parameter_offset: array<vec4<f32>, 64>,
 }
 
 // The mip level of the current pixel's footprint (0 without mipmaps).
@@ -50,6 +43,12 @@ var<private> lod: f32 = 0.0;
 @group(0) @binding(1) var slices: texture_2d_array<f32>;
 @group(0) @binding(2) var slice_sampler: sampler;
 @group(0) @binding(3) var parameters: texture_2d_array<f32>;
+// A compressed map's decoding table, sized by its material (not by the uniforms), texel i at
+// (i % width, i / width): L per-layer scales (value = stored * scale + offset; f16 layers:
+// the plane's power-of-two scale; u8 layers, read as code / 255: 255 times the plane's scale;
+// f32: 1), then L offsets, then the PCA basis curves, sector-major then component-major, N
+// samples each, packed four to a texel.
+@group(0) @binding(4) var decoding: texture_2d<f32>;
 
 // The material's kind, fixed per pipeline so each pipeline holds only its own decoder:
 // 0 a full map in `slices`, 1 k r^K, 2 a + b r + c r^2, 3 PCA weights, in `parameters`.

@@ -27,17 +27,8 @@ pub(super) struct Params {
     lights: [[f32; 12]; MAX_LIGHTS],
     offsets: [[f32; 4]; MAX_SAMPLES as usize],
     compressed: [f32; 4],
-    basis: [[f32; 4]; BASIS_VECTORS],
     display: [f32; 4],
-    parameter_scale: [[f32; 4]; MAX_PARAMETERS],
-    parameter_offset: [[f32; 4]; MAX_PARAMETERS],
 }
-
-/// vec4s of PCA basis in the uniforms: sectors x components x slices at most 4 x this.
-pub(super) const BASIS_VECTORS: usize = 128;
-/// The most parameter layers (sectors x parameters per channel) a compressed material may have
-/// on the GPU.
-pub(super) const MAX_PARAMETERS: usize = 64;
 
 fn with_w(v: Vec3, w: f32) -> [f32; 4] {
     [v.x, v.y, v.z, w]
@@ -98,20 +89,17 @@ impl Params {
             lights,
             offsets,
             compressed: [
-                0.0,
+                map.parameter_layers as f32,
                 map.parameters_per_channel as f32,
                 map.size[0] as f32,
                 map.size[1] as f32,
             ],
-            basis: map.basis,
             display: [
                 tone.exposure_stops.exp2(),
                 code(tone.curve),
                 origin[0] as f32,
                 origin[1] as f32,
             ],
-            parameter_scale: map.parameter_scale,
-            parameter_offset: map.parameter_offset,
         }
     }
 }

@@ -1,0 +1,76 @@
+//! `build` (DESIGN section 3's data flow, capture to material folder): the project's one staged
+//! runner through its last stage of the map, then the material folder's one writer. The CLI's
+//! `build` and the library's `make_material` and `build_material` are this; `run` and the
+//! editor run the same stages further (compress, render).
+
+use std::path::Path;
+
+use super::document::Project;
+use super::run::{ProjectRun, ProjectStage};
+use crate::error::Result;
+use crate::io::atomic::refuse_folder_holding_input;
+use crate::pipeline::{write_material_folder, BuildOptions, BuildReport};
+use crate::shading_map::AzimuthSectors;
+use crate::synth::CancelToken;
+
+/// The project of a build: the capture and its options, nothing compressed or rendered.
+fn build_project(capture_folder: &Path, options: &BuildOptions) -> Project {
+    Project {
+        capture: capture_folder.to_path_buf(),
+        build: options.clone(),
+        compression: None,
+        ..Project::default()
+    }
+}
+
+/// Loads, crops, resamples, linearizes and (where asked) tiles a capture: everything but the
+/// writing. The material as built (one sector for the paper's method) and its record.
+pub fn make_material(
+    capture_folder: &Path,
+    options: &BuildOptions,
+    progress: &dyn Fn(ProjectStage),
+) -> Result<(AzimuthSectors, BuildReport)> {
+    // The options' own errors, as they read outside a project.
+    options.validate()?;
+    let mut run = ProjectRun::for_build();
+    let project = build_project(capture_folder, options);
+    run.run_through(
+        &project,
+        ProjectStage::Tile,
+        progress,
+        &CancelToken::default(),
+    )?;
+    let report = run.report().expect("the run made the map").clone();
+    Ok((run.built_material().clone(), report))
+}
+
+/// Builds a material folder: `shading_map.exr`, `material.json`, `slices/*.png` (a folder per
+/// sector of light azimuth where there are several), `preview.png`. Nothing is written unless
+/// every stage succeeds, and the folder changes as a whole.
+pub fn build_material(
+    capture_folder: &Path,
+    output_folder: &Path,
+    options: &BuildOptions,
+    progress: &dyn Fn(ProjectStage),
+) -> Result<BuildReport> {
+    refuse_folder_holding_input(capture_folder, output_folder)?;
+    options.validate()?;
+    let mut run = ProjectRun::for_build();
+    let project = build_project(capture_folder, options);
+    run.run_through(
+        &project,
+        ProjectStage::Preview,
+        progress,
+        &CancelToken::default(),
+    )?;
+    progress(ProjectStage::Write);
+    let mut report = run.report().expect("the run made the map").clone();
+    write_material_folder(
+        output_folder,
+        run.built_material(),
+        options.precision,
+        run.preview(),
+        &mut report,
+    )?;
+    Ok(report)
+}
