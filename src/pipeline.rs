@@ -26,11 +26,13 @@ use crate::shading_map::linearize::{
 use crate::shading_map::sector_count::{fit_picked_sectors, SectorCountChoice};
 use crate::shading_map::sector_fit::{fitted_members, SectorFit};
 use crate::shading_map::sectors::{sector_members, MAX_SECTORS};
-use crate::shading_map::slice_budget::check_error_budget;
+use crate::shading_map::slice_budget::{
+    budget_unreached, check_error_budget, reproduction_error, MAX_AUTO_SLICES,
+};
 use crate::shading_map::slice_images::write_slice_pngs;
 use crate::shading_map::{
     fewest_slices, linearize_sectors, write_shading_map, AzimuthSectors, SamplePrecision,
-    ShadingMap, ShadingSource, SliceChoice,
+    ShadingSource, SliceChoice,
 };
 use crate::synth::metrics::seam_scores;
 use crate::synth::Repetition;
@@ -169,17 +171,6 @@ impl BuildOptions {
                 "least-squares to pick the sector count: its leave-one-out error is what picks it",
             ));
         }
-        if self.makes_sectors() && self.max_slice_error.is_some() {
-            return Err(Error::parameter(
-                "slice count",
-                "the fewest within an error",
-                format!(
-                    "a fixed slice count for {} azimuth sectors: the error budget measures one \
-                     map of every light, not the sectors",
-                    self.describe_sector_count()
-                ),
-            ));
-        }
         if self.makes_sectors() && self.capture.selection != LightSelection::All {
             return Err(Error::parameter(
                 "light selection",
@@ -314,8 +305,9 @@ pub fn linearize_as_asked(
     options: &BuildOptions,
 ) -> Result<Linearization> {
     match options.max_slice_error {
-        Some(max_rms) => Ok(fewest_slices(images, max_rms)?.0),
-        None => linearize(images, options.slices),
+        // Sectors under a budget search their own count (`linearize_capture_sectors`).
+        Some(max_rms) if !options.makes_sectors() => Ok(fewest_slices(images, max_rms)?.0),
+        _ => linearize(images, options.slices),
     }
 }
 
@@ -325,17 +317,28 @@ pub fn linearize_as_asked(
 pub fn build_report(
     capture: &Capture,
     options: &BuildOptions,
-    resampled: &Resampled,
-    linearization: &Linearization,
-    map: &ShadingMap,
+    (resampled, linearization): (&Resampled, &Linearization),
+    material: &AzimuthSectors,
     tile: Option<TileRecord>,
+    sectors: Option<&SectorChoices>,
 ) -> BuildReport {
-    let (slice_sources, linearization_warnings) =
-        (&linearization.slice_sources, &linearization.warnings);
+    let map = material.first();
     let (source_width, source_height) = capture.size();
     let mut warnings = capture.warnings.clone();
     warnings.extend(resampled.warnings.iter().cloned());
-    warnings.extend(linearization_warnings.iter().cloned());
+    // Of maps per sector, the one map's slice sources and its warnings (a dome's lights do not
+    // rise in radiance in file order) describe none: each sector's images are recorded instead.
+    let slice_sources = match sectors {
+        Some(choices) => {
+            warnings.retain(|warning| !linearization.warnings.contains(warning));
+            warnings.extend(same_images_warning(&choices.records));
+            Vec::new()
+        }
+        None => {
+            warnings.extend(linearization.warnings.iter().cloned());
+            linearization.slice_sources.clone()
+        }
+    };
     let source_images = resampled
         .images
         .iter()
@@ -361,17 +364,21 @@ pub fn build_report(
         crop: resampled.crop,
         size: resampled.size,
         slices: map.slice_count(),
-        slice_choice: linearization.slice_choice.clone(),
+        slice_choice: sectors
+            .and_then(|choices| choices.slices.clone())
+            .or_else(|| linearization.slice_choice.clone()),
         precision: options.precision,
         a_max: map.metadata.a_max,
         rho: map.metadata.rho,
         slice_radiances: map.metadata.slice_radiances.clone(),
-        slice_sources: slice_sources.to_vec(),
+        slice_sources,
         source_images,
         warnings,
         tile,
-        azimuth_sectors: Vec::new(),
-        sector_count_choice: None,
+        azimuth_sectors: sectors
+            .map(|choices| choices.records.clone())
+            .unwrap_or_default(),
+        sector_count_choice: sectors.and_then(|choices| choices.count.clone()),
         files: Vec::new(),
     }
 }
@@ -403,44 +410,66 @@ fn same_images_warning(records: &[SectorRecord]) -> Option<String> {
     })
 }
 
-impl BuildReport {
-    /// Records maps per sector: each sector's images. The one map's slice sources and its
-    /// warnings (a dome's lights do not rise in radiance in file order) describe none of them.
-    pub fn describe_sectors(
-        &mut self,
-        linearization: &Linearization,
-        records: Vec<SectorRecord>,
-        count_choice: Option<SectorCountChoice>,
-    ) {
-        self.sector_count_choice = count_choice;
-        self.slice_sources.clear();
-        self.warnings
-            .retain(|warning| !linearization.warnings.contains(warning));
-        self.warnings.extend(same_images_warning(&records));
-        self.azimuth_sectors = records;
-    }
+/// What the sector stage made besides the maps: each sector's images, how their count was
+/// picked, and, under a slice error budget, how their slice count was.
+#[derive(Debug, Clone, Default)]
+pub struct SectorChoices {
+    pub records: Vec<SectorRecord>,
+    pub count: Option<SectorCountChoice>,
+    pub slices: Option<SliceChoice>,
 }
 
 /// The sectors of the capture that `options` ask for (their count, or the count picked, and
-/// their fit), with the slice count `linearization` picked, what each was made of, and how
-/// the count was picked where it was.
+/// their fit), what each was made of and how the counts were picked: with the slice count
+/// `linearization` has, or, under a slice error budget, the fewest slices whose sectors
+/// reproduce every photograph (read at its light's azimuth) within it.
 pub fn linearize_capture_sectors(
     images: &[CapturedImage],
     linearization: &Linearization,
     options: &BuildOptions,
-) -> Result<(AzimuthSectors, Vec<SectorRecord>, Option<SectorCountChoice>)> {
+) -> Result<(AzimuthSectors, SectorChoices)> {
     let references: Vec<&CapturedImage> = images.iter().collect();
-    let slices = linearization.map.slice_count();
     let fit = options.sector_fit;
-    let (sectors, count_choice) = if options.azimuth_sectors_auto {
-        let (sectors, choice) = fit_picked_sectors(&references, slices, 0.0)?;
-        (sectors, Some(choice))
-    } else {
-        let count = options.azimuth_sectors;
-        (
-            linearize_sectors(&references, slices, count, 0.0, fit)?,
-            None,
-        )
+    let make = |slices: usize| -> Result<(AzimuthSectors, Option<SectorCountChoice>)> {
+        if options.azimuth_sectors_auto {
+            let (sectors, choice) = fit_picked_sectors(&references, slices, 0.0)?;
+            Ok((sectors, Some(choice)))
+        } else {
+            let count = options.azimuth_sectors;
+            Ok((
+                linearize_sectors(&references, slices, count, 0.0, fit)?,
+                None,
+            ))
+        }
+    };
+    let (sectors, count, slices) = match options.max_slice_error {
+        None => {
+            let (sectors, count) = make(linearization.map.slice_count())?;
+            (sectors, count, None)
+        }
+        Some(max_rms) => {
+            let mut tried = Vec::new();
+            let mut found = None;
+            for slices in MIN_SLICES..=MAX_AUTO_SLICES {
+                let (sectors, count) = make(slices)?;
+                let rms = reproduction_error(images, &sectors);
+                tried.push((slices, rms));
+                if rms <= max_rms {
+                    found = Some((sectors, count, slices, rms));
+                    break;
+                }
+            }
+            let Some((sectors, count, slices, rms)) = found else {
+                return Err(budget_unreached(max_rms, &tried));
+            };
+            let choice = SliceChoice {
+                slices,
+                rms,
+                max_rms,
+                tried,
+            };
+            (sectors, count, Some(choice))
+        }
     };
     let spacing_deg = 360.0 / sectors.count() as f32;
     let records = sectors
@@ -455,7 +484,14 @@ pub fn linearize_capture_sectors(
             fit,
         })
         .collect();
-    Ok((sectors, records, count_choice))
+    Ok((
+        sectors,
+        SectorChoices {
+            records,
+            count,
+            slices,
+        },
+    ))
 }
 
 /// The material folder's preview: the map on a sphere, modified Phong, light from 45 degrees;

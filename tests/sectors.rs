@@ -450,17 +450,6 @@ fn crafted_sector_files_and_impossible_options_are_refused() {
         }
     }
 
-    let capture = dome_capture(&folder.path().join("dome"), 16);
-    let mut budget = sector_options(4, 16);
-    budget.max_slice_error = Some(0.01);
-    let refused = make_material(&capture, &budget, &|_| {})
-        .unwrap_err()
-        .to_string();
-    assert!(
-        refused.contains("a fixed slice count for 4 azimuth sectors"),
-        "{refused}"
-    );
-
     let mut arc = sector_options(4, 16);
     arc.capture.selection = LightSelection::All;
     for (fit, warning) in [
@@ -549,5 +538,57 @@ fn a_synthesis_written_from_its_plan_is_the_gathered_file() {
             .unwrap_err()
             .to_string()
             .contains("one index per output texel"));
+    }
+}
+
+/// A slice error budget picks the fewest slices whose sectors reproduce every photograph, each
+/// read at its own light's azimuth, within it; the sectors beat the one map of the same dome
+/// at the same count, so they need no more slices than it.
+#[test]
+fn a_slice_budget_picks_the_sectors_slice_count() {
+    let folder = tempfile::tempdir().unwrap();
+    let capture = dome_capture(folder.path(), 16);
+    let images = shadingmap::pipeline::resample_capture(
+        &shadingmap::load_capture(&capture, &sector_options(4, 16).capture).unwrap(),
+        None,
+        Some(16),
+    )
+    .unwrap()
+    .images;
+    for budget in [0.05, 0.02] {
+        let mut options = sector_options(4, 16);
+        options.max_slice_error = Some(budget);
+        let (sectors, report) = make_material(&capture, &options, &|_| {}).unwrap();
+        let choice = report
+            .slice_choice
+            .clone()
+            .expect("the budget's choice is recorded");
+        assert_eq!(sectors.count(), 4);
+        assert_eq!(sectors.slice_count(), choice.slices);
+        assert_eq!(report.slices, choice.slices);
+        assert!(choice.rms <= budget, "{choice:?}");
+        let rms = shadingmap::shading_map::reproduction_error(&images, &sectors);
+        assert!((rms - choice.rms).abs() < 1e-9, "{rms} vs {choice:?}");
+        // One fewer slice misses the budget (the search stops at the first within it).
+        if let Some(&(fewer, missed)) = choice.tried.iter().rev().nth(1) {
+            assert_eq!(fewer, choice.slices - 1);
+            assert!(missed > budget, "{choice:?}");
+        }
+        let mut one_map = options.clone();
+        one_map.azimuth_sectors = 1;
+        match make_material(&capture, &one_map, &|_| {}) {
+            Ok((_, one_report)) => {
+                let one_choice = one_report.slice_choice.expect("one map's choice");
+                assert!(
+                    choice.slices <= one_choice.slices,
+                    "sectors {choice:?}, one map {one_choice:?}"
+                );
+            }
+            // One map of every light cannot reach what the sectors reach.
+            Err(error) => assert!(
+                error.to_string().contains("an RMS some slice count"),
+                "{error}"
+            ),
+        }
     }
 }

@@ -41,7 +41,7 @@ fn assert_tileable(input: &ShadingMap, options: &SynthesisOptions) {
         ),
         (options.width, options.height)
     );
-    let metrics = measure(input, &synthesis.material.first(), &synthesis.source, 7);
+    let metrics = measure(input, synthesis.material.first(), &synthesis.source, 7);
     assert!(
         metrics.worst_seam() <= 1.1,
         "seams {:?}",
@@ -145,7 +145,7 @@ fn the_fast_search_keeps_the_exhaustive_search_quality() {
                 .build()
                 .unwrap()
                 .install(|| run(&input, &options, None).unwrap());
-            let metrics = measure(&input, &synthesis.material.first(), &synthesis.source, 7);
+            let metrics = measure(&input, synthesis.material.first(), &synthesis.source, 7);
             (synthesis.source, metrics.worst_seam(), metrics.coherence)
         };
         let (reference, reference_seam, reference_coherence) = measured(PatchSearch::Exhaustive, 2);

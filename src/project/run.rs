@@ -17,11 +17,10 @@ use crate::material::Material;
 use crate::pipeline::{
     build_report, fill_material_folder, linearize_as_asked, linearize_capture_sectors,
     render_preview, replace_material_folder, resample_capture, resample_capture_with_previews,
-    tile_material, BuildReport, Resampled, SectorRecord, TileRecord,
+    tile_material, BuildReport, Resampled, SectorChoices, TileRecord,
 };
 use crate::render::{render, RenderSettings};
 use crate::shading_map::linearize::Linearization;
-use crate::shading_map::sector_count::SectorCountChoice;
 use crate::shading_map::{as_stored, AzimuthSectors, SectorFit};
 use crate::synth::{CancelToken, MaskSource, SynthesisOptions};
 
@@ -117,8 +116,8 @@ type TileSettings = (Option<SynthesisOptions>, Option<MaskSource>);
 type ResampleSettings = (Option<CropRect>, Option<u32>);
 
 /// The linearized material (one sector: the linearization's map), with each sector's images
-/// where there are several, and how their count was picked.
-type SectorMaps = (AzimuthSectors, Vec<SectorRecord>, Option<SectorCountChoice>);
+/// where there are several, and how their counts were picked.
+type SectorMaps = (AzimuthSectors, SectorChoices);
 /// What the sector stage depends on: the count, the fit, whether the count is picked.
 type SectorSettings = (usize, SectorFit, bool);
 
@@ -266,7 +265,7 @@ impl ProjectRun {
         let remade = refresh(&mut self.sectors, &sector_settings, remade, || {
             if !build.makes_sectors() {
                 let one = AzimuthSectors::one(linearization.map.clone());
-                return Ok((one, Vec::new(), None));
+                return Ok((one, SectorChoices::default()));
             }
             progress(ProjectStage::Linearize);
             linearize_capture_sectors(&resampled.images, linearization, build)
@@ -280,8 +279,7 @@ impl ProjectRun {
             remade,
             build.makes_sectors() && !listed,
         )?;
-        let (linearized, sector_records, count_choice) =
-            &self.sectors.as_ref().expect("just made").value;
+        let (linearized, choices) = &self.sectors.as_ref().expect("just made").value;
 
         let tile_settings = (build.tile.clone(), build.tile_mask.clone());
         let remade = refresh(&mut self.tiled, &tile_settings, remade, || {
@@ -306,21 +304,15 @@ impl ProjectRun {
         };
 
         let remade_map = refresh(&mut self.stored, &build.precision, remade, || {
-            let mut report = build_report(
+            let sectors = (built.count() > 1).then_some(choices);
+            let report = build_report(
                 capture,
                 build,
-                resampled,
-                linearization,
-                built.first(),
+                (resampled, linearization),
+                built,
                 tile,
+                sectors,
             );
-            if built.count() > 1 {
-                report.describe_sectors(
-                    linearization,
-                    sector_records.clone(),
-                    count_choice.clone(),
-                );
-            }
             let stored = built.map_each(|map| Ok(as_stored(map, build.precision)))?;
             Ok((Material::Full(stored), report))
         })?;
@@ -412,7 +404,7 @@ impl ProjectRun {
     /// the slices it shows are the crop's, not the synthesis's.
     pub fn untiled_material(&self) -> Option<Material> {
         self.tiled.as_ref()?.value.as_ref()?;
-        let (linearized, _, _) = &self.sectors.as_ref()?.value;
+        let (linearized, _) = &self.sectors.as_ref()?.value;
         Some(Material::Full(linearized.clone()))
     }
 

@@ -15,6 +15,7 @@
 //! [`crate::banded_solve`]) for a weight per slice and image, and each slice is that weighted
 //! sum of the images: Eq. 1 with more than two images per slice.
 
+use glam::Vec3;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
@@ -254,22 +255,20 @@ pub fn fit_sectors(
     )?;
     let metadata = dome_metadata(images, radiances, a_max, slice_count);
     let (width, height) = (images[0].image.width, images[0].image.height);
-    let fitted: Vec<LinearImage> = weights
-        .par_iter()
+    let mut fitted = weighted_sums(images, &weights, width, height);
+    fitted
+        .par_iter_mut()
         .enumerate()
-        .map(|(index, slice_weights)| {
+        .for_each(|(index, slice)| {
             let target = metadata.slice_radiances[index / count + 1];
-            let mut slice = weighted_sum(images, slice_weights, width, height);
-            // Clamping raised the average where the fit undershot; scaled back to the
-            // target, the slice blends with the others as Eq. 1's slices do.
+            // Clamping raised the average where the fit undershot; scaled back to the target,
+            // the slice blends with the others as Eq. 1's slices do.
             let measured = slice.average_radiance();
             if measured > target {
                 let scale = (target / measured) as f32;
                 slice.pixels.iter_mut().for_each(|pixel| *pixel *= scale);
             }
-            slice
-        })
-        .collect();
+        });
     // Unknowns are slice-major (slice 1 of every sector, then slice 2, ...): the i-th
     // fitted image is sector i mod K's next slice.
     let mut maps: Vec<ShadingMap> = (0..count)
@@ -284,33 +283,69 @@ pub fn fit_sectors(
     AzimuthSectors::new(centres_deg, maps)
 }
 
-/// Sum of `weights[i]` times image i, clamped at black: where the fit undershoots between a
-/// bright and a dark image (its weights are not all positive), negative radiance would only
-/// be clipped later, by every renderer, and would break the compressed models' fits.
-fn weighted_sum(
+/// Texels of one block of the weighted sums: every image's block (47 images of 2048 texels
+/// take 1.1 MB) stays in the cache while every slice's sum of them is made.
+const SUM_BLOCK: usize = 2048;
+
+/// Every slice's weighted sum of the images (`weights[slice][image]`), clamped at black: where
+/// the fit undershoots between a bright and a dark image (its weights are not all positive),
+/// negative radiance would only be clipped later, by every renderer, and would break the
+/// compressed models' fits. Summed in f32 block by block of texels, in parallel over blocks:
+/// each image is read from memory once for all the slices, not once per slice, and each texel's
+/// sum runs over the images in their order, whatever the thread count.
+fn weighted_sums(
     images: &[&CapturedImage],
-    weights: &[f64],
+    weights: &[Vec<f64>],
     width: u32,
     height: u32,
-) -> LinearImage {
-    let mut sum = vec![glam::DVec3::ZERO; (width * height) as usize];
-    let largest = weights.iter().fold(0.0f64, |m, w| m.max(w.abs()));
-    for (image, &weight) in images.iter().zip(weights) {
-        if weight.abs() <= NEGLIGIBLE_WEIGHT * largest {
-            continue;
-        }
-        for (out, pixel) in sum.iter_mut().zip(&image.image.pixels) {
-            *out += pixel.as_dvec3() * weight;
+) -> Vec<LinearImage> {
+    let texels = width as usize * height as usize;
+    // Per slice, the images that count and their weights.
+    let terms: Vec<Vec<(usize, f32)>> = weights
+        .iter()
+        .map(|slice_weights| {
+            let largest = slice_weights.iter().fold(0.0f64, |m, w| m.max(w.abs()));
+            slice_weights
+                .iter()
+                .enumerate()
+                .filter(|(_, weight)| weight.abs() > NEGLIGIBLE_WEIGHT * largest)
+                .map(|(image, &weight)| (image, weight as f32))
+                .collect()
+        })
+        .collect();
+    let mut sums: Vec<Vec<Vec3>> = vec![vec![Vec3::ZERO; texels]; weights.len()];
+    // Block b of every slice's sum, for the block's worker alone.
+    let mut blocks: Vec<Vec<&mut [Vec3]>> = (0..texels.div_ceil(SUM_BLOCK))
+        .map(|_| Vec::with_capacity(weights.len()))
+        .collect();
+    for sum in &mut sums {
+        for (block, chunk) in blocks.iter_mut().zip(sum.chunks_mut(SUM_BLOCK)) {
+            block.push(chunk);
         }
     }
-    LinearImage {
-        width,
-        height,
-        pixels: sum
-            .into_iter()
-            .map(|value| value.max(glam::DVec3::ZERO).as_vec3())
-            .collect(),
-    }
+    blocks
+        .into_par_iter()
+        .enumerate()
+        .for_each(|(block, mut outputs)| {
+            let start = block * SUM_BLOCK;
+            for (output, slice_terms) in outputs.iter_mut().zip(&terms) {
+                let end = start + output.len();
+                for &(image, weight) in slice_terms {
+                    let pixels = &images[image].image.pixels[start..end];
+                    for (out, &pixel) in output.iter_mut().zip(pixels) {
+                        *out += pixel * weight;
+                    }
+                }
+                output.iter_mut().for_each(|out| *out = out.max(Vec3::ZERO));
+            }
+        });
+    sums.into_iter()
+        .map(|pixels| LinearImage {
+            width,
+            height,
+            pixels,
+        })
+        .collect()
 }
 
 #[cfg(test)]

@@ -9,6 +9,7 @@ use serde::Serialize;
 
 use super::linearize::{linearize, Linearization, MIN_SLICES};
 use super::map::ShadingMap;
+use super::sectors::{bracket_azimuth, AsSectors};
 use crate::capture::CapturedImage;
 use crate::error::{Error, Result};
 
@@ -26,8 +27,14 @@ pub struct SliceChoice {
     pub tried: Vec<(usize, f64)>,
 }
 
-/// RMS of the map read at each image's average radiance against the image itself.
-pub fn reproduction_error(images: &[CapturedImage], map: &ShadingMap) -> f64 {
+/// RMS of the material (a lone map is one sector) read at each image's average radiance, and
+/// of several sectors at its light's azimuth, against the image itself.
+pub fn reproduction_error(
+    images: &[CapturedImage],
+    material: &(impl AsSectors<ShadingMap> + Sync),
+) -> f64 {
+    let maps = material.sector_maps();
+    let map = &maps[0];
     let a_max = map.metadata.a_max;
     let top = (map.slice_count() - 1) as f64;
     // Per image, in order; texels summed in row order: the same sum at any thread count.
@@ -42,14 +49,26 @@ pub fn reproduction_error(images: &[CapturedImage], map: &ShadingMap) -> f64 {
             let (lower, weight) = (layer.floor() as usize, layer.fract());
             let lower = lower.min(map.slice_count() - 1);
             let upper = (lower + 1).min(map.slice_count() - 1);
-            let (below, above) = (&map.slices[lower].pixels, &map.slices[upper].pixels);
+            // The two sectors around the light (one map: itself), blended as two slices are.
+            let (first, second, between) =
+                bracket_azimuth(material.sector_centres_deg(), image.light.azimuth_deg);
+            let read = |sector: &ShadingMap, texel: usize| {
+                let (b, a) = (
+                    sector.slices[lower].pixels[texel],
+                    sector.slices[upper].pixels[texel],
+                );
+                b + (a - b) * weight
+            };
             image
                 .image
                 .pixels
                 .iter()
-                .zip(below.iter().zip(above))
-                .map(|(&photo, (&b, &a))| {
-                    let predicted = b + (a - b) * weight;
+                .enumerate()
+                .map(|(texel, &photo)| {
+                    let mut predicted = read(&maps[first], texel);
+                    if first != second && between > 0.0 {
+                        predicted = predicted.lerp(read(&maps[second], texel), between);
+                    }
                     (predicted - photo).as_dvec3().length_squared()
                 })
                 .sum::<f64>()
@@ -99,17 +118,23 @@ pub fn fewest_slices(
             return Ok((linearization, choice));
         }
     }
+    Err(budget_unreached(max_rms, &tried))
+}
+
+/// The error where no slice count tried, (slices, RMS) each, reaches `max_rms`: it names the
+/// best of them. The one map's search and the sectors' share it.
+pub fn budget_unreached(max_rms: f64, tried: &[(usize, f64)]) -> Error {
     let (best, best_rms) = tried
         .iter()
         .copied()
         .min_by(|a, b| a.1.total_cmp(&b.1))
-        .expect("at least one count tried");
-    Err(Error::parameter(
+        .unwrap_or((MIN_SLICES, f64::INFINITY));
+    Error::parameter(
         "max error",
         max_rms,
         format!(
             "an RMS some slice count up to {MAX_AUTO_SLICES} reaches: the best is {best_rms:.6} \
              with {best} slices"
         ),
-    ))
+    )
 }

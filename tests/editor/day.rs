@@ -79,7 +79,8 @@ fn enter_in_the_unsaved_changes_question_saves_then_opens_and_escape_cancels() {
         return;
     };
     let first_path = harness.state().project_path.clone().unwrap();
-    edit_and_pause(&mut harness, |p| p.build.slices = 6);
+    edit_and_pause(&mut harness, |p| p.build.slices = 7);
+    assert!(harness.state().has_unsaved_changes());
     let folder = tempfile::tempdir().unwrap();
     let (other_path, other) = other_project(folder.path());
     harness.state_mut().open(&other_path);
@@ -91,7 +92,7 @@ fn enter_in_the_unsaved_changes_question_saves_then_opens_and_escape_cancels() {
         "Escape closes the question"
     );
     assert_eq!(harness.state().project_path.as_ref(), Some(&first_path));
-    assert_eq!(harness.state().project.build.slices, 6);
+    assert_eq!(harness.state().project.build.slices, 7);
 
     harness.state_mut().open(&other_path);
     harness.run_steps(2);
@@ -99,7 +100,7 @@ fn enter_in_the_unsaved_changes_question_saves_then_opens_and_escape_cancels() {
     harness.run_steps(3);
     assert_eq!(
         Project::read(&first_path).unwrap().build.slices,
-        6,
+        7,
         "saved first"
     );
     assert_eq!(harness.state().project_path.as_ref(), Some(&other_path));
