@@ -13,14 +13,25 @@ use crate::pipeline::{write_material_folder, BuildOptions, BuildReport};
 use crate::shading_map::AzimuthSectors;
 use crate::synth::CancelToken;
 
-/// The project of a build: the capture and its options, nothing compressed or rendered.
-fn build_project(capture_folder: &Path, options: &BuildOptions) -> Project {
-    Project {
+/// The project of a build (the capture and its options, nothing compressed or rendered), run
+/// through `last`.
+fn run_build(
+    capture_folder: &Path,
+    options: &BuildOptions,
+    last: ProjectStage,
+    progress: &dyn Fn(ProjectStage),
+) -> Result<ProjectRun> {
+    // The options' own errors, as they read outside a project.
+    options.validate()?;
+    let project = Project {
         capture: capture_folder.to_path_buf(),
         build: options.clone(),
         compression: None,
         ..Project::default()
-    }
+    };
+    let mut run = ProjectRun::for_build();
+    run.run_through(&project, last, progress, &CancelToken::default())?;
+    Ok(run)
 }
 
 /// Loads, crops, resamples, linearizes and (where asked) tiles a capture: everything but the
@@ -30,16 +41,7 @@ pub fn make_material(
     options: &BuildOptions,
     progress: &dyn Fn(ProjectStage),
 ) -> Result<(AzimuthSectors, BuildReport)> {
-    // The options' own errors, as they read outside a project.
-    options.validate()?;
-    let mut run = ProjectRun::for_build();
-    let project = build_project(capture_folder, options);
-    run.run_through(
-        &project,
-        ProjectStage::Tile,
-        progress,
-        &CancelToken::default(),
-    )?;
+    let run = run_build(capture_folder, options, ProjectStage::Tile, progress)?;
     let report = run.report().expect("the run made the map").clone();
     Ok((run.built_material().clone(), report))
 }
@@ -54,15 +56,7 @@ pub fn build_material(
     progress: &dyn Fn(ProjectStage),
 ) -> Result<BuildReport> {
     refuse_folder_holding_input(capture_folder, output_folder)?;
-    options.validate()?;
-    let mut run = ProjectRun::for_build();
-    let project = build_project(capture_folder, options);
-    run.run_through(
-        &project,
-        ProjectStage::Preview,
-        progress,
-        &CancelToken::default(),
-    )?;
+    let run = run_build(capture_folder, options, ProjectStage::Preview, progress)?;
     progress(ProjectStage::Write);
     let mut report = run.report().expect("the run made the map").clone();
     write_material_folder(

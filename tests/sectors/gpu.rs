@@ -1,16 +1,24 @@
 //! Sectors on the GPU: the preview blends and decodes them as the CPU renderer does.
 
 use super::*;
+use shadingmap::render::gpu::{GpuContext, GpuRenderer};
 
-#[cfg(feature = "gpu")]
-#[test]
-fn the_gpu_preview_blends_sectors_as_the_cpu_does() {
-    use shadingmap::render::gpu::{GpuContext, GpuRenderer};
-    let Some(context) = GpuContext::headless().expect("a GPU device") else {
+/// The headless device, or None (with a message) where no adapter exists; under CI
+/// (`SHADINGMAP_CI`), where lavapipe is installed, a missing one fails the test.
+fn gpu_context() -> Option<GpuContext> {
+    let context = GpuContext::headless().expect("a GPU device");
+    if context.is_none() {
         if std::env::var_os("SHADINGMAP_CI").is_some() {
             panic!("no GPU adapter: CI installs Mesa's lavapipe, so one must exist");
         }
         eprintln!("SKIPPED: no GPU adapter (install mesa-vulkan-drivers for lavapipe)");
+    }
+    context
+}
+
+#[test]
+fn the_gpu_preview_blends_sectors_as_the_cpu_does() {
+    let Some(context) = gpu_context() else {
         return;
     };
     let sectors = built(4, 64);
@@ -64,15 +72,9 @@ fn the_gpu_preview_blends_sectors_as_the_cpu_does() {
 /// A compressed material of 24 sectors of PCA with 3 components (72 parameter layers, a basis
 /// of 24 x 3 x 8 values) renders on the GPU as on the CPU: its decoding tables are sized from
 /// the material and the adapter, not from constants of the shader.
-#[cfg(feature = "gpu")]
 #[test]
 fn a_compressed_map_of_24_sectors_renders_on_the_gpu_as_on_the_cpu() {
-    use shadingmap::render::gpu::{GpuContext, GpuRenderer};
-    let Some(context) = GpuContext::headless().expect("a GPU device") else {
-        if std::env::var_os("SHADINGMAP_CI").is_some() {
-            panic!("no GPU adapter: CI installs Mesa's lavapipe, so one must exist");
-        }
-        eprintln!("SKIPPED: no GPU adapter (install mesa-vulkan-drivers for lavapipe)");
+    let Some(context) = gpu_context() else {
         return;
     };
     let sectors = built(24, 24);

@@ -3,7 +3,9 @@
 //! map's precision: f32 as Rgba32Float, f16 as Rgba16Float (the plane's power-of-two scale
 //! undone in the shader), u8 as Rgba8Unorm codes (offset + scale * code in the shader). The
 //! stored values are the file's own codes, so the GPU decodes exactly what the CPU decodes.
-//! Compressed maps per sector of light azimuth put every sector's layers in one array.
+//! Compressed maps per sector of light azimuth put every sector's layers in one array. The
+//! per-layer scales and offsets and the PCA basis go in a decoding table, a texture as large as
+//! the material needs (up to what the adapter allows), not in arrays of the uniforms.
 
 use half::f16;
 

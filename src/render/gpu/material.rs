@@ -201,30 +201,17 @@ impl GpuRenderer {
         }
         let mut texels = entries.to_vec();
         texels.resize(width * height, [0.0; 4]);
-        let texture = self.context.device.create_texture_with_data(
-            &self.context.queue,
-            &wgpu::TextureDescriptor {
-                label: Some("decoding table"),
-                size: wgpu::Extent3d {
-                    width: width as u32,
-                    height: height as u32,
-                    depth_or_array_layers: 1,
-                },
-                mip_level_count: 1,
-                sample_count: 1,
-                dimension: wgpu::TextureDimension::D2,
-                format: wgpu::TextureFormat::Rgba32Float,
-                usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
-                view_formats: &[],
-            },
-            wgpu::util::TextureDataOrder::LayerMajor,
+        let texture = self.parameter_layers(
+            (width as u32, height as u32, 1),
+            wgpu::TextureFormat::Rgba32Float,
             bytemuck::cast_slice(&texels),
         );
         Ok(texture.create_view(&wgpu::TextureViewDescriptor::default()))
     }
 
     /// A texture array of `layers` layers of `width` x `height` texels of `format`, from
-    /// `data` (layer-major, rows tightly packed).
+    /// `data` (layer-major, rows tightly packed): a compressed map's parameters, or (one layer)
+    /// its decoding table.
     pub(super) fn parameter_layers(
         &self,
         (width, height, layers): (u32, u32, u32),

@@ -1,6 +1,7 @@
 //! The preview's uniforms, laid out as `Params` in preview.wgsl: the camera frame shared with
 //! the CPU renderer, the material's scalars, the BRDF's parameters, the lights, the sample
-//! pattern, the compressed map's decoding and the display transform. Every mode the shader
+//! pattern, the compressed map's layer count and size (its scales and basis are a texture,
+//! sized by the material: compressed.rs) and the display transform. Every mode the shader
 //! reads from them is turned into its number through [`ShaderCode`], in one place.
 
 use glam::Vec3;
