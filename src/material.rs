@@ -9,7 +9,7 @@ use glam::{Vec2, Vec3};
 use crate::compress::file::{is_compressed_map, read_compressed_map};
 use crate::compress::CompressedMap;
 use crate::error::Result;
-use crate::shading_map::{read_shading_map, AzimuthSectors, ShadingMap, ShadingSource};
+use crate::shading_map::{read_shading_map, AzimuthSectors, ShadingSource};
 
 /// Sectors of full maps or of compressed ones.
 #[derive(Debug, Clone)]
@@ -65,30 +65,6 @@ impl Material {
             Material::Full(_) => None,
             Material::Compressed(sectors) => Some(sectors),
         }
-    }
-}
-
-impl From<ShadingMap> for Material {
-    fn from(map: ShadingMap) -> Self {
-        Material::Full(AzimuthSectors::one(map))
-    }
-}
-
-impl From<CompressedMap> for Material {
-    fn from(map: CompressedMap) -> Self {
-        Material::Compressed(AzimuthSectors::one(map))
-    }
-}
-
-impl From<AzimuthSectors> for Material {
-    fn from(sectors: AzimuthSectors) -> Self {
-        Material::Full(sectors)
-    }
-}
-
-impl From<AzimuthSectors<CompressedMap>> for Material {
-    fn from(sectors: AzimuthSectors<CompressedMap>) -> Self {
-        Material::Compressed(sectors)
     }
 }
 

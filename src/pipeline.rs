@@ -26,9 +26,7 @@ use crate::shading_map::linearize::{
 use crate::shading_map::sector_count::{fit_picked_sectors, SectorCountChoice};
 use crate::shading_map::sector_fit::{fitted_members, SectorFit};
 use crate::shading_map::sectors::{sector_members, MAX_SECTORS};
-use crate::shading_map::slice_budget::{
-    budget_unreached, check_error_budget, reproduction_error, MAX_AUTO_SLICES,
-};
+use crate::shading_map::slice_budget::{check_error_budget, fewest_within, reproduction_error};
 use crate::shading_map::slice_images::write_slice_pngs;
 use crate::shading_map::{
     fewest_slices, linearize_sectors, write_shading_map, AzimuthSectors, SamplePrecision,
@@ -448,26 +446,11 @@ pub fn linearize_capture_sectors(
             (sectors, count, None)
         }
         Some(max_rms) => {
-            let mut tried = Vec::new();
-            let mut found = None;
-            for slices in MIN_SLICES..=MAX_AUTO_SLICES {
-                let (sectors, count) = make(slices)?;
-                let rms = reproduction_error(images, &sectors);
-                tried.push((slices, rms));
-                if rms <= max_rms {
-                    found = Some((sectors, count, slices, rms));
-                    break;
-                }
-            }
-            let Some((sectors, count, slices, rms)) = found else {
-                return Err(budget_unreached(max_rms, &tried));
-            };
-            let choice = SliceChoice {
-                slices,
-                rms,
-                max_rms,
-                tried,
-            };
+            let ((sectors, count), choice) = fewest_within(max_rms, |slices| {
+                let made = make(slices)?;
+                let rms = reproduction_error(images, &made.0);
+                Ok((made, rms))
+            })?;
             (sectors, count, Some(choice))
         }
     };

@@ -50,11 +50,7 @@ pub fn write_compressed_map(
         .collect();
     let metadata = FileMetadata {
         first: maps[0].metadata.clone(),
-        azimuth_sectors_deg: if one {
-            Vec::new()
-        } else {
-            material.sector_centres_deg().to_vec()
-        },
+        azimuth_sectors_deg: material.recorded_centres_deg(),
         other_sectors: maps[1..].iter().map(|map| map.metadata.clone()).collect(),
     };
     write_layered_exr(

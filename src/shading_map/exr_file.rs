@@ -102,7 +102,7 @@ pub fn write_shading_map(
         .collect();
     let metadata = FileMetadata {
         map: maps[0].metadata.clone(),
-        azimuth_sectors_deg: centres_recorded(material),
+        azimuth_sectors_deg: material.recorded_centres_deg(),
     };
     write_layered_exr(
         path,
@@ -119,14 +119,6 @@ fn sectors_precision(maps: &[ShadingMap], precision: SamplePrecision) -> SampleP
         .map(|map| stored_precision(map, precision))
         .max_by_key(|stored| *stored == SamplePrecision::Float)
         .unwrap_or(precision)
-}
-
-/// The centres a file records: none for one sector, whose file is the paper's one map.
-fn centres_recorded(material: &impl AsSectors<ShadingMap>) -> Vec<f32> {
-    match material.sector_maps() {
-        [_] => Vec::new(),
-        _ => material.sector_centres_deg().to_vec(),
-    }
 }
 
 /// A slice's layer: `slice_NN` in a file of one sector, `sector_SS_slice_NN` otherwise.
@@ -234,7 +226,7 @@ pub fn write_gathered_map(
         .collect();
     let metadata = FileMetadata {
         map: maps[0].metadata.clone(),
-        azimuth_sectors_deg: centres_recorded(material),
+        azimuth_sectors_deg: material.recorded_centres_deg(),
     };
     write_layered_exr(
         path,

@@ -56,6 +56,15 @@ pub trait AsSectors<M> {
     fn sector_maps(&self) -> &[M];
     /// The sectors' centres in degrees (a lone map's: 0).
     fn sector_centres_deg(&self) -> &[f32];
+
+    /// The centres a file records: none for one sector, whose file is the paper's one map
+    /// (the shading map's file and the compressed one's alike).
+    fn recorded_centres_deg(&self) -> Vec<f32> {
+        match self.sector_maps() {
+            [_] => Vec::new(),
+            _ => self.sector_centres_deg().to_vec(),
+        }
+    }
 }
 
 impl<M: SectorMap> AsSectors<M> for M {

@@ -102,10 +102,25 @@ pub fn fewest_slices(
     max_rms: f64,
 ) -> Result<(Linearization, SliceChoice)> {
     check_error_budget("max error", max_rms, "the capture's radiance")?;
+    let (mut linearization, choice) = fewest_within(max_rms, |slices| {
+        let linearization = linearize(images, slices)?;
+        let rms = reproduction_error(images, &linearization.map);
+        Ok((linearization, rms))
+    })?;
+    linearization.slice_choice = Some(choice.clone());
+    Ok((linearization, choice))
+}
+
+/// The search of every slice budget: `make(slices)` (a material and its reproduction RMS) for
+/// [`MIN_SLICES`] slices up to [`MAX_AUTO_SLICES`], the first within `max_rms` kept with the
+/// record of every count tried. The one map's search and the sectors' share it.
+pub fn fewest_within<T>(
+    max_rms: f64,
+    mut make: impl FnMut(usize) -> Result<(T, f64)>,
+) -> Result<(T, SliceChoice)> {
     let mut tried = Vec::new();
     for slices in MIN_SLICES..=MAX_AUTO_SLICES {
-        let mut linearization = linearize(images, slices)?;
-        let rms = reproduction_error(images, &linearization.map);
+        let (made, rms) = make(slices)?;
         tried.push((slices, rms));
         if rms <= max_rms {
             let choice = SliceChoice {
@@ -114,16 +129,15 @@ pub fn fewest_slices(
                 max_rms,
                 tried,
             };
-            linearization.slice_choice = Some(choice.clone());
-            return Ok((linearization, choice));
+            return Ok((made, choice));
         }
     }
     Err(budget_unreached(max_rms, &tried))
 }
 
 /// The error where no slice count tried, (slices, RMS) each, reaches `max_rms`: it names the
-/// best of them. The one map's search and the sectors' share it.
-pub fn budget_unreached(max_rms: f64, tried: &[(usize, f64)]) -> Error {
+/// best of them.
+fn budget_unreached(max_rms: f64, tried: &[(usize, f64)]) -> Error {
     let (best, best_rms) = tried
         .iter()
         .copied()
