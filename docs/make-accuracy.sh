@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Makes the README's accuracy section: the ground-truth comparison (JSON and contact sheet), the
+# Makes docs/accuracy.md's numbers and pictures: the ground-truth comparison (JSON and contact sheet), the
 # held-out photographs of the shared captures (tables printed; JSON kept only for loewenkopf,
 # the MIT-licensed set), and the loewenkopf pictures. Needs ../shared/data for the real captures.
 set -euo pipefail
@@ -16,7 +16,7 @@ mv "$pictures/contact-sheet.png" "$pictures/eval-contact-sheet.png"
 sectors=1,2,4,8,16,24
 "$shadingmap" eval --holdout "$data/loewenkopf" --azimuth-sectors "$sectors" \
   --json docs/eval-holdout-loewenkopf.json
-# RealRTI: the numbers go into the README's table; nothing derived from them is committed.
+# RealRTI: the numbers go into docs/accuracy.md's tables; nothing derived from them is committed.
 for item in realrti-item1 realrti-item4; do
   "$shadingmap" eval --holdout "$data/$item" --azimuth-sectors "$sectors"
 done

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Makes every picture in the README from the bundled sample: rerun after changing the renderer.
+# Makes every picture of the README and docs/ from the bundled samples: rerun after changing the renderer.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 cargo build --release --quiet --features gpu

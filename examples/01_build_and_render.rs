@@ -1,5 +1,14 @@
-//! Build a shading map from the bundled sample and render it with two BRDFs, through the
-//! library API: `cargo run --release --example 01_build_and_render`.
+//! Build a shading map from the bundled sample and render it with two BRDFs (paper sections 3
+//! and 4): `cargo run --release --example 01_build_and_render`.
+//!
+//! The same with the command line:
+//!
+//! ```sh
+//! shadingmap build assets/captures/weave -o out/weave --size 256
+//! shadingmap render out/weave/shading_map.exr -o out/phong.png --size 320 --brdf phong:exponent=5
+//! shadingmap render out/weave/shading_map.exr -o out/ggx.png --size 320 \
+//!   --brdf ggx:roughness=0.25,f0=0.04
+//! ```
 
 use std::path::Path;
 
@@ -13,9 +22,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         size: Some(256),
         ..BuildOptions::default()
     };
-    // The paper's material: one sector (the map renders the same whatever the light's azimuth).
-    let (map, report) = make_material(&capture, &options, &|_| {})?;
-    println!("{}; a_max {:.4}", report.selection.describe(), report.a_max);
+    // The paper's material: one sector (it renders the same whatever the light's azimuth).
+    let made = make_material(&capture, &options)?;
+    println!(
+        "{}; a_max {:.4}",
+        made.report.selection.describe(),
+        made.report.a_max
+    );
 
     let output = Path::new("out/examples");
     std::fs::create_dir_all(output)?;
@@ -26,15 +39,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             brdf: brdf.parse::<BrdfModel>()?,
             ..RenderSettings::default()
         };
-        let image = render(&map, &settings)?;
+        let image = render(&made.material, &settings)?;
         let name = brdf.split(':').next().unwrap_or("render");
         let path = output.join(format!("{name}.png"));
-        write_png_rgb8(
-            &path,
-            image.width,
-            image.height,
-            &ToneMapping::default().to_srgb8(&image),
-        )?;
+        let pixels = ToneMapping::default().to_srgb8(&image);
+        write_png_rgb8(&path, image.width, image.height, &pixels)?;
         println!("wrote {}", path.display());
     }
     Ok(())

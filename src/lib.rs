@@ -54,6 +54,7 @@ pub use compress::{
     write_compressed_map, CompressedMap, CompressionModel, FitError, ModelChoice, Precision,
 };
 pub use error::{Error, Result};
+pub use export::{export_material, ExportFormat, ExportManifest, ExportOptions, MapEncoding};
 pub use io::exr_image::write_exr_rgb;
 pub use io::png_image::write_png_rgb8;
 pub use linear_image::LinearImage;
@@ -61,8 +62,8 @@ pub use lookup::{lookup, lookup_toward, AboveMax, Technique};
 pub use material::{read_material, Material};
 pub use pipeline::{BuildOptions, BuildReport, TileRecord, DEFAULT_SIZE, DEFAULT_SLICES};
 pub use project::{
-    build_material, make_material, CompressionSettings, ExportChoice, Project, ProjectOutputs,
-    ProjectRun, ProjectStage,
+    build_material, make_material, make_material_with_progress, CompressionSettings, ExportChoice,
+    MadeMaterial, Project, ProjectOutputs, ProjectRun, ProjectStage,
 };
 #[cfg(feature = "gpu")]
 pub use render::gpu::{GpuContext, GpuMaterial, GpuRenderer};
@@ -75,6 +76,6 @@ pub use shading_map::{
     MapSummary, SamplePrecision, SectorFit, ShadingMap, ShadingSource,
 };
 pub use synth::{
-    synthesize, tile_map, CancelToken, MaskPolygon, MaskSource, PatchSearch, SeamCut, SourceMask,
-    SynthesisOptions,
+    make_tileable, synthesize, tile_map, CancelToken, MaskPolygon, MaskSource, PatchSearch,
+    SeamCut, SourceMask, SynthesisOptions,
 };

@@ -126,7 +126,7 @@ impl BuildRow {
         )
     }
 
-    /// The row as the terminal table (and the README's table) shows it.
+    /// The row as the terminal table (and docs/errors.md's table) shows it.
     pub fn console_line(&self) -> String {
         format!(
             "{:<28} {:>11} {:>9.3} {:>9.3} {:>11} {:>14}",

@@ -92,7 +92,7 @@ pub fn default_inputs(
     let inputs = captures
         .into_iter()
         .map(|(name, folder)| {
-            let (material, _) = make_material(&folder, &options, &|_| {})?;
+            let material = make_material(&folder, &options)?.material;
             let map = material.into_one("the bench")?;
             Ok(BenchInput { name, map })
         })

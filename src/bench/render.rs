@@ -119,7 +119,7 @@ pub fn bench_sectors(
             preview_size: 0,
             ..BuildOptions::default()
         };
-        let (sectors, _) = make_material(dome, &options, &|_| {})?;
+        let sectors = make_material(dome, &options)?.material;
         let settings = RenderSettings {
             width: 800,
             height: 800,

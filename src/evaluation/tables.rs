@@ -1,4 +1,4 @@
-//! The reports as Markdown tables: what `shadingmap eval` prints and the README shows.
+//! The reports as Markdown tables: what `shadingmap eval` prints and docs/accuracy.md shows.
 
 use std::fmt::Write;
 

@@ -34,16 +34,31 @@ fn run_build(
     Ok(run)
 }
 
+/// A material as [`make_material`] makes it: the maps (one sector for the paper's method) and
+/// the record of how they were made.
+#[derive(Clone, Debug)]
+pub struct MadeMaterial {
+    pub material: AzimuthSectors,
+    pub report: BuildReport,
+}
+
 /// Loads, crops, resamples, linearizes and (where asked) tiles a capture: everything but the
-/// writing. The material as built (one sector for the paper's method) and its record.
-pub fn make_material(
+/// writing.
+pub fn make_material(capture_folder: &Path, options: &BuildOptions) -> Result<MadeMaterial> {
+    make_material_with_progress(capture_folder, options, &|_| {})
+}
+
+/// [`make_material`], saying each stage as it starts (a progress bar, the editor's status).
+pub fn make_material_with_progress(
     capture_folder: &Path,
     options: &BuildOptions,
     progress: &dyn Fn(ProjectStage),
-) -> Result<(AzimuthSectors, BuildReport)> {
+) -> Result<MadeMaterial> {
     let run = run_build(capture_folder, options, ProjectStage::Tile, progress)?;
-    let report = run.report().expect("the run made the map").clone();
-    Ok((run.built_material().clone(), report))
+    Ok(MadeMaterial {
+        material: run.built_material().clone(),
+        report: run.report().expect("the run made the map").clone(),
+    })
 }
 
 /// Builds a material folder: `shading_map.exr`, `material.json`, `slices/*.png` (a folder per

@@ -6,6 +6,6 @@ pub mod build;
 pub mod document;
 pub mod run;
 
-pub use build::{build_material, make_material};
+pub use build::{build_material, make_material, make_material_with_progress, MadeMaterial};
 pub use document::{CompressionSettings, Project, PROJECT_VERSION};
 pub use run::{ExportChoice, ProjectOutputs, ProjectRun, ProjectStage};

@@ -180,6 +180,15 @@ impl CancelToken {
     }
 }
 
+/// [`synthesize`] as a script wants it: patches from anywhere in the exemplar, no progress and
+/// no cancel.
+pub fn make_tileable(
+    exemplar: &impl AsSectors<ShadingMap>,
+    options: &SynthesisOptions,
+) -> Result<Synthesis> {
+    synthesize(exemplar, options, None, &|_, _| {}, &CancelToken::default())
+}
+
 /// Synthesizes a tileable material of `options.width` x `options.height` from `exemplar` (a
 /// lone map is one sector), taking patches only where `mask` allows. Of several sectors of
 /// light azimuth (beyond the paper), a texel is the vector of every sector's slices, matched

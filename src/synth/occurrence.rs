@@ -8,7 +8,7 @@
 
 /// Weight of the occurrence cost against the overlap match and the brightness balance (all
 /// normalized to about 1 for a poor match). Measured on realrti-item1 and -item4 and the weave
-/// and leather samples, 256 -> 512, seeds 1 to 3 (the README's repetition figures): at 0.5 the
+/// and leather samples, 256 -> 512, seeds 1 to 3 (docs/tiling.md's repetition figures): at 0.5 the
 /// door's worst block is still 2.7 times a uniform spread; at 1 every worst block is within 2.1
 /// times with 84 to 90% of the source used; at 2 within 2.1 times with 86 to 91%, the seams a
 /// few percent above none's (the seeds' own spread), so 2.

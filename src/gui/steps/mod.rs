@@ -47,7 +47,7 @@ pub struct Views {
 }
 
 /// The RMS error (linear radiance, 0..1 for 8-bit captures) the budgets start at; the bundled
-/// weave at 128x128 needs 10 slices for it (README, "Only what a scene needs").
+/// weave at 128x128 needs 10 slices for it (docs/accuracy.md, "Only what a scene needs").
 pub const DEFAULT_BUDGET: f64 = 0.02;
 
 impl Default for Views {

@@ -1,0 +1,194 @@
+//! The command line end to end: generate, build, info, render, and help for every command.
+
+use crate::common;
+
+use std::path::Path;
+
+fn text(path: &Path) -> &str {
+    path.to_str().unwrap()
+}
+
+#[test]
+fn every_command_has_help() {
+    for command in [
+        vec!["--help"],
+        vec!["build", "--help"],
+        vec!["render", "--help"],
+        vec!["info", "--help"],
+        vec!["generate", "--help"],
+    ] {
+        let (success, stdout, _) = common::shadingmap(&command);
+        assert!(
+            success && stdout.contains("Usage:"),
+            "{command:?}: {stdout}"
+        );
+    }
+}
+
+#[test]
+fn generate_build_info_and_render_work_together() {
+    let folder = tempfile::tempdir().unwrap();
+    let capture = folder.path().join("capture");
+    let material = folder.path().join("material");
+    let (success, _, stderr) =
+        common::shadingmap(&["generate", "weave", "-o", text(&capture), "--size", "64"]);
+    assert!(success, "{stderr}");
+    assert!(capture.join("capture.json").is_file());
+
+    let (success, stdout, stderr) = common::shadingmap(&[
+        "build",
+        text(&capture),
+        "-o",
+        text(&material),
+        "--size",
+        "48",
+        "--slices",
+        "6",
+    ]);
+    assert!(success, "{stderr}");
+    assert!(stdout.contains("using 10 of 10 images"), "{stdout}");
+    for file in [
+        "shading_map.exr",
+        "material.json",
+        "preview.png",
+        "slices/slice_05.png",
+    ] {
+        assert!(material.join(file).is_file(), "{file} missing");
+    }
+    let record: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(material.join("material.json")).unwrap())
+            .unwrap();
+    assert_eq!(record["slices"], 6);
+    assert_eq!(record["size"], serde_json::json!([48, 48]));
+    assert_eq!(record["source_images"].as_array().unwrap().len(), 10);
+
+    let map = material.join("shading_map.exr");
+    let (success, stdout, _) = common::shadingmap(&["info", text(&map), "--json"]);
+    assert!(success);
+    let info: serde_json::Value = serde_json::from_str(&stdout).unwrap();
+    assert_eq!(info["slices"], 6);
+    assert_eq!(info["width"], 48);
+    let (success, stdout, _) = common::shadingmap(&["info", text(&map)]);
+    assert!(success && stdout.contains("a_max"), "{stdout}");
+
+    for (name, extra) in [
+        (
+            "sphere.png",
+            vec!["--size", "32", "--brdf", "phong:exponent=60"],
+        ),
+        (
+            "plane.png",
+            vec![
+                "--size",
+                "32",
+                "--scene",
+                "plane",
+                "--technique",
+                "angular",
+                "--fov",
+                "40",
+            ],
+        ),
+        ("sphere.exr", vec!["--technique", "lit", "--size", "40x24"]),
+    ] {
+        let output = folder.path().join(name);
+        let mut arguments = vec!["render", text(&map), "-o", text(&output), "--spp", "1"];
+        arguments.extend(extra);
+        let (success, stdout, stderr) = common::shadingmap(&arguments);
+        assert!(success, "{name}: {stderr}");
+        assert!(stdout.contains("rendered"), "{stdout}");
+        assert!(output.is_file());
+    }
+    let exr = shadingmap::io::exr_image::read_exr_rgb(&folder.path().join("sphere.exr")).unwrap();
+    assert_eq!((exr.width, exr.height), (40, 24));
+
+    // Compress, with a heat map, and render the compressed map.
+    let compressed = folder.path().join("compressed.exr");
+    let heat = folder.path().join("heat.png");
+    let (success, stdout, stderr) = common::shadingmap(&[
+        "compress",
+        text(&map),
+        "-o",
+        text(&compressed),
+        "--model",
+        "power-free",
+        "--precision",
+        "u8",
+        "--error-map",
+        text(&heat),
+    ]);
+    assert!(success, "{stderr}");
+    assert!(
+        stdout.contains("rms") && compressed.is_file() && heat.is_file(),
+        "{stdout}"
+    );
+    let render_output = folder.path().join("from-compressed.png");
+    let (success, _, stderr) = common::shadingmap(&[
+        "render",
+        text(&compressed),
+        "-o",
+        text(&render_output),
+        "--size",
+        "24",
+        "--spp",
+        "1",
+    ]);
+    assert!(success && render_output.is_file(), "{stderr}");
+    let (success, _, stderr) = common::shadingmap(&[
+        "compress",
+        text(&map),
+        "-o",
+        text(&folder.path().join("x.exr")),
+        "--model",
+        "pca:12",
+    ]);
+    assert!(
+        !success && stderr.contains("at most the slice count"),
+        "{stderr}"
+    );
+
+    // A bad BRDF fails with its expected syntax and writes nothing.
+    let output = folder.path().join("never.png");
+    let (success, _, stderr) = common::shadingmap(&[
+        "render",
+        text(&map),
+        "-o",
+        text(&output),
+        "--brdf",
+        "velvet",
+    ]);
+    assert!(!success && stderr.contains("expected lambert"), "{stderr}");
+    assert!(!output.exists());
+}
+
+#[test]
+#[cfg_attr(not(feature = "slow-tests"), ignore = "slow tier")]
+fn the_real_captures_build_with_their_quirks() {
+    for name in ["realrti-item1", "realrti-item4"] {
+        let Some(capture) = common::shared_capture(name) else {
+            continue;
+        };
+        let folder = tempfile::tempdir().unwrap();
+        let (success, stdout, stderr) = common::shadingmap(&[
+            "build",
+            text(&capture),
+            "-o",
+            text(folder.path()),
+            "--size",
+            "96",
+        ]);
+        assert!(success, "{name}: {stderr}");
+        assert!(stdout.contains("the arc at azimuth"), "{stdout}");
+        let (success, stdout, stderr) = common::shadingmap(&[
+            "build",
+            text(&capture),
+            "-o",
+            text(folder.path()),
+            "--size",
+            "64",
+            "--all-lights",
+        ]);
+        assert!(success, "{name}: {stderr}");
+        assert!(stdout.contains("using all"), "{stdout}");
+    }
+}

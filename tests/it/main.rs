@@ -1,0 +1,34 @@
+//! The integration tests, one binary with a module per area, so that the wgpu and eframe stack
+//! links once rather than once per file.
+//!
+//! Two tiers: `cargo test` runs every module's logic on small inputs in a few minutes; the
+//! slow tier (the editor, the GPU, the real captures, production sizes) is compiled always and
+//! runs with `cargo test --features gpu,slow-tests`, which `.ci/run` does. A test of the slow
+//! tier carries `#[cfg_attr(not(feature = "slow-tests"), ignore = "slow tier")]`.
+
+mod common;
+
+mod bad_input;
+mod brdf;
+mod capture;
+mod cli;
+mod compress;
+#[cfg(feature = "gui")]
+mod editor;
+#[cfg(feature = "lab")]
+mod evaluation;
+mod export;
+mod fuzz_parsers;
+#[cfg(feature = "gpu")]
+mod gpu;
+mod ground_truth;
+mod hard_cases;
+mod hostile_input;
+mod linearization;
+mod lookup;
+mod map_file;
+mod project;
+mod render;
+#[cfg(feature = "lab")]
+mod sectors;
+mod synth;

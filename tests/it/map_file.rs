@@ -1,0 +1,94 @@
+//! The shading-map EXR file: written and read back exactly, and refused when broken.
+
+use crate::common;
+
+use shadingmap::pipeline::BuildOptions;
+use shadingmap::shading_map::{read_shading_map, write_shading_map, SamplePrecision};
+use shadingmap::ShadingMap;
+
+fn sample_map() -> ShadingMap {
+    let options = BuildOptions {
+        size: Some(61),
+        slices: 6,
+        ..BuildOptions::default()
+    };
+    common::one_map(&common::bundled_sample(), &options, &|_| {})
+        .unwrap()
+        .0
+}
+
+#[test]
+fn a_float_file_round_trips_bit_for_bit() {
+    let map = sample_map();
+    let folder = tempfile::tempdir().unwrap();
+    let path = folder.path().join("map.exr");
+    write_shading_map(&path, &map, SamplePrecision::Float).unwrap();
+    let back = read_shading_map(&path)
+        .unwrap()
+        .into_one("one map")
+        .unwrap();
+    assert_eq!(back, map);
+}
+
+#[test]
+fn a_half_file_round_trips_exactly_once_quantized() {
+    let map = sample_map();
+    let folder = tempfile::tempdir().unwrap();
+    let first = folder.path().join("first.exr");
+    write_shading_map(&first, &map, SamplePrecision::Half).unwrap();
+    let quantized = read_shading_map(&first)
+        .unwrap()
+        .into_one("one map")
+        .unwrap();
+    assert_eq!(quantized.metadata, map.metadata);
+    for (a, b) in quantized.slices.iter().zip(&map.slices) {
+        for (p, q) in a.pixels.iter().zip(&b.pixels) {
+            // Half floats keep 11 significant bits.
+            assert!((*p - *q).abs().max_element() <= q.abs().max_element() / 1024.0 + 1e-7);
+        }
+    }
+    let second = folder.path().join("second.exr");
+    write_shading_map(&second, &quantized, SamplePrecision::Half).unwrap();
+    assert_eq!(
+        read_shading_map(&second)
+            .unwrap()
+            .into_one("one map")
+            .unwrap(),
+        quantized
+    );
+}
+
+#[test]
+fn files_that_are_not_shading_maps_are_refused_with_a_reason() {
+    let folder = tempfile::tempdir().unwrap();
+    let garbage = folder.path().join("garbage.exr");
+    std::fs::write(&garbage, b"not an exr at all").unwrap();
+    let message = read_shading_map(&garbage).unwrap_err().to_string();
+    assert!(message.contains("expected a shading-map EXR"), "{message}");
+
+    // A plain RGB EXR has no metadata.
+    let plain = folder.path().join("plain.exr");
+    let map = sample_map();
+    shadingmap::io::exr_image::write_exr_rgb(&plain, &map.slices[3]).unwrap();
+    let message = read_shading_map(&plain).unwrap_err().to_string();
+    assert!(message.contains("no shadingmap metadata"), "{message}");
+
+    let missing = folder.path().join("missing.exr");
+    assert!(read_shading_map(&missing).is_err());
+}
+
+#[test]
+fn values_beyond_the_half_range_are_kept_by_writing_floats() {
+    let mut map = sample_map();
+    map.slices[5].pixels[7] = glam::Vec3::splat(1e5);
+    let folder = tempfile::tempdir().unwrap();
+    let path = folder.path().join("hdr.exr");
+    write_shading_map(&path, &map, SamplePrecision::Half).unwrap();
+    assert_eq!(
+        read_shading_map(&path)
+            .unwrap()
+            .into_one("one map")
+            .unwrap(),
+        map
+    );
+}
