@@ -27,24 +27,25 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
 
     // k_s * r^K per texel and channel, as the paper stores it: two parameters in half floats.
     let power = compress(&material, CompressionModel::Power, Precision::F16)?;
-    // The totals, and each texel's error (for a heat map).
-    let (error, _per_texel) = fit_errors(&material, &power);
+    // Over every texel, slice and channel (`per_texel` holds each texel's, for a heat map).
+    let error = fit_errors(&material, &power).total;
     println!(
         "power, f16: rms {:.4}, PSNR {:.1} dB",
         error.rms, error.psnr_db
     );
 
     // The fewest bytes per texel within an RMS of 0.03 (in the capture's 0..1 radiance).
-    let (smallest, choice) = smallest_model(&material, 0.03)?;
+    let smallest = smallest_model(&material, 0.03)?;
+    let choice = &smallest.choice;
     println!(
-        "smallest within {}: {} {:?}, {} bytes per texel, rms {:.4}",
+        "smallest within {}: {} {}, {} bytes per texel, rms {:.4}",
         choice.max_rms, choice.model, choice.precision, choice.bytes_per_texel, choice.rms
     );
 
     let output = Path::new("out/examples");
     std::fs::create_dir_all(output)?;
     write_compressed_map(&output.join("power.exr"), &power)?;
-    write_compressed_map(&output.join("smallest.exr"), &smallest)?;
+    write_compressed_map(&output.join("smallest.exr"), &smallest.compressed)?;
     println!("wrote {}", output.join("smallest.exr").display());
     Ok(())
 }

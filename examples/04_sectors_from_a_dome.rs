@@ -18,6 +18,7 @@ use std::path::Path;
 use shadingmap::{
     make_material, render, write_sample_capture, BrdfModel, BuildOptions, Camera, CaptureOptions,
     Lambert, Light, LightSelection, RenderSettings, SampleKind, SampleLighting, SceneKind,
+    SectorCount,
 };
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -32,7 +33,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             ..CaptureOptions::default()
         },
         size: Some(96),
-        azimuth_sectors: 4,
+        azimuth_sectors: SectorCount::Fixed(4),
         ..BuildOptions::default()
     };
     let one_arc = BuildOptions {

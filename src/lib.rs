@@ -4,10 +4,11 @@
 //! A few photos of a flat material under a light at several elevations become a *shading map*:
 //! slices whose average radiance rises linearly. Any BRDF then picks the slice per pixel through
 //! r = rho * f_r * cos(theta_i). Data flows one way: [`capture`] -> [`shading_map`] ->
-//! [`synth`] -> [`compress`] -> [`lookup`] -> [`render`], over the low layers [`io`],
-//! [`color`], [`linear_image`] and [`principal_components`]; no module imports one later in
-//! the flow; [`ground_truth`] (the procedural materials the samples photograph) and, with the
-//! `lab` feature, `evaluation` and `bench` stand outside it and measure it.
+//! [`synth`] -> [`compress`](mod@compress) -> [`lookup`](mod@lookup) ->
+//! [`render`](mod@render), over the low layers [`io`], [`color`], [`linear_image`] and
+//! [`principal_components`]; no module imports one later in the flow; [`ground_truth`] (the
+//! procedural materials the samples photograph) and, with the `lab` feature, `evaluation` and
+//! `bench` stand outside it and measure it.
 //! [`pipeline`] runs the build's stages end to end and [`project`] runs a whole
 //! project, keeping each stage's result; the CLI and the editor are thin shells over both.
 //!
@@ -51,7 +52,8 @@ pub use capture::{
 };
 pub use compress::{
     compress, error_heat_map, fit_errors, read_compressed_map, smallest_model,
-    write_compressed_map, CompressedMap, CompressionModel, FitError, ModelChoice, Precision,
+    write_compressed_map, CompressedMap, CompressionModel, FitError, FitErrors, ModelChoice,
+    Precision, SmallestModel,
 };
 pub use error::{Error, Result};
 pub use export::{export_material, ExportFormat, ExportManifest, ExportOptions, MapEncoding};
@@ -60,7 +62,9 @@ pub use io::png_image::write_png_rgb8;
 pub use linear_image::LinearImage;
 pub use lookup::{lookup, lookup_toward, AboveMax, Technique};
 pub use material::{read_material, Material};
-pub use pipeline::{BuildOptions, BuildReport, TileRecord, DEFAULT_SIZE, DEFAULT_SLICES};
+pub use pipeline::{
+    BuildOptions, BuildReport, SectorCount, SliceCount, TileRecord, DEFAULT_SIZE, DEFAULT_SLICES,
+};
 pub use project::{
     build_material, make_material, make_material_with_progress, CompressionSettings, ExportChoice,
     MadeMaterial, Project, ProjectOutputs, ProjectRun, ProjectStage,

@@ -143,7 +143,7 @@ pub fn bench_compress(
             for precision in Precision::ALL {
                 let (quantize_seconds, compressed) =
                     median_seconds(runs, || fitted.quantize(precision));
-                let (error, _) = fit_errors(map, &compressed);
+                let error = fit_errors(map, &compressed).total;
                 let row = CompressRow {
                     input: input.name.clone(),
                     model: model.to_string(),

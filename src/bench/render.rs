@@ -111,7 +111,7 @@ pub fn bench_sectors(
     for &count in counts {
         let options = BuildOptions {
             size: Some(size),
-            azimuth_sectors: count,
+            azimuth_sectors: crate::pipeline::SectorCount::of(count),
             capture: CaptureOptions {
                 selection: LightSelection::All,
                 ..CaptureOptions::default()

@@ -164,13 +164,13 @@ pub fn shrunk_size((width, height): (u32, u32), longest: u32) -> (u32, u32) {
 /// multiply and add.
 ///
 /// Where the image shrinks 5 times or more along an axis, its samples are first averaged over
-/// runs of up to 2/5 of the scale ([`BOX_RUN_PER_SCALE`]): across, the row source averages
+/// runs of up to 2/5 of the scale (`BOX_RUN_PER_SCALE`): across, the row source averages
 /// them as it decodes; down, runs of rows are summed before their one horizontal pass. The
 /// tent then weighs a half to a third as many samples on each axis, so filtering costs less
 /// than reading the codes, and the kernel (that box, then the tent) widens by under 4% in
 /// standard deviation.
 ///
-/// The target rows are made in bands of [`BAND_ROWS`], in parallel: each band filters the
+/// The target rows are made in bands of `BAND_ROWS`, in parallel: each band filters the
 /// source rows (or runs of rows) its vertical taps reach, one at a time, and adds each into
 /// the target rows that weigh it. No image of source height is held, and each target texel
 /// sums its taps in source order, so the result does not depend on the banding or the thread

@@ -58,13 +58,21 @@ pub fn candidates(slices: usize) -> Vec<(CompressionModel, Precision)> {
         .collect()
 }
 
+/// What [`smallest_model`] found: the material compressed, and the choice with every
+/// candidate tried.
+#[derive(Debug, Clone)]
+pub struct SmallestModel {
+    pub compressed: AzimuthSectors<CompressedMap>,
+    pub choice: ModelChoice,
+}
+
 /// The smallest model and precision whose RMS against `material` (every sector, texel, slice
 /// and channel; one model for every sector, as the file and the renderers hold them) is at
 /// most `max_rms`.
 pub fn smallest_model(
     material: &impl AsSectors<ShadingMap>,
     max_rms: f64,
-) -> Result<(AzimuthSectors<CompressedMap>, ModelChoice)> {
+) -> Result<SmallestModel> {
     check_error_budget("max error", max_rms, "the map's radiance")?;
     let mut tried = Vec::new();
     for (model, precision) in candidates(material.sector_maps()[0].slice_count()) {
@@ -72,13 +80,13 @@ pub fn smallest_model(
         let Ok(compressed) = compress(material, model, precision) else {
             continue;
         };
-        let rms = fit_errors(material, &compressed).0.rms;
+        let rms = fit_errors(material, &compressed).total.rms;
         let bytes_per_texel = compressed.first().bytes_per_texel();
         tried.push((format!("{model} {precision}"), bytes_per_texel, rms));
         if rms <= max_rms {
-            return Ok((
+            return Ok(SmallestModel {
                 compressed,
-                ModelChoice {
+                choice: ModelChoice {
                     model,
                     precision,
                     bytes_per_texel,
@@ -86,7 +94,7 @@ pub fn smallest_model(
                     max_rms,
                     tried,
                 },
-            ));
+            });
         }
     }
     let best = tried

@@ -17,12 +17,21 @@ pub struct FitError {
     pub psnr_db: f64,
 }
 
-/// Per-texel RMS over sectors, slices and channels (for heat maps), and the totals, of a
-/// compressed material against its full one (a lone map is one sector).
+/// A compressed material's errors against its full one.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FitErrors {
+    /// Over every sector, texel, slice and channel.
+    pub total: FitError,
+    /// Each texel's RMS over sectors, slices and channels, row-major (for heat maps).
+    pub per_texel: Vec<f32>,
+}
+
+/// The errors of a compressed material against its full one (a lone map is one sector): the
+/// totals and each texel's.
 pub fn fit_errors(
     full: &impl AsSectors<ShadingMap>,
     compressed: &impl AsSectors<CompressedMap>,
-) -> (FitError, Vec<f32>) {
+) -> FitErrors {
     let pairs: Vec<(&ShadingMap, &CompressedMap)> = full
         .sector_maps()
         .iter()
@@ -59,18 +68,17 @@ pub fn fit_errors(
     } else {
         f64::INFINITY
     };
-    let heat = per_texel
-        .iter()
-        .map(|t| (t.0 / values as f64).sqrt() as f32)
-        .collect();
-    (
-        FitError {
+    FitErrors {
+        total: FitError {
             rms,
             max_error,
             psnr_db,
         },
-        heat,
-    )
+        per_texel: per_texel
+            .iter()
+            .map(|t| (t.0 / values as f64).sqrt() as f32)
+            .collect(),
+    }
 }
 
 /// The error heat map's white point: the 99.9th percentile of the per-texel errors, so a few

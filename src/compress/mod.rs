@@ -11,8 +11,8 @@ pub mod model;
 pub mod power_fit;
 pub mod quantize;
 
-pub use budget::{smallest_model, ModelChoice};
+pub use budget::{smallest_model, ModelChoice, SmallestModel};
 pub use compressed_map::{compress, fit, CompressedMap, CompressedMetadata, FittedMap};
 pub use file::{read_compressed_map, write_compressed_map};
-pub use fit_error::{error_heat_map, fit_errors, FitError};
+pub use fit_error::{error_heat_map, fit_errors, FitError, FitErrors};
 pub use model::{CompressionModel, Precision};

@@ -70,7 +70,7 @@ fn compare(
             continue;
         };
         let seconds = started.elapsed().as_secs_f64();
-        let (error, _) = fit_errors(map, &compressed);
+        let error = fit_errors(map, &compressed).total;
         rows.push(ModelComparison {
             model,
             rms: error.rms,
@@ -103,9 +103,9 @@ pub struct RunOutputs {
 impl RunOutputs {
     fn of(run: &ProjectRun) -> Self {
         let fit_of = |map: &crate::ShadingMap, compressed: &crate::CompressedMap| {
-            let (error, per_texel) = fit_errors(map, compressed);
-            let (heat, scale) = error_heat_map(&per_texel);
-            (error, heat, scale)
+            let errors = fit_errors(map, compressed);
+            let (heat, scale) = error_heat_map(&errors.per_texel);
+            (errors.total, heat, scale)
         };
         let fit = match (run.shading_map(), run.compressed()) {
             (Some(maps), Some(compressed)) => maps
@@ -198,7 +198,7 @@ impl Worker {
                     if let Job::Smallest(map, max_rms) = &job {
                         send(match map.as_ref() {
                             Material::Full(map) => match smallest_model(map, *max_rms) {
-                                Ok((_, choice)) => Report::Smallest(choice),
+                                Ok(smallest) => Report::Smallest(smallest.choice),
                                 Err(error) => Report::Failed(error.to_string()),
                             },
                             Material::Compressed(_) => {

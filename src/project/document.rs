@@ -110,14 +110,17 @@ impl Project {
             .validate()
             .map_err(|e| setting_error("build", e))?;
         if let Some(compression) = self.compression {
-            if let CompressionModel::Pca { components } = compression.model {
-                if components > self.build.slices {
+            // A count that a budget picks is known only once built; compressing says then.
+            if let (CompressionModel::Pca { components }, Some(slices)) =
+                (compression.model, self.build.slices.fixed())
+            {
+                if components > slices {
                     return Err(setting_error(
                         "compression.model",
                         Error::parameter(
                             "PCA components",
                             components,
-                            format!("1 to the slice count ({})", self.build.slices),
+                            format!("1 to the slice count ({slices})"),
                         ),
                     ));
                 }

@@ -17,7 +17,7 @@ use crate::material::Material;
 use crate::pipeline::{
     build_report, fill_material_folder, linearize_as_asked, linearize_capture_sectors,
     render_preview, replace_material_folder, resample_capture, resample_capture_with_previews,
-    tile_material, BuildReport, Resampled, SectorChoices, TileRecord,
+    tile_material, BuildReport, Resampled, SectorChoices, SectorCount, SliceCount, TileRecord,
 };
 use crate::render::{render, RenderSettings};
 use crate::shading_map::linearize::Linearization;
@@ -118,8 +118,8 @@ type ResampleSettings = (Option<CropRect>, Option<u32>);
 /// The linearized material (one sector: the linearization's map), with each sector's images
 /// where there are several, and how their counts were picked.
 type SectorMaps = (AzimuthSectors, SectorChoices);
-/// What the sector stage depends on: the count, the fit, whether the count is picked.
-type SectorSettings = (usize, SectorFit, bool);
+/// What the sector stage depends on: the count (or that it is picked) and the fit.
+type SectorSettings = (SectorCount, SectorFit);
 
 /// The results of a project's stages, kept between runs.
 #[derive(Debug, Default)]
@@ -128,8 +128,8 @@ pub struct ProjectRun {
     previews: bool,
     capture: Option<Kept<(PathBuf, CaptureOptions), Capture>>,
     resampled: Option<Kept<ResampleSettings, Resampled>>,
-    /// Kept for the slice count and the slice error budget.
-    linearization: Option<Kept<(usize, Option<f64>), Linearization>>,
+    /// Kept for the slice count (or the error budget that picks it).
+    linearization: Option<Kept<SliceCount, Linearization>>,
     /// The linearized material: the linearization's map, or maps per sector of light azimuth
     /// where the project asks for several.
     sectors: Option<Kept<SectorSettings, SectorMaps>>,
@@ -246,8 +246,7 @@ impl ProjectRun {
             return Ok(ran);
         }
 
-        let slice_settings = (build.slices, build.max_slice_error);
-        let remade = refresh(&mut self.linearization, &slice_settings, remade, || {
+        let remade = refresh(&mut self.linearization, &build.slices, remade, || {
             progress(ProjectStage::Linearize);
             linearize_as_asked(&resampled.images, build)
         })?;
@@ -257,11 +256,7 @@ impl ProjectRun {
             return Ok(ran);
         }
 
-        let sector_settings = (
-            build.azimuth_sectors,
-            build.sector_fit,
-            build.azimuth_sectors_auto,
-        );
+        let sector_settings = (build.azimuth_sectors, build.sector_fit);
         let remade = refresh(&mut self.sectors, &sector_settings, remade, || {
             if !build.makes_sectors() {
                 let one = AzimuthSectors::one(linearization.map.clone());

@@ -5,8 +5,8 @@
 //! 4096x4096 from a 512x512 exemplar is hours. The default searches coarse to fine instead:
 //! block means of the overlap against block means of the exemplar on the block grid of
 //! origins, then the best few searched again with blocks half the side around them, down to
-//! every origin around the best [`REFINED`], scored texel by texel. Blocks grow with the input
-//! (up to [`COARSE_CANDIDATES`] origins on their grid), so the cost per patch grows far slower
+//! every origin around the best `REFINED`, scored texel by texel. Blocks grow with the input
+//! (up to `COARSE_CANDIDATES` origins on their grid), so the cost per patch grows far slower
 //! than the input.
 
 use rayon::prelude::*;
@@ -29,7 +29,7 @@ pub(super) const REFINED: usize = 16;
 
 /// How widely the coarse-to-fine search looks: the candidates each block level keeps for the
 /// next, and those of the last level searched texel by texel around them. The defaults are
-/// [`KEPT_PER_LEVEL`] and [`REFINED`]; the bench sweeps others (speed against the
+/// `KEPT_PER_LEVEL` and `REFINED`; the bench sweeps others (speed against the
 /// [`SearchAudit`](super::SearchAudit)'s objective ratio).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 pub struct SearchBreadth {
@@ -54,7 +54,7 @@ pub enum PatchSearch {
     /// Every allowed origin, scored on every overlap texel: the reference, slow on big jobs.
     Exhaustive,
     /// Block means of the overlap matched on the block grid of origins, the best searched
-    /// again with blocks half the side, the last level's best [`REFINED`] texel by texel
+    /// again with blocks half the side, the last level's best `REFINED` texel by texel
     /// around them. Overlaps under 8 texels, whose blocks would be single texels, are
     /// searched exhaustively.
     #[default]

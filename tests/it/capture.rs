@@ -68,7 +68,7 @@ fn a_capture_loads_sorted_by_elevation() {
 }
 
 #[test]
-#[cfg_attr(not(feature = "slow-tests"), ignore = "slow tier")]
+#[ignore = "slow tier: cargo test -- --include-ignored"]
 fn the_painted_icon_dome_parses_despite_trailing_spaces_and_blank_lines() {
     let Some(folder) = common::shared_capture("realrti-item4") else {
         return;
@@ -94,7 +94,7 @@ fn the_painted_icon_dome_parses_despite_trailing_spaces_and_blank_lines() {
 }
 
 #[test]
-#[cfg_attr(not(feature = "slow-tests"), ignore = "slow tier")]
+#[ignore = "slow tier: cargo test -- --include-ignored"]
 fn a_chosen_azimuth_is_honoured_and_an_empty_arc_is_a_clear_error() {
     let Some(folder) = common::shared_capture("realrti-item1") else {
         return;

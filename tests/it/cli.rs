@@ -162,7 +162,7 @@ fn generate_build_info_and_render_work_together() {
 }
 
 #[test]
-#[cfg_attr(not(feature = "slow-tests"), ignore = "slow tier")]
+#[ignore = "slow tier: cargo test -- --include-ignored"]
 fn the_real_captures_build_with_their_quirks() {
     for name in ["realrti-item1", "realrti-item4"] {
         let Some(capture) = common::shared_capture(name) else {

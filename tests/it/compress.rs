@@ -103,9 +103,9 @@ fn every_model_stays_finite_and_in_range_on_the_hard_cases() {
                         }
                     }
                 }
-                let (error, heat) = fit_errors(&map, &compressed);
-                assert!(error.rms.is_finite() && error.max_error.is_finite());
-                assert!(heat.iter().all(|e| e.is_finite()));
+                let errors = fit_errors(&map, &compressed);
+                assert!(errors.total.rms.is_finite() && errors.total.max_error.is_finite());
+                assert!(errors.per_texel.iter().all(|e| e.is_finite()));
                 for layer in [0.0, 0.5, (n - 1) as f32, n as f32 * 3.0] {
                     let value = compressed.sample_layer(glam::Vec2::new(0.3, 0.5), layer);
                     assert!(value.is_finite() && value.min_element() >= 0.0);
@@ -242,7 +242,7 @@ fn power_free_and_richer_models_beat_the_paper_on_the_sample() {
     let map = sample_map(64);
     let rms = |model| {
         fit_errors(&map, &compress(&map, model, Precision::F32).unwrap())
-            .0
+            .total
             .rms
     };
     let paper = rms(CompressionModel::Paper);
@@ -308,7 +308,7 @@ fn renders_from_compressed_maps_look_like_the_full_map() {
     let tone = ToneMapping::default();
     for model in CompressionModel::all() {
         let compressed = compress(&map, model, Precision::F16).unwrap();
-        let (error, _) = fit_errors(&map, &compressed);
+        let error = fit_errors(&map, &compressed).total;
         let image = render(&compressed, &settings).unwrap();
         let mean: f64 = image
             .pixels

@@ -67,7 +67,7 @@ fn editor_opening_path(path: std::path::PathBuf, tofu: bool) -> Harness<'static,
 fn small_project() -> Project {
     let mut project = Project::for_capture(common::bundled_sample());
     project.build.size = Some(96);
-    project.build.slices = 6;
+    project.build.slices = shadingmap::SliceCount::Fixed(6);
     project.build.preview_size = 48;
     project
 }
@@ -128,7 +128,7 @@ fn difference(a: &image::RgbaImage, b: &image::RgbaImage) -> f64 {
 }
 
 #[test]
-#[cfg_attr(not(feature = "slow-tests"), ignore = "slow tier")]
+#[ignore = "slow tier: cargo test -- --include-ignored"]
 fn every_step_shows_the_sample() {
     let mut project = small_project();
     project.build.tile = Some(SynthesisOptions {
@@ -160,7 +160,7 @@ fn every_step_shows_the_sample() {
 }
 
 #[test]
-#[cfg_attr(not(feature = "slow-tests"), ignore = "slow tier")]
+#[ignore = "slow tier: cargo test -- --include-ignored"]
 fn a_new_brdf_changes_the_preview_and_undo_brings_the_old_one_back() {
     let Some(mut harness) = editor(small_project()) else {
         return;
@@ -186,7 +186,7 @@ fn a_new_brdf_changes_the_preview_and_undo_brings_the_old_one_back() {
 }
 
 #[test]
-#[cfg_attr(not(feature = "slow-tests"), ignore = "slow tier")]
+#[ignore = "slow tier: cargo test -- --include-ignored"]
 fn cropping_rebuilds_and_tiling_runs_on_the_worker() {
     let Some(mut harness) = editor(small_project()) else {
         return;
@@ -231,7 +231,7 @@ fn cropping_rebuilds_and_tiling_runs_on_the_worker() {
 }
 
 #[test]
-#[cfg_attr(not(feature = "slow-tests"), ignore = "slow tier")]
+#[ignore = "slow tier: cargo test -- --include-ignored"]
 fn saving_writes_a_project_that_run_turns_into_the_export_files() {
     let Some(mut harness) = editor(small_project()) else {
         return;
@@ -275,7 +275,7 @@ fn saving_writes_a_project_that_run_turns_into_the_export_files() {
 }
 
 #[test]
-#[cfg_attr(not(feature = "slow-tests"), ignore = "slow tier")]
+#[ignore = "slow tier: cargo test -- --include-ignored"]
 fn a_corrupt_light_file_is_a_message_not_a_crash() {
     let Some(mut harness) = editor(small_project()) else {
         return;
@@ -320,7 +320,7 @@ fn settle_or_fail(harness: &mut Harness<'_, EditorApp>) {
 }
 
 #[test]
-#[cfg_attr(not(feature = "slow-tests"), ignore = "slow tier")]
+#[ignore = "slow tier: cargo test -- --include-ignored"]
 fn a_dropped_folder_opens_it() {
     let Some(mut harness) = editor(small_project()) else {
         return;
@@ -357,7 +357,7 @@ impl egui::DroppedFile for DroppedPath {
 }
 
 #[test]
-#[cfg_attr(not(feature = "slow-tests"), ignore = "slow tier")]
+#[ignore = "slow tier: cargo test -- --include-ignored"]
 fn an_image_left_out_in_the_table_is_left_out_of_the_map_and_comes_back() {
     let Some(mut harness) = editor(small_project()) else {
         return;
@@ -380,7 +380,7 @@ fn an_image_left_out_in_the_table_is_left_out_of_the_map_and_comes_back() {
 }
 
 #[test]
-#[cfg_attr(not(feature = "slow-tests"), ignore = "slow tier")]
+#[ignore = "slow tier: cargo test -- --include-ignored"]
 fn the_compress_step_compares_the_models_in_a_table() {
     let Some(mut harness) = editor(small_project()) else {
         return;
@@ -425,7 +425,7 @@ fn the_compress_step_compares_the_models_in_a_table() {
 }
 
 #[test]
-#[cfg_attr(not(feature = "slow-tests"), ignore = "slow tier")]
+#[ignore = "slow tier: cargo test -- --include-ignored"]
 fn a_right_drag_on_the_sphere_moves_the_light_to_the_pointer() {
     let Some(mut harness) = editor(small_project()) else {
         return;
@@ -463,7 +463,7 @@ fn a_right_drag_on_the_sphere_moves_the_light_to_the_pointer() {
 }
 
 #[test]
-#[cfg_attr(not(feature = "slow-tests"), ignore = "slow tier")]
+#[ignore = "slow tier: cargo test -- --include-ignored"]
 fn masks_are_drawn_on_the_crop_and_scrolling_zooms_it() {
     let Some(mut harness) = editor(small_project()) else {
         return;

@@ -349,7 +349,10 @@ fn the_budgets_pick_the_fewest_slices_and_the_smallest_model_that_meet_them() {
     assert!(error.contains("the best is"), "{error}");
 
     let map = &linearization.map;
-    let (compressed, model) = shadingmap::smallest_model(map, 0.004).unwrap();
+    let shadingmap::SmallestModel {
+        compressed,
+        choice: model,
+    } = shadingmap::smallest_model(map, 0.004).unwrap();
     assert!(model.rms <= 0.004);
     assert_eq!(compressed.first().bytes_per_texel(), model.bytes_per_texel);
     let (last, earlier) = model.tried.split_last().unwrap();
@@ -357,8 +360,8 @@ fn the_budgets_pick_the_fewest_slices_and_the_smallest_model_that_meet_them() {
     assert!(earlier
         .iter()
         .all(|&(_, bytes, rms)| rms > 0.004 && bytes <= last.1));
-    let (_, full) = shadingmap::fit_errors(map, &compressed);
-    assert_eq!(full.len(), (map.width() * map.height()) as usize);
+    let per_texel = shadingmap::fit_errors(map, &compressed).per_texel;
+    assert_eq!(per_texel.len(), (map.width() * map.height()) as usize);
 }
 
 #[test]

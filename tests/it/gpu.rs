@@ -43,7 +43,7 @@ fn differences(a: &[u8], b: &[u8]) -> (f64, u8) {
 }
 
 #[test]
-#[cfg_attr(not(feature = "slow-tests"), ignore = "slow tier")]
+#[ignore = "slow tier: cargo test -- --include-ignored"]
 fn every_technique_and_brdf_matches_the_cpu_reference() {
     let Some(context) = context() else {
         return;
@@ -80,7 +80,7 @@ fn every_technique_and_brdf_matches_the_cpu_reference() {
 }
 
 #[test]
-#[cfg_attr(not(feature = "slow-tests"), ignore = "slow tier")]
+#[ignore = "slow tier: cargo test -- --include-ignored"]
 fn the_plane_perspective_and_several_lights_match_too() {
     let Some(context) = context() else {
         return;
@@ -125,7 +125,7 @@ fn the_plane_perspective_and_several_lights_match_too() {
 }
 
 #[test]
-#[cfg_attr(not(feature = "slow-tests"), ignore = "slow tier")]
+#[ignore = "slow tier: cargo test -- --include-ignored"]
 fn compressed_maps_match_the_cpu_reference() {
     let Some(context) = context() else {
         return;
@@ -173,7 +173,7 @@ fn compressed_maps_match_the_cpu_reference() {
 /// material repeated 24 times, one sample per pixel, is closer to a 64-sample CPU reference
 /// with mipmaps than without.
 #[test]
-#[cfg_attr(not(feature = "slow-tests"), ignore = "slow tier")]
+#[ignore = "slow tier: cargo test -- --include-ignored"]
 fn mipmaps_reduce_aliasing_of_a_minified_material() {
     let Some(context) = context() else {
         return;
@@ -234,7 +234,7 @@ fn mipmaps_reduce_aliasing_of_a_minified_material() {
 /// ToneMapping. Drawn inside a larger target at an offset through a viewport, as an editor
 /// embeds it, it gives the same pixels there.
 #[test]
-#[cfg_attr(not(feature = "slow-tests"), ignore = "slow tier")]
+#[ignore = "slow tier: cargo test -- --include-ignored"]
 fn display_output_matches_the_cpu_tone_curve_and_embeds_at_an_offset() {
     let Some(context) = context() else {
         return;

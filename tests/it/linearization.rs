@@ -64,7 +64,7 @@ fn the_leather_sample_linearizes() {
 }
 
 #[test]
-#[cfg_attr(not(feature = "slow-tests"), ignore = "slow tier")]
+#[ignore = "slow tier: cargo test -- --include-ignored"]
 fn a_real_dome_capture_linearizes_along_one_arc() {
     let Some(folder) = common::shared_capture("realrti-item1") else {
         return;
@@ -82,7 +82,7 @@ fn a_real_dome_capture_linearizes_along_one_arc() {
     assert_linear(&map);
     for slices in [2, 5, 16] {
         let options = BuildOptions {
-            slices,
+            slices: shadingmap::SliceCount::Fixed(slices),
             ..options.clone()
         };
         let (map, _) = common::one_map(&folder, &options, &|_| {}).unwrap();

@@ -1,10 +1,10 @@
 //! The integration tests, one binary with a module per area, so that the wgpu and eframe stack
 //! links once rather than once per file.
 //!
-//! Two tiers: `cargo test` runs every module's logic on small inputs in a few minutes; the
-//! slow tier (the editor, the GPU, the real captures, production sizes) is compiled always and
-//! runs with `cargo test --features gpu,slow-tests`, which `.ci/run` does. A test of the slow
-//! tier carries `#[cfg_attr(not(feature = "slow-tests"), ignore = "slow tier")]`.
+//! Two tiers from the same build: `cargo test` runs every module's logic on small inputs in
+//! under a minute; the slow tier (the editor, the GPU, the real captures, production sizes)
+//! carries `#[ignore = "slow tier: ..."]` and runs as well with `cargo test -- --include-ignored`,
+//! which `.ci/run` does.
 
 mod common;
 

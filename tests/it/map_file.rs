@@ -9,7 +9,7 @@ use shadingmap::ShadingMap;
 fn sample_map() -> ShadingMap {
     let options = BuildOptions {
         size: Some(61),
-        slices: 6,
+        slices: shadingmap::SliceCount::Fixed(6),
         ..BuildOptions::default()
     };
     common::one_map(&common::bundled_sample(), &options, &|_| {})

@@ -35,7 +35,7 @@ fn text(path: &Path) -> &str {
 fn small_project() -> Project {
     let mut project = Project::for_capture(common::bundled_sample());
     project.build.size = Some(48);
-    project.build.slices = 4;
+    project.build.slices = shadingmap::SliceCount::Fixed(4);
     project.build.preview_size = 32;
     project.build.tile = Some(SynthesisOptions {
         patch: 16,
@@ -276,6 +276,70 @@ fn impossible_settings_are_refused_naming_the_setting() {
     }
     std::fs::write(folder.path().join("bad.json"), b"\xff\x00{").unwrap();
     assert!(Project::read(&folder.path().join("bad.json")).is_err());
+}
+
+#[test]
+fn the_counts_read_as_written_and_from_files_of_the_earlier_form() {
+    use shadingmap::{SectorCount, SliceCount};
+    let folder = tempfile::tempdir().unwrap();
+    let path = folder.path().join("project.json");
+    let read = |build: serde_json::Value| {
+        let json = serde_json::json!({"capture": "c", "build": build});
+        std::fs::write(&path, json.to_string()).unwrap();
+        Project::read(&path)
+    };
+    // Files written before the counts were enums: a budget and a flag beside the counts.
+    let earlier = read(serde_json::json!({
+        "slices": 6, "max_slice_error": 0.02, "azimuth_sectors": 4, "azimuth_sectors_auto": true,
+        "capture": {"selection": "all"}
+    }))
+    .unwrap();
+    assert_eq!(
+        earlier.build.slices,
+        SliceCount::FewestWithin {
+            fewest_within: 0.02
+        }
+    );
+    assert_eq!(earlier.build.azimuth_sectors, SectorCount::Auto);
+    let plain = read(serde_json::json!({"slices": 6, "max_slice_error": null,
+        "azimuth_sectors": 1, "azimuth_sectors_auto": false}))
+    .unwrap();
+    assert_eq!(plain.build.slices, SliceCount::Fixed(6));
+    assert_eq!(plain.build.azimuth_sectors, SectorCount::One);
+    // Today's form, as a person reads it, round trips.
+    let mut project = earlier.clone();
+    project.build.azimuth_sectors = SectorCount::Fixed(8);
+    for (sectors, text) in [
+        (SectorCount::Fixed(8), "8"),
+        (SectorCount::Auto, "\"auto\""),
+    ] {
+        project.build.azimuth_sectors = sectors;
+        project.write(&path).unwrap();
+        let written = std::fs::read_to_string(&path).unwrap();
+        assert!(written.contains("\"fewest_within\": 0.02"), "{written}");
+        assert!(
+            written.contains(&format!("\"azimuth_sectors\": {text}")),
+            "{written}"
+        );
+        assert!(!written.contains("max_slice_error"), "{written}");
+        assert_eq!(Project::read(&path).unwrap().build, project.build);
+    }
+    // Neither form: refused, saying what each setting takes.
+    for (build, expected) in [
+        (serde_json::json!({"slices": "many"}), "a slice count or"),
+        (
+            serde_json::json!({"slices": {"within": 0.1}}),
+            "a slice count or",
+        ),
+        (serde_json::json!({"azimuth_sectors": "most"}), "or auto"),
+        (
+            serde_json::json!({"slices": {"fewest_within": -1.0}}),
+            "max slice error",
+        ),
+    ] {
+        let error = read(build.clone()).unwrap_err().to_string();
+        assert!(error.contains(expected), "{build}: {error}");
+    }
 }
 
 /// Every file under `folder`, relative to it, sorted.

@@ -33,7 +33,7 @@ fn dome_capture(folder: &Path, size: u32) -> PathBuf {
 fn sector_options(count: usize, size: u32) -> BuildOptions {
     BuildOptions {
         size: Some(size),
-        azimuth_sectors: count,
+        azimuth_sectors: shadingmap::SectorCount::of(count),
         capture: CaptureOptions {
             selection: LightSelection::All,
             ..CaptureOptions::default()
@@ -82,14 +82,17 @@ fn a_sector_file_reads_back_and_every_command_takes_it() {
     assert!(stdout.contains("per sector, 4 sectors"), "{stdout}");
     let compressed = read_compressed_map(&compressed_path).unwrap();
     assert_eq!(compressed.count(), 4);
-    let (error, per_texel) = shadingmap::fit_errors(&sectors, &compressed);
+    let shadingmap::FitErrors {
+        total: error,
+        per_texel,
+    } = shadingmap::fit_errors(&sectors, &compressed);
     assert!(error.rms <= 0.01, "rms {}", error.rms);
     assert_eq!(per_texel.len(), 24 * 24);
     assert_eq!(image::image_dimensions(&heat_path).unwrap(), (24, 24));
     // Each sector's error counts: the per-texel RMS over all sectors is at least each
     // sector's own RMS over them divided by the sector count's root.
     for (map, fitted) in sectors.maps().iter().zip(compressed.maps()) {
-        let (own, _) = shadingmap::fit_errors(map, fitted);
+        let own = shadingmap::fit_errors(map, fitted).total;
         assert!(
             own.rms <= error.rms * 2.0 + 1e-9,
             "{} vs {}",
@@ -118,7 +121,7 @@ fn sectors_need_lights_from_every_azimuth_and_a_sane_count() {
     let folder = tempfile::tempdir().unwrap();
     let capture = dome_capture(folder.path(), 16);
     let arc = BuildOptions {
-        azimuth_sectors: 4,
+        azimuth_sectors: shadingmap::SectorCount::Fixed(4),
         ..BuildOptions::default()
     };
     let refused = make_material(&capture, &arc).unwrap_err().to_string();
@@ -556,7 +559,9 @@ fn a_slice_budget_picks_the_sectors_slice_count() {
     .images;
     for budget in [0.05, 0.02] {
         let mut options = sector_options(4, 16);
-        options.max_slice_error = Some(budget);
+        options.slices = shadingmap::SliceCount::FewestWithin {
+            fewest_within: budget,
+        };
         let MadeMaterial {
             material: sectors,
             report,
@@ -577,7 +582,7 @@ fn a_slice_budget_picks_the_sectors_slice_count() {
             assert!(missed > budget, "{choice:?}");
         }
         let mut one_map = options.clone();
-        one_map.azimuth_sectors = 1;
+        one_map.azimuth_sectors = shadingmap::SectorCount::One;
         match make_material(&capture, &one_map) {
             Ok(one) => {
                 let one_choice = one.report.slice_choice.expect("one map's choice");

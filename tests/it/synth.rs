@@ -16,7 +16,7 @@ use shadingmap::{Error, LinearImage};
 fn built(folder: &std::path::Path, size: u32, slices: usize) -> ShadingMap {
     let options = BuildOptions {
         size: Some(size),
-        slices,
+        slices: shadingmap::SliceCount::Fixed(slices),
         ..BuildOptions::default()
     };
     common::one_map(folder, &options, &|_| {}).unwrap().0
@@ -61,7 +61,7 @@ fn assert_tileable(input: &ShadingMap, options: &SynthesisOptions) {
 }
 
 #[test]
-#[cfg_attr(not(feature = "slow-tests"), ignore = "slow tier")]
+#[ignore = "slow tier: cargo test -- --include-ignored"]
 fn the_sample_becomes_a_larger_tileable_map() {
     let input = built(&common::bundled_sample(), 128, 8);
     assert_tileable(
@@ -111,7 +111,7 @@ fn the_sample_becomes_a_larger_tileable_map() {
 }
 
 #[test]
-#[cfg_attr(not(feature = "slow-tests"), ignore = "slow tier")]
+#[ignore = "slow tier: cargo test -- --include-ignored"]
 fn the_leather_sample_becomes_tileable() {
     // Random cells: tiling is not free. The configuration, 256x256 to 512x512.
     let input = built(&common::root().join("assets/captures/leather"), 256, 8);
@@ -119,7 +119,7 @@ fn the_leather_sample_becomes_tileable() {
 }
 
 #[test]
-#[cfg_attr(not(feature = "slow-tests"), ignore = "slow tier")]
+#[ignore = "slow tier: cargo test -- --include-ignored"]
 fn a_real_capture_becomes_tileable() {
     let Some(folder) = common::shared_capture("realrti-item1") else {
         return;
@@ -135,7 +135,7 @@ fn a_real_capture_becomes_tileable() {
 /// grid holds more origins than the coarsest level scores). The fast search is also the same
 /// on one thread and on three.
 #[test]
-#[cfg_attr(not(feature = "slow-tests"), ignore = "slow tier")]
+#[ignore = "slow tier: cargo test -- --include-ignored"]
 fn the_fast_search_keeps_the_exhaustive_search_quality() {
     for (input_size, output_size) in [(128, 256), (320, 192)] {
         let input = built(&common::bundled_sample(), input_size, 8);
@@ -181,7 +181,7 @@ fn the_fast_search_keeps_the_exhaustive_search_quality() {
 /// optima's, on the samples at their full 512x512, where the search takes its widest blocks
 /// and misses the optimum at some placements (`bench synth-search`).
 #[test]
-#[cfg_attr(not(feature = "slow-tests"), ignore = "slow tier")]
+#[ignore = "slow tier: cargo test -- --include-ignored"]
 fn the_fast_search_is_within_the_rule_of_the_optimum_at_every_placement() {
     for (sample, name) in [
         (common::bundled_sample(), "weave"),

@@ -2,7 +2,7 @@
 
 use std::path::PathBuf;
 
-use clap::{Parser, Subcommand, ValueEnum};
+use clap::{Parser, Subcommand};
 
 use shadingmap::brdf::BRDF_SYNTAX;
 use shadingmap::export::ExportFormat;
@@ -123,7 +123,7 @@ pub struct SynthArgs {
 }
 
 #[cfg(feature = "lab")]
-#[derive(Clone, Copy, ValueEnum)]
+#[derive(Clone, Copy, clap::ValueEnum)]
 pub enum Suite {
     /// Every compression model and precision on each input (maps of 512x512).
     Compress,
@@ -286,8 +286,8 @@ pub struct BuildArgs {
     pub size: Option<u32>,
     /// Number of slices N (slice 0 is black), or `auto`: the fewest whose map reproduces the
     /// photographs within --max-error.
-    #[arg(long, default_value_t = SliceCount::Fixed(DEFAULT_SLICES))]
-    pub slices: SliceCount,
+    #[arg(long, default_value_t = SliceCountArg::Fixed(DEFAULT_SLICES))]
+    pub slices: SliceCountArg,
     /// With --slices auto: the RMS the map may stray from the photographs it was made of
     /// (linear radiance, 0..1 for 8-bit images), e.g. 0.01.
     #[arg(long)]
@@ -324,8 +324,8 @@ pub struct BuildArgs {
     /// shadows turn with the light. Takes every light above the horizon. 1: the paper's map.
     /// `auto` picks the count (2, 4, 8, 16 or 24) whose least-squares sectors predict each
     /// image best from the others.
-    #[arg(long, default_value = "1", conflicts_with = "azimuth", value_parser = parse_sector_count)]
-    pub azimuth_sectors: SectorCount,
+    #[arg(long, default_value = "1", conflicts_with = "azimuth")]
+    pub azimuth_sectors: shadingmap::SectorCount,
     /// How more than one sector is made: least-squares (every slice of every sector fitted at
     /// once to every image, as the renderers read them) or per-sector (Eq. 1 within each
     /// sector, from the lights in it).
@@ -419,29 +419,29 @@ pub struct GenerateArgs {
 
 /// `--slices`: a count, or `auto`.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub enum SliceCount {
+pub enum SliceCountArg {
     Fixed(usize),
     Auto,
 }
 
-impl std::str::FromStr for SliceCount {
+impl std::str::FromStr for SliceCountArg {
     type Err = String;
     fn from_str(text: &str) -> Result<Self, String> {
         match text.trim() {
-            "auto" => Ok(SliceCount::Auto),
+            "auto" => Ok(SliceCountArg::Auto),
             number => number
                 .parse()
-                .map(SliceCount::Fixed)
+                .map(SliceCountArg::Fixed)
                 .map_err(|_| format!("expected a slice count or `auto`, not `{number}`")),
         }
     }
 }
 
-impl std::fmt::Display for SliceCount {
+impl std::fmt::Display for SliceCountArg {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
-            SliceCount::Fixed(count) => write!(f, "{count}"),
-            SliceCount::Auto => f.write_str("auto"),
+            SliceCountArg::Fixed(count) => write!(f, "{count}"),
+            SliceCountArg::Auto => f.write_str("auto"),
         }
     }
 }
@@ -461,27 +461,4 @@ impl std::str::FromStr for ModelChoiceArg {
             model => model.parse().map(ModelChoiceArg::Model),
         }
     }
-}
-
-/// `--azimuth-sectors`: a count, or `auto`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum SectorCount {
-    Fixed(usize),
-    Auto,
-}
-
-impl SectorCount {
-    /// Whether it asks for maps per sector rather than the paper's one map.
-    pub fn makes_sectors(self) -> bool {
-        self != SectorCount::Fixed(1)
-    }
-}
-
-fn parse_sector_count(text: &str) -> Result<SectorCount, String> {
-    if text == "auto" {
-        return Ok(SectorCount::Auto);
-    }
-    text.parse().map(SectorCount::Fixed).map_err(|_| {
-        format!("{text:?}: expected a sector count (1 for the paper's one map) or auto")
-    })
 }

@@ -4,7 +4,7 @@ use std::path::Path;
 
 use anyhow::Result;
 
-use crate::output::{progress_line, say, tell};
+use crate::output::{progress_line, say, tell, write_json};
 
 use shadingmap::bench::compress::{bench_compress, CompressRow};
 use shadingmap::bench::synth::{bench_synth, find_peer, SynthRow};
@@ -12,7 +12,7 @@ use shadingmap::bench::{default_inputs, BenchInput};
 use shadingmap::{CompressionModel, SampleKind};
 
 use crate::args::{BenchArgs, Suite};
-use crate::{spinner, write_json};
+use crate::spinner;
 
 pub fn bench(args: BenchArgs) -> Result<()> {
     if args.runs == 0 {

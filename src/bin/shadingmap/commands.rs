@@ -4,7 +4,7 @@
 use std::path::Path;
 use std::time::Instant;
 
-use anyhow::{Context, Result};
+use anyhow::Result;
 use indicatif::{ProgressBar, ProgressStyle};
 
 use shadingmap::io::atomic::{
@@ -20,13 +20,13 @@ use shadingmap::{
     smallest_model, tile_map, write_compressed_map, write_exr_rgb, write_png_rgb8,
     write_sample_capture, BuildOptions, BuildReport, Camera, CancelToken, CaptureOptions, CropRect,
     Encoding, Light, LightSelection, MapSummary, Material, Project, ProjectRun, ProjectStage,
-    Projection, RenderSettings, SampleLighting, SamplePrecision, ShadingSource, SourceMask,
-    SynthesisOptions, ToneMapping, DEFAULT_SIZE, DEFAULT_SLICES,
+    Projection, RenderSettings, SampleLighting, SamplePrecision, ShadingSource, SliceCount,
+    SourceMask, SynthesisOptions, ToneMapping, DEFAULT_SIZE,
 };
 
 use crate::args::{
     BuildArgs, CompressArgs, GenerateArgs, InfoArgs, ModelChoiceArg, RenderArgs, RunArgs,
-    SectorCount, SliceCount, SynthArgs,
+    SliceCountArg, SynthArgs,
 };
 use crate::output::{say, tell};
 use crate::spinner;
@@ -62,19 +62,17 @@ fn build_options(args: &BuildArgs) -> Result<BuildOptions> {
         },
         crop: args.crop.as_deref().map(CropRect::parse).transpose()?,
         size: args.size,
-        slices: match args.slices {
-            SliceCount::Fixed(count) => count,
-            SliceCount::Auto => DEFAULT_SLICES,
-        },
-        max_slice_error: match (args.slices, args.max_error) {
-            (SliceCount::Auto, Some(error)) => Some(error),
-            (SliceCount::Auto, None) => {
+        slices: match (args.slices, args.max_error) {
+            (SliceCountArg::Auto, Some(fewest_within)) => {
+                SliceCount::FewestWithin { fewest_within }
+            }
+            (SliceCountArg::Auto, None) => {
                 anyhow::bail!("--slices auto needs --max-error E, the RMS the map may stray")
             }
-            (SliceCount::Fixed(_), Some(_)) => {
+            (SliceCountArg::Fixed(_), Some(_)) => {
                 anyhow::bail!("--max-error goes with --slices auto; a fixed count needs none")
             }
-            (SliceCount::Fixed(_), None) => None,
+            (SliceCountArg::Fixed(count), None) => SliceCount::Fixed(count),
         },
         precision: if args.float {
             SamplePrecision::Float
@@ -82,11 +80,7 @@ fn build_options(args: &BuildArgs) -> Result<BuildOptions> {
             SamplePrecision::Half
         },
         tile,
-        azimuth_sectors: match args.azimuth_sectors {
-            SectorCount::Fixed(count) => count,
-            SectorCount::Auto => 1,
-        },
-        azimuth_sectors_auto: args.azimuth_sectors == SectorCount::Auto,
+        azimuth_sectors: args.azimuth_sectors,
         sector_fit: args.sector_fit,
         ..BuildOptions::default()
     })
@@ -304,6 +298,7 @@ fn render_gpu(
     map: &Material,
     settings: &RenderSettings,
 ) -> Result<(shadingmap::LinearImage, String)> {
+    use anyhow::Context;
     shadingmap::render::gpu::render_material_headless(map, settings)?.context(
         "no GPU adapter found: install a Vulkan driver (Mesa's lavapipe: apt-get install \
          mesa-vulkan-drivers) or render without --gpu",
@@ -359,7 +354,7 @@ pub fn compress(args: CompressArgs) -> Result<()> {
             let bar = spinner("trying models from the smallest");
             let chosen = smallest_model(&material, max_rms);
             bar.finish_and_clear();
-            let (compressed, choice) = chosen?;
+            let shadingmap::SmallestModel { compressed, choice } = chosen?;
             say!(
                 "{} at {}: the smallest within RMS {max_rms} (tried {})",
                 choice.model,
@@ -383,11 +378,11 @@ pub fn compress(args: CompressArgs) -> Result<()> {
     let first = compressed.first();
     let (model, precision) = (first.metadata.model, first.metadata.precision);
     let seconds = started.elapsed().as_secs_f64();
-    let (error, per_texel) = fit_errors(&material, &compressed);
+    let errors = fit_errors(&material, &compressed);
     // The side output only once the main one is in place.
     write_compressed_map(&args.output, &compressed)?;
     if let Some(path) = &args.error_map {
-        let (heat, scale) = error_heat_map(&per_texel);
+        let (heat, scale) = error_heat_map(&errors.per_texel);
         let (width, height) = material.size();
         write_png_rgb8(path, width, height, &heat)?;
         let over = if sectors > 1 {
@@ -406,9 +401,9 @@ pub fn compress(args: CompressArgs) -> Result<()> {
          max error {:.6}, PSNR {:.2} dB, fitted in {seconds:.3} s; wrote {}",
         first.bytes_per_texel(),
         material.slice_count() * 3 * 2,
-        error.rms,
-        error.max_error,
-        error.psnr_db,
+        errors.total.rms,
+        errors.total.max_error,
+        errors.total.psnr_db,
         args.output.display()
     );
     Ok(())

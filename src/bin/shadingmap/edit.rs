@@ -33,7 +33,7 @@ fn sample_build() -> BuildArgs {
         capture: shadingmap::sample::bundled_sample(),
         output: FALLBACK_OUTPUT.into(),
         size: None,
-        slices: crate::args::SliceCount::Fixed(shadingmap::DEFAULT_SLICES),
+        slices: crate::args::SliceCountArg::Fixed(shadingmap::DEFAULT_SLICES),
         max_error: None,
         crop: None,
         linear: false,
@@ -44,7 +44,7 @@ fn sample_build() -> BuildArgs {
         tile: false,
         tile_size: None,
         save_project: None,
-        azimuth_sectors: crate::args::SectorCount::Fixed(1),
+        azimuth_sectors: shadingmap::SectorCount::One,
         sector_fit: shadingmap::SectorFit::LeastSquares,
     }
 }

@@ -14,7 +14,8 @@ use shadingmap::evaluation::{
 
 use crate::args::EvalArgs;
 use crate::output::say;
-use crate::{spinner, write_json};
+use crate::output::write_json;
+use crate::spinner;
 
 /// The sizes an evaluation takes: enough texels for the materials' features, few enough to
 /// finish in minutes.

@@ -11,15 +11,13 @@ mod eval;
 mod export;
 mod output;
 
-use std::path::Path;
 use std::time::Duration;
 
-use anyhow::Result;
 use clap::Parser;
 use indicatif::{ProgressBar, ProgressStyle};
 
 use args::{Cli, Command};
-use output::{say, tell, StdoutError};
+use output::{tell, StdoutError};
 
 fn main() {
     // An interrupted write removes its temporaries (files and whole output folders) first.
@@ -78,12 +76,4 @@ fn spinner(message: &str) -> ProgressBar {
     bar.enable_steady_tick(Duration::from_millis(100));
     bar.set_message(message.to_string());
     bar
-}
-
-/// Writes a report as pretty JSON, atomically, and says so.
-fn write_json(path: &Path, report: &impl serde::Serialize) -> Result<()> {
-    let json = serde_json::to_string_pretty(report)?;
-    shadingmap::io::atomic::write_bytes_atomically(path, json.as_bytes())?;
-    say!("wrote {}", path.display());
-    Ok(())
 }

@@ -37,6 +37,7 @@ pub fn stdout_line(line: fmt::Arguments) -> Result<(), StdoutError> {
 
 /// A bench's progress row: a failure to show it is left for the next line outside the bench
 /// (a `say!`) to report, so the measurement is not broken off.
+#[cfg(feature = "lab")]
 pub fn progress_line(line: String) {
     let _ = stdout_line(format_args!("{line}"));
 }
@@ -61,3 +62,12 @@ macro_rules! tell {
 }
 
 pub(crate) use {say, tell};
+
+/// Writes a report as pretty JSON, atomically, and says so.
+#[cfg(feature = "lab")]
+pub fn write_json(path: &std::path::Path, report: &impl serde::Serialize) -> anyhow::Result<()> {
+    let json = serde_json::to_string_pretty(report)?;
+    shadingmap::io::atomic::write_bytes_atomically(path, json.as_bytes())?;
+    say!("wrote {}", path.display());
+    Ok(())
+}

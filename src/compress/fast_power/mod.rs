@@ -19,7 +19,7 @@
 //!    three coarse values saves about one Newton step but costs more than the step: measured.)
 //!
 //! The two hot loops (the coarse pass and the Newton sums) run on all lanes at once, one lane
-//! per vector element: [`avx2`] with AVX2 and FMA where the CPU has them (chosen at run time),
+//! per vector element: `avx2` with AVX2 and FMA where the CPU has them (chosen at run time),
 //! the portable loops below elsewhere. Both do the same operations in the same order, so they
 //! give the same bits (a test checks it). A lane's result does not depend on the other lanes:
 //! a block is scanned for every lane when any lane needs it, which can only find the same

@@ -5,12 +5,15 @@ use egui_plot::{HLine, Legend, Plot, Points};
 
 use crate::gui::app::EditorApp;
 use crate::gui::pictures::color_image;
+use crate::pipeline::{SectorCount, SliceCount, DEFAULT_SLICES};
 use crate::render::ToneMapping;
 use crate::shading_map::linearize::{MAX_SLICES, MIN_SLICES};
 use crate::{LightSelection, SectorFit};
 
 pub fn settings(app: &mut EditorApp, ui: &mut egui::Ui) {
-    let mut automatic = app.project.build.max_slice_error.is_some();
+    let made_slices = app.results.run.report.as_ref().map(|r| r.slices);
+    let build = &mut app.project.build;
+    let mut automatic = build.slices.budget().is_some();
     if ui
         .checkbox(&mut automatic, "Fewest slices that look the same")
         .on_hover_text(
@@ -19,11 +22,18 @@ pub fn settings(app: &mut EditorApp, ui: &mut egui::Ui) {
         )
         .changed()
     {
-        app.project.build.max_slice_error = automatic.then_some(super::DEFAULT_BUDGET);
+        build.slices = if automatic {
+            SliceCount::FewestWithin {
+                fewest_within: super::DEFAULT_BUDGET,
+            }
+        } else {
+            // Unticked, the count stays where the budget left it, now the artist's to move.
+            SliceCount::Fixed(made_slices.unwrap_or(DEFAULT_SLICES))
+        };
     }
-    if let Some(budget) = &mut app.project.build.max_slice_error {
+    if let SliceCount::FewestWithin { fewest_within } = &mut build.slices {
         ui.add(
-            egui::DragValue::new(budget)
+            egui::DragValue::new(fewest_within)
                 .range(0.001..=0.5)
                 .speed(0.0005)
                 .max_decimals(4)
@@ -31,9 +41,14 @@ pub fn settings(app: &mut EditorApp, ui: &mut egui::Ui) {
         );
     }
     ui.add_enabled_ui(!automatic, |ui| {
-        let mut slices = app.project.build.slices as u32;
+        let shown = build
+            .slices
+            .fixed()
+            .or(made_slices)
+            .unwrap_or(DEFAULT_SLICES);
+        let mut slices = shown as u32;
         if super::integer_slider(ui, "Slices N", &mut slices, MIN_SLICES as u32..=64).changed() {
-            app.project.build.slices = (slices as usize).clamp(MIN_SLICES, MAX_SLICES);
+            build.slices = SliceCount::Fixed((slices as usize).clamp(MIN_SLICES, MAX_SLICES));
         }
     });
     if let Some(choice) = app
@@ -54,7 +69,8 @@ pub fn settings(app: &mut EditorApp, ui: &mut egui::Ui) {
         .report
         .as_ref()
         .map(|r| r.slices)
-        .unwrap_or(app.project.build.slices)
+        .or(app.project.build.slices.fixed())
+        .unwrap_or(DEFAULT_SLICES)
         .saturating_sub(1);
     app.views.slice = app.views.slice.min(top);
     ui.add(egui::Slider::new(&mut app.views.slice, 0..=top).text("slice shown"));
@@ -65,13 +81,16 @@ pub fn settings(app: &mut EditorApp, ui: &mut egui::Ui) {
         .report
         .as_ref()
         .and_then(|r| r.sector_count_choice.clone())
-        .filter(|_| app.project.build.azimuth_sectors_auto);
+        .filter(|_| app.project.build.azimuth_sectors == SectorCount::Auto);
     let build = &mut app.project.build;
+    let picking = build.azimuth_sectors == SectorCount::Auto;
     // While the count is picked, the slider shows the pick.
     let mut sectors = picked
         .as_ref()
-        .map_or(build.azimuth_sectors, |choice| choice.count) as u32;
-    ui.add_enabled_ui(!build.azimuth_sectors_auto, |ui| {
+        .map_or(build.azimuth_sectors.count().unwrap_or(1), |choice| {
+            choice.count
+        }) as u32;
+    ui.add_enabled_ui(!picking, |ui| {
         let response = super::integer_slider(ui, "Azimuth sectors", &mut sectors, 1..=16)
             .on_hover_text(
                 "maps per sector of light azimuth, from a dome (beyond the paper): each made \
@@ -79,29 +98,29 @@ pub fn settings(app: &mut EditorApp, ui: &mut egui::Ui) {
                  preview; more than 1 uses every light above the horizon",
             );
         if response.changed() {
-            build.azimuth_sectors = sectors as usize;
+            build.azimuth_sectors = SectorCount::of(sectors as usize);
             if sectors > 1 {
                 build.capture.selection = LightSelection::All;
             }
         }
     });
-    let mut auto = build.azimuth_sectors_auto;
+    let mut auto = picking;
     let picked_box = ui.checkbox(&mut auto, "pick the count").on_hover_text(
         "the count of 2, 4, 8, 16 or 24 whose least-squares sectors predict each photograph \
          best from the others (leave one out)",
     );
     if picked_box.changed() {
-        build.azimuth_sectors_auto = auto;
         if auto {
+            build.azimuth_sectors = SectorCount::Auto;
             build.capture.selection = LightSelection::All;
             build.sector_fit = SectorFit::LeastSquares;
-        } else if let Some(choice) = &picked {
+        } else {
             // Unticked, the count stays where the pick left it, now the artist's to move.
-            build.azimuth_sectors = choice.count;
+            build.azimuth_sectors = SectorCount::of(sectors as usize);
         }
     }
     if build.makes_sectors() {
-        ui.add_enabled_ui(!build.azimuth_sectors_auto, |ui| {
+        ui.add_enabled_ui(build.azimuth_sectors != SectorCount::Auto, |ui| {
             let fit = &mut build.sector_fit;
             egui::ComboBox::from_label("sector fit")
                 .selected_text(sector_fit_label(*fit))
@@ -120,12 +139,15 @@ pub fn settings(app: &mut EditorApp, ui: &mut egui::Ui) {
         });
         let report = app.results.run.report.as_ref();
         // Not once unticked this frame (`picked` was read before the box).
-        if let Some(choice) = picked.as_ref().filter(|_| build.azimuth_sectors_auto) {
+        if let Some(choice) = picked
+            .as_ref()
+            .filter(|_| build.azimuth_sectors == SectorCount::Auto)
+        {
             ui.label(format!("picked {}", choice.describe()));
         }
         let records = report.map(|r| r.azimuth_sectors.as_slice()).unwrap_or(&[]);
         let last = match records.len() {
-            0 => build.azimuth_sectors.max(1) - 1,
+            0 => build.azimuth_sectors.count().unwrap_or(1).max(1) - 1,
             made => made - 1,
         };
         app.views.sector = app.views.sector.min(last);

@@ -9,7 +9,7 @@ use egui_kittest::kittest::NodeT;
 /// A project file beside the harness's, with settings of its own.
 fn other_project(folder: &Path) -> (std::path::PathBuf, Project) {
     let mut project = small_project();
-    project.build.slices = 5;
+    project.build.slices = shadingmap::SliceCount::Fixed(5);
     project.render.brdf = "ggx:roughness=0.4".parse().unwrap();
     let path = folder.join("other.json");
     project.write(&path).unwrap();
@@ -26,14 +26,16 @@ fn edit_and_pause(harness: &mut Harness<'_, EditorApp>, edit: impl FnOnce(&mut P
 }
 
 #[test]
-#[cfg_attr(not(feature = "slow-tests"), ignore = "slow tier")]
+#[ignore = "slow tier: cargo test -- --include-ignored"]
 fn opening_over_unsaved_work_asks_and_starts_a_history_of_its_own() {
     let Some(mut harness) = editor(small_project()) else {
         return;
     };
     let first_path = harness.state().project_path.clone().unwrap();
     let first_on_disk = std::fs::read(&first_path).unwrap();
-    edit_and_pause(&mut harness, |p| p.build.slices = 7);
+    edit_and_pause(&mut harness, |p| {
+        p.build.slices = shadingmap::SliceCount::Fixed(7)
+    });
     assert!(harness.state().has_unsaved_changes());
 
     let folder = tempfile::tempdir().unwrap();
@@ -43,14 +45,17 @@ fn opening_over_unsaved_work_asks_and_starts_a_history_of_its_own() {
     harness.run_steps(2);
     harness.get_by_label("Cancel").click();
     harness.run_steps(2);
-    assert_eq!(harness.state().project.build.slices, 7);
+    assert_eq!(
+        harness.state().project.build.slices,
+        shadingmap::SliceCount::Fixed(7)
+    );
     assert_eq!(harness.state().project_path.as_ref(), Some(&first_path));
 
     harness.state_mut().open(&other_path);
     harness.run_steps(2);
     assert_eq!(
         harness.state().project.build.slices,
-        7,
+        shadingmap::SliceCount::Fixed(7),
         "the open must wait for the answer"
     );
     harness.get_by_label("Open without saving").click();
@@ -75,13 +80,15 @@ fn opening_over_unsaved_work_asks_and_starts_a_history_of_its_own() {
 
 /// Enter takes the choice that loses nothing (save, then open); Escape cancels.
 #[test]
-#[cfg_attr(not(feature = "slow-tests"), ignore = "slow tier")]
+#[ignore = "slow tier: cargo test -- --include-ignored"]
 fn enter_in_the_unsaved_changes_question_saves_then_opens_and_escape_cancels() {
     let Some(mut harness) = editor(small_project()) else {
         return;
     };
     let first_path = harness.state().project_path.clone().unwrap();
-    edit_and_pause(&mut harness, |p| p.build.slices = 7);
+    edit_and_pause(&mut harness, |p| {
+        p.build.slices = shadingmap::SliceCount::Fixed(7)
+    });
     assert!(harness.state().has_unsaved_changes());
     let folder = tempfile::tempdir().unwrap();
     let (other_path, other) = other_project(folder.path());
@@ -94,7 +101,10 @@ fn enter_in_the_unsaved_changes_question_saves_then_opens_and_escape_cancels() {
         "Escape closes the question"
     );
     assert_eq!(harness.state().project_path.as_ref(), Some(&first_path));
-    assert_eq!(harness.state().project.build.slices, 7);
+    assert_eq!(
+        harness.state().project.build.slices,
+        shadingmap::SliceCount::Fixed(7)
+    );
 
     harness.state_mut().open(&other_path);
     harness.run_steps(2);
@@ -102,7 +112,7 @@ fn enter_in_the_unsaved_changes_question_saves_then_opens_and_escape_cancels() {
     harness.run_steps(3);
     assert_eq!(
         Project::read(&first_path).unwrap().build.slices,
-        7,
+        shadingmap::SliceCount::Fixed(7),
         "saved first"
     );
     assert_eq!(harness.state().project_path.as_ref(), Some(&other_path));
@@ -110,7 +120,7 @@ fn enter_in_the_unsaved_changes_question_saves_then_opens_and_escape_cancels() {
 }
 
 #[test]
-#[cfg_attr(not(feature = "slow-tests"), ignore = "slow tier")]
+#[ignore = "slow tier: cargo test -- --include-ignored"]
 fn the_capture_folder_field_keeps_what_is_typed_and_opens_it_on_enter() {
     let Some(mut harness) = editor(small_project()) else {
         return;
@@ -142,7 +152,7 @@ fn the_capture_folder_field_keeps_what_is_typed_and_opens_it_on_enter() {
 }
 
 #[test]
-#[cfg_attr(not(feature = "slow-tests"), ignore = "slow tier")]
+#[ignore = "slow tier: cargo test -- --include-ignored"]
 fn cancel_stops_the_run_and_keeps_the_last_results_until_a_setting_changes() {
     let Some(mut harness) = editor(small_project()) else {
         return;
@@ -230,7 +240,7 @@ fn drag_crop(
 }
 
 #[test]
-#[cfg_attr(not(feature = "slow-tests"), ignore = "slow tier")]
+#[ignore = "slow tier: cargo test -- --include-ignored"]
 fn a_crop_drag_starts_where_the_button_went_down() {
     let Some(mut harness) = editor(small_project()) else {
         return;
@@ -256,7 +266,7 @@ fn editor_opening(path: &Path) -> Option<Harness<'static, EditorApp>> {
 }
 
 #[test]
-#[cfg_attr(not(feature = "slow-tests"), ignore = "slow tier")]
+#[ignore = "slow tier: cargo test -- --include-ignored"]
 fn a_failed_open_changes_nothing_and_its_error_stays_until_dismissed() {
     let folder = tempfile::tempdir().unwrap();
     let missing = folder.path().join("missing.json");
@@ -298,11 +308,11 @@ fn a_failed_open_changes_nothing_and_its_error_stays_until_dismissed() {
 }
 
 #[test]
-#[cfg_attr(not(feature = "slow-tests"), ignore = "slow tier")]
+#[ignore = "slow tier: cargo test -- --include-ignored"]
 fn a_sector_material_compresses_compares_and_searches_and_engine_export_says_why_not() {
     let mut project = dome_project(32);
     project.build.capture.selection = shadingmap::LightSelection::All;
-    project.build.azimuth_sectors = 4;
+    project.build.azimuth_sectors = shadingmap::SectorCount::Fixed(4);
     let Some(mut harness) = editor(project) else {
         return;
     };
@@ -354,7 +364,7 @@ fn a_sector_material_compresses_compares_and_searches_and_engine_export_says_why
 }
 
 #[test]
-#[cfg_attr(not(feature = "slow-tests"), ignore = "slow tier")]
+#[ignore = "slow tier: cargo test -- --include-ignored"]
 fn a_frame_report_onto_the_opened_project_or_a_folder_is_refused() {
     let folder = tempfile::tempdir().unwrap();
     let project = folder.path().join("project.json");
@@ -382,7 +392,7 @@ fn a_frame_report_onto_the_opened_project_or_a_folder_is_refused() {
 }
 
 #[test]
-#[cfg_attr(not(feature = "slow-tests"), ignore = "slow tier")]
+#[ignore = "slow tier: cargo test -- --include-ignored"]
 fn reopening_a_project_returns_to_its_step_and_view() {
     let Some(mut harness) = editor(small_project()) else {
         return;

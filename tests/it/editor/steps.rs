@@ -4,7 +4,7 @@
 use super::*;
 
 #[test]
-#[cfg_attr(not(feature = "slow-tests"), ignore = "slow tier")]
+#[ignore = "slow tier: cargo test -- --include-ignored"]
 fn the_in_window_browser_opens_a_capture_folder() {
     let Some(mut harness) = editor_with(small_project(), true) else {
         return;
@@ -32,7 +32,7 @@ fn the_in_window_browser_opens_a_capture_folder() {
 }
 
 #[test]
-#[cfg_attr(not(feature = "slow-tests"), ignore = "slow tier")]
+#[ignore = "slow tier: cargo test -- --include-ignored"]
 fn the_budgets_pick_the_fewest_slices_and_the_smallest_model_that_look_the_same() {
     let Some(mut harness) = editor(small_project()) else {
         return;
@@ -43,7 +43,12 @@ fn the_budgets_pick_the_fewest_slices_and_the_smallest_model_that_look_the_same(
         .click();
     settle(&mut harness);
     let budget = shadingmap::gui::steps::DEFAULT_BUDGET;
-    assert_eq!(harness.state().project.build.max_slice_error, Some(budget));
+    assert_eq!(
+        harness.state().project.build.slices,
+        shadingmap::SliceCount::FewestWithin {
+            fewest_within: budget
+        }
+    );
     let report = harness.state().results.run.report.clone().unwrap();
     let choice = report.slice_choice.expect("the budget picked the count");
     assert!(choice.rms <= budget, "{choice:?}");
@@ -68,7 +73,7 @@ fn the_budgets_pick_the_fewest_slices_and_the_smallest_model_that_look_the_same(
 }
 
 #[test]
-#[cfg_attr(not(feature = "slow-tests"), ignore = "slow tier")]
+#[ignore = "slow tier: cargo test -- --include-ignored"]
 fn export_for_engines_writes_the_formats_engines_read() {
     let Some(mut harness) = editor(small_project()) else {
         return;
@@ -112,7 +117,7 @@ fn export_for_engines_writes_the_formats_engines_read() {
 /// the paper's one map, seen from above under a Lambertian light at one elevation, cannot tell
 /// one azimuth from another.
 #[test]
-#[cfg_attr(not(feature = "slow-tests"), ignore = "slow tier")]
+#[ignore = "slow tier: cargo test -- --include-ignored"]
 fn the_preview_turns_shadows_with_the_light_from_azimuth_sectors() {
     let mut project = dome_project(48);
     project.build.capture.selection = shadingmap::LightSelection::All;
@@ -124,7 +129,7 @@ fn the_preview_turns_shadows_with_the_light_from_azimuth_sectors() {
     project.render.brdf = "lambert".parse().unwrap();
     let mut change = Vec::new();
     for sectors in [1, 4] {
-        project.build.azimuth_sectors = sectors;
+        project.build.azimuth_sectors = shadingmap::SectorCount::of(sectors);
         let Some(mut harness) = editor(project.clone()) else {
             return;
         };
@@ -155,7 +160,7 @@ fn the_preview_turns_shadows_with_the_light_from_azimuth_sectors() {
 /// *pick the count* on a dome: the project asks for the count, every light and the
 /// least-squares fit, the run picks one by leave-one-out, and the step says which.
 #[test]
-#[cfg_attr(not(feature = "slow-tests"), ignore = "slow tier")]
+#[ignore = "slow tier: cargo test -- --include-ignored"]
 fn the_linearize_step_picks_the_sector_count() {
     let mut project = dome_project(24);
     project.build.sector_fit = shadingmap::SectorFit::PerSector;
@@ -166,7 +171,7 @@ fn the_linearize_step_picks_the_sector_count() {
     harness.get_by_label("pick the count").click();
     harness.run_steps(2);
     let build = harness.state().project.build.clone();
-    assert!(build.azimuth_sectors_auto);
+    assert_eq!(build.azimuth_sectors, shadingmap::SectorCount::Auto);
     assert_eq!(build.capture.selection, shadingmap::LightSelection::All);
     assert_eq!(build.sector_fit, shadingmap::SectorFit::LeastSquares);
     settle(&mut harness);
@@ -178,7 +183,7 @@ fn the_linearize_step_picks_the_sector_count() {
 }
 
 #[test]
-#[cfg_attr(not(feature = "slow-tests"), ignore = "slow tier")]
+#[ignore = "slow tier: cargo test -- --include-ignored"]
 fn a_dragged_tile_slider_shows_retiled_maps_while_it_moves() {
     let mut project = small_project();
     project.build.tile = Some(SynthesisOptions::new(256, 256));

@@ -293,7 +293,7 @@ fn default_light(settings: &RenderSettings) -> glam::Vec3 {
 }
 
 #[test]
-#[cfg_attr(not(feature = "slow-tests"), ignore = "slow tier")]
+#[ignore = "slow tier: cargo test -- --include-ignored"]
 fn the_exported_wgsl_snippet_renders_the_exported_ktx2_as_the_gpu_renderer_does() {
     use shadingmap::export::snippet::SnippetSource;
     use shadingmap::export::{map_texture, MapEncoding};
@@ -316,7 +316,7 @@ fn the_exported_wgsl_snippet_renders_the_exported_ktx2_as_the_gpu_renderer_does(
 }
 
 #[test]
-#[cfg_attr(not(feature = "slow-tests"), ignore = "slow tier")]
+#[ignore = "slow tier: cargo test -- --include-ignored"]
 fn the_compressed_snippets_decode_the_exported_parameters_as_the_gpu_renderer_does() {
     use shadingmap::export::parameter_texture;
     use shadingmap::export::snippet::SnippetSource;

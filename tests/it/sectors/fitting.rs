@@ -197,7 +197,7 @@ fn the_sector_count_is_picked_by_leave_one_out() {
     assert!(!folder.path().join("refused").exists());
 
     let options = BuildOptions {
-        azimuth_sectors_auto: true,
+        azimuth_sectors: shadingmap::SectorCount::Auto,
         ..sector_options(1, 24)
     };
     let made = make_material(&capture, &options).unwrap();

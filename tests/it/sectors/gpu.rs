@@ -17,7 +17,7 @@ fn gpu_context() -> Option<GpuContext> {
 }
 
 #[test]
-#[cfg_attr(not(feature = "slow-tests"), ignore = "slow tier")]
+#[ignore = "slow tier: cargo test -- --include-ignored"]
 fn the_gpu_preview_blends_sectors_as_the_cpu_does() {
     let Some(context) = gpu_context() else {
         return;
@@ -74,7 +74,7 @@ fn the_gpu_preview_blends_sectors_as_the_cpu_does() {
 /// of 24 x 3 x 8 values) renders on the GPU as on the CPU: its decoding tables are sized from
 /// the material and the adapter, not from constants of the shader.
 #[test]
-#[cfg_attr(not(feature = "slow-tests"), ignore = "slow tier")]
+#[ignore = "slow tier: cargo test -- --include-ignored"]
 fn a_compressed_map_of_24_sectors_renders_on_the_gpu_as_on_the_cpu() {
     let Some(context) = gpu_context() else {
         return;

@@ -6,27 +6,22 @@
 
 use std::path::{Path, PathBuf};
 
-use serde::{Deserialize, Serialize};
+use serde::Serialize;
 
 use crate::capture::crop::CropRect;
-use crate::capture::{
-    Capture, CaptureOptions, CapturedImage, Encoding, LightSelection, SelectionSummary,
-};
-use crate::error::{Error, Result};
+use crate::capture::{Capture, CapturedImage, Encoding, SelectionSummary};
+use crate::error::Result;
 use crate::io::atomic::{
     refuse_folder_holding_input, replace_folder_atomically, write_bytes_atomically,
 };
 use crate::io::png_image::write_png_rgb8;
 use crate::linear_image::LinearImage;
-use crate::render::scene::MAX_IMAGE_SIDE;
 use crate::render::{render, RenderSettings, ToneMapping};
-use crate::shading_map::linearize::{
-    linearize, Linearization, SliceSource, MAX_SLICES, MIN_SLICES,
-};
+use crate::shading_map::linearize::{linearize, Linearization, SliceSource};
 use crate::shading_map::sector_count::{fit_picked_sectors, SectorCountChoice};
 use crate::shading_map::sector_fit::{fitted_members, SectorFit};
-use crate::shading_map::sectors::{sector_members, MAX_SECTORS};
-use crate::shading_map::slice_budget::{check_error_budget, fewest_within, reproduction_error};
+use crate::shading_map::sectors::sector_members;
+use crate::shading_map::slice_budget::{fewest_within, reproduction_error};
 use crate::shading_map::slice_images::write_slice_pngs;
 use crate::shading_map::{
     fewest_slices, linearize_sectors, write_shading_map, AzimuthSectors, SamplePrecision,
@@ -36,153 +31,14 @@ use crate::synth::metrics::seam_scores;
 use crate::synth::Repetition;
 use crate::synth::{synthesize, CancelToken, MaskSource, SynthesisOptions};
 
+mod options;
+
+pub use options::{BuildOptions, SectorCount, SliceCount, DEFAULT_SLICES};
+
 pub use crate::capture::stack::{
     default_width, resample_capture, resample_capture_with_previews, Resampled, DEFAULT_SIZE,
     MAX_SIZE,
 };
-
-/// The default slice count, as the paper resamples ten images to eight slices.
-pub const DEFAULT_SLICES: usize = 8;
-
-/// How to build a material.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
-pub struct BuildOptions {
-    pub capture: CaptureOptions,
-    /// `None`: the largest centred square.
-    pub crop: Option<CropRect>,
-    /// Width of the result (height follows the crop's aspect). `None`: [`DEFAULT_SIZE`], or
-    /// the crop's width where smaller ([`default_width`]).
-    pub size: Option<u32>,
-    pub slices: usize,
-    /// When set, the fewest slices whose map reproduces the photographs within this RMS (in
-    /// the capture's radiance, 0..1 for 8-bit images); `slices` is then ignored.
-    pub max_slice_error: Option<f64>,
-    pub precision: SamplePrecision,
-    /// Side of the preview sphere image; 0 skips it.
-    pub preview_size: u32,
-    /// Make the map tileable by synthesis, at this size (None: leave it as captured).
-    pub tile: Option<SynthesisOptions>,
-    /// Where the synthesis may take patches from (None: anywhere).
-    pub tile_mask: Option<MaskSource>,
-    /// Shading maps per sector of light azimuth (beyond the paper; 1: the paper's one map).
-    /// More than 1 needs lights from every azimuth: `capture.selection` must be `All`.
-    pub azimuth_sectors: usize,
-    /// How more than one sector is made from the dome.
-    pub sector_fit: SectorFit,
-    /// Pick the sector count instead: the one of [`CANDIDATE_SECTOR_COUNTS`] whose
-    /// least-squares sectors predict each image best from the others (`azimuth_sectors` is
-    /// then ignored). Needs the least-squares fit and every light above the horizon.
-    pub azimuth_sectors_auto: bool,
-}
-
-impl Default for BuildOptions {
-    fn default() -> Self {
-        Self {
-            capture: CaptureOptions::default(),
-            crop: None,
-            size: None,
-            slices: DEFAULT_SLICES,
-            max_slice_error: None,
-            precision: SamplePrecision::Half,
-            preview_size: 384,
-            tile: None,
-            tile_mask: None,
-            azimuth_sectors: 1,
-            sector_fit: SectorFit::default(),
-            azimuth_sectors_auto: false,
-        }
-    }
-}
-
-impl BuildOptions {
-    /// Whether these options make maps per sector of light azimuth (several, or a count to
-    /// pick), not the paper's one map.
-    pub fn makes_sectors(&self) -> bool {
-        self.azimuth_sectors > 1 || self.azimuth_sectors_auto
-    }
-
-    /// The sector count as a person reads it: "auto" or the number.
-    pub fn describe_sector_count(&self) -> String {
-        if self.azimuth_sectors_auto {
-            "auto".into()
-        } else {
-            self.azimuth_sectors.to_string()
-        }
-    }
-
-    /// Checks every setting once, where the options are built or read; the error names the
-    /// setting and the range that works.
-    pub fn validate(&self) -> Result<()> {
-        self.capture.validate()?;
-        if let Some(size) = self.size {
-            if !(2..=MAX_SIZE).contains(&size) {
-                return Err(Error::parameter(
-                    "size",
-                    size,
-                    format!("2 to {MAX_SIZE} texels"),
-                ));
-            }
-        }
-        if !(MIN_SLICES..=MAX_SLICES).contains(&self.slices) {
-            return Err(Error::parameter(
-                "slice count",
-                self.slices,
-                format!(
-                    "{MIN_SLICES} to {MAX_SLICES} (slice 0 is black, so 1 slice holds nothing)"
-                ),
-            ));
-        }
-        if let Some(error) = self.max_slice_error {
-            check_error_budget("max slice error", error, "the capture's radiance")?;
-        }
-        if let Some(rect) = self.crop {
-            if rect.width == 0 || rect.height == 0 {
-                return Err(Error::parameter(
-                    "crop",
-                    format!("{},{},{},{}", rect.x, rect.y, rect.width, rect.height),
-                    "a width and height above 0",
-                ));
-            }
-        }
-        if self.preview_size > MAX_IMAGE_SIDE {
-            return Err(Error::parameter(
-                "preview size",
-                self.preview_size,
-                format!("0 (none) to {MAX_IMAGE_SIDE}"),
-            ));
-        }
-        if let Some(tile) = &self.tile {
-            tile.validate()?;
-        }
-        if !(1..=MAX_SECTORS).contains(&self.azimuth_sectors) {
-            return Err(Error::parameter(
-                "azimuth sectors",
-                self.azimuth_sectors,
-                format!("1 (the paper's one map) to {MAX_SECTORS}"),
-            ));
-        }
-        if self.azimuth_sectors_auto && self.sector_fit != SectorFit::LeastSquares {
-            return Err(Error::parameter(
-                "sector fit",
-                self.sector_fit,
-                "least-squares to pick the sector count: its leave-one-out error is what picks it",
-            ));
-        }
-        if self.makes_sectors() && self.capture.selection != LightSelection::All {
-            return Err(Error::parameter(
-                "light selection",
-                "one arc",
-                format!(
-                    "every light above the horizon for {} azimuth sectors (--all-lights): one \
-                     arc holds a single azimuth",
-                    self.describe_sector_count()
-                ),
-            ));
-        }
-        Ok(())
-    }
-}
 
 /// What `material.json` records: what was done, with which parameters, from which images.
 #[derive(Debug, Clone, Serialize)]
@@ -302,10 +158,14 @@ pub fn linearize_as_asked(
     images: &[CapturedImage],
     options: &BuildOptions,
 ) -> Result<Linearization> {
-    match options.max_slice_error {
-        // Sectors under a budget search their own count (`linearize_capture_sectors`).
-        Some(max_rms) if !options.makes_sectors() => Ok(fewest_slices(images, max_rms)?.0),
-        _ => linearize(images, options.slices),
+    match options.slices {
+        SliceCount::Fixed(count) => linearize(images, count),
+        // Sectors under a budget search their own count (`linearize_capture_sectors`); this
+        // one map is the arc's, at the default count.
+        SliceCount::FewestWithin { .. } if options.makes_sectors() => {
+            linearize(images, DEFAULT_SLICES)
+        }
+        SliceCount::FewestWithin { fewest_within } => Ok(fewest_slices(images, fewest_within)?.0),
     }
 }
 
@@ -429,18 +289,18 @@ pub fn linearize_capture_sectors(
     let references: Vec<&CapturedImage> = images.iter().collect();
     let fit = options.sector_fit;
     let make = |slices: usize| -> Result<(AzimuthSectors, Option<SectorCountChoice>)> {
-        if options.azimuth_sectors_auto {
-            let (sectors, choice) = fit_picked_sectors(&references, slices, 0.0)?;
-            Ok((sectors, Some(choice)))
-        } else {
-            let count = options.azimuth_sectors;
-            Ok((
+        match options.azimuth_sectors.count() {
+            None => {
+                let (sectors, choice) = fit_picked_sectors(&references, slices, 0.0)?;
+                Ok((sectors, Some(choice)))
+            }
+            Some(count) => Ok((
                 linearize_sectors(&references, slices, count, 0.0, fit)?,
                 None,
-            ))
+            )),
         }
     };
-    let (sectors, count, slices) = match options.max_slice_error {
+    let (sectors, count, slices) = match options.slices.budget() {
         None => {
             let (sectors, count) = make(linearization.map.slice_count())?;
             (sectors, count, None)
@@ -500,7 +360,7 @@ pub fn is_material_folder(folder: &Path) -> bool {
 }
 
 /// Makes `output_folder` as a whole or not at all (see
-/// [`replace_folder_atomically`](crate::io::atomic::replace_folder_atomically)): `fill` writes
+/// [`crate::io::atomic::replace_folder_atomically`]): `fill` writes
 /// into a fresh temporary folder that then replaces it, stale files and all.
 pub fn replace_material_folder<T>(
     output_folder: &Path,
