@@ -16,7 +16,7 @@ use crate::io::png_image::write_png_rgb8;
 use crate::linear_image::LinearImage;
 use crate::shading_map::ShadingMap;
 use crate::synth::metrics::{measure, seam_score};
-use crate::synth::{synthesize, CancelToken, PatchSearch, SeamCut, SynthesisOptions};
+use crate::synth::{make_tileable, PatchSearch, SeamCut, SynthesisOptions};
 
 /// One measured case.
 #[derive(Debug, Clone, Serialize)]
@@ -124,9 +124,7 @@ fn ours(
     options: &SynthesisOptions,
     runs: usize,
 ) -> Result<SynthRow> {
-    let (seconds, synthesis) = median_seconds(runs, || {
-        synthesize(map, options, None, &|_, _| {}, &CancelToken::default())
-    });
+    let (seconds, synthesis) = median_seconds(runs, || make_tileable(map, options));
     let synthesis = synthesis?;
     let metrics = measure(map, synthesis.material.first(), &synthesis.source, 11);
     Ok(SynthRow {

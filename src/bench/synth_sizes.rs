@@ -12,7 +12,7 @@ use super::memory::{
 use super::{median_seconds, BenchInput};
 use crate::error::Result;
 use crate::synth::metrics::measure;
-use crate::synth::{synthesize, CancelToken, PatchSearch, SynthesisOptions};
+use crate::synth::{make_tileable, PatchSearch, SynthesisOptions};
 
 /// Seeds over which the searches' quality is compared: one seed's seam and coherence move by
 /// about 10% from seed to seed, more than the searches differ, so each ratio comes with its
@@ -224,17 +224,8 @@ fn measure_case(case: &Case) -> Result<SizeRow> {
     release_free_memory();
     let before = resident_memory();
     reset_peak_memory();
-    let (seconds, first) = pool.install(|| {
-        median_seconds(case.runs, || {
-            synthesize(
-                map,
-                &options(case.seeds[0]),
-                None,
-                &|_, _| {},
-                &CancelToken::default(),
-            )
-        })
-    });
+    let (seconds, first) =
+        pool.install(|| median_seconds(case.runs, || make_tileable(map, &options(case.seeds[0]))));
     let peak_bytes = peak_memory()
         .zip(before)
         .map(|(peak, before)| peak.saturating_sub(before));
@@ -243,17 +234,8 @@ fn measure_case(case: &Case) -> Result<SizeRow> {
     // quality comparison's) then reports the median of all seeds, not one cold run.
     let mut times = vec![seconds];
     for &seed in &case.seeds[1..] {
-        let (seed_seconds, synthesis) = pool.install(|| {
-            median_seconds(1, || {
-                synthesize(
-                    map,
-                    &options(seed),
-                    None,
-                    &|_, _| {},
-                    &CancelToken::default(),
-                )
-            })
-        });
+        let (seed_seconds, synthesis) =
+            pool.install(|| median_seconds(1, || make_tileable(map, &options(seed))));
         times.push(seed_seconds);
         syntheses.push(synthesis?);
     }

@@ -18,7 +18,7 @@ use shadingmap::pipeline::BuildOptions;
 use shadingmap::project::{make_material, MadeMaterial};
 use shadingmap::shading_map::{linearize_sectors, ShadingSource};
 use shadingmap::{
-    compress, read_compressed_map, read_material, read_shading_map, render, synthesize,
+    compress, make_tileable, read_compressed_map, read_material, read_shading_map, render,
     write_compressed_map, write_sample_capture, write_shading_map, AzimuthSectors, CancelToken,
     CaptureOptions, CompressionModel, LightSelection, LinearImage, Material, Precision,
     RenderSettings, SampleLighting, SamplePrecision, SceneKind, SectorFit, SynthesisOptions,
@@ -235,14 +235,7 @@ fn sectors_are_made_tileable_jointly() {
         overlap: 4,
         ..SynthesisOptions::new(48, 40)
     };
-    let synthesis = synthesize(
-        &sectors,
-        &options,
-        None,
-        &|_, _| {},
-        &CancelToken::default(),
-    )
-    .unwrap();
+    let synthesis = make_tileable(&sectors, &options).unwrap();
     assert_eq!(synthesis.material.centres_deg(), sectors.centres_deg());
     for (tiled, exemplar) in synthesis.material.maps().iter().zip(sectors.maps()) {
         assert_eq!((tiled.width(), tiled.height()), (48, 40));
@@ -498,14 +491,7 @@ fn a_synthesis_written_from_its_plan_is_the_gathered_file() {
             &CancelToken::default(),
         )
         .unwrap();
-        let synthesis = synthesize(
-            &sectors,
-            &options,
-            None,
-            &|_, _| {},
-            &CancelToken::default(),
-        )
-        .unwrap();
+        let synthesis = make_tileable(&sectors, &options).unwrap();
         assert_eq!(plan.source, synthesis.source);
         let (planned, gathered) = (
             folder.path().join("planned.exr"),
