@@ -31,7 +31,7 @@ done
 for technique in lit li angular r; do
   "$shadingmap" render "$material/shading_map.exr" -o "$pictures/loewenkopf-$technique.png" \
     --scene plane --view-elevation 70 --repeat 1 --size 192 --technique "$technique" \
-    --brdf phong:exponent=20,diffuse=0.6,specular=0.4 --light-elevation 30 --light-azimuth 200 \
+    --brdf phong:exponent=20,diffuse=0.6,specular=0.4 --light-elevation 30 --light-azimuth 110 \
     --light-intensity 2
 done
 # A light turning around the relief made tileable (86x86 from its 43x43 crop), seen from above:

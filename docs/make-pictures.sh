@@ -21,7 +21,7 @@ done
 for technique in lit li angular r; do
   "$shadingmap" render "$map" -o "$pictures/technique-$technique.png" --size 256 \
     --technique "$technique" --brdf phong:exponent=60,diffuse=0.3,specular=0.7 \
-    --light-elevation 20 --light-azimuth 60 --light-intensity 2 --exposure -1
+    --light-elevation 20 --light-azimuth -30 --light-intensity 2 --exposure -1
 done
 # The plane seen at an angle, with a perspective camera and two lights.
 "$shadingmap" render "$map" -o "$pictures/plane.png" --scene plane --size 512x320 --fov 35 \
@@ -34,7 +34,7 @@ echo "pictures written to $pictures"
 # and on a sphere.
 "$shadingmap" build assets/captures/weave -o out/weave-tile --size 256 --tile --tile-size 512
 "$shadingmap" render out/weave-tile/shading_map.exr -o "$pictures/tiled-2x2.png" --scene plane \
-  --view-elevation 90 --repeat 2 --size 512 --light-elevation 50 --light-azimuth 20
+  --view-elevation 90 --repeat 2 --size 512 --light-elevation 50 --light-azimuth -70
 "$shadingmap" render out/weave-tile/shading_map.exr -o "$pictures/tiled-sphere.png" --size 256 \
   --repeat 4 --brdf phong:exponent=30,diffuse=0.5,specular=0.5
 echo "tiled pictures written to $pictures"
@@ -55,7 +55,7 @@ for mode in plain mipmaps; do
   flag=""
   [ "$mode" = mipmaps ] && flag="--mipmaps"
   "$shadingmap" render "$map" -o "$pictures/minified-$mode.png" --gpu $flag --scene plane \
-    --view-elevation 20 --repeat 24 --size 256 --spp 1 --light-elevation 60 --light-azimuth 20
+    --view-elevation 20 --repeat 24 --size 256 --spp 1 --light-elevation 60 --light-azimuth -70
 done
 echo "mipmap pictures written to $pictures"
 
@@ -63,5 +63,5 @@ echo "mipmap pictures written to $pictures"
 # 512, seen tiled 2x2 from above.
 "$shadingmap" build assets/captures/leather -o out/leather-tile --size 256 --tile --tile-size 512
 "$shadingmap" render out/leather-tile/shading_map.exr -o "$pictures/leather-tiled-2x2.png" \
-  --scene plane --view-elevation 90 --repeat 2 --size 512 --light-elevation 50 --light-azimuth 20
+  --scene plane --view-elevation 90 --repeat 2 --size 512 --light-elevation 50 --light-azimuth -70
 echo "leather pictures written to $pictures"

@@ -44,7 +44,9 @@ pub mod shading_map;
 pub mod statistics;
 pub mod synth;
 
-pub use brdf::{BlinnPhong, BrdfModel, Ggx, Lambert, ModifiedPhong};
+pub use brdf::{
+    fit_capture_brdf, BlinnPhong, BrdfChoice, BrdfModel, CaptureBrdf, Ggx, Lambert, ModifiedPhong,
+};
 pub use capture::crop::{parse_size, CropRect};
 pub use capture::{
     load_capture, Capture, CaptureOptions, Encoding, ImageOverride, LightSelection, SelectionMode,

@@ -78,6 +78,9 @@ impl ShadingSource for Material {
     fn rho(&self) -> f32 {
         self.source().rho()
     }
+    fn capture_brdf(&self) -> Option<crate::brdf::CaptureBrdf> {
+        self.source().capture_brdf()
+    }
     fn sample_layer(&self, uv: Vec2, layer: f32) -> Vec3 {
         self.source().sample_layer(uv, layer)
     }

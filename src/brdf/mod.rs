@@ -6,6 +6,7 @@
 //! shaders that mirror them.
 
 pub mod blinn_phong;
+pub mod capture_fit;
 pub mod ggx;
 pub mod lambert;
 pub mod modified_phong;
@@ -16,6 +17,7 @@ use std::str::FromStr;
 use glam::Vec3;
 
 pub use blinn_phong::BlinnPhong;
+pub use capture_fit::{fit_capture_brdf, BrdfChoice, CaptureBrdf};
 pub use ggx::Ggx;
 pub use lambert::Lambert;
 pub use modified_phong::ModifiedPhong;

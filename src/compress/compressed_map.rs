@@ -29,6 +29,10 @@ pub struct CompressedMetadata {
     pub plane_scales: Vec<PlaneScale>,
     /// PCA only: the basis curves, `components` of N samples each.
     pub basis: Vec<Vec<f32>>,
+    /// The source map's [`ShadingSource::capture_brdf`], which its photographs' radiances
+    /// (not kept here) gave; absent in files written before it was stored.
+    #[serde(default)]
+    pub capture_brdf: Option<crate::brdf::CaptureBrdf>,
 }
 
 impl CompressedMetadata {
@@ -239,6 +243,7 @@ pub fn fit(map: &ShadingMap, model: CompressionModel) -> Result<FittedMap> {
             rho: map.metadata.rho,
             plane_scales: vec![PlaneScale::IDENTITY; plane_count],
             basis,
+            capture_brdf: map.capture_brdf(),
         },
         planes,
     })
@@ -422,6 +427,10 @@ impl ShadingSource for CompressedMap {
 
     fn rho(&self) -> f32 {
         self.metadata.rho
+    }
+
+    fn capture_brdf(&self) -> Option<crate::brdf::CaptureBrdf> {
+        self.metadata.capture_brdf
     }
 
     fn sample_layer(&self, uv: Vec2, layer: f32) -> Vec3 {

@@ -135,32 +135,43 @@ pub struct HoldoutReport {
 }
 
 /// The methods, in the report's order.
-pub const METHODS: [&str; 4] = [
+pub const METHODS: [&str; 5] = [
     "shading map",
+    "shading map, capture BRDF (raw)",
     "nearest scaled",
     "elevation interpolation",
     "PTM (dome)",
 ];
 
-/// The shading map of `training`'s images read at radiance `average_radiance`, texel by texel.
-fn shading_map_prediction(
+/// The shading map of `training`'s images read texel by texel, told the held-out image's
+/// average radiance (as the paper's figures are), and raw: at the r that the BRDF and rho
+/// fitted to the training images give for `light` (Eq. 2), as a render would be.
+fn shading_map_predictions(
     training: &[&CapturedImage],
     slices: usize,
     average_radiance: f64,
-) -> Result<LinearImage> {
+    light: crate::capture::LightDirection,
+) -> Result<[LinearImage; 2]> {
     let owned: Vec<CapturedImage> = training.iter().map(|image| (*image).clone()).collect();
     let map = linearize(&owned, slices)?.map;
+    let toward = light.to_vector();
+    let raw_radiance = map.capture_brdf().map_or(0.0, |fit| {
+        fit.rho * fit.brdf.evaluate(Vec3::Z, toward) * toward.z.max(0.0)
+    });
     let (width, height) = (map.width(), map.height());
-    let mut image = LinearImage::new(width, height);
-    for (index, pixel) in image.pixels.iter_mut().enumerate() {
-        let (x, y) = (index as u32 % width, index as u32 / width);
-        let uv = Vec2::new(
-            (x as f32 + 0.5) / width as f32,
-            (y as f32 + 0.5) / height as f32,
-        );
-        *pixel = lookup(&map, uv, average_radiance as f32, AboveMax::Scale);
-    }
-    Ok(image)
+    let read_at = |radiance: f32| {
+        let mut image = LinearImage::new(width, height);
+        for (index, pixel) in image.pixels.iter_mut().enumerate() {
+            let (x, y) = (index as u32 % width, index as u32 / width);
+            let uv = Vec2::new(
+                (x as f32 + 0.5) / width as f32,
+                (y as f32 + 0.5) / height as f32,
+            );
+            *pixel = lookup(&map, uv, radiance, AboveMax::Scale);
+        }
+        image
+    };
+    Ok([read_at(average_radiance as f32), read_at(raw_radiance)])
 }
 
 /// Leaves each image out in turn; `progress` hears one line per image.
@@ -346,14 +357,29 @@ fn sector_medians(
             .map(|(_, image)| image)
             .collect()
     };
-    // Image `index` read from `sectors` at its own average radiance and light azimuth.
-    let prediction_error = |index: usize, sectors: &AzimuthSectors| {
+    // Image `index` read from `sectors` at its light azimuth, at `radiance`.
+    let error_at = |index: usize, sectors: &AzimuthSectors, radiance: f32| {
         let target = &images[index];
-        let average = target.image.average_radiance() as f32;
         let azimuth = target.light.azimuth_deg;
         lookup_error(target, |uv| {
-            crate::lookup::lookup_toward(sectors, uv, average, azimuth, AboveMax::Scale)
+            crate::lookup::lookup_toward(sectors, uv, radiance, azimuth, AboveMax::Scale)
         })
+    };
+    // Told its own average radiance.
+    let prediction_error = |index: usize, sectors: &AzimuthSectors| {
+        error_at(
+            index,
+            sectors,
+            images[index].image.average_radiance() as f32,
+        )
+    };
+    // Raw: at the r the BRDF fitted to the training images gives for its light.
+    let raw_error = |index: usize, sectors: &AzimuthSectors| {
+        let toward = images[index].light.to_vector();
+        let radiance = sectors.capture_brdf().map_or(0.0, |fit| {
+            fit.rho * fit.brdf.evaluate(Vec3::Z, toward) * toward.z.max(0.0)
+        });
+        error_at(index, sectors, radiance)
     };
     let mut rows = Vec::new();
     let mut picks = Vec::new();
@@ -378,15 +404,25 @@ fn sector_medians(
         for (count, fit) in sector_maps_to_evaluate(&options.sector_counts, &options.sector_fits) {
             let label = sector_map_label(count, fit);
             progress(&format!("{set}: {label}"));
-            let errors = members
+            let (errors, raw): (Vec<_>, Vec<_>) = members
                 .par_iter()
                 .map(|&index| {
                     let sectors =
                         linearize_sectors(&others(index), options.slices, count, first_deg, fit)?;
-                    Ok(prediction_error(index, &sectors))
+                    Ok((
+                        prediction_error(index, &sectors),
+                        raw_error(index, &sectors),
+                    ))
                 })
-                .collect::<Result<Vec<_>>>()?;
+                .collect::<Result<Vec<_>>>()?
+                .into_iter()
+                .unzip();
             rows.extend(median_row(set, &label, &errors));
+            rows.extend(median_row(
+                set,
+                &format!("{label}, capture BRDF (raw)"),
+                &raw,
+            ));
         }
         let nearest: Vec<ErrorMeasure> = members
             .par_iter()
@@ -451,8 +487,10 @@ fn predict(
         .filter(|&(i, _)| i != index)
         .map(|(_, image)| image)
         .collect();
+    let [told, raw] = shading_map_predictions(&training_images, slices, average, target.light)?;
     let mut predictions = vec![
-        shading_map_prediction(&training_images, slices, average)?,
+        told,
+        raw,
         nearest_scaled(&training_images, target.light, average),
         interpolated_in_elevation(&training_images, target.light.elevation_deg),
     ];

@@ -414,7 +414,7 @@ fn evaluate_pair(
 /// is lit at grazing angles.
 fn sheet_light() -> Light {
     Light::Directional {
-        direction: direction_from_angles(20.0, 40.0),
+        direction: direction_from_angles(20.0, -50.0),
         radiance: Vec3::splat(SWEEP_LIGHT_RADIANCE),
     }
 }

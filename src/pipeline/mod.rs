@@ -57,6 +57,9 @@ pub struct BuildReport {
     pub precision: SamplePrecision,
     pub a_max: f64,
     pub rho: f32,
+    /// The BRDF and rho fitted to the photographs' average radiances (`render --brdf
+    /// capture`), with its residual.
+    pub capture_brdf: Option<crate::brdf::CaptureBrdf>,
     pub slice_radiances: Vec<f64>,
     pub slice_sources: Vec<SliceSource>,
     pub source_images: Vec<SourceImage>,
@@ -228,6 +231,7 @@ pub fn build_report(
         precision: options.precision,
         a_max: map.metadata.a_max,
         rho: map.metadata.rho,
+        capture_brdf: map.capture_brdf(),
         slice_radiances: map.metadata.slice_radiances.clone(),
         slice_sources,
         source_images,

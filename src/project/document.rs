@@ -16,8 +16,9 @@ use crate::pipeline::BuildOptions;
 use crate::render::{RenderSettings, ToneMapping};
 use crate::synth::MaskSource;
 
-/// The version this library writes and reads.
-pub const PROJECT_VERSION: u32 = 1;
+/// The version this library writes. Version 1 files (whose camera azimuth counted from the
+/// sphere's front, 90 degrees from the capture's convention) still read, converted.
+pub const PROJECT_VERSION: u32 = 2;
 
 /// One material's whole pipeline.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -148,6 +149,9 @@ impl Project {
                     "{e}; expected a shadingmap project (JSON with \"version\": {PROJECT_VERSION})"
                 ))
             })?;
+        if project.version == 1 {
+            project.upgrade_from_version_1(&text);
+        }
         project.validate().map_err(|error| match error {
             Error::Project {
                 path: None,
@@ -158,6 +162,20 @@ impl Project {
         let folder = path.parent().unwrap_or(Path::new(""));
         project.map_paths(|p| join_lexically(folder, p));
         Ok(project)
+    }
+
+    /// A version 1 file's camera counted its azimuth from +z (the sphere's front); version 2
+    /// counts every angle as the capture does (see
+    /// [`direction_from_angles`](crate::render::scene::direction_from_angles)), where the front
+    /// is -90. Lights were stored as vectors and need nothing. A camera the file left out took
+    /// the default, which is already in the new convention.
+    fn upgrade_from_version_1(&mut self, text: &str) {
+        let file: serde_json::Value =
+            serde_json::from_str(text.trim_start_matches('\u{feff}')).unwrap_or_default();
+        if file.pointer("/render/camera/azimuth_deg").is_some() {
+            self.render.camera.azimuth_deg += crate::render::scene::FRONT_AZIMUTH_DEG;
+        }
+        self.version = PROJECT_VERSION;
     }
 
     /// Writes the project, atomically, with its paths relative to the file's folder where

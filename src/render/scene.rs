@@ -28,8 +28,10 @@ pub enum Projection {
     Perspective { vertical_fov_deg: f32 },
 }
 
-/// A camera orbiting the origin: `elevation_deg` above the horizontal plane, `azimuth_deg`
-/// around the vertical axis (0 looks along -z), framing `half_extent` units around the origin.
+/// A camera orbiting the origin at `elevation_deg` above the material's plane and `azimuth_deg`
+/// around its normal, both as [`direction_from_angles`] counts them (the default, -90, stands at
+/// the image's bottom edge, where the sphere's front faces), framing `half_extent` units around
+/// the origin.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Camera {
     pub projection: Projection,
@@ -37,6 +39,10 @@ pub struct Camera {
     pub azimuth_deg: f32,
     pub half_extent: f32,
 }
+
+/// The camera's default azimuth: from the image's bottom edge (the capture's -y), so the plane
+/// is seen upright and the sphere's front faces it.
+pub const FRONT_AZIMUTH_DEG: f32 = -90.0;
 
 impl Camera {
     /// The default view of a scene: the sphere from the front, the plane from 35 degrees.
@@ -47,7 +53,7 @@ impl Camera {
                 SceneKind::Sphere => 0.0,
                 SceneKind::Plane => 35.0,
             },
-            azimuth_deg: 0.0,
+            azimuth_deg: FRONT_AZIMUTH_DEG,
             half_extent: 1.08,
         }
     }
@@ -58,15 +64,33 @@ impl Camera {
     }
 }
 
-/// The direction with `elevation_deg` above the horizontal (x, z) plane, `azimuth_deg` around
-/// +y, measured from +z (toward the default camera) turning toward +x.
+/// The default light's azimuth: 30 degrees to the right of the default camera, so the sphere's
+/// front is lit and its shading still shows the light's side.
+pub const DEFAULT_LIGHT_AZIMUTH_DEG: f32 = FRONT_AZIMUTH_DEG + 30.0;
+
+/// The scene's one angle convention, the capture's (`dirs.lp`): `elevation_deg` above the
+/// material's plane, `azimuth_deg` counter-clockwise around its normal seen from above, from the
+/// image's +x (0: from the right edge, 90: from the top edge, -90: from the bottom edge, where
+/// the default camera stands). The world is y-up with the plane's material at y = 0: the
+/// image's x is world +x and its y (up the image) is world -z. So a `dirs.lp` row's angles
+/// light the plane, seen from straight above, as that photograph was lit; on the sphere each
+/// point's tangent frame carries the image's axes the same way.
 pub fn direction_from_angles(elevation_deg: f32, azimuth_deg: f32) -> Vec3 {
     let (elevation, azimuth) = (elevation_deg.to_radians(), azimuth_deg.to_radians());
     Vec3::new(
-        elevation.cos() * azimuth.sin(),
-        elevation.sin(),
         elevation.cos() * azimuth.cos(),
+        elevation.sin(),
+        -elevation.cos() * azimuth.sin(),
     )
+}
+
+/// The angles of a direction (need not be unit length) in [`direction_from_angles`]'s
+/// convention, in degrees: elevation in [-90, 90], azimuth in [-180, 180]. Zero gives zeros.
+pub fn angles_of_direction(direction: Vec3) -> (f32, f32) {
+    let unit = direction.normalize_or_zero();
+    let elevation = unit.y.clamp(-1.0, 1.0).asin().to_degrees();
+    let azimuth = (-unit.z).atan2(unit.x).to_degrees();
+    (elevation, azimuth)
 }
 
 /// A light source.
@@ -261,7 +285,7 @@ impl Default for RenderSettings {
             samples_per_pixel: 4,
             scene: SceneKind::Sphere,
             camera: Camera::for_scene(SceneKind::Sphere),
-            lights: vec![Light::directional(45.0, 30.0)],
+            lights: vec![Light::directional(45.0, DEFAULT_LIGHT_AZIMUTH_DEG)],
             brdf: BrdfModel::default(),
             technique: Technique::LookupWithR,
             above_max: AboveMax::Scale,

@@ -374,6 +374,11 @@ impl<M: SectorMap> ShadingSource for AzimuthSectors<M> {
         self.maps[0].rho()
     }
 
+    /// Every sector is made from the same photographs: the first one's.
+    fn capture_brdf(&self) -> Option<crate::brdf::CaptureBrdf> {
+        self.maps[0].capture_brdf()
+    }
+
     /// Without a light azimuth: the mean of the sectors, the map a light circling the
     /// surface would average to.
     fn sample_layer(&self, uv: Vec2, layer: f32) -> Vec3 {

@@ -15,6 +15,11 @@ pub trait ShadingSource: Sync {
     fn a_max(&self) -> f32;
     /// The default shade factor rho of Eq. 2.
     fn rho(&self) -> f32;
+    /// The BRDF and rho fitted to the photographs the map was made from (see
+    /// [`fit_capture_brdf`](crate::brdf::fit_capture_brdf)); `None` where they are not known.
+    fn capture_brdf(&self) -> Option<crate::brdf::CaptureBrdf> {
+        None
+    }
     /// The map at (u, v) (wrapping, bilinear) and fractional `layer` in [0, N - 1].
     fn sample_layer(&self, uv: Vec2, layer: f32) -> Vec3;
     /// The same with the light at `azimuth_deg` in the surface's tangent frame (counter-clockwise
@@ -43,6 +48,14 @@ impl ShadingSource for ShadingMap {
 
     fn rho(&self) -> f32 {
         self.metadata.rho
+    }
+
+    /// Fitted from the source elevations and radiances the map's metadata keeps.
+    fn capture_brdf(&self) -> Option<crate::brdf::CaptureBrdf> {
+        crate::brdf::fit_capture_brdf(
+            &self.metadata.source_elevations_deg,
+            &self.metadata.source_radiances,
+        )
     }
 
     fn sample_layer(&self, uv: Vec2, layer: f32) -> Vec3 {

@@ -98,7 +98,7 @@ fn the_plane_perspective_and_several_lights_match_too() {
             ..Camera::for_scene(SceneKind::Plane)
         },
         lights: vec![
-            Light::directional(25.0, 40.0),
+            Light::directional(25.0, -50.0),
             Light::Point {
                 position: glam::Vec3::new(-1.5, 1.2, 1.0),
                 intensity: glam::Vec3::new(3.0, 2.5, 2.0),
@@ -115,7 +115,7 @@ fn the_plane_perspective_and_several_lights_match_too() {
     assert!(mean <= 1.0 && p99 <= 4, "mean {mean:.3}/255, p99 {p99}/255");
     // More lights than the shader holds: a clear error.
     let too_many = RenderSettings {
-        lights: vec![Light::directional(45.0, 0.0); 5],
+        lights: vec![Light::directional(45.0, -90.0); 5],
         ..settings
     };
     assert!(render_on_gpu(&context, &map, &too_many)
@@ -189,7 +189,7 @@ fn mipmaps_reduce_aliasing_of_a_minified_material() {
             ..Camera::for_scene(SceneKind::Plane)
         },
         uv_repeat: 24.0,
-        lights: vec![Light::directional(60.0, 20.0)],
+        lights: vec![Light::directional(60.0, -70.0)],
         ..RenderSettings::default()
     };
     let reference = render(

@@ -62,8 +62,8 @@ fn renders_stay_finite(source: &dyn ShadingSource, what: &str) {
                     half_extent: 1.1,
                 },
                 lights: vec![
-                    Light::directional(0.5, 20.0),
-                    Light::directional(60.0, 200.0),
+                    Light::directional(0.5, -70.0),
+                    Light::directional(60.0, 110.0),
                 ],
                 technique,
                 brdf: "phong:exponent=60".parse().unwrap(),

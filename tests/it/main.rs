@@ -28,6 +28,7 @@ mod linearization;
 mod lookup;
 mod map_file;
 mod project;
+mod relight;
 mod render;
 #[cfg(feature = "lab")]
 mod sectors;

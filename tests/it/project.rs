@@ -163,7 +163,7 @@ fn the_file_round_trips_with_paths_relative_to_it() {
 
     let json: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
-    assert_eq!(json["version"], 1);
+    assert_eq!(json["version"], 2);
     assert_eq!(json["build"]["tile_mask"]["file"], "../masks/mask.json");
     let capture = PathBuf::from(json["capture"].as_str().unwrap());
     assert!(capture.is_relative(), "{capture:?}");
@@ -238,7 +238,7 @@ fn an_override_leaves_an_image_out_or_corrects_its_light() {
 fn impossible_settings_are_refused_naming_the_setting() {
     let folder = tempfile::tempdir().unwrap();
     let cases: [(&str, serde_json::Value); 8] = [
-        ("version", serde_json::json!({"version": 2, "capture": "c"})),
+        ("version", serde_json::json!({"version": 3, "capture": "c"})),
         ("capture", serde_json::json!({"version": 1})),
         (
             "slice count",
@@ -465,4 +465,39 @@ fn an_export_writes_only_the_chosen_outputs_and_lists_exactly_those() {
     assert_eq!(written, listed);
     assert!(!folder.join("slices").exists() && !folder.join("render.png").exists());
     assert!(folder.join("shading_map.exr").is_file() && folder.join("preview.png").is_file());
+}
+
+/// A version 1 file counted the camera's azimuth from the sphere's front; read today, the
+/// camera stands where it stood (the front is -90 now), and a file that left the camera out
+/// keeps the default.
+#[test]
+fn a_version_1_file_keeps_its_camera_where_it_was() {
+    let folder = tempfile::tempdir().unwrap();
+    let path = folder.path().join("old.json");
+    let camera = serde_json::json!({"projection": "orthographic", "elevation_deg": 10.0,
+                                    "azimuth_deg": 30.0, "half_extent": 1.08});
+    std::fs::write(
+        &path,
+        serde_json::json!({"version": 1, "capture": "c", "render": {"camera": camera}}).to_string(),
+    )
+    .unwrap();
+    let project = Project::read(&path).unwrap();
+    assert_eq!(project.version, 2);
+    assert_eq!(project.render.camera.azimuth_deg, -60.0);
+    let old_direction = shadingmap::render::scene::direction_from_angles(10.0, -60.0);
+    let (s, c) = (30f32.to_radians().sin(), 30f32.to_radians().cos());
+    let expected = glam::Vec3::new(
+        10f32.to_radians().cos() * s,
+        10f32.to_radians().sin(),
+        10f32.to_radians().cos() * c,
+    );
+    assert!(
+        (old_direction - expected).length() < 1e-5,
+        "{old_direction} against {expected}"
+    );
+    std::fs::write(&path, r#"{"version": 1, "capture": "c"}"#).unwrap();
+    assert_eq!(
+        Project::read(&path).unwrap().render.camera,
+        shadingmap::Camera::for_scene(shadingmap::SceneKind::Sphere)
+    );
 }

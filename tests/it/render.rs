@@ -127,7 +127,7 @@ fn every_technique_scene_and_camera_renders_finite_radiance() {
                             ..Camera::for_scene(scene)
                         },
                         lights: vec![
-                            Light::directional(5.0, 80.0),
+                            Light::directional(5.0, -10.0),
                             Light::Point {
                                 position: glam::Vec3::new(0.0, 3.0, 2.0),
                                 intensity: glam::Vec3::new(4.0, 3.0, 2.0),
@@ -190,7 +190,7 @@ fn impossible_settings_are_refused() {
 fn a_grazing_light_and_a_tiny_odd_image_stay_finite() {
     let map = sample_map();
     let settings = RenderSettings {
-        lights: vec![Light::directional(0.5, 89.0)],
+        lights: vec![Light::directional(0.5, -1.0)],
         brdf: "phong:exponent=1000,diffuse=0,specular=1".parse().unwrap(),
         ..settings(3)
     };

@@ -150,8 +150,8 @@ fn the_render_reads_the_sector_the_light_comes_from() {
         width: 48,
         height: 48,
         scene: SceneKind::Plane,
-        // The scene's azimuth counts from +z toward +x; the plane's tangent frame has +u along
-        // +x and -v along -z, so scene azimuth 90 is tangent azimuth 0, and scene 0 is 270.
+        // The scene counts azimuth as the capture does, and the plane's tangent frame carries
+        // the image's axes (+u along +x, up the image along -z): scene and sector azimuths agree.
         lights: vec![shadingmap::Light::directional(40.0, azimuth_deg)],
         camera: shadingmap::Camera {
             elevation_deg: 90.0,
@@ -159,7 +159,7 @@ fn the_render_reads_the_sector_the_light_comes_from() {
         },
         ..RenderSettings::default()
     };
-    for (scene_azimuth, sector) in [(90.0, 0), (180.0, 1), (270.0, 2), (0.0, 3)] {
+    for (scene_azimuth, sector) in [(0.0, 0), (90.0, 1), (180.0, 2), (270.0, 3)] {
         let whole = render(&sectors, &plane(scene_azimuth)).unwrap();
         let alone = render(&sectors.maps()[sector], &plane(scene_azimuth)).unwrap();
         let largest = whole
@@ -175,8 +175,8 @@ fn the_render_reads_the_sector_the_light_comes_from() {
     let mean =
         (sectors.maps()[0].sample_layer(uv, 3.5) + sectors.maps()[1].sample_layer(uv, 3.5)) / 2.0;
     assert!((between - mean).abs().max_element() < 1e-6);
-    let east = render(&sectors, &plane(90.0)).unwrap();
-    let west = render(&sectors, &plane(270.0)).unwrap();
+    let east = render(&sectors, &plane(0.0)).unwrap();
+    let west = render(&sectors, &plane(180.0)).unwrap();
     let change = east
         .pixels
         .iter()
@@ -197,7 +197,7 @@ fn every_compressed_model_fits_per_sector() {
     let settings = RenderSettings {
         width: 64,
         height: 64,
-        lights: vec![shadingmap::Light::directional(30.0, 120.0)],
+        lights: vec![shadingmap::Light::directional(30.0, 30.0)],
         ..RenderSettings::default()
     };
     let full = render(&sectors, &settings).unwrap();

@@ -307,6 +307,10 @@ pub struct BuildArgs {
     /// Half-width of the arc in degrees.
     #[arg(long, default_value_t = 15.0)]
     pub arc_tolerance: f32,
+    /// Leave this image of the light file out (repeat for more): a bad photograph, or one kept
+    /// back to compare a render against.
+    #[arg(long, value_name = "FILE")]
+    pub exclude: Vec<PathBuf>,
     /// Store slices as 32-bit floats instead of half floats.
     #[arg(long)]
     pub float: bool,
@@ -342,16 +346,20 @@ pub struct RenderArgs {
     pub output: PathBuf,
     #[arg(long, value_enum, default_value = "sphere")]
     pub scene: SceneKind,
-    /// BRDF model and parameters.
-    #[arg(long, default_value = "phong", help = format!("BRDF: {BRDF_SYNTAX}"))]
-    pub brdf: BrdfModel,
+    /// BRDF model and parameters; `capture`: the BRDF and rho fitted to the photographs the map
+    /// was built from, so a render under a photograph's light has its brightness.
+    #[arg(long, default_value = "phong", help = format!("BRDF: {BRDF_SYNTAX} (capture: the one fitted to the map's photographs, with its rho)"))]
+    pub brdf: shadingmap::BrdfChoice,
     #[arg(long, value_enum, default_value = "r")]
     pub technique: Technique,
-    /// Light elevation in degrees above the horizontal.
+    /// Light elevation in degrees above the material's plane (90: straight above).
     #[arg(long, default_value_t = 45.0, allow_hyphen_values = true)]
     pub light_elevation: f32,
-    /// Light azimuth in degrees around the vertical axis (0: from the camera's side).
-    #[arg(long, default_value_t = 30.0, allow_hyphen_values = true)]
+    /// Light azimuth in degrees, as the capture's dirs.lp counts it: counter-clockwise seen from
+    /// above from the image's right edge (0: right, 90: top, 180: left, -90: bottom edge, where
+    /// the camera stands; the sphere's front faces it). A dirs.lp row with `--scene plane
+    /// --view-elevation 90` lights the plane as that photograph was lit.
+    #[arg(long, default_value_t = shadingmap::render::scene::DEFAULT_LIGHT_AZIMUTH_DEG, allow_hyphen_values = true)]
     pub light_azimuth: f32,
     /// Light intensity.
     #[arg(long, default_value_t = 1.0)]
@@ -385,6 +393,10 @@ pub struct RenderArgs {
     /// Camera elevation in degrees (default: 0 for the sphere, 35 for the plane).
     #[arg(long, allow_hyphen_values = true)]
     pub view_elevation: Option<f32>,
+    /// Camera azimuth in degrees, counted as --light-azimuth (default -90: from the image's
+    /// bottom edge, so the plane is seen upright).
+    #[arg(long, allow_hyphen_values = true)]
+    pub view_azimuth: Option<f32>,
     /// Render on the GPU (wgpu; needs the `gpu` feature); prints the adapter used.
     #[arg(long)]
     pub gpu: bool,

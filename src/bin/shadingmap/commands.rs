@@ -58,7 +58,16 @@ fn build_options(args: &BuildArgs) -> Result<BuildOptions> {
                     tolerance_deg: args.arc_tolerance,
                 }
             },
-            ..CaptureOptions::default()
+            overrides: args
+                .exclude
+                .iter()
+                .map(|file| shadingmap::capture::ImageOverride {
+                    file: file.clone(),
+                    exclude: true,
+                    elevation_deg: None,
+                    azimuth_deg: None,
+                })
+                .collect(),
         },
         crop: args.crop.as_deref().map(CropRect::parse).transpose()?,
         size: args.size,
@@ -160,6 +169,15 @@ fn print_build(report: &BuildReport, output: &Path, started: Instant) -> Result<
         report.rho,
         started.elapsed().as_secs_f64()
     );
+    if let Some(fit) = &report.capture_brdf {
+        say!(
+            "the capture's BRDF (render --brdf capture): {} with rho {:.4}, giving the \
+             photographs' average radiances back within RMS {:.1}% of a_max",
+            fit.brdf,
+            fit.rho,
+            fit.residual * 100.0
+        );
+    }
     for file in report.files.iter().filter(|f| !f.starts_with("slices")) {
         say!("wrote {}", output.join(file).display());
     }
@@ -210,7 +228,8 @@ pub fn run(args: RunArgs) -> Result<()> {
     Ok(())
 }
 
-fn render_settings(args: &RenderArgs) -> Result<RenderSettings> {
+fn render_settings(args: &RenderArgs, material: &Material) -> Result<RenderSettings> {
+    let (brdf, capture_rho) = args.brdf.resolve(material)?;
     let (width, height) = parse_size(&args.size)?;
     let mut camera = Camera::for_scene(args.scene);
     if let Some(fov) = args.fov {
@@ -220,6 +239,9 @@ fn render_settings(args: &RenderArgs) -> Result<RenderSettings> {
     }
     if let Some(elevation) = args.view_elevation {
         camera.elevation_deg = elevation;
+    }
+    if let Some(azimuth) = args.view_azimuth {
+        camera.azimuth_deg = azimuth;
     }
     let lights = if args.lights.is_empty() {
         vec![Light::directional_with_intensity(
@@ -237,10 +259,10 @@ fn render_settings(args: &RenderArgs) -> Result<RenderSettings> {
         scene: args.scene,
         camera,
         lights,
-        brdf: args.brdf,
+        brdf,
         technique: args.technique,
         above_max: args.above,
-        rho: args.rho,
+        rho: args.rho.or(capture_rho),
         uv_repeat: args.repeat,
         mipmaps: args.mipmaps,
         ..RenderSettings::default()
@@ -250,7 +272,7 @@ fn render_settings(args: &RenderArgs) -> Result<RenderSettings> {
 pub fn render(args: RenderArgs) -> Result<()> {
     refuse_overwriting_input(&args.map, &args.output)?;
     let map = read_material(&args.map)?;
-    let settings = render_settings(&args)?;
+    let settings = render_settings(&args, &map)?;
     let tone = ToneMapping {
         exposure_stops: args.exposure,
         curve: args.tone,

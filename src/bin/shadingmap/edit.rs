@@ -40,6 +40,7 @@ fn sample_build() -> BuildArgs {
         all_lights: false,
         azimuth: None,
         arc_tolerance: 15.0,
+        exclude: Vec::new(),
         float: false,
         tile: false,
         tile_size: None,

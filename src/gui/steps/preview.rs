@@ -9,7 +9,9 @@ use crate::gui::app::EditorApp;
 use crate::gui::viewport::PreviewCallback;
 use crate::lookup::Technique;
 use crate::material::Material;
-use crate::render::scene::{direction_from_angles, Light};
+use crate::render::scene::{
+    angles_of_direction, direction_from_angles, Light, DEFAULT_LIGHT_AZIMUTH_DEG,
+};
 use crate::render::{RenderSettings, SceneKind, ToneCurve};
 
 /// What the preview shows that the project does not hold.
@@ -75,9 +77,7 @@ fn brdf_editor(ui: &mut egui::Ui, label: &str, brdf: &mut BrdfModel) {
 /// point light shows as its direction from the origin).
 fn light_angles(light: &Light) -> (f32, f32, f32, [f32; 3]) {
     let (vector, colour) = light.vector_and_colour();
-    let unit = vector.normalize_or_zero();
-    let elevation = unit.y.clamp(-1.0, 1.0).asin().to_degrees();
-    let azimuth = unit.x.atan2(unit.z).to_degrees();
+    let (elevation, azimuth) = angles_of_direction(vector);
     let intensity = colour.max_element();
     let tint = if intensity > 0.0 {
         (colour / intensity).to_array()
@@ -120,7 +120,9 @@ pub fn settings(app: &mut EditorApp, ui: &mut egui::Ui) {
     ui.separator();
     ui.label("Light");
     if render.lights.is_empty() {
-        render.lights.push(Light::directional(45.0, 30.0));
+        render
+            .lights
+            .push(Light::directional(45.0, DEFAULT_LIGHT_AZIMUTH_DEG));
     }
     let (mut elevation, mut azimuth, mut intensity, mut tint) = light_angles(&render.lights[0]);
     let mut changed = ui

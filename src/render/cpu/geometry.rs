@@ -41,7 +41,10 @@ pub fn intersect(
 }
 
 /// The unit sphere at the origin. u runs once around the equator (longitude), v from the north
-/// pole to the south pole; v repeats half as often, so texels are square at the equator.
+/// pole to the south pole; v repeats half as often, so texels are square at the equator. The
+/// middle of the image (u = 0.5) faces the default camera (+z) at every repeat, so a map that
+/// does not tile shows its edges, and u's jump, at the back (longitude 180), not down the
+/// front.
 fn intersect_sphere(origin: Vec3, direction: Vec3, uv_repeat: f32) -> Option<SurfaceHit> {
     // |o + t d|^2 = 1 with |d| = 1: t^2 + 2 (o . d) t + |o|^2 - 1 = 0.
     let half_b = origin.dot(direction);
@@ -78,7 +81,7 @@ fn intersect_sphere(origin: Vec3, direction: Vec3, uv_repeat: f32) -> Option<Sur
         bitangent,
         normal,
         uv: Vec2::new(
-            (longitude / (2.0 * PI) + 0.5) * uv_repeat,
+            longitude / (2.0 * PI) * uv_repeat + 0.5,
             colatitude / PI * uv_repeat * 0.5,
         ),
     })

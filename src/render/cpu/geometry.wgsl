@@ -41,7 +41,8 @@ fn intersect(origin: vec3<f32>, direction: vec3<f32>) -> Hit {
         let horizontal = sqrt(normal.x * normal.x + normal.z * normal.z);
         hit.tangent = select(vec3<f32>(1.0, 0.0, 0.0), vec3<f32>(normal.z, 0.0, -normal.x) / horizontal, horizontal > 0.0);
         hit.bitangent = cross(normal, hit.tangent);
-        hit.uv = vec2<f32>((longitude / (2.0 * PI) + 0.5) * repeat, colatitude / PI * repeat * 0.5);
+        // u = 0.5 faces the camera at every repeat: the map's edges go to the back.
+        hit.uv = vec2<f32>(longitude / (2.0 * PI) * repeat + 0.5, colatitude / PI * repeat * 0.5);
         return hit;
     }
     if (abs(direction.y) < 1e-8) {

@@ -35,7 +35,7 @@ fn fragment(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f32> {{
     let tangent = select(vec3<f32>(1.0, 0.0, 0.0), vec3<f32>(normal.z, 0.0, -normal.x) / max(horizontal, 1e-20), horizontal > 0.0);
     let bitangent = cross(normal, tangent);
     let uv = vec2<f32>(
-        (atan2(normal.x, normal.z) / (2.0 * PI) + 0.5) * REPEAT,
+        atan2(normal.x, normal.z) / (2.0 * PI) * REPEAT + 0.5,
         acos(clamp(normal.y, -1.0, 1.0)) / PI * REPEAT * 0.5,
     );
     let local = mat3x3<f32>(tangent, bitangent, normal);
