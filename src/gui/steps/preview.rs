@@ -13,6 +13,7 @@ use crate::render::scene::{
     angles_of_direction, direction_from_angles, Light, DEFAULT_LIGHT_AZIMUTH_DEG,
 };
 use crate::render::{RenderSettings, SceneKind, ToneCurve};
+use crate::shading_map::ShadingSource;
 
 /// What the preview shows that the project does not hold.
 pub struct PreviewState {
@@ -110,6 +111,38 @@ fn light_under_pointer(
     (right * across.x + up * across.y + toward_camera * depth).normalize()
 }
 
+/// The capture's own BRDF and rho (fitted to its photographs' brightness): a button that takes
+/// them, so a render under a photograph's light has its brightness, and what the fit left.
+fn capture_brdf_choice(
+    ui: &mut egui::Ui,
+    render: &mut RenderSettings,
+    fitted: Option<crate::brdf::CaptureBrdf>,
+) {
+    let Some(fit) = fitted else {
+        return;
+    };
+    let chosen = render.brdf == fit.brdf && render.rho == Some(fit.rho);
+    ui.horizontal(|ui| {
+        let button = ui
+            .add_enabled(!chosen, egui::Button::new("Use the capture's BRDF"))
+            .on_hover_text(format!(
+                "{} with rho {:.3}: the BRDF the photographs were lit with, fitted to their \
+                 brightness at each light elevation (within {:.1}% of a_max); a light at a \
+                 photograph's angles then renders it as bright as it was photographed",
+                fit.brdf,
+                fit.rho,
+                fit.residual * 100.0
+            ));
+        if button.clicked() {
+            render.brdf = fit.brdf;
+            render.rho = Some(fit.rho);
+        }
+        if chosen {
+            ui.weak("the capture's");
+        }
+    });
+}
+
 pub fn settings(app: &mut EditorApp, ui: &mut egui::Ui) {
     let render = &mut app.project.render;
     ui.horizontal(|ui| {
@@ -117,6 +150,13 @@ pub fn settings(app: &mut EditorApp, ui: &mut egui::Ui) {
         ui.selectable_value(&mut render.scene, SceneKind::Plane, "Plane");
     });
     brdf_editor(ui, "BRDF model", &mut render.brdf);
+    let fitted = app
+        .results
+        .run
+        .map
+        .as_ref()
+        .and_then(|material| material.capture_brdf());
+    capture_brdf_choice(ui, render, fitted);
     ui.separator();
     ui.label("Light");
     if render.lights.is_empty() {

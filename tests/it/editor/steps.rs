@@ -219,3 +219,31 @@ fn a_dragged_tile_slider_shows_retiled_maps_while_it_moves() {
     let shown = harness.state().results.run.report.clone().unwrap();
     assert_eq!(shown.tile.unwrap().seed, moving_to);
 }
+
+/// *Use the capture's BRDF* takes the BRDF and rho fitted to the photographs, which the
+/// material knows, and says it is the capture's once taken; undo gives the earlier look back.
+#[test]
+#[ignore = "slow tier: cargo test -- --include-ignored"]
+fn the_preview_takes_the_captures_own_brdf() {
+    let Some(mut harness) = editor(small_project()) else {
+        return;
+    };
+    go_to(&mut harness, Step::Preview);
+    let before = harness.state().project.render.clone();
+    let fit = harness
+        .state()
+        .results
+        .run
+        .map
+        .as_ref()
+        .and_then(|material| shadingmap::shading_map::ShadingSource::capture_brdf(&**material))
+        .expect("a built material knows its photographs");
+    harness.get_by_label("Use the capture's BRDF").click();
+    harness.run_steps(3);
+    let render = &harness.state().project.render;
+    assert_eq!((render.brdf, render.rho), (fit.brdf, Some(fit.rho)));
+    harness.get_by_label("the capture's");
+    harness.state_mut().undo();
+    harness.run_steps(2);
+    assert_eq!(harness.state().project.render, before);
+}
