@@ -156,6 +156,22 @@ pub fn load_capture(folder: &Path, options: &CaptureOptions) -> Result<Capture> 
     let (light_source, mut files, mut lights, mut warnings, encoding) =
         read_lights(folder, options)?;
     apply_overrides(&light_source, &options.overrides, &mut files, &mut lights)?;
+    // One rule for every command and selection: a row naming a missing image leaves that
+    // image out, said by name; the capture stays valid while two images are left.
+    let mut index = 0;
+    while index < files.len() {
+        if folder.join(&files[index]).exists() {
+            index += 1;
+            continue;
+        }
+        warnings.push(format!(
+            "{} names {}, which does not exist: left out",
+            light_source.display(),
+            files[index].display()
+        ));
+        files.remove(index);
+        lights.remove(index);
+    }
     let selection = arc::select_lights(&lights, options.selection);
     if lights.len() < 2 {
         return Err(capture_error(format!(

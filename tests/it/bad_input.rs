@@ -73,12 +73,29 @@ fn images_of_different_sizes() {
     assert_refused(folder.path(), &[], "must share one size");
 }
 
+/// One rule for every selection: the missing image is left out, by name, and the rest build;
+/// `--exclude` leaves one out by hand, and naming an image the light file lacks is refused.
 #[test]
-fn a_light_file_naming_a_missing_image() {
+fn a_light_file_naming_a_missing_image_leaves_it_out() {
     let folder = tempfile::tempdir().unwrap();
     common::write_lp_capture(folder.path(), &common::ten_levels(), (16, 16));
     std::fs::remove_file(folder.path().join("image04.png")).unwrap();
-    assert_refused(folder.path(), &[], "image04.png, which does not exist");
+    for extra in [&[][..], &["--all-lights"], &["--exclude", "image05.png"]] {
+        let output = tempfile::tempdir().unwrap();
+        let (success, _, stderr) = build(folder.path(), output.path(), extra);
+        assert!(success, "{extra:?}: {stderr}");
+        assert!(
+            stderr.contains("image04.png, which does not exist: left out"),
+            "{extra:?}: {stderr}"
+        );
+        let record: serde_json::Value = serde_json::from_str(
+            &std::fs::read_to_string(output.path().join("material.json")).unwrap(),
+        )
+        .unwrap();
+        let used = record["source_images"].as_array().unwrap().len();
+        assert_eq!(used, if extra.len() == 2 { 8 } else { 9 }, "{extra:?}");
+    }
+    assert_refused(folder.path(), &["--exclude", "image99.png"], "image99.png");
 }
 
 #[test]
