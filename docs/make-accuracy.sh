@@ -46,6 +46,21 @@ for maps in arc sectors; do
       --repeat 1 --size 192 --brdf lambert --light-elevation 25 --light-azimuth "$azimuth"
   done
 done
+# Relit as photographed: 8 sectors from the dome without photograph 155 (light 30 degrees high
+# at azimuth 88.7, from the top), rendered from above under its light with the capture's BRDF,
+# and under the light turned by 90 degrees; between them the photograph, cropped as the build
+# crops it (ImageMagick, for this picture only).
+held_out=jpg/Loewenkopf_klein_0155.jpg
+"$shadingmap" build "$data/loewenkopf" -o out/loewenkopf-relit --azimuth-sectors 8 --exclude "$held_out"
+for azimuth in 88.69 178.69; do
+  "$shadingmap" render out/loewenkopf-relit/shading_map.exr -o "out/loewenkopf-relit-$azimuth.png" \
+    --scene plane --view-elevation 90 --repeat 1 --size 256 --brdf capture \
+    --light-elevation 30.35 --light-azimuth "$azimuth" --tone clamp
+done
+convert "$data/loewenkopf/$held_out" -gravity center -crop 43x43+0+0 +repage -filter point \
+  -resize 256x256 out/loewenkopf-photograph-155.png
+convert out/loewenkopf-relit-88.69.png out/loewenkopf-photograph-155.png \
+  out/loewenkopf-relit-178.69.png +append "$pictures/loewenkopf-relit-as-photographed.png"
 # Maps per sector against the procedural BTF lit between a dome's lamps.
 "$shadingmap" eval --sectors --azimuth-sectors 1,2,4,8,16 --json docs/eval-sectors-ground-truth.json
 echo "accuracy pictures written to $pictures"
