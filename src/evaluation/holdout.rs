@@ -13,8 +13,9 @@ use glam::{Vec2, Vec3};
 use rayon::prelude::*;
 use serde::Serialize;
 
-use super::baselines::{interpolated_in_elevation, nearest_scaled, PolynomialTextureMap};
+use super::baselines::{interpolated_in_elevation, nearest_scaled};
 use super::error_measure::{median, ErrorMeasure, SquaredError};
+use super::light_basis::{LightBasis, LightBasisMap};
 use crate::capture::arc::select_lights;
 use crate::capture::stack::resample_capture;
 use crate::capture::{load_capture, CaptureOptions, CapturedImage, LightSelection};
@@ -135,12 +136,24 @@ pub struct HoldoutReport {
 }
 
 /// The methods, in the report's order.
-pub const METHODS: [&str; 5] = [
+pub const METHODS: [&str; 10] = [
     "shading map",
     "shading map, capture BRDF (raw)",
     "nearest scaled",
     "elevation interpolation",
     "PTM (dome)",
+    "PTM (dome), told",
+    "HSH 9 (dome)",
+    "HSH 9 (dome), told",
+    "HSH 16 (dome)",
+    "HSH 16 (dome), told",
+];
+
+/// The RTI standards fitted over the dome, in the report's order.
+const DOME_BASES: [LightBasis; 3] = [
+    LightBasis::Polynomial,
+    LightBasis::Hemispherical { order: 3 },
+    LightBasis::Hemispherical { order: 4 },
 ];
 
 /// The shading map of `training`'s images read texel by texel, told the held-out image's
@@ -254,11 +267,16 @@ pub fn evaluate_holdout(
     )?;
     let mut medians = Vec::new();
     for set in ["arc", "dome"] {
-        for (slot, method) in METHODS.iter().enumerate() {
+        for method in METHODS {
             let errors: Vec<ErrorMeasure> = held_out
                 .iter()
                 .filter(|h| h.set == set)
-                .filter_map(|h| h.predictions.get(slot).map(|p| p.error))
+                .filter_map(|h| {
+                    h.predictions
+                        .iter()
+                        .find(|p| p.method == method)
+                        .map(|p| p.error)
+                })
                 .collect();
             medians.extend(median_row(set, method, &errors));
         }
@@ -489,14 +507,33 @@ fn predict(
         .collect();
     let [told, raw] = shading_map_predictions(&training_images, slices, average, target.light)?;
     let mut predictions = vec![
-        told,
-        raw,
-        nearest_scaled(&training_images, target.light, average),
-        interpolated_in_elevation(&training_images, target.light.elevation_deg),
+        (METHODS[0].to_string(), told),
+        (METHODS[1].to_string(), raw),
+        (
+            METHODS[2].to_string(),
+            nearest_scaled(&training_images, target.light, average),
+        ),
+        (
+            METHODS[3].to_string(),
+            interpolated_in_elevation(&training_images, target.light.elevation_deg),
+        ),
     ];
-    // A capture that is a single arc has no dome to fit a PTM to: that column stays empty.
-    if let Ok(ptm) = PolynomialTextureMap::fit(&dome) {
-        predictions.push(ptm.predict(target.light));
+    // A capture that is a single arc has no dome to fit them to: those columns stay empty.
+    // Each is also told the held-out image's average radiance (scaled to it), as the map is.
+    for basis in DOME_BASES {
+        if let Ok(map) = LightBasisMap::fit(&dome, basis) {
+            let predicted = map.predict(target.light);
+            let own = predicted.average_radiance();
+            let mut told = predicted.clone();
+            if own > 0.0 {
+                for pixel in &mut told.pixels {
+                    *pixel *= (average / own) as f32;
+                }
+            }
+            let name = basis.name();
+            predictions.push((format!("{name} (dome)"), predicted));
+            predictions.push((format!("{name} (dome), told"), told));
+        }
     }
     Ok(HeldOutImage {
         file: target
@@ -509,9 +546,8 @@ fn predict(
         set: set.into(),
         predictions: predictions
             .iter()
-            .zip(METHODS)
-            .map(|(prediction, method)| Prediction {
-                method: method.into(),
+            .map(|(method, prediction)| Prediction {
+                method: method.clone(),
                 error: SquaredError::between(prediction, &target.image).measure(PEAK_RADIANCE),
             })
             .collect(),

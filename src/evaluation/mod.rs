@@ -10,6 +10,7 @@ pub mod baselines;
 pub mod contact_sheet;
 pub mod error_measure;
 pub mod holdout;
+pub mod light_basis;
 pub mod rho;
 pub mod sector_truth;
 pub mod sweep;
