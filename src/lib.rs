@@ -22,6 +22,7 @@ pub mod brdf;
 pub mod capture;
 pub mod color;
 pub mod compress;
+pub mod dense_solve;
 pub mod error;
 #[cfg(feature = "lab")]
 pub mod evaluation;

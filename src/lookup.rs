@@ -127,12 +127,29 @@ pub struct ShadingPoint {
     pub incident: Vec3,
 }
 
+/// The shade factor of Eq. 2 and the capture's gains by light azimuth (empty: none).
+#[derive(Debug, Clone, Copy)]
+pub struct Response<'a> {
+    pub rho: f32,
+    pub azimuth_gains: &'a [f32],
+}
+
+impl Response<'_> {
+    /// rho alone, as the paper has it.
+    pub fn rho(rho: f32) -> Response<'static> {
+        Response {
+            rho,
+            azimuth_gains: &[],
+        }
+    }
+}
+
 /// Exit radiance toward the viewer from one light with one technique.
 pub fn shade(
     source: &dyn ShadingSource,
     technique: Technique,
     brdf: &BrdfModel,
-    rho: f32,
+    response: &Response,
     above: AboveMax,
     point: &ShadingPoint,
 ) -> Vec3 {
@@ -140,15 +157,17 @@ pub fn shade(
     if cos_light <= 0.0 || point.view.z <= 0.0 {
         return Vec3::ZERO;
     }
-    // Eq. 2: r = rho * f_r(w_o, w_i) * cos(theta_i).
-    let r = rho * brdf.evaluate(point.view, point.light) * cos_light;
-    let a_max = source.a_max();
-    let top = (source.slice_count() - 1) as f32;
-    let azimuth = if source.reads_azimuth() {
+    let azimuth = if source.reads_azimuth() || !response.azimuth_gains.is_empty() {
         light_azimuth_deg(point.light)
     } else {
         0.0
     };
+    // Eq. 2: r = rho * f_r(w_o, w_i) * cos(theta_i), times the capture's gain by azimuth
+    // where it has one.
+    let gain = crate::brdf::capture_fit::azimuth_gain(response.azimuth_gains, azimuth);
+    let r = response.rho * gain * brdf.evaluate(point.view, point.light) * cos_light;
+    let a_max = source.a_max();
+    let top = (source.slice_count() - 1) as f32;
     let lookup = |r: f32| lookup_toward(source, point.uv, r, azimuth, above);
     let sample_layer = |layer: f32| source.sample_layer_toward(point.uv, layer, azimuth);
     match technique {

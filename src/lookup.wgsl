@@ -13,6 +13,24 @@ fn lookup(uv: vec2<f32>, r: f32, azimuth: f32) -> vec3<f32> {
     return select(vec3<f32>(0.0), value * scale, r > 0.0);
 }
 
+// capture_fit::azimuth_gain: r's factor by the light's azimuth from gains at evenly spaced
+// azimuths from 0, linear between the two around it; 1 without gains.
+fn azimuth_gain(azimuth_deg: f32) -> f32 {
+    let count = u32(params.above_max.w);
+    if (count == 0u) {
+        return 1.0;
+    }
+    let step = 360.0 / f32(count);
+    let turned = azimuth_deg - 360.0 * floor(azimuth_deg / 360.0);
+    let position = turned / step;
+    let lower = min(u32(floor(position)), count - 1u);
+    let upper = (lower + 1u) % count;
+    let weight = position - f32(lower);
+    let below = params.azimuth_gains[lower / 4u][lower % 4u];
+    let above = params.azimuth_gains[upper / 4u][upper % 4u];
+    return below + (above - below) * weight;
+}
+
 // lookup::shade: exit radiance from one light with one technique.
 fn shade(uv: vec2<f32>, view: vec3<f32>, light: vec3<f32>, incident: vec3<f32>) -> vec3<f32> {
     let cos_light = light.z;
@@ -20,16 +38,15 @@ fn shade(uv: vec2<f32>, view: vec3<f32>, light: vec3<f32>, incident: vec3<f32>) 
         return vec3<f32>(0.0);
     }
     let rho = params.material.z;
-    // Eq. 2: r = rho * f_r(w_o, w_i) * cos(theta_i).
-    let r = rho * brdf(view, light) * cos_light;
-    let a_max = params.material.x;
-    let top = params.material.y - 1.0;
-    // lookup::light_azimuth_deg; only maps per sector read it, and the compiler drops it for
-    // the rest (SECTORED is a constant).
+    // lookup::light_azimuth_deg; only maps per sector and the capture's gains read it.
     var azimuth = 0.0;
-    if (SECTORED == 1u) {
+    if (SECTORED == 1u || params.above_max.w > 0.0) {
         azimuth = degrees(atan2(light.y, light.x));
     }
+    // Eq. 2: r = rho * f_r(w_o, w_i) * cos(theta_i), times the capture's gain by azimuth.
+    let r = rho * azimuth_gain(azimuth) * brdf(view, light) * cos_light;
+    let a_max = params.material.x;
+    let top = params.material.y - 1.0;
     let technique = TECHNIQUE;
     if (technique == 3u) {
         return lookup(uv, r, azimuth) * incident;

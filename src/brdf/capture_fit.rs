@@ -16,13 +16,21 @@ use super::{BlinnPhong, BrdfModel, Lambert, ModifiedPhong};
 use crate::capture::LightDirection;
 
 /// A BRDF and rho fitted to a capture's average radiances.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct CaptureBrdf {
     #[serde(with = "crate::serde_text")]
     pub brdf: BrdfModel,
     /// The shade factor of Eq. 2 that goes with it.
     pub rho: f32,
-    /// RMS of a_i - rho * f_r * cos(theta_i) over the photographs, as a fraction of a_max.
+    /// Where the photographs' brightness depends on the light's azimuth too (a lamp that is
+    /// brighter on one side of a dome, a tilted object): r's factor at [`AZIMUTH_GAINS`]
+    /// azimuths evenly spaced from 0 (the capture's convention), their mean 1, linear between
+    /// them around the circle ([`azimuth_gain`]); empty where the azimuth does not matter or
+    /// the lights do not go round.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub azimuth_gains: Vec<f32>,
+    /// RMS of a_i - rho * gain * f_r * cos(theta_i) over the photographs, as a fraction of
+    /// a_max.
     pub residual: f64,
 }
 
@@ -33,18 +41,44 @@ const WEIGHT_FLOOR: f64 = 0.05;
 const LOBE_GAIN: f64 = 0.9;
 /// Lobe exponents tried: geometric from 1 to 2000.
 const EXPONENTS: usize = 64;
+/// Azimuths of the gains around the circle.
+pub const AZIMUTH_GAINS: usize = 8;
+/// Azimuth gains are kept only where they lower the weighted residual below this fraction.
+const AZIMUTH_GAIN_KEEP: f64 = 0.8;
+/// Rounds of (gains, then the BRDF under them).
+const GAIN_ROUNDS: usize = 4;
 
-/// One photograph as the fit sees it: cos(theta_i), a_i and its weight.
+/// One photograph as the fit sees it: its light, a_i and its weight.
+#[derive(Debug, Clone, Copy)]
 struct Sample {
     light: Vec3,
+    azimuth_deg: Option<f32>,
     radiance: f64,
     weight: f64,
 }
 
-/// The BRDF and rho of a capture from its photographs' light elevations and average radiances;
-/// `None` where nothing can be fitted (no photograph above the horizon, or every one black).
-/// With one elevation only, or two, the lobe cannot be told from the diffuse term: Lambert.
-pub fn fit_capture_brdf(elevations_deg: &[f32], radiances: &[f64]) -> Option<CaptureBrdf> {
+/// r's factor at `azimuth_deg` from gains at evenly spaced azimuths from 0, linear between the
+/// two around it (1 without gains). The renderers multiply r by it.
+pub fn azimuth_gain(gains: &[f32], azimuth_deg: f32) -> f32 {
+    let count = gains.len();
+    if count == 0 || !azimuth_deg.is_finite() {
+        return 1.0;
+    }
+    let position = azimuth_deg.rem_euclid(360.0) / (360.0 / count as f32);
+    let lower = (position.floor() as usize).min(count - 1);
+    let weight = position - lower as f32;
+    gains[lower] + (gains[(lower + 1) % count] - gains[lower]) * weight
+}
+
+/// The BRDF and rho of a capture from its photographs' light elevations, azimuths (empty where
+/// not known) and average radiances; `None` where nothing can be fitted (no photograph above
+/// the horizon, or every one black). With one elevation only, or two, the lobe cannot be told
+/// from the diffuse term: Lambert.
+pub fn fit_capture_brdf(
+    elevations_deg: &[f32],
+    azimuths_deg: &[f32],
+    radiances: &[f64],
+) -> Option<CaptureBrdf> {
     let a_max = radiances
         .iter()
         .copied()
@@ -56,26 +90,60 @@ pub fn fit_capture_brdf(elevations_deg: &[f32], radiances: &[f64]) -> Option<Cap
     let samples: Vec<Sample> = elevations_deg
         .iter()
         .zip(radiances)
-        .filter(|(e, r)| e.is_finite() && **e > 0.0 && r.is_finite())
-        .map(|(&elevation_deg, &radiance)| {
+        .enumerate()
+        .filter(|(_, (e, r))| e.is_finite() && **e > 0.0 && r.is_finite())
+        .map(|(index, (&elevation_deg, &radiance))| {
             let light = LightDirection {
                 elevation_deg: elevation_deg.min(90.0),
                 azimuth_deg: 0.0,
             }
             .to_vector();
             let radiance = radiance.max(0.0);
-            let weight = (radiance + WEIGHT_FLOOR * a_max).powi(-2);
             Sample {
                 light,
+                azimuth_deg: azimuths_deg.get(index).copied().filter(|a| a.is_finite()),
                 radiance,
-                weight,
+                weight: (radiance + WEIGHT_FLOOR * a_max).powi(-2),
             }
         })
         .collect();
     if samples.is_empty() {
         return None;
     }
-    let lambert = fit_weights(&samples, BrdfModel::Lambert(Lambert { albedo: 1.0 }));
+    let isotropic = fit_isotropic(&samples);
+    let mut best = (isotropic, Vec::new());
+    if let Some(gains) = fit_with_gains(&samples, isotropic) {
+        if gains.0.weighted_error < AZIMUTH_GAIN_KEEP * isotropic.weighted_error {
+            best = gains;
+        }
+    }
+    let (fit, gains) = best;
+    let rho = fit.diffuse + fit.specular;
+    if !(rho.is_finite() && rho > 0.0) {
+        return None;
+    }
+    let brdf = fit
+        .model
+        .with_weights(fit.diffuse / rho, fit.specular / rho);
+    let squared: f64 = samples
+        .iter()
+        .map(|s| {
+            let gain = s.azimuth_deg.map_or(1.0, |a| azimuth_gain(&gains, a)) as f64;
+            let predicted = rho * gain * brdf.evaluate(Vec3::Z, s.light) as f64 * s.light.z as f64;
+            (s.radiance - predicted).powi(2)
+        })
+        .sum();
+    Some(CaptureBrdf {
+        brdf,
+        rho: rho as f32,
+        azimuth_gains: gains,
+        residual: (squared / samples.len() as f64).sqrt() / a_max,
+    })
+}
+
+/// The best of Lambert and the lobes over the exponent grid, by weighted error.
+fn fit_isotropic(samples: &[Sample]) -> WeightFit {
+    let lambert = fit_weights(samples, BrdfModel::Lambert(Lambert { albedo: 1.0 }));
     let mut distinct: Vec<f32> = samples.iter().map(|s| s.light.z).collect();
     distinct.sort_by(f32::total_cmp);
     distinct.dedup_by(|a, b| (*a - *b).abs() < 1e-4);
@@ -95,7 +163,7 @@ pub fn fit_capture_brdf(elevations_deg: &[f32], radiances: &[f64]) -> Option<Cap
                     exponent,
                 }),
             ] {
-                let fit = fit_weights(&samples, lobe);
+                let fit = fit_weights(samples, lobe);
                 if fit.weighted_error < best.weighted_error
                     && fit.weighted_error < LOBE_GAIN * lambert.weighted_error
                 {
@@ -104,25 +172,91 @@ pub fn fit_capture_brdf(elevations_deg: &[f32], radiances: &[f64]) -> Option<Cap
             }
         }
     }
-    let rho = best.diffuse + best.specular;
-    if !(rho.is_finite() && rho > 0.0) {
+    best
+}
+
+/// Alternating rounds from the isotropic fit: the gains that best scale its prediction, then
+/// the BRDF refitted to the radiances divided by them; `None` where the lights do not reach
+/// half the gains' azimuths (an arc, a half dome: the rest would be guesses).
+fn fit_with_gains(samples: &[Sample], isotropic: WeightFit) -> Option<(WeightFit, Vec<f32>)> {
+    let count = AZIMUTH_GAINS;
+    let mut reached = [false; AZIMUTH_GAINS];
+    for azimuth in samples.iter().filter_map(|s| s.azimuth_deg) {
+        let position = azimuth.rem_euclid(360.0) / (360.0 / count as f32);
+        reached[(position.round() as usize) % count] = true;
+    }
+    if reached.iter().filter(|&&r| r).count() * 2 < count {
         return None;
     }
-    let brdf = best
-        .model
-        .with_weights(best.diffuse / rho, best.specular / rho);
-    let squared: f64 = samples
-        .iter()
-        .map(|s| {
-            let predicted = rho * brdf.evaluate(Vec3::Z, s.light) as f64 * s.light.z as f64;
-            (s.radiance - predicted).powi(2)
-        })
-        .sum();
-    Some(CaptureBrdf {
-        brdf,
-        rho: rho as f32,
-        residual: (squared / samples.len() as f64).sqrt() / a_max,
-    })
+    let mut fit = isotropic;
+    let mut gains = vec![1.0f32; count];
+    for _ in 0..GAIN_ROUNDS {
+        let predicted = |s: &Sample| {
+            fit.diffuse * fit.model.lobes(Vec3::Z, s.light).diffuse as f64 * s.light.z as f64
+                + fit.specular
+                    * fit.model.lobes(Vec3::Z, s.light).specular as f64
+                    * s.light.z as f64
+        };
+        gains = fit_gains(samples, predicted)?;
+        // Radiances under the gains: w (a - g p)^2 = w g^2 (a / g - p)^2.
+        let adjusted: Vec<Sample> = samples
+            .iter()
+            .map(|s| {
+                let gain = s.azimuth_deg.map_or(1.0, |a| azimuth_gain(&gains, a)) as f64;
+                Sample {
+                    radiance: s.radiance / gain,
+                    weight: s.weight * gain * gain,
+                    ..*s
+                }
+            })
+            .collect();
+        fit = fit_isotropic(&adjusted);
+    }
+    Some((fit, gains))
+}
+
+/// The gains g_k, mean 1, that minimize sum w_i (a_i - p_i gain(phi_i))^2 with a penalty on
+/// neighbours that differ (so an azimuth with few lights borrows from both sides).
+fn fit_gains(samples: &[Sample], predicted: impl Fn(&Sample) -> f64) -> Option<Vec<f32>> {
+    let count = AZIMUTH_GAINS;
+    let mut normal = vec![vec![0.0f64; count]; count];
+    let mut right = vec![0.0f64; count];
+    for s in samples {
+        let Some(azimuth) = s.azimuth_deg else {
+            continue;
+        };
+        let p = predicted(s);
+        let position = azimuth.rem_euclid(360.0) / (360.0 / count as f32);
+        let lower = (position.floor() as usize).min(count - 1);
+        let upper = (lower + 1) % count;
+        let weight = (position - lower as f32) as f64;
+        let basis = [(lower, 1.0 - weight), (upper, weight)];
+        for &(k, bk) in &basis {
+            right[k] += s.weight * s.radiance * p * bk;
+            for &(l, bl) in &basis {
+                normal[k][l] += s.weight * p * p * bk * bl;
+            }
+        }
+    }
+    let scale = (0..count).map(|k| normal[k][k]).sum::<f64>() / count as f64;
+    if !(scale.is_finite() && scale > 0.0) {
+        return None;
+    }
+    let (smooth, anchor) = (0.1 * scale, 0.01 * scale);
+    for k in 0..count {
+        let next = (k + 1) % count;
+        normal[k][k] += smooth + anchor;
+        normal[next][next] += smooth;
+        normal[k][next] -= smooth;
+        normal[next][k] -= smooth;
+        right[k] += anchor;
+    }
+    let gains = crate::dense_solve::solve(normal, &right)?;
+    let mean = gains.iter().sum::<f64>() / count as f64;
+    if !(mean.is_finite() && mean > 0.0) || gains.iter().any(|g| !g.is_finite() || *g <= 0.0) {
+        return None;
+    }
+    Some(gains.iter().map(|g| (g / mean) as f32).collect())
 }
 
 /// A model's two weights (rho * k_d and rho * k_s, or rho * albedo for Lambert) fitted to the
@@ -221,17 +355,18 @@ pub enum BrdfChoice {
 }
 
 impl BrdfChoice {
-    /// The model and the rho it brings (`None`: the caller's or the map's own) for `source`;
-    /// `capture` of a material that does not know its photographs is an error that says so.
+    /// The model, the rho it brings (`None`: the caller's or the map's own) and the azimuth
+    /// gains (empty: none) for `source`; `capture` of a material that does not know its
+    /// photographs is an error that says so.
     pub fn resolve(
         &self,
         source: &dyn crate::shading_map::ShadingSource,
-    ) -> crate::error::Result<(BrdfModel, Option<f32>)> {
+    ) -> crate::error::Result<(BrdfModel, Option<f32>, Vec<f32>)> {
         match *self {
-            BrdfChoice::Model(model) => Ok((model, None)),
+            BrdfChoice::Model(model) => Ok((model, None, Vec::new())),
             BrdfChoice::Capture => source
                 .capture_brdf()
-                .map(|fit| (fit.brdf, Some(fit.rho)))
+                .map(|fit| (fit.brdf, Some(fit.rho), fit.azimuth_gains))
                 .ok_or_else(|| {
                     crate::error::Error::parameter(
                         "BRDF",
@@ -292,7 +427,7 @@ mod tests {
             0.7,
             &ELEVATIONS,
         );
-        let fit = fit_capture_brdf(&ELEVATIONS, &radiances).unwrap();
+        let fit = fit_capture_brdf(&ELEVATIONS, &[], &radiances).unwrap();
         assert_eq!(fit.brdf.name(), "lambert");
         assert!((fit.rho - 0.7).abs() < 1e-4, "{fit:?}");
         assert!(fit.residual < 1e-5, "{fit:?}");
@@ -304,11 +439,11 @@ mod tests {
             .parse()
             .unwrap();
         let radiances = radiances_of(truth, 2.0, &ELEVATIONS);
-        let fit = fit_capture_brdf(&ELEVATIONS, &radiances).unwrap();
+        let fit = fit_capture_brdf(&ELEVATIONS, &[], &radiances).unwrap();
         assert_ne!(fit.brdf.name(), "lambert", "{fit:?}");
         assert!(fit.residual < 0.02, "{fit:?}");
         fit.brdf.validate().unwrap();
-        let lambert = fit_capture_brdf(&ELEVATIONS[4..6], &radiances[4..6]).unwrap();
+        let lambert = fit_capture_brdf(&ELEVATIONS[4..6], &[], &radiances[4..6]).unwrap();
         assert_eq!(
             lambert.brdf.name(),
             "lambert",
@@ -316,11 +451,53 @@ mod tests {
         );
     }
 
+    /// A dome whose lamps are brighter on one side: the gains give it back, the isotropic part
+    /// stays Lambert with the mean brightness; an arc gets no gains.
+    #[test]
+    fn a_dome_brighter_on_one_side_fits_azimuth_gains() {
+        let (mut elevations, mut azimuths, mut radiances) = (vec![], vec![], vec![]);
+        for &elevation in &ELEVATIONS {
+            for k in 0..12 {
+                let azimuth = k as f32 * 30.0 + elevation;
+                let light = LightDirection {
+                    elevation_deg: elevation,
+                    azimuth_deg: azimuth,
+                }
+                .to_vector();
+                let side = 1.0 + 0.5 * (azimuth - 60.0).to_radians().cos();
+                elevations.push(elevation);
+                azimuths.push(azimuth);
+                radiances.push((0.8 / std::f32::consts::PI * light.z * side) as f64);
+            }
+        }
+        let fit = fit_capture_brdf(&elevations, &azimuths, &radiances).unwrap();
+        assert_eq!(fit.azimuth_gains.len(), AZIMUTH_GAINS, "{fit:?}");
+        let (bright, dark) = (
+            azimuth_gain(&fit.azimuth_gains, 60.0),
+            azimuth_gain(&fit.azimuth_gains, 240.0),
+        );
+        assert!(
+            (bright - 1.5).abs() < 0.1 && (dark - 0.5).abs() < 0.1,
+            "{fit:?}"
+        );
+        assert!(fit.residual < 0.03, "{fit:?}");
+        let isotropic = fit_capture_brdf(&elevations, &[], &radiances).unwrap();
+        assert!(isotropic.azimuth_gains.is_empty() && isotropic.residual > 3.0 * fit.residual);
+        let arc = vec![0.0; elevations.len()];
+        assert!(fit_capture_brdf(&elevations, &arc, &radiances)
+            .unwrap()
+            .azimuth_gains
+            .is_empty());
+        assert_eq!(azimuth_gain(&[], 10.0), 1.0);
+        assert_eq!(azimuth_gain(&[1.0, 3.0], 90.0), 2.0);
+        assert_eq!(azimuth_gain(&[1.0, 3.0], 270.0), 2.0);
+    }
+
     #[test]
     fn hard_captures_give_finite_fits_or_none() {
-        assert!(fit_capture_brdf(&ELEVATIONS, &[0.0; 9]).is_none());
-        assert!(fit_capture_brdf(&[-10.0, 0.0], &[1.0, 1.0]).is_none());
-        assert!(fit_capture_brdf(&[], &[]).is_none());
+        assert!(fit_capture_brdf(&ELEVATIONS, &[], &[0.0; 9]).is_none());
+        assert!(fit_capture_brdf(&[-10.0, 0.0], &[], &[1.0, 1.0]).is_none());
+        assert!(fit_capture_brdf(&[], &[], &[]).is_none());
         let mut one_bright = vec![1e-6; 9];
         one_bright[4] = 1e5;
         let mut with_nan = radiances_of(
@@ -330,14 +507,14 @@ mod tests {
         );
         with_nan[2] = f64::NAN;
         for radiances in [one_bright, with_nan, vec![1.0; 9]] {
-            let fit = fit_capture_brdf(&ELEVATIONS, &radiances).unwrap();
+            let fit = fit_capture_brdf(&ELEVATIONS, &[], &radiances).unwrap();
             assert!(
                 fit.rho.is_finite() && fit.rho > 0.0 && fit.residual.is_finite(),
                 "{fit:?}"
             );
             fit.brdf.validate().unwrap();
         }
-        let grazing = fit_capture_brdf(&[0.01, 90.0], &[1e-9, 1.0]).unwrap();
+        let grazing = fit_capture_brdf(&[0.01, 90.0], &[], &[1e-9, 1.0]).unwrap();
         assert!(grazing.rho.is_finite(), "{grazing:?}");
     }
 }

@@ -430,7 +430,7 @@ impl ShadingSource for CompressedMap {
     }
 
     fn capture_brdf(&self) -> Option<crate::brdf::CaptureBrdf> {
-        self.metadata.capture_brdf
+        self.metadata.capture_brdf.clone()
     }
 
     fn sample_layer(&self, uv: Vec2, layer: f32) -> Vec3 {

@@ -169,7 +169,8 @@ fn shading_map_predictions(
     let map = linearize(&owned, slices)?.map;
     let toward = light.to_vector();
     let raw_radiance = map.capture_brdf().map_or(0.0, |fit| {
-        fit.rho * fit.brdf.evaluate(Vec3::Z, toward) * toward.z.max(0.0)
+        let gain = crate::brdf::capture_fit::azimuth_gain(&fit.azimuth_gains, light.azimuth_deg);
+        fit.rho * gain * fit.brdf.evaluate(Vec3::Z, toward) * toward.z.max(0.0)
     });
     let (width, height) = (map.width(), map.height());
     let read_at = |radiance: f32| {
@@ -393,9 +394,12 @@ fn sector_medians(
     };
     // Raw: at the r the BRDF fitted to the training images gives for its light.
     let raw_error = |index: usize, sectors: &AzimuthSectors| {
-        let toward = images[index].light.to_vector();
+        let light = images[index].light;
+        let toward = light.to_vector();
         let radiance = sectors.capture_brdf().map_or(0.0, |fit| {
-            fit.rho * fit.brdf.evaluate(Vec3::Z, toward) * toward.z.max(0.0)
+            let gain =
+                crate::brdf::capture_fit::azimuth_gain(&fit.azimuth_gains, light.azimuth_deg);
+            fit.rho * gain * fit.brdf.evaluate(Vec3::Z, toward) * toward.z.max(0.0)
         });
         error_at(index, sectors, radiance)
     };

@@ -13,6 +13,7 @@ use glam::{DVec3, Vec3};
 use rayon::prelude::*;
 
 use crate::capture::{CapturedImage, LightDirection};
+use crate::dense_solve::invert;
 use crate::error::{Error, Result};
 use crate::linear_image::LinearImage;
 
@@ -171,50 +172,6 @@ impl LightBasisMap {
         }
         image
     }
-}
-
-/// The inverse of a symmetric matrix by Gauss-Jordan elimination with partial pivoting; None
-/// where it is singular to working precision. (At most 16 unknowns: a linear-algebra crate
-/// would add more than it saves.)
-fn invert(matrix: Vec<Vec<f64>>) -> Option<Vec<Vec<f64>>> {
-    let size = matrix.len();
-    let scale = matrix
-        .iter()
-        .flatten()
-        .fold(0.0f64, |a, &b| a.max(b.abs()))
-        .max(f64::MIN_POSITIVE);
-    let mut left = matrix;
-    let mut right: Vec<Vec<f64>> = (0..size)
-        .map(|row| {
-            (0..size)
-                .map(|column| (row == column) as u8 as f64)
-                .collect()
-        })
-        .collect();
-    for column in 0..size {
-        let pivot = (column..size)
-            .max_by(|&a, &b| left[a][column].abs().total_cmp(&left[b][column].abs()))?;
-        if left[pivot][column].abs() <= scale * 1e-10 {
-            return None;
-        }
-        left.swap(column, pivot);
-        right.swap(column, pivot);
-        let divisor = left[column][column];
-        for k in 0..size {
-            left[column][k] /= divisor;
-            right[column][k] /= divisor;
-        }
-        for row in 0..size {
-            if row != column {
-                let factor = left[row][column];
-                for k in 0..size {
-                    left[row][k] -= factor * left[column][k];
-                    right[row][k] -= factor * right[column][k];
-                }
-            }
-        }
-    }
-    Some(right)
 }
 
 #[cfg(test)]

@@ -31,7 +31,7 @@ use crate::ground_truth::photograph::{arc_elevations_deg, photograph};
 use crate::ground_truth::truth_render::render_truth;
 use crate::ground_truth::{ProceduralMaterial, SampleKind};
 use crate::linear_image::{LinearImage, LUMINANCE_WEIGHTS};
-use crate::lookup::{lookup, shade, AboveMax, ShadingPoint, Technique};
+use crate::lookup::{lookup, shade, AboveMax, Response, ShadingPoint, Technique};
 use crate::render::scene::direction_from_angles;
 use crate::render::{render, Light, RenderSettings, ToneCurve, ToneMapping};
 use crate::shading_map::{linearize, ShadingMap, ShadingSource};
@@ -176,7 +176,14 @@ fn case_error(
         };
         let predicted = match predictor {
             Predictor::Technique(technique) => {
-                shade(source, technique, brdf, rho, AboveMax::Scale, &point) / SWEEP_LIGHT_RADIANCE
+                shade(
+                    source,
+                    technique,
+                    brdf,
+                    &Response::rho(rho),
+                    AboveMax::Scale,
+                    &point,
+                ) / SWEEP_LIGHT_RADIANCE
             }
             Predictor::TrueAverage => lookup(source, point.uv, case.average, AboveMax::Scale),
         };

@@ -271,6 +271,11 @@ pub struct RenderSettings {
     pub uv_repeat: f32,
     /// Linear radiance where no object is hit.
     pub background: Vec3,
+    /// r's factor by the light's azimuth in the tangent frame, at evenly spaced azimuths from
+    /// 0 (see [`azimuth_gain`](crate::brdf::capture_fit::azimuth_gain)): the capture's own
+    /// brightness by azimuth, which `--brdf capture` brings; empty for none.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub light_azimuth_gains: Vec<f32>,
     /// GPU only: read each pixel's footprint from the layers' mip chains. The CPU reference
     /// reads the full-resolution layers and antialiases by supersampling.
     #[serde(default)]
@@ -292,6 +297,7 @@ impl Default for RenderSettings {
             rho: None,
             uv_repeat: 2.0,
             background: Vec3::splat(0.02),
+            light_azimuth_gains: Vec::new(),
             mipmaps: false,
         }
     }
@@ -299,6 +305,8 @@ impl Default for RenderSettings {
 
 /// The largest image side a renderer accepts.
 pub const MAX_IMAGE_SIDE: u32 = 16384;
+/// The most azimuth gains a render takes (the GPU preview's uniforms hold this many).
+pub const MAX_AZIMUTH_GAINS: usize = 24;
 /// The most samples per pixel.
 pub const MAX_SAMPLES_PER_PIXEL: u32 = 1024;
 
@@ -324,6 +332,18 @@ impl RenderSettings {
                 "samples per pixel",
                 self.samples_per_pixel,
                 format!("1..={MAX_SAMPLES_PER_PIXEL}"),
+            ));
+        }
+        let gains = &self.light_azimuth_gains;
+        if gains.len() > MAX_AZIMUTH_GAINS
+            || gains
+                .iter()
+                .any(|g| !(g.is_finite() && *g > 0.0 && *g <= MAX_RHO))
+        {
+            return Err(Error::parameter(
+                "light azimuth gains",
+                format!("{gains:?}"),
+                format!("at most {MAX_AZIMUTH_GAINS} positive finite factors up to {MAX_RHO:e}"),
             ));
         }
         if !(self.uv_repeat.is_finite() && self.uv_repeat > 0.0) {

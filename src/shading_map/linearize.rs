@@ -95,6 +95,8 @@ pub fn linearize_to(
         a_max,
         slice_radiances,
         source_elevations_deg: images.iter().map(|i| i.light.elevation_deg).collect(),
+
+        source_azimuths_deg: images.iter().map(|i| i.light.azimuth_deg).collect(),
         source_radiances: radiances,
         rho: default_rho(a_max, brightest.light.elevation_deg),
     };

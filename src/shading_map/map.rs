@@ -16,6 +16,10 @@ pub struct ShadingMapMetadata {
     pub slice_radiances: Vec<f64>,
     /// Light elevations of the source images, in the order they were captured.
     pub source_elevations_deg: Vec<f32>,
+    /// Light azimuths of the source images, in the same order (absent in maps written before
+    /// they were kept: the capture's BRDF of such a map has no azimuth gains).
+    #[serde(default)]
+    pub source_azimuths_deg: Vec<f32>,
     /// Average radiances of the source images, in the same order.
     pub source_radiances: Vec<f64>,
     /// The shade factor of Eq. 2, r = rho * f_r * cos(theta_i).
@@ -71,7 +75,16 @@ impl ShadingMapMetadata {
                 self.source_radiances.len()
             ));
         }
+        let azimuths = self.source_azimuths_deg.len();
+        if azimuths != 0 && azimuths != self.source_radiances.len() {
+            return Err(format!(
+                "{azimuths} source azimuths but {} source radiances: expected one of each per \
+                 image, or none",
+                self.source_radiances.len()
+            ));
+        }
         let finite_sources = self.source_elevations_deg.iter().all(|e| e.is_finite())
+            && self.source_azimuths_deg.iter().all(|a| a.is_finite())
             && self.source_radiances.iter().all(|r| r.is_finite());
         if !finite_sources {
             return Err("a source elevation or radiance is not finite".into());

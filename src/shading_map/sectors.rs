@@ -203,6 +203,8 @@ pub(super) fn dome_metadata(
             .map(|slice| slice as f64 * a_max / (slice_count - 1) as f64)
             .collect(),
         source_elevations_deg: images.iter().map(|i| i.light.elevation_deg).collect(),
+
+        source_azimuths_deg: images.iter().map(|i| i.light.azimuth_deg).collect(),
         source_radiances: radiances,
         rho: default_rho(a_max, images[brightest].light.elevation_deg),
     }

@@ -54,6 +54,7 @@ impl ShadingSource for ShadingMap {
     fn capture_brdf(&self) -> Option<crate::brdf::CaptureBrdf> {
         crate::brdf::fit_capture_brdf(
             &self.metadata.source_elevations_deg,
+            &self.metadata.source_azimuths_deg,
             &self.metadata.source_radiances,
         )
     }

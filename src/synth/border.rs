@@ -125,6 +125,8 @@ mod tests {
                 a_max: 2.0,
                 slice_radiances: vec![0.0, 1.0, 2.0],
                 source_elevations_deg: vec![],
+
+                source_azimuths_deg: vec![],
                 source_radiances: vec![],
                 rho: 1.0,
             },

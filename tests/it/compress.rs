@@ -44,6 +44,8 @@ fn map_of_curves(curves: &[Vec<f32>]) -> ShadingMap {
             a_max,
             slice_radiances: (0..n).map(|i| i as f64 * a_max / (n - 1) as f64).collect(),
             source_elevations_deg: vec![],
+
+            source_azimuths_deg: vec![],
             source_radiances: vec![],
             rho: 1.0,
         },

@@ -124,6 +124,45 @@ fn the_plane_perspective_and_several_lights_match_too() {
         .contains("at most"));
 }
 
+/// The capture's gains by light azimuth scale r by the light's azimuth in each point's tangent
+/// frame on the GPU as on the CPU: on the sphere, lit from the side the gains favour and from
+/// the other, and they do change the picture.
+#[test]
+#[ignore = "slow tier: cargo test -- --include-ignored"]
+fn the_captures_gains_by_azimuth_match_the_cpu_reference() {
+    let Some(context) = context() else {
+        return;
+    };
+    let map = sample_map(64);
+    let tone = ToneMapping::default();
+    let gains = vec![1.8, 1.4, 1.0, 0.7, 0.5, 0.6, 0.9, 1.3];
+    for azimuth in [-60.0, 0.0, 120.0, 200.0] {
+        let settings = RenderSettings {
+            width: 128,
+            height: 128,
+            lights: vec![Light::directional(35.0, azimuth)],
+            light_azimuth_gains: gains.clone(),
+            ..RenderSettings::default()
+        };
+        let cpu = tone.to_srgb8(&render(&map, &settings).unwrap());
+        let gpu = tone.to_srgb8(&render_on_gpu(&context, &map, &settings).unwrap());
+        let (mean, p99) = differences(&cpu, &gpu);
+        assert!(
+            mean <= 1.0 && p99 <= 4,
+            "azimuth {azimuth}: mean {mean:.3}/255, p99 {p99}/255"
+        );
+        let without = RenderSettings {
+            light_azimuth_gains: Vec::new(),
+            ..settings
+        };
+        let plain = tone.to_srgb8(&render(&map, &without).unwrap());
+        assert!(
+            differences(&cpu, &plain).0 > 1.0,
+            "azimuth {azimuth}: the gains changed nothing"
+        );
+    }
+}
+
 #[test]
 #[ignore = "slow tier: cargo test -- --include-ignored"]
 fn compressed_maps_match_the_cpu_reference() {

@@ -211,7 +211,7 @@ fn grazing_light_and_grazing_view_give_finite_light() {
                 &map,
                 technique,
                 &brdf,
-                map.metadata.rho,
+                &shadingmap::lookup::Response::rho(map.metadata.rho),
                 AboveMax::Scale,
                 &ShadingPoint {
                     uv: Vec2::new(0.3, 0.7),

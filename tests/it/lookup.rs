@@ -29,6 +29,8 @@ fn test_map() -> ShadingMap {
             a_max,
             slice_radiances: (0..5).map(|i| i as f64 * a_max / 4.0).collect(),
             source_elevations_deg: vec![],
+
+            source_azimuths_deg: vec![],
             source_radiances: vec![],
             rho: 1.0,
         },
@@ -118,7 +120,14 @@ fn the_techniques_agree_where_the_paper_says_they_should_and_differ_where_it_say
     let lambert = BrdfModel::Lambert(Lambert { albedo: 1.0 });
     let rho = map.a_max() * std::f32::consts::PI;
     let run = |technique, p: &ShadingPoint, brdf: &BrdfModel| {
-        shade(&map, technique, brdf, rho, AboveMax::Scale, p)
+        shade(
+            &map,
+            technique,
+            brdf,
+            &shadingmap::lookup::Response::rho(rho),
+            AboveMax::Scale,
+            p,
+        )
     };
     // Head-on light on a white Lambertian surface with this rho: r = a_max, all four
     // techniques read the top slice.

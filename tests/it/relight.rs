@@ -64,7 +64,7 @@ fn built_without(
 /// The plane seen from straight above, filling the picture texel for texel, under a light of
 /// `azimuth_deg` at the held-out photograph's elevation, with the capture's BRDF and rho.
 fn seen_from_above(material: &Material, elevation_deg: f32, azimuth_deg: f32) -> RenderSettings {
-    let (brdf, rho) = BrdfChoice::Capture.resolve(material).unwrap();
+    let (brdf, rho, light_azimuth_gains) = BrdfChoice::Capture.resolve(material).unwrap();
     RenderSettings {
         width: SIZE,
         height: SIZE,
@@ -78,6 +78,7 @@ fn seen_from_above(material: &Material, elevation_deg: f32, azimuth_deg: f32) ->
         lights: vec![shadingmap::Light::directional(elevation_deg, azimuth_deg)],
         brdf,
         rho,
+        light_azimuth_gains,
         uv_repeat: 1.0,
         ..RenderSettings::default()
     }

@@ -293,6 +293,8 @@ fn odd_sizes_small_exemplars_uniform_exemplars_and_two_slices_work() {
             a_max: 0.4,
             slice_radiances: vec![0.0, 0.2, 0.4],
             source_elevations_deg: vec![],
+
+            source_azimuths_deg: vec![],
             source_radiances: vec![],
             rho: 1.0,
         },

@@ -171,10 +171,18 @@ fn print_build(report: &BuildReport, output: &Path, started: Instant) -> Result<
     );
     if let Some(fit) = &report.capture_brdf {
         say!(
-            "the capture's BRDF (render --brdf capture): {} with rho {:.4}, giving the \
+            "the capture's BRDF (render --brdf capture): {} with rho {:.4}{}, giving the \
              photographs' average radiances back within RMS {:.1}% of a_max",
             fit.brdf,
             fit.rho,
+            if fit.azimuth_gains.is_empty() {
+                String::new()
+            } else {
+                format!(
+                    " and gains by light azimuth (0, 45, ... deg) {:.2?}",
+                    fit.azimuth_gains
+                )
+            },
             fit.residual * 100.0
         );
     }
@@ -229,7 +237,7 @@ pub fn run(args: RunArgs) -> Result<()> {
 }
 
 fn render_settings(args: &RenderArgs, material: &Material) -> Result<RenderSettings> {
-    let (brdf, capture_rho) = args.brdf.resolve(material)?;
+    let (brdf, capture_rho, light_azimuth_gains) = args.brdf.resolve(material)?;
     let (width, height) = parse_size(&args.size)?;
     let mut camera = Camera::for_scene(args.scene);
     if let Some(fov) = args.fov {
@@ -263,6 +271,7 @@ fn render_settings(args: &RenderArgs, material: &Material) -> Result<RenderSetti
         technique: args.technique,
         above_max: args.above,
         rho: args.rho.or(capture_rho),
+        light_azimuth_gains,
         uv_repeat: args.repeat,
         mipmaps: args.mipmaps,
         ..RenderSettings::default()

@@ -121,21 +121,33 @@ fn capture_brdf_choice(
     let Some(fit) = fitted else {
         return;
     };
-    let chosen = render.brdf == fit.brdf && render.rho == Some(fit.rho);
+    let chosen = render.brdf == fit.brdf
+        && render.rho == Some(fit.rho)
+        && render.light_azimuth_gains == fit.azimuth_gains;
+    // The capture's gains by azimuth belong to its BRDF: another model leaves them.
+    if render.brdf != fit.brdf && !render.light_azimuth_gains.is_empty() {
+        render.light_azimuth_gains.clear();
+    }
     ui.horizontal(|ui| {
         let button = ui
             .add_enabled(!chosen, egui::Button::new("Use the capture's BRDF"))
             .on_hover_text(format!(
-                "{} with rho {:.3}: the BRDF the photographs were lit with, fitted to their \
+                "{} with rho {:.3}{}: the BRDF the photographs were lit with, fitted to their \
                  brightness at each light elevation (within {:.1}% of a_max); a light at a \
                  photograph's angles then renders it as bright as it was photographed",
                 fit.brdf,
                 fit.rho,
+                if fit.azimuth_gains.is_empty() {
+                    String::new()
+                } else {
+                    format!(" and gains by light azimuth {:.2?}", fit.azimuth_gains)
+                },
                 fit.residual * 100.0
             ));
         if button.clicked() {
             render.brdf = fit.brdf;
             render.rho = Some(fit.rho);
+            render.light_azimuth_gains = fit.azimuth_gains.clone();
         }
         if chosen {
             ui.weak("the capture's");

@@ -22,13 +22,16 @@ pub const RENDER_OVERFLOW_ADVICE: &str =
 
 /// Renders linear radiance; a render that overflows is refused, naming what to lower.
 pub fn render(source: &dyn ShadingSource, settings: &RenderSettings) -> Result<LinearImage> {
-    let rho = settings.rho.unwrap_or_else(|| source.rho());
+    let response = crate::lookup::Response {
+        rho: settings.rho.unwrap_or_else(|| source.rho()),
+        azimuth_gains: &settings.light_azimuth_gains,
+    };
     render_with(settings, |point| {
         shade(
             source,
             settings.technique,
             &settings.brdf,
-            rho,
+            &response,
             settings.above_max,
             point,
         )

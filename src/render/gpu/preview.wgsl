@@ -20,8 +20,9 @@ struct Params {
     up: vec4<f32>,         // xyz; w: film centre y
     material: vec4<f32>,   // a_max, slice count, rho, uv repeat
     // x: above a_max, 0 clamp, 1 scale; y: sectors of light azimuth K (1 but for maps per
-    // sector); z: the first sector's centre, degrees. (The technique, BRDF model, scene,
-    // samples and light count are override constants: pipelines.rs.)
+    // sector); z: the first sector's centre, degrees; w: the capture's gains by light azimuth
+    // (0: none). (The technique, BRDF model, scene, samples and light count are override
+    // constants: pipelines.rs.)
     above_max: vec4<f32>,
     brdf: vec4<f32>,       // the model's parameters, in BrdfModel::parameters() order
     background: vec4<f32>,
@@ -34,6 +35,8 @@ struct Params {
     // For display output: x: the exposure's factor 2^stops, y: the tone curve (0 filmic,
     // 1 clamp); zw: where the preview's pixel (0, 0) lies in the target (a viewport's origin).
     display: vec4<f32>,
+    // The gains by light azimuth (above_max.w of them), four to a vec4: see lookup.wgsl.
+    azimuth_gains: array<vec4<f32>, 6>,
 }
 
 // The mip level of the current pixel's footprint (0 without mipmaps).

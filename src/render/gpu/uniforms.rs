@@ -10,7 +10,7 @@ use super::material::GpuMaterial;
 use super::shader_codes::ShaderCode;
 use super::{MAX_LIGHTS, MAX_SAMPLES};
 use crate::render::camera::{sample_offsets, CameraFrame};
-use crate::render::scene::RenderSettings;
+use crate::render::scene::{RenderSettings, MAX_AZIMUTH_GAINS};
 use crate::render::tone_map::ToneMapping;
 
 /// Uniforms, laid out as `Params` in preview.wgsl (every field a vec4 for alignment).
@@ -29,6 +29,8 @@ pub(super) struct Params {
     offsets: [[f32; 4]; MAX_SAMPLES as usize],
     compressed: [f32; 4],
     display: [f32; 4],
+    /// The capture's gains by light azimuth, four to a vec4; their count in `above_max[3]`.
+    azimuth_gains: [[f32; 4]; MAX_AZIMUTH_GAINS / 4],
 }
 
 fn with_w(v: Vec3, w: f32) -> [f32; 4] {
@@ -61,6 +63,10 @@ impl Params {
             slot[4..8].copy_from_slice(&with_w(vector, 0.0));
             slot[8..12].copy_from_slice(&with_w(colour, 0.0));
         }
+        let mut azimuth_gains = [[0.0f32; 4]; MAX_AZIMUTH_GAINS / 4];
+        for (index, gain) in settings.light_azimuth_gains.iter().enumerate() {
+            azimuth_gains[index / 4][index % 4] = *gain;
+        }
         let mut offsets = [[0.0f32; 4]; MAX_SAMPLES as usize];
         for (slot, offset) in offsets
             .iter_mut()
@@ -83,7 +89,7 @@ impl Params {
                 code(settings.above_max),
                 map.sector_count as f32,
                 map.first_sector_deg,
-                0.0,
+                settings.light_azimuth_gains.len() as f32,
             ],
             brdf,
             background: with_w(settings.background, 1.0),
@@ -101,6 +107,7 @@ impl Params {
                 origin[0] as f32,
                 origin[1] as f32,
             ],
+            azimuth_gains,
         }
     }
 }
