@@ -76,26 +76,8 @@ pub fn interpolated_in_elevation(training: &[&CapturedImage], elevation_deg: f32
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::evaluation::test_images::{captured, light};
     use glam::Vec3;
-
-    fn light(elevation_deg: f32, azimuth_deg: f32) -> LightDirection {
-        LightDirection {
-            elevation_deg,
-            azimuth_deg,
-        }
-    }
-
-    fn captured(light: LightDirection, value: impl Fn(LightDirection) -> Vec3) -> CapturedImage {
-        let mut image = LinearImage::new(3, 2);
-        for pixel in &mut image.pixels {
-            *pixel = value(light);
-        }
-        CapturedImage {
-            path: "test".into(),
-            light,
-            image,
-        }
-    }
 
     #[test]
     fn interpolation_and_nearest_use_the_images_around_the_light() {

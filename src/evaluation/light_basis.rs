@@ -177,25 +177,7 @@ impl LightBasisMap {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    fn light(elevation_deg: f32, azimuth_deg: f32) -> LightDirection {
-        LightDirection {
-            elevation_deg,
-            azimuth_deg,
-        }
-    }
-
-    fn captured(light: LightDirection, value: impl Fn(LightDirection) -> Vec3) -> CapturedImage {
-        let mut image = LinearImage::new(3, 2);
-        for pixel in &mut image.pixels {
-            *pixel = value(light);
-        }
-        CapturedImage {
-            path: "test".into(),
-            light,
-            image,
-        }
-    }
+    use crate::evaluation::test_images::{captured, light};
 
     /// A dome of `rings` elevations times `around` azimuths.
     fn dome(

@@ -16,6 +16,8 @@ pub mod sector_truth;
 pub mod sweep;
 pub mod synthetic;
 pub mod tables;
+#[cfg(test)]
+mod test_images;
 
 pub use error_measure::ErrorMeasure;
 pub use holdout::{evaluate_holdout, HoldoutOptions, HoldoutReport};
