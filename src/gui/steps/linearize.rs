@@ -1,7 +1,7 @@
 //! Linearize (Eq. 1): the slice count; the captured images' average radiance against their
 //! light's elevation beside the linear targets r_i = i a_max / (N - 1); the slices one by one.
 
-use egui_plot::{HLine, Legend, Plot, Points};
+use egui_plot::{HLine, Legend, Line, Plot, Points};
 
 use crate::gui::app::EditorApp;
 use crate::gui::pictures::color_image;
@@ -196,6 +196,27 @@ pub fn view(app: &mut EditorApp, ui: &mut egui::Ui) {
         .iter()
         .map(|image| [image.elevation_deg as f64, image.average_radiance])
         .collect();
+    // The capture's own BRDF over the points it was fitted to: rho f_r cos(theta_i) seen from
+    // above, at the mean of its gains by azimuth (their mean is 1).
+    let fitted: Option<(String, Vec<[f64; 2]>)> = report.capture_brdf.as_ref().map(|fit| {
+        let curve = (1..=90)
+            .map(|elevation| {
+                let light = crate::capture::LightDirection {
+                    elevation_deg: elevation as f32,
+                    azimuth_deg: 0.0,
+                }
+                .to_vector();
+                let r = fit.rho * fit.brdf.evaluate(glam::Vec3::Z, light) * light.z;
+                [elevation as f64, r as f64]
+            })
+            .collect();
+        let name = format!(
+            "the capture's BRDF, {} (RMS {:.1}% of a_max)",
+            fit.brdf.name(),
+            fit.residual * 100.0
+        );
+        (name, curve)
+    });
     Plot::new("radiance against elevation")
         .height(height)
         // The points rise to the right, so the legend's corner stays clear of them.
@@ -204,6 +225,13 @@ pub fn view(app: &mut EditorApp, ui: &mut egui::Ui) {
         .y_axis_label("average radiance")
         .show(ui, |plot| {
             plot.points(Points::new("captured images", captured).radius(4.0));
+            if let Some((name, curve)) = fitted {
+                plot.line(
+                    Line::new(name, curve)
+                        .width(2.0)
+                        .color(egui::Color32::from_rgb(240, 170, 60)),
+                );
+            }
             // One legend entry for every target: items of one name share it.
             // Dashed and coloured, so the targets do not read as grid lines.
             for target in &report.slice_radiances {
