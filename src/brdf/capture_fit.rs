@@ -34,6 +34,16 @@ pub struct CaptureBrdf {
     pub residual: f64,
 }
 
+impl CaptureBrdf {
+    /// r = rho * gain * f_r * cos(theta_i) seen from straight above under `light` (capture
+    /// angles): the average radiance the fit predicts for a photograph lit so.
+    pub fn radiance_under(&self, light: LightDirection) -> f32 {
+        let toward = light.to_vector();
+        let gain = azimuth_gain(&self.azimuth_gains, light.azimuth_deg);
+        self.rho * gain * self.brdf.evaluate(Vec3::Z, toward) * toward.z.max(0.0)
+    }
+}
+
 /// The floor of the weights' brightness, as a fraction of a_max: below it a photograph counts
 /// as if this bright, so a black one cannot take the whole fit.
 const WEIGHT_FLOOR: f64 = 0.05;
@@ -192,10 +202,9 @@ fn fit_with_gains(samples: &[Sample], isotropic: WeightFit) -> Option<(WeightFit
     let mut gains = vec![1.0f32; count];
     for _ in 0..GAIN_ROUNDS {
         let predicted = |s: &Sample| {
-            fit.diffuse * fit.model.lobes(Vec3::Z, s.light).diffuse as f64 * s.light.z as f64
-                + fit.specular
-                    * fit.model.lobes(Vec3::Z, s.light).specular as f64
-                    * s.light.z as f64
+            let lobes = fit.model.lobes(Vec3::Z, s.light);
+            (fit.diffuse * lobes.diffuse as f64 + fit.specular * lobes.specular as f64)
+                * s.light.z as f64
         };
         gains = fit_gains(samples, predicted)?;
         // Radiances under the gains: w (a - g p)^2 = w g^2 (a / g - p)^2.

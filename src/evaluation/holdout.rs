@@ -167,11 +167,9 @@ fn shading_map_predictions(
 ) -> Result<[LinearImage; 2]> {
     let owned: Vec<CapturedImage> = training.iter().map(|image| (*image).clone()).collect();
     let map = linearize(&owned, slices)?.map;
-    let toward = light.to_vector();
-    let raw_radiance = map.capture_brdf().map_or(0.0, |fit| {
-        let gain = crate::brdf::capture_fit::azimuth_gain(&fit.azimuth_gains, light.azimuth_deg);
-        fit.rho * gain * fit.brdf.evaluate(Vec3::Z, toward) * toward.z.max(0.0)
-    });
+    let raw_radiance = map
+        .capture_brdf()
+        .map_or(0.0, |fit| fit.radiance_under(light));
     let (width, height) = (map.width(), map.height());
     let read_at = |radiance: f32| {
         let mut image = LinearImage::new(width, height);
@@ -394,13 +392,9 @@ fn sector_medians(
     };
     // Raw: at the r the BRDF fitted to the training images gives for its light.
     let raw_error = |index: usize, sectors: &AzimuthSectors| {
-        let light = images[index].light;
-        let toward = light.to_vector();
-        let radiance = sectors.capture_brdf().map_or(0.0, |fit| {
-            let gain =
-                crate::brdf::capture_fit::azimuth_gain(&fit.azimuth_gains, light.azimuth_deg);
-            fit.rho * gain * fit.brdf.evaluate(Vec3::Z, toward) * toward.z.max(0.0)
-        });
+        let radiance = sectors
+            .capture_brdf()
+            .map_or(0.0, |fit| fit.radiance_under(images[index].light));
         error_at(index, sectors, radiance)
     };
     let mut rows = Vec::new();

@@ -13,7 +13,6 @@ use crate::render::scene::{
     angles_of_direction, direction_from_angles, Light, DEFAULT_LIGHT_AZIMUTH_DEG,
 };
 use crate::render::{RenderSettings, SceneKind, ToneCurve};
-use crate::shading_map::ShadingSource;
 
 /// What the preview shows that the project does not hold.
 pub struct PreviewState {
@@ -162,12 +161,13 @@ pub fn settings(app: &mut EditorApp, ui: &mut egui::Ui) {
         ui.selectable_value(&mut render.scene, SceneKind::Plane, "Plane");
     });
     brdf_editor(ui, "BRDF model", &mut render.brdf);
+    // The build's report holds the fit; asking the material would fit again every frame.
     let fitted = app
         .results
         .run
-        .map
+        .report
         .as_ref()
-        .and_then(|material| material.capture_brdf());
+        .and_then(|report| report.capture_brdf.clone());
     capture_brdf_choice(ui, render, fitted);
     ui.separator();
     ui.label("Light");
