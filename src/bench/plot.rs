@@ -7,7 +7,7 @@ use plotters::prelude::*;
 use super::compress::CompressRow;
 use super::synth_sizes::SizeRow;
 use crate::error::{Error, Result};
-use crate::io::atomic::write_atomically;
+use crate::io::png_image::write_png_rgb8;
 
 /// Where the plot's font is read from (Debian's fonts-dejavu-core).
 pub const FONT_PATH: &str = crate::io::DEJAVU_SANS_PATH;
@@ -26,6 +26,28 @@ fn register_font(path: &Path) -> Result<()> {
             message: format!("{FONT_PATH} is not a usable font"),
         }
     })
+}
+
+/// The plots' size in pixels.
+const PLOT_SIZE: (u32, u32) = (900, 560);
+
+/// Draws a plot into an RGB buffer and writes it as PNG, atomically. The buffer is encoded by
+/// the `image` crate the maps use, not plotters' own encoder, which would pull in a second,
+/// older `image` only for this.
+fn draw_png(
+    path: &Path,
+    draw: impl FnOnce(&DrawingArea<BitMapBackend<'_>, plotters::coord::Shift>) -> std::result::Result<(), String>,
+) -> Result<()> {
+    let (width, height) = PLOT_SIZE;
+    let mut rgb = vec![0u8; width as usize * height as usize * 3];
+    {
+        let root = BitMapBackend::with_buffer(&mut rgb, PLOT_SIZE).into_drawing_area();
+        draw(&root).map_err(|message| Error::Write {
+            path: path.to_path_buf(),
+            message,
+        })?;
+    }
+    write_png_rgb8(path, width, height, &rgb)
 }
 
 /// Writes a PNG plot of RMS error against fit seconds (log scale), coloured by model.
@@ -58,10 +80,9 @@ pub fn plot_error_against_time(rows: &[CompressRow], path: &Path) -> Result<()> 
     let models = unique(rows.iter().map(|r| r.model.clone()).collect());
     let inputs = unique(rows.iter().map(|r| r.input.clone()).collect());
 
-    write_atomically(path, |temporary| {
-        let root = BitMapBackend::new(temporary, (900, 560)).into_drawing_area();
+    draw_png(path, |root| {
         root.fill(&WHITE).map_err(|e| e.to_string())?;
-        let mut chart = ChartBuilder::on(&root)
+        let mut chart = ChartBuilder::on(root)
             .caption(
                 "Compression: RMS error against fit time (f32 parameters)",
                 ("sans-serif", 22),
@@ -184,10 +205,9 @@ pub fn plot_seconds_against_texels(rows: &[SizeRow], path: &Path) -> Result<()> 
         (lo.min(p.1), hi.max(p.1))
     });
     let min_y = min_y.max(1e-4);
-    write_atomically(path, |temporary| {
-        let root = BitMapBackend::new(temporary, (900, 560)).into_drawing_area();
+    draw_png(path, |root| {
         root.fill(&WHITE).map_err(|e| e.to_string())?;
-        let mut chart = ChartBuilder::on(&root)
+        let mut chart = ChartBuilder::on(root)
             .caption(
                 format!("Tileable synthesis from {input} (256x256): seconds against output texels"),
                 ("sans-serif", 20),
