@@ -36,7 +36,9 @@ const PLOT_SIZE: (u32, u32) = (900, 560);
 /// older `image` only for this.
 fn draw_png(
     path: &Path,
-    draw: impl FnOnce(&DrawingArea<BitMapBackend<'_>, plotters::coord::Shift>) -> std::result::Result<(), String>,
+    draw: impl FnOnce(
+        &DrawingArea<BitMapBackend<'_>, plotters::coord::Shift>,
+    ) -> std::result::Result<(), String>,
 ) -> Result<()> {
     let (width, height) = PLOT_SIZE;
     let mut rgb = vec![0u8; width as usize * height as usize * 3];

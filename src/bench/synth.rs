@@ -16,7 +16,7 @@ use crate::io::png_image::write_png_rgb8;
 use crate::linear_image::LinearImage;
 use crate::shading_map::ShadingMap;
 use crate::synth::metrics::{measure, seam_score};
-use crate::synth::{make_tileable, PatchSearch, SeamCut, SynthesisOptions};
+use crate::synth::{make_tileable, PatchSearch, Repetition, SeamCut, SynthesisOptions};
 
 /// One measured case.
 #[derive(Debug, Clone, Serialize)]
@@ -33,21 +33,35 @@ pub struct SynthRow {
     /// The worst slice's relative radiance error.
     pub radiance_error: f64,
     pub coherence: f64,
+    /// The most copied 32x32 source block's copies over a uniform spread's
+    /// ([`Repetition`]).
+    pub worst_block: f64,
+    /// The share of the source's texels copied at least once.
+    pub source_used: f64,
 }
 
 impl SynthRow {
     /// The terminal table's header, aligned with [`console_line`](Self::console_line).
     pub fn console_header() -> String {
         format!(
-            "{:<16} {:<31} {:>9} {:>8} {:>6} {:>7} {:>9} {:>9}",
-            "input", "method", "size", "seconds", "seam", "exact", "radiance", "coherence"
+            "{:<16} {:<31} {:>9} {:>8} {:>6} {:>7} {:>9} {:>9} {:>6} {:>5}",
+            "input",
+            "method",
+            "size",
+            "seconds",
+            "seam",
+            "exact",
+            "radiance",
+            "coherence",
+            "block",
+            "used"
         )
     }
 
     /// The row as the terminal table shows it while the bench runs.
     pub fn console_line(&self) -> String {
         format!(
-            "{:<16} {:<31} {:>9} {:>8.3} {:>6.3} {:>7.4} {:>9.5} {:>9.3}",
+            "{:<16} {:<31} {:>9} {:>8.3} {:>6.3} {:>7.4} {:>9.5} {:>9.3} {:>6.2} {:>5.2}",
             self.input,
             self.method,
             format!("{}x{}", self.out_width, self.out_height),
@@ -55,7 +69,9 @@ impl SynthRow {
             self.seam_score,
             self.exact_texels,
             self.radiance_error,
-            self.coherence
+            self.coherence,
+            self.worst_block,
+            self.source_used
         )
     }
 }
@@ -127,6 +143,7 @@ fn ours(
     let (seconds, synthesis) = median_seconds(runs, || make_tileable(map, options));
     let synthesis = synthesis?;
     let metrics = measure(map, synthesis.material.first(), &synthesis.source, 11);
+    let repetition = Repetition::of(&synthesis.source, map.width(), map.height());
     Ok(SynthRow {
         input: input.into(),
         method: method.into(),
@@ -138,6 +155,8 @@ fn ours(
         exact_texels: metrics.exact_texels,
         radiance_error: metrics.worst_radiance_error(),
         coherence: metrics.coherence,
+        worst_block: repetition.worst_block,
+        source_used: repetition.source_used,
     })
 }
 
@@ -232,6 +251,7 @@ fn peer_rows(
     // possible, so the source is recovered by matching whole vectors.
     let source = recover_source(&reference, &output);
     let metrics = measure(&reference, &output, &source, 11);
+    let repetition = Repetition::of(&source, map.width(), map.height());
     let single_image = read_linear_image(&generated, Encoding::Srgb)?;
     let single = ShadingMap {
         slices: vec![LinearImage::new(width, height), single_image],
@@ -249,6 +269,8 @@ fn peer_rows(
             exact_texels: f64::NAN,
             radiance_error: f64::NAN,
             coherence: f64::NAN,
+            worst_block: f64::NAN,
+            source_used: f64::NAN,
         },
         SynthRow {
             input: input.into(),
@@ -261,6 +283,8 @@ fn peer_rows(
             exact_texels: metrics.exact_texels,
             radiance_error: metrics.worst_radiance_error(),
             coherence: metrics.coherence,
+            worst_block: repetition.worst_block,
+            source_used: repetition.source_used,
         },
     ))
 }
@@ -317,13 +341,23 @@ pub fn bench_synth(
             progress(&row);
             rows.push(row);
         };
-        push(ours(
-            &input.name,
-            "quilt",
-            map,
-            &SynthesisOptions::new(2 * w, 2 * h),
-            runs,
-        )?);
+        // Seeds 1 to 3 of the default: repetition and seams vary from seed to seed.
+        for seed in 1..=3 {
+            push(ours(
+                &input.name,
+                &if seed == 1 {
+                    "quilt".to_string()
+                } else {
+                    format!("quilt, seed {seed}")
+                },
+                map,
+                &SynthesisOptions {
+                    seed,
+                    ..SynthesisOptions::new(2 * w, 2 * h)
+                },
+                runs,
+            )?);
+        }
         // The reference search, once: it is what the default's quality is held to.
         push(ours(
             &input.name,

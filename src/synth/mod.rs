@@ -10,12 +10,14 @@ pub mod border;
 pub mod graph_cut;
 pub mod mask;
 pub mod metrics;
+mod near_best;
 mod occurrence;
 pub mod quilting;
 pub mod repetition;
 pub mod seam;
 pub mod search;
 pub mod search_audit;
+pub mod source_map;
 
 use std::borrow::Cow;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -28,6 +30,7 @@ pub use metrics::SynthesisMetrics;
 pub use repetition::Repetition;
 pub use search::{PatchSearch, SearchBreadth};
 pub use search_audit::{SearchAudit, SearchAuditSummary};
+pub use source_map::write_source_map;
 
 /// Principal components used for matching: enough for the ~10 degrees of freedom of a stack
 /// of 8 slices, few enough to keep the search fast.
@@ -48,6 +51,10 @@ pub struct SynthesisOptions {
     pub seams: SeamCut,
     /// How each patch's origin is searched.
     pub search: PatchSearch,
+    /// Each patch is drawn, with the seed, among the candidates whose score is within this
+    /// share of the best one's (0: the best match; Efros and Freeman 2001 take 0.1). Breaks
+    /// the ties that make one source region win again and again.
+    pub choice_tolerance: f64,
 }
 
 /// How a new patch's overlap is cut.
@@ -80,6 +87,7 @@ impl SynthesisOptions {
             seed: 1,
             seams: SeamCut::default(),
             search: PatchSearch::default(),
+            choice_tolerance: near_best::DEFAULT_CHOICE_TOLERANCE,
         }
     }
 
@@ -97,6 +105,13 @@ impl SynthesisOptions {
                 "patch and overlap",
                 format!("{} and {}", self.patch, self.overlap),
                 "a patch of at least 4 texels and an overlap from 1 to half the patch",
+            ));
+        }
+        if !(0.0..=1.0).contains(&self.choice_tolerance) {
+            return Err(Error::parameter(
+                "choice tolerance",
+                self.choice_tolerance,
+                "a share of the best match's score from 0 (the best only) to 1",
             ));
         }
         Ok(())

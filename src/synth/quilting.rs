@@ -13,6 +13,7 @@ use rayon::prelude::*;
 use super::appearance::AppearanceImage;
 use super::balance::{Balance, BALANCE_WEIGHT};
 use super::graph_cut::graph_cut_mask;
+use super::near_best::draw_near_best;
 use super::seam::new_texel_mask;
 use super::search::{
     block_mean_image, block_side, mean_square, OverlapQuery, PatchSearch, PlanarImage,
@@ -371,9 +372,10 @@ impl<'a> Quilter<'a> {
         &self.exemplar.values[from * dims..from * dims + dims]
     }
 
-    /// The patch's origin: random where nothing is written yet; otherwise the best match of
-    /// what is written under the footprint, found as `options.search` says. Ties go to the
-    /// earlier candidate, so any thread count chooses the same. With an `audit`, the
+    /// The patch's origin: random where nothing is written yet; otherwise drawn among the
+    /// near-best matches of what is written under the footprint (`near_best.rs`), found as
+    /// `options.search` says. The draw is the placement's seeded generator over candidates
+    /// in a fixed order, so any thread count chooses the same. With an `audit`, the
     /// exhaustive search's best on the same query is scored too, for placement `index`.
     fn choose(
         &self,
@@ -392,18 +394,31 @@ impl<'a> Quilter<'a> {
             query.push(u as u32, v as u32, self.written(from));
         }
         let desired = balance.desired();
-        let (score, chosen) = match &self.pyramid {
+        let around;
+        let candidates = match &self.pyramid {
             Some(pyramid) => {
-                let around = self.coarse_candidates(pyramid, &query, footprint, balance, &desired);
-                self.best(&around, &query, footprint, balance, &desired)
+                around = self.coarse_candidates(pyramid, &query, footprint, balance, &desired);
+                &around
             }
-            None => self.best(&self.origins, &query, footprint, balance, &desired),
+            None => &self.origins,
+        };
+        let scores = self.scores(candidates, &query, footprint, balance, &desired);
+        let tolerance = self.options.choice_tolerance;
+        let Some((score, chosen)) = draw_near_best(&scores, tolerance, Some(rng)) else {
+            return self.origins[0];
         };
         if let Some(audit) = audit {
-            let (optimum, _) = self.best(&self.origins, &query, footprint, balance, &desired);
+            // The search is audited on its best, which the draw only departs from by the
+            // tolerance it is allowed.
+            let optimum = draw_near_best(
+                &self.scores(&self.origins, &query, footprint, balance, &desired),
+                0.0,
+                None,
+            )
+            .map_or(f64::INFINITY, |(optimum, _)| optimum);
             audit.record(index, score, optimum);
         }
-        chosen
+        candidates[chosen]
     }
 
     /// The origins the coarse-to-fine search scores texel by texel: the coarsest block level
@@ -478,28 +493,25 @@ impl<'a> Quilter<'a> {
         self.neighbourhood(&centres, (side / 2) as i64, 1)
     }
 
-    /// The best of `candidates` on every written texel and the balance, with its score.
-    fn best(
+    /// Each of `candidates` scored on every written texel and the balance, in their order.
+    fn scores(
         &self,
         candidates: &[(u32, u32)],
         query: &OverlapQuery,
         footprint: &Footprint,
         balance: &Balance,
         desired: &[f64],
-    ) -> (f64, (u32, u32)) {
+    ) -> Vec<f64> {
         let normalization = query.texels().max(1) as f64 * self.appearance_variance;
         candidates
             .par_iter()
             .with_min_len(64)
-            .enumerate()
-            .map(|(i, &(x, y))| {
+            .map(|&(x, y)| {
                 let matching = query.squared_error(self.exemplar, x, y) as f64 / normalization;
                 let balancing = balance.cost(x, y, footprint.width, footprint.height, desired);
-                (matching + BALANCE_WEIGHT * balancing, i)
+                matching + BALANCE_WEIGHT * balancing
             })
-            .min_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)))
-            .map(|(score, i)| (score, candidates[i]))
-            .unwrap_or((f64::INFINITY, self.origins[0]))
+            .collect()
     }
 
     /// The allowed origins within `radius` of each of `centres` in steps of `step`, sorted,

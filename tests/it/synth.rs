@@ -130,18 +130,21 @@ fn a_real_capture_becomes_tileable() {
 }
 
 /// The coarse-to-fine search against the exhaustive reference on the same seed: the issue's
-/// rule, seams and coherence within 2% (lower is better for both). The inputs take both
-/// pyramids: 4x4 then 2x2 blocks (a 128x128 exemplar), and 8x8, 4x4, 2x2 (320x320, whose 4x4
-/// grid holds more origins than the coarsest level scores). The fast search is also the same
-/// on one thread and on three.
+/// rule, seams and coherence within 2% (lower is better for both). Both take their best match
+/// (a choice tolerance of 0): with a draw among near-best candidates (the default) the two
+/// draw from different candidates and their tiles differ by the seeds' own spread, which says
+/// nothing of the search. The inputs take both pyramids: 4x4 then 2x2 blocks (a 128x128
+/// exemplar), and 8x8, 4x4, 2x2 (320x320, whose 4x4 grid holds more origins than the coarsest
+/// level scores). The fast search is also the same on one thread and on three, with the draw.
 #[test]
 #[ignore = "slow tier: cargo test -- --include-ignored"]
 fn the_fast_search_keeps_the_exhaustive_search_quality() {
     for (input_size, output_size) in [(128, 256), (320, 192)] {
         let input = built(&common::bundled_sample(), input_size, 8);
-        let measured = |search: PatchSearch, threads: usize| {
+        let measured = |search: PatchSearch, choice_tolerance: f64, threads: usize| {
             let options = SynthesisOptions {
                 search,
+                choice_tolerance,
                 ..SynthesisOptions::new(output_size, output_size)
             };
             let synthesis = rayon::ThreadPoolBuilder::new()
@@ -152,8 +155,9 @@ fn the_fast_search_keeps_the_exhaustive_search_quality() {
             let metrics = measure(&input, synthesis.material.first(), &synthesis.source, 7);
             (synthesis.source, metrics.worst_seam(), metrics.coherence)
         };
-        let (reference, reference_seam, reference_coherence) = measured(PatchSearch::Exhaustive, 2);
-        let (fast, seam, coherence) = measured(PatchSearch::CoarseToFine, 1);
+        let (reference, reference_seam, reference_coherence) =
+            measured(PatchSearch::Exhaustive, 0.0, 2);
+        let (fast, seam, coherence) = measured(PatchSearch::CoarseToFine, 0.0, 1);
         eprintln!(
             "{input_size} -> {output_size}: seam {seam:.4} against {reference_seam:.4}, \
              coherence {coherence:.4} against {reference_coherence:.4}"
@@ -171,7 +175,11 @@ fn the_fast_search_keeps_the_exhaustive_search_quality() {
             "  {same} of {} texels copied from the same place",
             fast.len()
         );
-        assert_eq!(fast, measured(PatchSearch::CoarseToFine, 3).0);
+        let default = SynthesisOptions::new(output_size, output_size).choice_tolerance;
+        assert_eq!(
+            measured(PatchSearch::CoarseToFine, default, 1).0,
+            measured(PatchSearch::CoarseToFine, default, 3).0
+        );
     }
 }
 
@@ -204,22 +212,25 @@ fn the_fast_search_is_within_the_rule_of_the_optimum_at_every_placement() {
         assert!(fast.objective_ratio <= 1.02, "{name}: {fast:?}");
         // The audited synthesis is the synthesis: auditing changes no pick.
         assert_eq!(plan.source, run(&input, &options, None).unwrap().source);
-        // The exhaustive search audited against itself finds the optimum everywhere.
-        let exhaustive = SynthesisOptions {
-            search: PatchSearch::Exhaustive,
-            ..options.clone()
-        };
-        let (_, reference) = audit_search(&input, &exhaustive, SearchBreadth::default()).unwrap();
-        assert_eq!(reference.optimal_share, 1.0);
-        assert!((reference.objective_ratio - 1.0).abs() < 1e-12);
     }
-    // A search that keeps too few candidates misses: the audit sees it.
+    // The audit's own yardstick, on a smaller canvas (it does not depend on the size, and
+    // at 512 it doubled the test's minutes): the exhaustive search audited against itself
+    // finds the optimum everywhere, and a search that keeps too few candidates misses.
     let input = built(&common::bundled_sample(), 320, 8);
+    let small = SynthesisOptions::new(192, 192);
+    let exhaustive = SynthesisOptions {
+        search: PatchSearch::Exhaustive,
+        ..small.clone()
+    };
+    let (_, reference) = audit_search(&input, &exhaustive, SearchBreadth::default()).unwrap();
+    assert!(reference.placements > 0);
+    assert_eq!(reference.optimal_share, 1.0);
+    assert!((reference.objective_ratio - 1.0).abs() < 1e-12);
     let narrow = SearchBreadth {
         kept_per_level: 1,
         refined: 1,
     };
-    let (_, missed) = audit_search(&input, &SynthesisOptions::new(192, 192), narrow).unwrap();
+    let (_, missed) = audit_search(&input, &small, narrow).unwrap();
     assert!(missed.optimal_share < 1.0, "{missed:?}");
     assert!(missed.objective_ratio > 1.0, "{missed:?}");
 }
@@ -400,4 +411,69 @@ fn progress_is_reported_and_cancel_stops() {
             .to_string()
             .contains("expected"));
     }
+}
+
+/// `synth --source-map`: every output texel's code is where it was copied from, exactly, so
+/// the output's slices can be rebuilt from the exemplar through it and the repetition the
+/// command prints follows from it.
+#[test]
+fn the_source_map_says_where_every_texel_came_from() {
+    use shadingmap::synth::Repetition;
+    use shadingmap::{read_shading_map, write_shading_map, SamplePrecision};
+    let exemplar = built(&common::bundled_sample(), 64, 4);
+    let folder = tempfile::tempdir().unwrap();
+    let map = folder.path().join("map.exr");
+    write_shading_map(&map, &exemplar, SamplePrecision::Half).unwrap();
+    let exemplar = read_shading_map(&map).unwrap().first().clone();
+    let (tiled, source_map) = (
+        folder.path().join("tiled.exr"),
+        folder.path().join("source.png"),
+    );
+    let text = |path: &std::path::Path| path.to_str().unwrap().to_string();
+    let arguments = [
+        "synth".to_string(),
+        text(&map),
+        "-o".into(),
+        text(&tiled),
+        "--size".into(),
+        "96x80".into(),
+        "--patch".into(),
+        "24".into(),
+        "--overlap".into(),
+        "6".into(),
+        "--source-map".into(),
+        text(&source_map),
+    ];
+    let arguments: Vec<&str> = arguments.iter().map(String::as_str).collect();
+    let (ok, stdout, stderr) = common::shadingmap(&arguments);
+    assert!(ok, "{stderr}");
+    assert!(stdout.contains("wrote the source map"), "{stdout}");
+    let codes = image::open(&source_map).unwrap().into_rgb16();
+    assert_eq!(codes.dimensions(), (96, 80));
+    let output = read_shading_map(&tiled).unwrap().first().clone();
+    let mut source = Vec::new();
+    for (i, code) in codes.pixels().enumerate() {
+        let [x, y, blue] = code.0;
+        assert_eq!(blue, 0);
+        assert!((x as u32) < exemplar.width() && (y as u32) < exemplar.height());
+        let from = (y as u32 * exemplar.width() + x as u32) as usize;
+        for (out, input) in output.slices.iter().zip(&exemplar.slices) {
+            assert_eq!(
+                out.pixels[i], input.pixels[from],
+                "texel {i} from ({x}, {y})"
+            );
+        }
+        source.push(from as u32);
+    }
+    let repetition = Repetition::of(&source, exemplar.width(), exemplar.height());
+    assert!(stdout.contains(&repetition.describe()), "{stdout}");
+    // One path for two outputs is refused before anything is written.
+    let mut same = arguments.clone();
+    let last = same.len() - 1;
+    let tiled_text = text(&tiled);
+    same[last] = &tiled_text;
+    std::fs::remove_file(&tiled).unwrap();
+    let (ok, _, stderr) = common::shadingmap(&same);
+    assert!(!ok && stderr.contains("also the output"), "{stderr}");
+    assert!(!tiled.exists());
 }

@@ -113,6 +113,10 @@ pub struct SynthArgs {
     /// refined texel by texel) or exhaustive (every origin on every texel: the reference).
     #[arg(long, value_enum, default_value = "coarse-to-fine")]
     pub search: PatchSearch,
+    /// Draw each patch among the candidates whose match is within this share of the best
+    /// (0: always the best match; more varies the tile more, at some cost in seams).
+    #[arg(long, default_value_t = 0.03)]
+    pub tolerance: f64,
     /// Source mask: an image (white = use) or a JSON list of polygons
     /// [{"points": [[x, y], ...], "include": true|false}].
     #[arg(long)]
@@ -120,6 +124,10 @@ pub struct SynthArgs {
     /// Also write the slices tiled 2x2 as PNGs into this folder, to look for seams.
     #[arg(long)]
     pub tiled_preview: Option<PathBuf>,
+    /// Also write where each output texel came from: a 16-bit PNG of the output's size, red
+    /// the source texel's x and green its y.
+    #[arg(long)]
+    pub source_map: Option<PathBuf>,
 }
 
 #[cfg(feature = "lab")]

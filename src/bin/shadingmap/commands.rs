@@ -445,6 +445,10 @@ pub fn synth(args: SynthArgs) -> Result<()> {
     if let Some(folder) = &args.tiled_preview {
         refuse_folder_holding_input(&args.map, folder)?;
     }
+    if let Some(path) = &args.source_map {
+        refuse_overwriting_input(&args.map, path)?;
+        refuse_one_path_for_two_outputs(&args.output, path)?;
+    }
     let sectors = read_shading_map(&args.map)?;
     let exemplar = sectors.first();
     let (width, height) = match (&args.size, args.same_size) {
@@ -462,8 +466,10 @@ pub fn synth(args: SynthArgs) -> Result<()> {
         seed: args.seed,
         seams: args.seams,
         search: args.search,
+        choice_tolerance: args.tolerance,
         ..SynthesisOptions::new(width, height)
     };
+    options.validate()?;
     let started = Instant::now();
     let bar = ProgressBar::new(1);
     bar.set_style(
@@ -521,6 +527,15 @@ pub fn synth(args: SynthArgs) -> Result<()> {
         seams.join(" "),
         args.output.display()
     );
+    if let Some(path) = &args.source_map {
+        shadingmap::synth::write_source_map(
+            path,
+            &plan.source,
+            size,
+            (exemplar.width(), exemplar.height()),
+        )?;
+        say!("wrote the source map {}", path.display());
+    }
     let repetition =
         shadingmap::synth::Repetition::of(&plan.source, exemplar.width(), exemplar.height());
     say!("{}", repetition.describe());

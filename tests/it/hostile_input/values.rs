@@ -193,6 +193,14 @@ fn nan_and_out_of_range_options_are_refused_by_name() {
         ),
         (vec!["synth", m, "-o", o, "--size", "3"], "output size"),
         (
+            vec!["synth", m, "-o", o, "--tolerance", "nan"],
+            "choice tolerance",
+        ),
+        (
+            vec!["synth", m, "-o", o, "--tolerance", "1.5"],
+            "choice tolerance",
+        ),
+        (
             vec!["generate", "weave", "-o", o, "--size", "5"],
             "sample size",
         ),
