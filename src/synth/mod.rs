@@ -52,8 +52,9 @@ pub struct SynthesisOptions {
     /// How each patch's origin is searched.
     pub search: PatchSearch,
     /// Each patch is drawn, with the seed, among the candidates whose score is within this
-    /// share of the best one's (0: the best match; Efros and Freeman 2001 take 0.1). Breaks
-    /// the ties that make one source region win again and again.
+    /// share of the best one's (0, the default: the best match; Efros and Freeman 2001 take
+    /// 0.1). More variety on irregular materials; on regular ones a near-best patch can land
+    /// off the period.
     pub choice_tolerance: f64,
 }
 

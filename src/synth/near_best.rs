@@ -1,25 +1,24 @@
 //! The choice among a patch's candidates (Efros and Freeman 2001, section 2.1: a block is drawn
 //! at random among those within a tolerance of the best match, not the best itself). Taking the
-//! single best makes the same source region win wherever the overlap looks alike, and the tile
-//! shows one motif on a lattice; the occurrence cost (`occurrence.rs`) penalizes regions copied
-//! often, and this draw breaks the ties that remain. The draw uses the placement's own seeded
+//! single best makes the same source region win wherever the overlap looks alike; the
+//! occurrence cost (`occurrence.rs`) penalizes regions copied often, and this draw, where asked
+//! for, breaks the ties that remain. The draw uses the placement's own seeded
 //! generator over the candidates in their fixed order, so any thread count draws the same.
 
 use rand::Rng;
 use rand_chacha::ChaCha8Rng;
 
-/// The default of [`super::SynthesisOptions::choice_tolerance`]: candidates whose score is
-/// within this share above the best are drawn among. Efros and
-/// Freeman take 0.1 of the overlap error; the score here also holds the brightness balance and
-/// the occurrence cost, which already spread the copies. Measured 256 -> 512, seeds 1 to 3, on
-/// the shared captures and both samples (docs/tiling.md): at 0.1 a slice's mean radiance on
-/// realrti-item1 strays past 2%; at 0.03 the seams are as without the draw or lower (item1's
-/// worst 0.61 against 0.63) with the repeated blocks as few; so 0.03.
-pub(super) const DEFAULT_CHOICE_TOLERANCE: f64 = 0.03;
+/// The default of [`super::SynthesisOptions::choice_tolerance`]: the best match, no draw.
+/// Measured 256 -> 512, seeds 1 to 3, on the shared captures and both samples (docs/tiling.md):
+/// drawing within 3% of the best moves the share of the source used by -2 to +4 points and each
+/// input's worst seam by -4 to +5%, but it breaks the threads of the regular weave where a
+/// shifted near-best patch lands off its period (at 10%, a slice's mean radiance on realrti-item1
+/// strays past 2%). So the draw is an option (`synth --tolerance`) for irregular materials.
+pub(super) const DEFAULT_CHOICE_TOLERANCE: f64 = 0.0;
 
 /// The lowest of `scores`, and the index of the candidate taken: drawn uniformly with `rng`
-/// among those within `tolerance` (a share of the lowest) of the lowest, or without a
-/// generator the first lowest. `None` for no finite score.
+/// among those within `tolerance` (a share of the lowest) of the lowest, or, without a
+/// generator or with a tolerance of 0, the first lowest. `None` for no finite score.
 pub(super) fn draw_near_best(
     scores: &[f64],
     tolerance: f64,
@@ -31,7 +30,7 @@ pub(super) fn draw_near_best(
         .enumerate()
         .filter(|(_, score)| score.is_finite())
         .min_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)))?;
-    let Some(rng) = rng else {
+    let Some(rng) = rng.filter(|_| tolerance > 0.0) else {
         return Some((best, first_best));
     };
     // Scores are non-negative; a best of 0 draws among the ties at 0.
@@ -88,11 +87,11 @@ mod tests {
     }
 
     #[test]
-    fn a_tolerance_of_zero_takes_a_best_match_only() {
+    fn a_tolerance_of_zero_takes_the_first_best_match() {
         let mut rng = ChaCha8Rng::seed_from_u64(2);
         for _ in 0..100 {
-            let (_, index) = draw_near_best(&[1.0, 1.0 + 1e-9, 1.0], 0.0, Some(&mut rng)).unwrap();
-            assert!(index == 0 || index == 2, "{index}");
+            let drawn = draw_near_best(&[1.0, 1.0 + 1e-9, 1.0], 0.0, Some(&mut rng));
+            assert_eq!(drawn, Some((1.0, 0)));
         }
     }
 

@@ -14,15 +14,6 @@
 /// few percent above none's (the seeds' own spread), so 2.
 pub(super) const OCCURRENCE_WEIGHT: f64 = 2.0;
 
-/// Weight of the share of a patch's source rectangle already copied at least once. The mean
-/// copies alone price a rectangle half never copied and half copied twice like an evenly used
-/// one, and the exemplar's borders, which few origins reach, stayed unused: on realrti-item1
-/// its right and bottom 16 columns were 37% and 48% used, and 86 to 90% of the sources in all.
-/// Measured 256 -> 512, seeds 1 to 3, on the shared captures and both samples (docs/tiling.md):
-/// at 1 the share used barely moves, at 3 it is 89 to 93% on every input with seams as before,
-/// at 6 the leather's and the weave's seams rise by 4 to 8%; so 3.
-pub(super) const REUSE_WEIGHT: f64 = 3.0;
-
 /// Copies per exemplar texel, and a summed-area table of them rebuilt after every wave.
 pub(super) struct Occurrence {
     width: usize,
@@ -30,8 +21,6 @@ pub(super) struct Occurrence {
     counts: Vec<u32>,
     /// (width + 1) x (height + 1), as of the last [`Occurrence::end_wave`].
     sums: Vec<f64>,
-    /// The same of texels copied at least once.
-    used_sums: Vec<f64>,
     /// The copies the table holds, over the exemplar's texels: a uniform spread's per texel.
     uniform: f64,
 }
@@ -44,7 +33,6 @@ impl Occurrence {
             height,
             counts: vec![0; width * height],
             sums: vec![0.0; (width + 1) * (height + 1)],
-            used_sums: vec![0.0; (width + 1) * (height + 1)],
             uniform: 0.0,
         }
     }
@@ -62,23 +50,19 @@ impl Occurrence {
         let stride = self.width + 1;
         let mut total = 0u64;
         for y in 0..self.height {
-            let (mut row, mut used_row) = (0.0, 0.0);
+            let mut row = 0.0;
             for x in 0..self.width {
                 let count = self.counts[y * self.width + x];
                 total += count as u64;
                 row += count as f64;
-                used_row += (count > 0) as u8 as f64;
                 self.sums[(y + 1) * stride + x + 1] = self.sums[y * stride + x + 1] + row;
-                self.used_sums[(y + 1) * stride + x + 1] =
-                    self.used_sums[y * stride + x + 1] + used_row;
             }
         }
         self.uniform = total as f64 / (self.width * self.height).max(1) as f64;
     }
 
     /// The w x h rectangle at (x, y)'s mean copies over a uniform spread's (0 before anything
-    /// is written; 1 for an even spread), times [`OCCURRENCE_WEIGHT`], and the share of its
-    /// texels copied at least once, times [`REUSE_WEIGHT`].
+    /// is written; 1 for an even spread), times [`OCCURRENCE_WEIGHT`].
     pub(super) fn cost(&self, x: u32, y: u32, w: usize, h: usize) -> f64 {
         if self.uniform <= 0.0 {
             return 0.0;
@@ -86,14 +70,11 @@ impl Occurrence {
         let stride = self.width + 1;
         let (x0, y0) = (x as usize, y as usize);
         let (x1, y1) = ((x0 + w).min(self.width), (y0 + h).min(self.height));
-        let rectangle = |sums: &[f64]| {
-            sums[y1 * stride + x1] + sums[y0 * stride + x0]
-                - sums[y0 * stride + x1]
-                - sums[y1 * stride + x0]
-        };
+        let sum = self.sums[y1 * stride + x1] + self.sums[y0 * stride + x0]
+            - self.sums[y0 * stride + x1]
+            - self.sums[y1 * stride + x0];
         let area = ((x1 - x0) * (y1 - y0)).max(1) as f64;
-        OCCURRENCE_WEIGHT * rectangle(&self.sums) / area / self.uniform
-            + REUSE_WEIGHT * rectangle(&self.used_sums) / area
+        OCCURRENCE_WEIGHT * sum / area / self.uniform
     }
 }
 
@@ -115,19 +96,9 @@ mod tests {
         occurrence.end_wave();
         let used = occurrence.cost(0, 0, 4, 4);
         let unused = occurrence.cost(4, 4, 4, 4);
-        // 16 copies over 64 texels: the used quarter holds 4 times the uniform share, and
-        // every one of its texels is copied.
-        assert!(
-            (used - 4.0 * OCCURRENCE_WEIGHT - REUSE_WEIGHT).abs() < 1e-12,
-            "{used}"
-        );
+        // 16 copies over 64 texels: the used quarter holds 4 times the uniform share.
+        assert!((used - 4.0 * OCCURRENCE_WEIGHT).abs() < 1e-12, "{used}");
         assert_eq!(unused, 0.0);
-        // Half of a rectangle copied once, the other half not at all: the reuse term is half.
-        let straddling = occurrence.cost(2, 0, 4, 4);
-        assert!(
-            (straddling - 2.0 * OCCURRENCE_WEIGHT - 0.5 * REUSE_WEIGHT).abs() < 1e-12,
-            "{straddling}"
-        );
         // Overwriting moves the copy.
         occurrence.write(Some(0), 63);
         occurrence.end_wave();

@@ -131,11 +131,11 @@ fn a_real_capture_becomes_tileable() {
 
 /// The coarse-to-fine search against the exhaustive reference on the same seed: the issue's
 /// rule, seams and coherence within 2% (lower is better for both). Both take their best match
-/// (a choice tolerance of 0): with a draw among near-best candidates (the default) the two
-/// draw from different candidates and their tiles differ by the seeds' own spread, which says
+/// (a choice tolerance of 0, the default): with a draw among near-best candidates the two draw
+/// from different candidates and their tiles differ by the seeds' own spread, which says
 /// nothing of the search. The inputs take both pyramids: 4x4 then 2x2 blocks (a 128x128
 /// exemplar), and 8x8, 4x4, 2x2 (320x320, whose 4x4 grid holds more origins than the coarsest
-/// level scores). The fast search is also the same on one thread and on three, with the draw.
+/// level scores). The fast search is also the same on one thread and on three, with a draw.
 #[test]
 #[ignore = "slow tier: cargo test -- --include-ignored"]
 fn the_fast_search_keeps_the_exhaustive_search_quality() {
@@ -175,10 +175,9 @@ fn the_fast_search_keeps_the_exhaustive_search_quality() {
             "  {same} of {} texels copied from the same place",
             fast.len()
         );
-        let default = SynthesisOptions::new(output_size, output_size).choice_tolerance;
         assert_eq!(
-            measured(PatchSearch::CoarseToFine, default, 1).0,
-            measured(PatchSearch::CoarseToFine, default, 3).0
+            measured(PatchSearch::CoarseToFine, 0.03, 1).0,
+            measured(PatchSearch::CoarseToFine, 0.03, 3).0
         );
     }
 }

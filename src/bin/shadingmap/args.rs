@@ -113,9 +113,10 @@ pub struct SynthArgs {
     /// refined texel by texel) or exhaustive (every origin on every texel: the reference).
     #[arg(long, value_enum, default_value = "coarse-to-fine")]
     pub search: PatchSearch,
-    /// Draw each patch among the candidates whose match is within this share of the best
-    /// (0: always the best match; more varies the tile more, at some cost in seams).
-    #[arg(long, default_value_t = 0.03)]
+    /// Draw each patch among the candidates whose match is within this share of the best, e.g.
+    /// 0.03 (0: always the best match). More variety on irregular materials; on regular ones
+    /// (a weave) a near-best patch can land off the period.
+    #[arg(long, default_value_t = 0.0)]
     pub tolerance: f64,
     /// Source mask: an image (white = use) or a JSON list of polygons
     /// [{"points": [[x, y], ...], "include": true|false}].
