@@ -372,10 +372,11 @@ impl<'a> Quilter<'a> {
         &self.exemplar.values[from * dims..from * dims + dims]
     }
 
-    /// The patch's origin: random where nothing is written yet; otherwise drawn among the
-    /// near-best matches of what is written under the footprint (`near_best.rs`), found as
-    /// `options.search` says. The draw is the placement's seeded generator over candidates
-    /// in a fixed order, so any thread count chooses the same. With an `audit`, the
+    /// The patch's origin: random where nothing is written yet; otherwise the best match of
+    /// what is written under the footprint, found as `options.search` says (ties to the
+    /// earlier candidate), or with a choice tolerance drawn among the near-best
+    /// (`near_best.rs`) by the placement's seeded generator over candidates in a fixed order:
+    /// any thread count chooses the same. With an `audit`, the
     /// exhaustive search's best on the same query is scored too, for placement `index`.
     fn choose(
         &self,
