@@ -469,7 +469,6 @@ pub fn synth(args: SynthArgs) -> Result<()> {
         choice_tolerance: args.tolerance,
         ..SynthesisOptions::new(width, height)
     };
-    options.validate()?;
     let started = Instant::now();
     let bar = ProgressBar::new(1);
     bar.set_style(
