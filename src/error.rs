@@ -12,6 +12,9 @@ pub enum Error {
         source: std::io::Error,
     },
 
+    #[error("cannot read {path}: {message}")]
+    Input { path: PathBuf, message: String },
+
     #[error("cannot write {path}: {message}")]
     Write { path: PathBuf, message: String },
 

@@ -44,6 +44,7 @@ pub mod serde_text;
 pub mod shading_map;
 pub mod statistics;
 pub mod synth;
+pub mod values;
 
 pub use brdf::{
     fit_capture_brdf, BlinnPhong, BrdfChoice, BrdfModel, CaptureBrdf, Ggx, Lambert, ModifiedPhong,

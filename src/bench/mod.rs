@@ -16,7 +16,7 @@ pub mod synth_sizes;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::pipeline::BuildOptions;
 use crate::project::make_material;
 use crate::sample::SampleKind;
@@ -78,11 +78,25 @@ pub fn default_inputs(
             )
         })
         .collect();
+    if let Some((_, missing)) = captures.iter().find(|(_, folder)| !folder.is_dir()) {
+        return Err(Error::Capture {
+            path: missing.clone(),
+            message: "the bundled sample is not here: run the bench from the repository's root \
+                      (where assets/ is), or measure one map with --map"
+                .into(),
+        });
+    }
+    if !shared_data.is_dir() {
+        notes.push(format!(
+            "the shared data folder {} does not exist: the real captures' rows are left out",
+            shared_data.display()
+        ));
+    }
     for name in ["realrti-item1", "realrti-item4"] {
         let folder = shared_data.join(name);
         if folder.join("dirs.lp").is_file() {
             captures.push((name.into(), folder));
-        } else {
+        } else if shared_data.is_dir() {
             notes.push(format!(
                 "{} is absent: its rows are left out",
                 folder.display()

@@ -229,10 +229,19 @@ impl FromStr for BrdfModel {
             "ggx" | "cook-torrance" => BrdfModel::Ggx(Ggx::default()),
             _ => return Err(Error::parameter("BRDF model", name, BRDF_SYNTAX)),
         };
+        let mut given = Vec::new();
         for argument in arguments.split(',').filter(|a| !a.trim().is_empty()) {
             let (key, value) = argument
                 .split_once('=')
                 .ok_or_else(|| Error::parameter("BRDF parameter", argument, "NAME=VALUE"))?;
+            if given.contains(&key.trim()) {
+                return Err(Error::parameter(
+                    "BRDF parameter",
+                    key.trim(),
+                    "each parameter once (it is given twice)",
+                ));
+            }
+            given.push(key.trim());
             let value: f32 = value
                 .trim()
                 .parse()
@@ -266,6 +275,15 @@ fn parameter_names(model: &BrdfModel) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_parameter_given_twice_is_refused() {
+        let message = "phong:exponent=20,exponent=3"
+            .parse::<BrdfModel>()
+            .unwrap_err()
+            .to_string();
+        assert!(message.contains("given twice"), "{message}");
+    }
 
     #[test]
     fn parses_what_it_prints() {

@@ -10,6 +10,7 @@ use crate::linear_image::{append_box_averages, LinearImage};
 
 /// A rectangle in pixels of the source images.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct CropRect {
     pub x: u32,
     pub y: u32,

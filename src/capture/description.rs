@@ -30,10 +30,7 @@ pub struct DescribedImage {
 
 /// Reads `capture.json`, checking that every angle is finite and every elevation is in [0, 90].
 pub fn read_capture_description(path: &Path) -> Result<CaptureDescription> {
-    let text = std::fs::read_to_string(path).map_err(|source| Error::Read {
-        path: path.to_path_buf(),
-        source,
-    })?;
+    let text = crate::io::input_file::read_text_file(path, "a capture description (capture.json)")?;
     let error = |message: String| Error::CaptureDescription {
         path: path.to_path_buf(),
         message,

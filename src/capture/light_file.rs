@@ -30,10 +30,7 @@ pub struct LightFile {
 
 /// Reads and parses a light file.
 pub fn read_light_file(path: &Path) -> Result<LightFile> {
-    let text = std::fs::read_to_string(path).map_err(|source| Error::Read {
-        path: path.to_path_buf(),
-        source,
-    })?;
+    let text = crate::io::input_file::read_text_file(path, "a light file (dirs.lp)")?;
     parse_light_file(&text, path)
 }
 
@@ -63,6 +60,7 @@ pub fn parse_light_file(text: &str, path: &Path) -> Result<LightFile> {
     })?;
 
     let mut entries = Vec::new();
+    let mut named_on = std::collections::HashMap::new();
     for (line, row) in lines {
         let fields: Vec<&str> = row.split_whitespace().collect();
         if fields.len() != 4 {
@@ -74,10 +72,10 @@ pub fn parse_light_file(text: &str, path: &Path) -> Result<LightFile> {
                 ),
             ));
         }
-        let mut direction = [0.0f32; 3];
-        for (component, text) in direction.iter_mut().zip(&fields[1..]) {
+        let mut components = [0.0f64; 3];
+        for (component, text) in components.iter_mut().zip(&fields[1..]) {
             *component = text
-                .parse::<f32>()
+                .parse::<f64>()
                 .ok()
                 .filter(|value| value.is_finite())
                 .ok_or_else(|| {
@@ -87,7 +85,26 @@ pub fn parse_light_file(text: &str, path: &Path) -> Result<LightFile> {
                     )
                 })?;
         }
-        let direction = Vec3::from(direction);
+        // Only the direction matters: a row beyond f32's range (9.8e307) is scaled into it.
+        let largest = components.iter().fold(0.0f64, |m, c| m.max(c.abs()));
+        let scale = if largest > f32::MAX as f64 {
+            1.0 / largest
+        } else {
+            1.0
+        };
+        let direction = Vec3::from(components.map(|c| (c * scale) as f32));
+        let file = PathBuf::from(fields[0]);
+        if let Some(first) = named_on.get(&file) {
+            return Err(error(
+                line,
+                format!(
+                    "{} is already named on line {first}: expected each image once (one light \
+                     per photograph)",
+                    file.display()
+                ),
+            ));
+        }
+        named_on.insert(file.clone(), line);
         let light = LightDirection::from_vector(direction)
             .filter(|_| direction.abs().max_element() >= 1e-6)
             .ok_or_else(|| {
@@ -97,7 +114,7 @@ pub fn parse_light_file(text: &str, path: &Path) -> Result<LightFile> {
                 )
             })?;
         entries.push(LightFileEntry {
-            file: PathBuf::from(fields[0]),
+            file,
             direction,
             light,
         });
@@ -125,6 +142,22 @@ mod tests {
         assert_eq!(parsed.entries.len(), 2);
         assert_eq!(parsed.entries[1].file, PathBuf::from("b.jpg"));
         assert_eq!(parsed.warnings.len(), 1);
+    }
+
+    #[test]
+    fn one_image_named_twice_is_refused_and_a_huge_finite_row_is_a_direction() {
+        let twice = "2\na.jpg 0 0 1\na.jpg 0.5 0 0.866\n";
+        let message = parse_light_file(twice, Path::new("dirs.lp"))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            message.contains("line 3") && message.contains("line 2"),
+            "{message}"
+        );
+        let huge = "1\na.jpg 9.8e307 0 9.8e307\n";
+        let parsed = parse_light_file(huge, Path::new("dirs.lp")).unwrap();
+        let elevation = parsed.entries[0].light.elevation_deg;
+        assert!((elevation - 45.0).abs() < 1e-3, "{elevation}");
     }
 
     #[test]

@@ -40,40 +40,16 @@ impl CaptureOptions {
         } = self.selection
         {
             if let Some(azimuth) = azimuth_deg {
-                if !azimuth.is_finite() {
-                    return Err(Error::parameter(
-                        "arc azimuth",
-                        azimuth,
-                        "a finite angle in degrees",
-                    ));
-                }
+                crate::values::check_azimuth("arc azimuth", azimuth)?;
             }
-            if !(tolerance_deg.is_finite() && tolerance_deg > 0.0 && tolerance_deg <= 180.0) {
-                return Err(Error::parameter(
-                    "arc tolerance",
-                    tolerance_deg,
-                    "above 0 and at most 180 degrees",
-                ));
-            }
+            crate::values::check_arc_tolerance(tolerance_deg)?;
         }
         for correction in &self.overrides {
             if let Some(elevation) = correction.elevation_deg {
-                if !(elevation.is_finite() && (-90.0..=90.0).contains(&elevation)) {
-                    return Err(Error::parameter(
-                        "image override elevation_deg",
-                        elevation,
-                        "-90 to 90 degrees",
-                    ));
-                }
+                crate::values::check_elevation("image override elevation_deg", elevation)?;
             }
             if let Some(azimuth) = correction.azimuth_deg {
-                if !azimuth.is_finite() {
-                    return Err(Error::parameter(
-                        "image override azimuth_deg",
-                        azimuth,
-                        "a finite angle in degrees",
-                    ));
-                }
+                crate::values::check_azimuth("image override azimuth_deg", azimuth)?;
             }
         }
         Ok(())
@@ -325,7 +301,8 @@ fn read_lights(folder: &Path, options: &CaptureOptions) -> Result<LightList> {
             })
             .unzip();
         Ok((description_path, files, lights, Vec::new(), encoding))
-    } else if light_file_path.is_file() {
+    } else if light_file_path.symlink_metadata().is_ok() {
+        // There but perhaps not a file (a FIFO, a folder): the reader says what it is.
         let light_file = light_file::read_light_file(&light_file_path)?;
         let (files, lights) = light_file
             .entries

@@ -124,7 +124,7 @@ fn resample(
         format_args!("decoding one {source_width}x{source_height} image"),
         per_decode,
     )?;
-    let at_once = (crate::memory_budget::available_bytes() / 2 / per_decode.max(1))
+    let at_once = (crate::memory_budget::available_bytes()? / 2 / per_decode.max(1))
         .clamp(1, rayon::current_num_threads().max(1) as u64) as usize;
 
     let mut decoded = Vec::with_capacity(count);

@@ -63,12 +63,13 @@ impl CompressedMetadata {
                 self.model
             ));
         }
-        if self
-            .plane_scales
-            .iter()
-            .any(|s| !(s.offset.is_finite() && s.scale.is_finite() && s.scale != 0.0))
-        {
-            return Err("a plane scale is not finite or is zero".into());
+        for (plane, scale) in self.plane_scales.iter().enumerate() {
+            check_plane_scale(*scale, self.precision).map_err(|why| {
+                format!(
+                    "plane {plane} decodes with offset {:e} and scale {:e}: {why}",
+                    scale.offset, scale.scale
+                )
+            })?;
         }
         let expected_curves = match self.model {
             CompressionModel::Pca { components } => components,
@@ -89,8 +90,51 @@ impl CompressedMetadata {
                     self.slice_count
                 ));
             }
+            // The basis is unit eigenvectors: no sample beyond 1 (f32's rounding aside).
+            if let Some(value) = curve.iter().find(|v| v.abs() > 1.0 + 1e-4) {
+                return Err(format!(
+                    "basis curve {index} holds {value:e}: expected the samples of a unit \
+                     vector, each within -1 to 1"
+                ));
+            }
         }
         Ok(())
+    }
+}
+
+/// The largest parameter a compressed map may decode to: far beyond any fit (k_s of the
+/// brightest capture, radiance 1e9, is below 1e10), low enough that a render through it (times
+/// rho, at most 1e10, and a light, at most 1e6) stays finite.
+pub const MAX_PARAMETER: f32 = 1e15;
+
+/// How a plane's codes decode, as each precision writes it: f32 as is (0, 1); f16 times a
+/// power of two; u8 as offset + scale * code with a positive normal scale; and no code decodes
+/// beyond [`MAX_PARAMETER`].
+fn check_plane_scale(scale: PlaneScale, precision: Precision) -> std::result::Result<(), String> {
+    let PlaneScale { offset, scale } = scale;
+    match precision {
+        Precision::F32 if (offset, scale) != (0.0, 1.0) => {
+            Err("expected offset 0 and scale 1 for f32 planes".into())
+        }
+        Precision::F16
+            if !(offset == 0.0 && scale.is_normal() && scale > 0.0)
+                || scale.log2().fract() != 0.0
+                || scale > MAX_PARAMETER =>
+        {
+            Err(format!(
+                "expected offset 0 and a power of two at most {MAX_PARAMETER:e} for f16 planes"
+            ))
+        }
+        Precision::U8
+            if !(offset.is_finite() && scale.is_normal() && scale > 0.0)
+                || offset.abs() + scale * 255.0 > MAX_PARAMETER =>
+        {
+            Err(format!(
+                "expected a positive scale and codes 0 to 255 decoding within +-{MAX_PARAMETER:e} \
+                 for u8 planes"
+            ))
+        }
+        _ => Ok(()),
     }
 }
 

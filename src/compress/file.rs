@@ -10,7 +10,7 @@ use std::path::Path;
 
 use exr::prelude::*;
 
-use super::compressed_map::{CompressedMap, CompressedMetadata};
+use super::compressed_map::{CompressedMap, CompressedMetadata, MAX_PARAMETER};
 use super::model::Precision;
 use super::quantize::{decode_code, stored_code};
 use crate::error::{Error, Result as LibResult};
@@ -98,8 +98,21 @@ fn parameter_layers(
         .collect()
 }
 
+/// Whether `code` is one a plane of `precision` stores.
+fn is_code_of(code: f32, precision: Precision) -> bool {
+    match precision {
+        Precision::U8 => code.fract() == 0.0 && (0.0..=255.0).contains(&code),
+        Precision::F16 => code.is_finite() && half::f16::from_f32(code).to_f32() == code,
+        Precision::F32 => code.is_finite(),
+    }
+}
+
 /// Whether an EXR file is a compressed map (reads only its headers).
 pub fn is_compressed_map(path: &Path) -> bool {
+    // Only a regular file is opened (a FIFO would block): the reader then says what it is.
+    if !path.is_file() {
+        return false;
+    }
     exr::meta::MetaData::read_from_file(path, false)
         .map(|meta| {
             meta.headers.iter().any(|h| {
@@ -180,7 +193,7 @@ fn read_planes(
         for (channel, channel_name) in ["R", "G", "B"].iter().enumerate() {
             let plane = parameter * 3 + channel;
             let scale = metadata.plane_scales[plane];
-            let values: Vec<f32> = layer
+            let codes: Vec<f32> = layer
                 .channel_data
                 .list
                 .iter()
@@ -188,11 +201,37 @@ fn read_planes(
                 .ok_or_else(|| error(format!("layer {name} has no {channel_name} channel")))?
                 .sample_data
                 .values_as_f32()
-                .map(|code| decode_code(code, scale, metadata.precision))
                 .collect();
-            if values.len() != texels || values.iter().any(|v| !v.is_finite()) {
+            if codes.len() != texels {
                 return Err(error(format!(
-                    "layer {name} channel {channel_name}: wrong size or non-finite values"
+                    "layer {name} channel {channel_name}: {} samples for {texels} texels",
+                    codes.len()
+                )));
+            }
+            if let Some(code) = codes
+                .iter()
+                .find(|code| !is_code_of(**code, metadata.precision))
+            {
+                return Err(error(format!(
+                    "layer {name} channel {channel_name} holds {code:e}: expected {}",
+                    match metadata.precision {
+                        Precision::U8 => "whole codes 0 to 255 (the map is u8)",
+                        Precision::F16 => "half floats (the map is f16)",
+                        Precision::F32 => "finite values",
+                    }
+                )));
+            }
+            let values: Vec<f32> = codes
+                .iter()
+                .map(|code| decode_code(*code, scale, metadata.precision))
+                .collect();
+            if let Some(value) = values
+                .iter()
+                .find(|v| !(v.is_finite() && v.abs() <= MAX_PARAMETER))
+            {
+                return Err(error(format!(
+                    "layer {name} channel {channel_name} decodes to {value:e}: expected \
+                     parameters within +-{MAX_PARAMETER:e}"
                 )));
             }
             planes[plane] = values;

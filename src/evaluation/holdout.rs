@@ -193,6 +193,10 @@ pub fn evaluate_holdout(
 ) -> Result<HoldoutReport> {
     let started = Instant::now();
     check_sector_counts(&options.sector_counts)?;
+    if let Some(azimuth) = options.arc_azimuth_deg {
+        crate::values::check_azimuth("arc azimuth", azimuth)?;
+    }
+    crate::values::check_arc_tolerance(options.arc_tolerance_deg)?;
     let capture_options = CaptureOptions {
         selection: LightSelection::All,
         ..CaptureOptions::default()

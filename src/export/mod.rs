@@ -144,6 +144,10 @@ pub fn export_material(
             why,
         ));
     }
+    if let Some(rho) = options.rho {
+        crate::values::check_rho(rho)?;
+    }
+    options.brdf.validate()?;
     if options.formats.is_empty() {
         return Err(Error::parameter(
             "export formats",

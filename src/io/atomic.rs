@@ -1,33 +1,159 @@
 //! Writing files and folders so that a failure loses nothing: write beside the target, then
 //! rename. Temporaries are registered while they exist, so an interrupted process (the CLI's
-//! SIGINT/SIGTERM handler) can remove them: nothing half-written is ever left behind.
+//! SIGINT/SIGTERM handler) can remove them: nothing half-written is ever left behind. Inside
+//! [`all_or_none`], the renames wait until every output of a command is made, so a command
+//! that fails on one output leaves none of them.
+//!
+//! Where an output lands (a link's target, a FIFO or device written through) is
+//! [`super::output_path`]'s; the temporaries' names and reclaiming a killed run's are
+//! [`super::leftovers`]'.
 
+use std::cell::RefCell;
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::Mutex;
 
+use super::leftovers::{reclaim_leftovers, temporary_in, TemporaryKind};
+use super::output_path::{destination, real_folder, write_through, Destination};
+pub use super::same_path::{
+    refuse_folder_holding_input, refuse_one_path_for_two_outputs, refuse_overwriting_input,
+    same_path,
+};
 use crate::error::{Error, Result};
 
 /// Temporary files and folders now being written.
 static TEMPORARIES: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
-/// Tells temporaries of one process apart.
-static SERIAL: AtomicU64 = AtomicU64::new(0);
 
-/// Calls `write` with a temporary path in the target's folder, then renames it over `path`.
+thread_local! {
+    /// The outputs made inside [`all_or_none`] on this thread, waiting to be put in place.
+    static DEFERRED: RefCell<Option<Vec<Commit>>> = const { RefCell::new(None) };
+}
+
+/// A finished temporary and how it takes its place.
+struct Commit {
+    temporary: Temporary,
+    /// The path the user named, for messages.
+    named: PathBuf,
+    placement: Placement,
+}
+
+enum Placement {
+    /// Renamed over this file.
+    Rename(PathBuf),
+    /// Copied into this special file (a FIFO, a device, standard output).
+    WriteThrough(PathBuf),
+    /// Swapped with this folder, whose old contents go.
+    SwapFolder(PathBuf),
+}
+
+/// Runs `work`, holding back every output it writes on this thread until it succeeds; then
+/// puts them all in place. If it fails, no output is changed and every temporary goes.
+pub fn all_or_none<T, E: From<Error>>(
+    work: impl FnOnce() -> std::result::Result<T, E>,
+) -> std::result::Result<T, E> {
+    let outermost = DEFERRED.with(|deferred| {
+        let mut deferred = deferred.borrow_mut();
+        let outermost = deferred.is_none();
+        if outermost {
+            *deferred = Some(Vec::new());
+        }
+        outermost
+    });
+    if !outermost {
+        return work();
+    }
+    let outcome = work();
+    let commits = DEFERRED.with(|deferred| deferred.borrow_mut().take().unwrap_or_default());
+    let value = outcome?;
+    for commit in commits {
+        commit.apply()?;
+    }
+    Ok(value)
+}
+
+/// Puts `commit` in place now, or holds it back inside [`all_or_none`] (unless it is written
+/// into another temporary, which takes its own place as a whole).
+fn finish(commit: Commit) -> Result<()> {
+    let inside_temporary = is_inside_temporary(commit.placement.target());
+    let held = DEFERRED.with(|deferred| match deferred.borrow_mut().as_mut() {
+        Some(commits) if !inside_temporary => {
+            commits.push(commit);
+            None
+        }
+        _ => Some(commit),
+    });
+    match held {
+        Some(commit) => commit.apply(),
+        None => Ok(()),
+    }
+}
+
+fn is_inside_temporary(path: &Path) -> bool {
+    TEMPORARIES
+        .lock()
+        .unwrap_or_else(|e| e.into_inner())
+        .iter()
+        .any(|temporary| path.starts_with(temporary))
+}
+
+impl Placement {
+    fn target(&self) -> &Path {
+        match self {
+            Self::Rename(path) | Self::WriteThrough(path) | Self::SwapFolder(path) => path,
+        }
+    }
+}
+
+impl Commit {
+    fn apply(self) -> Result<()> {
+        let outcome = match &self.placement {
+            Placement::Rename(target) => std::fs::rename(self.temporary.path(), target)
+                .map_err(|e| format!("cannot rename into place: {e}")),
+            Placement::WriteThrough(target) => write_through(self.temporary.path(), target),
+            Placement::SwapFolder(target) => swap_folder(self.temporary.path(), target),
+        };
+        outcome.map_err(|message| Error::Write {
+            path: self.named.clone(),
+            message,
+        })
+    }
+}
+
+/// Calls `write` with a temporary path, then puts it in place of `path`: renamed over a
+/// regular file (through a link, over the file it names), copied into a FIFO or a device.
 /// On any error the temporary file is removed and `path` is untouched.
 pub fn write_atomically(
     path: &Path,
     write: impl FnOnce(&Path) -> std::result::Result<(), String>,
 ) -> Result<()> {
-    let temporary = Temporary::register(temporary_sibling(path, "tmp"));
-    let outcome = write(temporary.path()).and_then(|()| {
-        std::fs::rename(temporary.path(), path)
-            .map_err(|e| format!("cannot rename into place: {e}"))
-    });
-    outcome.map_err(|message| Error::Write {
+    let error = |message: String| Error::Write {
         path: path.to_path_buf(),
         message,
+    };
+    let destination = destination(path).map_err(error)?;
+    let (folder, target) = match &destination {
+        Destination::Replaced(file) => (folder_of(file), file.clone()),
+        Destination::WrittenThrough(special) => (std::env::temp_dir(), special.clone()),
+    };
+    if !is_inside_temporary(&target) {
+        reclaim_leftovers(&folder);
+    }
+    let temporary = Temporary::register(temporary_in(&folder, &target, TemporaryKind::Written));
+    write(temporary.path()).map_err(error)?;
+    finish(Commit {
+        temporary,
+        named: path.to_path_buf(),
+        placement: match destination {
+            Destination::Replaced(file) => Placement::Rename(file),
+            Destination::WrittenThrough(special) => Placement::WriteThrough(special),
+        },
     })
+}
+
+fn folder_of(file: &Path) -> PathBuf {
+    match file.parent() {
+        Some(parent) if !parent.as_os_str().is_empty() => parent.to_path_buf(),
+        _ => PathBuf::from("."),
+    }
 }
 
 /// Writes bytes atomically.
@@ -39,6 +165,7 @@ pub fn write_bytes_atomically(path: &Path, bytes: &[u8]) -> Result<()> {
 
 /// Makes the folder `path` as a whole or not at all: `fill` writes into a new temporary folder
 /// beside it, which then takes the place of the old folder (whose stale files go with it).
+/// Through a symbolic link, the folder it names is replaced and the link stays.
 ///
 /// An existing `path` is replaced only if it is empty or `is_ours` says this tool wrote it (it
 /// holds `material.json`, say): a folder of the user's own files is never deleted. `ours`
@@ -52,50 +179,62 @@ pub fn replace_folder_atomically<T>(
         path: path.to_path_buf(),
         message,
     };
-    let exists = path.symlink_metadata().is_ok();
-    if exists {
-        if !path.is_dir() {
+    let real = real_folder(path).map_err(write_error)?;
+    if real.symlink_metadata().is_ok() {
+        if !real.is_dir() {
             return Err(write_error(
                 "it exists and is not a folder: expected a folder to write the outputs into".into(),
             ));
         }
-        let empty = std::fs::read_dir(path)
+        let empty = std::fs::read_dir(&real)
             .map_err(|e| write_error(e.to_string()))?
             .next()
             .is_none();
-        if !empty && !is_ours(path) {
+        if !empty && !is_ours(&real) {
             return Err(write_error(format!(
                 "the folder holds other files than {ours}, so it is not an output of this tool: \
                  choose a new or empty folder (nothing was changed)"
             )));
         }
     }
-    if let Some(parent) = path.parent().filter(|p| !p.as_os_str().is_empty()) {
-        std::fs::create_dir_all(parent).map_err(|e| write_error(e.to_string()))?;
+    let parent = folder_of(&real);
+    std::fs::create_dir_all(&parent).map_err(|e| write_error(e.to_string()))?;
+    if !is_inside_temporary(&real) {
+        reclaim_leftovers(&parent);
     }
-    let temporary = Temporary::register(temporary_sibling(path, "tmp"));
+    let temporary = Temporary::register(temporary_in(&parent, &real, TemporaryKind::Written));
     std::fs::create_dir(temporary.path()).map_err(|e| write_error(e.to_string()))?;
     let value = fill(temporary.path())?;
+    finish(Commit {
+        temporary,
+        named: path.to_path_buf(),
+        placement: Placement::SwapFolder(real),
+    })?;
+    Ok(value)
+}
 
+/// Puts the filled folder `made` in place of `target`, moving any old one aside first.
+fn swap_folder(made: &Path, target: &Path) -> std::result::Result<(), String> {
     // The swap holds the registry, so an interrupt cannot land between its two renames.
     let mut registry = TEMPORARIES.lock().unwrap_or_else(|e| e.into_inner());
-    let old = temporary_sibling(path, "old");
+    let exists = target.symlink_metadata().is_ok();
+    let old = temporary_in(&folder_of(target), target, TemporaryKind::MovedAside);
     if exists {
-        std::fs::rename(path, &old)
-            .map_err(|e| write_error(format!("cannot move the old folder aside: {e}")))?;
+        std::fs::rename(target, &old)
+            .map_err(|e| format!("cannot move the old folder aside: {e}"))?;
     }
-    if let Err(error) = std::fs::rename(temporary.path(), path) {
+    if let Err(error) = std::fs::rename(made, target) {
         if exists {
-            let _ = std::fs::rename(&old, path);
+            let _ = std::fs::rename(&old, target);
         }
-        return Err(write_error(format!("cannot rename into place: {error}")));
+        return Err(format!("cannot rename into place: {error}"));
     }
-    registry.retain(|p| p != temporary.path());
+    registry.retain(|p| p != made);
     drop(registry);
     if exists {
         let _ = std::fs::remove_dir_all(&old);
     }
-    Ok(value)
+    Ok(())
 }
 
 /// Whether every entry of `folder` has a name `accept` takes: for the `is_ours` test of
@@ -166,76 +305,6 @@ impl Drop for Temporary {
     }
 }
 
-fn temporary_sibling(path: &Path, kind: &str) -> PathBuf {
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_else(|| "output".into());
-    let serial = SERIAL.fetch_add(1, Ordering::Relaxed);
-    // The extension stays last so codecs that look at it still see the right one.
-    path.with_file_name(format!(".{kind}-{}-{serial}-{name}", std::process::id()))
-}
-
-/// Whether two paths name one file: by device and inode where both exist (a link, `./`, `..`),
-/// else by their absolute paths (an output not written yet).
-pub fn same_path(a: &Path, b: &Path) -> bool {
-    match same_file::is_same_file(a, b) {
-        Ok(same) => same,
-        Err(_) => match (std::path::absolute(a), std::path::absolute(b)) {
-            (Ok(a), Ok(b)) => a == b,
-            _ => false,
-        },
-    }
-}
-
-/// Refuses to write `output` where it is `input` (by any path: see [`same_path`]): writing
-/// would destroy the input with nothing to show for it.
-pub fn refuse_overwriting_input(input: &Path, output: &Path) -> Result<()> {
-    if same_path(input, output) {
-        return Err(Error::Write {
-            path: output.to_path_buf(),
-            message: format!(
-                "it is the input {}: refusing to overwrite it; choose another output",
-                input.display()
-            ),
-        });
-    }
-    Ok(())
-}
-
-/// Refuses two outputs of one command on one path: the second would replace the first.
-pub fn refuse_one_path_for_two_outputs(first: &Path, second: &Path) -> Result<()> {
-    if same_path(first, second) {
-        return Err(Error::Write {
-            path: second.to_path_buf(),
-            message: format!(
-                "it is also the output {}: refusing to write both to one file; choose another",
-                first.display()
-            ),
-        });
-    }
-    Ok(())
-}
-
-/// Refuses an output folder that is, or holds, the input folder: replacing it as a whole
-/// would delete the input.
-pub fn refuse_folder_holding_input(input: &Path, output_folder: &Path) -> Result<()> {
-    let (Ok(input), Ok(output)) = (input.canonicalize(), output_folder.canonicalize()) else {
-        return Ok(());
-    };
-    if input.starts_with(&output) {
-        return Err(Error::Write {
-            path: output_folder.to_path_buf(),
-            message: format!(
-                "it is or holds the input {}: writing the outputs there would replace it; \
-                 choose another folder",
-                input.display()
-            ),
-        });
-    }
-    Ok(())
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -291,5 +360,67 @@ mod tests {
         std::fs::write(foreign.join("letter.txt"), "keep me").unwrap();
         assert!(replace_folder_atomically(&foreign, ours, fill(&["marker"])).is_err());
         assert!(foreign.join("letter.txt").is_file());
+    }
+
+    #[test]
+    fn outputs_of_a_failed_command_are_none_of_them() {
+        let folder = tempfile::tempdir().unwrap();
+        let first = folder.path().join("first.bin");
+        let second = folder.path().join("second.bin");
+        std::fs::write(&first, b"old").unwrap();
+        let failed: Result<()> = all_or_none(|| {
+            write_bytes_atomically(&first, b"new")?;
+            write_bytes_atomically(&second, b"new")?;
+            Err(Error::Cancelled)
+        });
+        assert!(failed.is_err());
+        assert_eq!(std::fs::read(&first).unwrap(), b"old");
+        assert!(!second.exists());
+        assert_eq!(std::fs::read_dir(folder.path()).unwrap().count(), 1);
+
+        let done: Result<()> = all_or_none(|| {
+            write_bytes_atomically(&first, b"new")?;
+            // Held back until the end: the old file is still there.
+            assert_eq!(std::fs::read(&first).unwrap(), b"old");
+            write_bytes_atomically(&second, b"new")
+        });
+        done.unwrap();
+        assert_eq!(std::fs::read(&first).unwrap(), b"new");
+        assert_eq!(std::fs::read(&second).unwrap(), b"new");
+    }
+
+    #[test]
+    fn a_link_stays_a_link_and_a_fifo_a_fifo() {
+        let folder = tempfile::tempdir().unwrap();
+        let real = folder.path().join("real.bin");
+        let link = folder.path().join("link.bin");
+        std::fs::write(&real, b"old").unwrap();
+        std::os::unix::fs::symlink(&real, &link).unwrap();
+        write_bytes_atomically(&link, b"new").unwrap();
+        assert!(link.symlink_metadata().unwrap().file_type().is_symlink());
+        assert_eq!(std::fs::read(&real).unwrap(), b"new");
+
+        let real_folder = folder.path().join("material");
+        let folder_link = folder.path().join("linked");
+        std::fs::create_dir(&real_folder).unwrap();
+        std::os::unix::fs::symlink(&real_folder, &folder_link).unwrap();
+        let always: (&dyn Fn(&Path) -> bool, &str) = (&|_: &Path| true, "anything");
+        replace_folder_atomically(&folder_link, always, |made| {
+            std::fs::write(made.join("marker"), b"x").map_err(|e| Error::Write {
+                path: made.to_path_buf(),
+                message: e.to_string(),
+            })
+        })
+        .unwrap();
+        assert!(folder_link
+            .symlink_metadata()
+            .unwrap()
+            .file_type()
+            .is_symlink());
+        assert!(real_folder.join("marker").is_file());
+
+        write_bytes_atomically(Path::new("/dev/null"), b"into the void").unwrap();
+        let null = std::fs::metadata("/dev/null").unwrap();
+        assert!(!null.is_file(), "/dev/null must stay a device");
     }
 }

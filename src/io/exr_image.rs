@@ -11,6 +11,7 @@ use crate::linear_image::LinearImage;
 
 /// An EXR file's headers, without its pixels.
 fn read_headers(path: &Path) -> LibResult<exr::meta::MetaData> {
+    crate::io::input_file::check_input_file(path, "an OpenEXR file")?;
     exr::meta::MetaData::read_from_file(path, false).map_err(|e| Error::ImageDecode {
         path: path.to_path_buf(),
         message: format!("{e}; expected an OpenEXR file"),
@@ -172,6 +173,7 @@ pub fn write_layered_exr(
     metadata: &impl serde::Serialize,
     layers: Vec<(String, [FlatSamples; 3])>,
 ) -> LibResult<()> {
+    super::output_path::check_extension(path, &["exr"])?;
     let error = |message: String| Error::Write {
         path: path.to_path_buf(),
         message,
@@ -232,6 +234,7 @@ pub fn write_layered_exr(
 
 /// Writes a linear RGB image as a 32-bit float EXR, atomically.
 pub fn write_exr_rgb(path: &Path, image: &LinearImage) -> LibResult<()> {
+    super::output_path::check_extension(path, &["exr"])?;
     image.check_finite(
         &format!("the image for {}", path.display()),
         "refusing to write it",

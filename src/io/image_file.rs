@@ -87,13 +87,7 @@ fn decode_codes<T: Copy + Into<usize> + Ord>(
 
 /// Refuses a folder where an image file was named, before any decoder says something vaguer.
 fn refuse_folder(path: &Path) -> Result<()> {
-    if path.is_dir() {
-        return Err(Error::ImageDecode {
-            path: path.to_path_buf(),
-            message: "this is a folder: expected an image file".into(),
-        });
-    }
-    Ok(())
+    crate::io::input_file::check_input_file(path, "an image file (PNG, JPEG or EXR)")
 }
 
 /// Reads an image file into linear radiance. EXR is always linear; its pixels must be finite
@@ -305,7 +299,7 @@ pub fn image_dimensions(path: &Path) -> Result<(u32, u32)> {
     if has_exr_extension(path) {
         return crate::io::exr_image::exr_dimensions(path);
     }
-    image::ImageReader::open(path)
+    let (width, height) = image::ImageReader::open(path)
         .map_err(|source| Error::Read {
             path: path.to_path_buf(),
             source,
@@ -313,7 +307,38 @@ pub fn image_dimensions(path: &Path) -> Result<(u32, u32)> {
         .with_guessed_format()
         .map_err(|e| decode_error(e.to_string()))?
         .into_dimensions()
-        .map_err(|e| decode_error(format!("{e}; expected a PNG, JPEG or EXR file")))
+        .map_err(|e| decode_error(format!("{e}; expected a PNG, JPEG or EXR file")))?;
+    // At least a byte a pixel once decoded (grey, 8 bits).
+    let file_bytes = std::fs::metadata(path).map(|m| m.len()).unwrap_or(u64::MAX);
+    let claimed = crate::memory_budget::grid_bytes(width, height, 1, 1);
+    refuse_bomb(path, (width, height), claimed, file_bytes)?;
+    Ok((width, height))
+}
+
+/// The most decoded bytes a PNG or JPEG file can give per byte of file: deflate expands at
+/// most 1032 times and a 1-bit PNG's pixel takes a byte once decoded (8 x 1032), and a JPEG
+/// needs some bits per 8x8 block. A header claiming more is refused before anything is
+/// allocated (a 4 KB PNG claiming 30000x30000 took 5 GB and 14 s to fail).
+const MOST_DECODED_BYTES_PER_FILE_BYTE: u64 = 10_000;
+
+/// Refuses a header that claims more decoded bytes than a file of `file_bytes` can give.
+fn refuse_bomb(
+    path: &Path,
+    (width, height): (u32, u32),
+    claimed: u64,
+    file_bytes: u64,
+) -> Result<()> {
+    if claimed / MOST_DECODED_BYTES_PER_FILE_BYTE <= file_bytes {
+        return Ok(());
+    }
+    Err(Error::ImageDecode {
+        path: path.to_path_buf(),
+        message: format!(
+            "its header claims {width}x{height} pixels ({}) from a file of {file_bytes} bytes, \
+             more than any PNG or JPEG can hold: it is corrupt or a decompression bomb",
+            crate::memory_budget::describe_bytes(claimed)
+        ),
+    })
 }
 
 fn read_integer_image(path: &Path, buffers: Option<&DecodeBuffers>) -> Result<DecodedImage> {
@@ -342,8 +367,11 @@ fn read_integer_image(path: &Path, buffers: Option<&DecodeBuffers>) -> Result<De
     let unreadable =
         |e: image::ImageError| decode_error(format!("{e}; expected a PNG, JPEG or EXR file"));
     let decoder = reader.into_decoder().map_err(unreadable)?;
+    let (width, height) = decoder.dimensions();
+    let claimed = decoder.total_bytes();
+    refuse_bomb(path, (width, height), claimed, bytes.len() as u64)?;
+    crate::memory_budget::check_fits(format_args!("decoding {}", path.display()), claimed)?;
     if let Some(buffers) = buffers.filter(|_| decoder.color_type() == image::ColorType::Rgb8) {
-        let (width, height) = decoder.dimensions();
         let length = usize::try_from(decoder.total_bytes())
             .map_err(|_| decode_error(format!("{width}x{height} pixels do not fit in memory")))?;
         let mut codes = buffers.take(length);

@@ -7,6 +7,7 @@ use crate::error::Result;
 
 /// Writes an 8-bit RGB buffer (already encoded) as PNG, atomically.
 pub fn write_png_rgb8(path: &Path, width: u32, height: u32, rgb: &[u8]) -> Result<()> {
+    super::output_path::check_extension(path, &["png"])?;
     write_atomically(path, |temporary| {
         image::save_buffer_with_format(
             temporary,
@@ -22,6 +23,7 @@ pub fn write_png_rgb8(path: &Path, width: u32, height: u32, rgb: &[u8]) -> Resul
 
 /// Writes a 16-bit RGB buffer (already encoded, three codes a pixel) as PNG, atomically.
 pub fn write_png_rgb16(path: &Path, width: u32, height: u32, rgb: Vec<u16>) -> Result<()> {
+    super::output_path::check_extension(path, &["png"])?;
     let image = image::ImageBuffer::<image::Rgb<u16>, Vec<u16>>::from_raw(width, height, rgb)
         .ok_or_else(|| crate::error::Error::Write {
             path: path.to_path_buf(),

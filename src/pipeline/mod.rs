@@ -99,14 +99,25 @@ pub struct TileRecord {
     pub seam_scores: Vec<f64>,
     /// How evenly the tile's copies spread over the source.
     pub repetition: crate::synth::Repetition,
+    /// The patch and overlap the options asked for, where the map was too small for them
+    /// (the record says what was used, and the description says it was changed).
+    #[serde(skip)]
+    pub asked: Option<(u32, u32)>,
 }
 
 impl TileRecord {
     /// One line for the terminal.
     pub fn describe(&self) -> String {
         let scores: Vec<String> = self.seam_scores.iter().map(|s| format!("{s:.2}")).collect();
+        let changed = match self.asked {
+            Some((patch, overlap)) => format!(
+                ", not the asked patch {patch} and overlap {overlap}, which the map is too small \
+                 for"
+            ),
+            None => String::new(),
+        };
         format!(
-            "made tileable at {}x{} (patch {}, overlap {}); wrap seam scores {}; {}",
+            "made tileable at {}x{} (patch {}, overlap {}{changed}); wrap seam scores {}; {}",
             self.size[0],
             self.size[1],
             self.patch,
@@ -151,6 +162,8 @@ pub fn tile_material(
         seed: options.seed,
         seam_scores,
         repetition: Repetition::of(&synthesis.source, width, height),
+        asked: ((synthesis.patch, synthesis.overlap) != (options.patch, options.overlap))
+            .then_some((options.patch, options.overlap)),
     };
     Ok((synthesis.material, record))
 }

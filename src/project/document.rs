@@ -135,10 +135,7 @@ impl Project {
 
     /// Reads and checks a project file; relative paths in it are taken from its folder.
     pub fn read(path: &Path) -> Result<Self> {
-        let text = std::fs::read_to_string(path).map_err(|source| Error::Read {
-            path: path.to_path_buf(),
-            source,
-        })?;
+        let text = crate::io::input_file::read_text_file(path, "a project file (JSON)")?;
         let in_file = |message: String| Error::Project {
             path: Some(path.to_path_buf()),
             message,

@@ -22,7 +22,7 @@ pub enum SceneKind {
 
 /// How the camera projects.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
+#[serde(rename_all = "kebab-case", deny_unknown_fields)]
 pub enum Projection {
     Orthographic,
     Perspective { vertical_fov_deg: f32 },
@@ -33,6 +33,7 @@ pub enum Projection {
 /// the image's bottom edge, where the sphere's front faces), framing `half_extent` units around
 /// the origin.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Camera {
     pub projection: Projection,
     pub elevation_deg: f32,
@@ -95,7 +96,7 @@ pub fn angles_of_direction(direction: Vec3) -> (f32, f32) {
 
 /// A light source.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
+#[serde(rename_all = "kebab-case", deny_unknown_fields)]
 pub enum Light {
     /// A distant light from `direction` (toward the light), arriving with `radiance`.
     Directional { direction: Vec3, radiance: Vec3 },
@@ -120,13 +121,8 @@ impl Light {
         azimuth_deg: f32,
         intensity: f32,
     ) -> Result<Self> {
-        if !(elevation_deg.is_finite() && azimuth_deg.is_finite()) {
-            return Err(Error::parameter(
-                "light angles",
-                format!("{elevation_deg}, {azimuth_deg}"),
-                "finite elevation and azimuth in degrees",
-            ));
-        }
+        crate::values::check_elevation("light elevation", elevation_deg)?;
+        crate::values::check_azimuth("light azimuth", azimuth_deg)?;
         Ok(Light::Directional {
             direction: direction_from_angles(elevation_deg, azimuth_deg),
             radiance: light_intensity(intensity)?,
@@ -203,8 +199,7 @@ impl std::str::FromStr for Light {
 /// The brightest light (radiance or intensity per channel) a render accepts: far beyond any
 /// exposure a preview needs, and far enough below f32's range that no shading overflows it.
 pub const MAX_LIGHT_INTENSITY: f32 = 1e6;
-/// The largest shade factor rho a render accepts, for the same reason.
-pub const MAX_RHO: f32 = 1e6;
+pub use crate::values::MAX_RHO;
 
 /// A white light's colour from its intensity, which must be finite and non-negative.
 fn light_intensity(value: f32) -> Result<Vec3> {
@@ -354,22 +349,10 @@ impl RenderSettings {
             ));
         }
         if let Some(rho) = self.rho {
-            if !(rho.is_finite() && rho > 0.0 && rho <= MAX_RHO) {
-                return Err(Error::parameter(
-                    "rho",
-                    rho,
-                    format!("a number above 0, at most {MAX_RHO:e}"),
-                ));
-            }
+            crate::values::check_rho(rho)?;
         }
         let camera = &self.camera;
-        if !(camera.elevation_deg.is_finite() && (-90.0..=90.0).contains(&camera.elevation_deg)) {
-            return Err(Error::parameter(
-                "view elevation",
-                camera.elevation_deg,
-                "-90 to 90 degrees",
-            ));
-        }
+        crate::values::check_elevation("view elevation", camera.elevation_deg)?;
         if !camera.azimuth_deg.is_finite() {
             return Err(Error::parameter(
                 "view azimuth",

@@ -254,7 +254,15 @@ pub fn read_shading_map(path: &Path) -> LibResult<AzimuthSectors> {
     };
     let image = read_layered_exr(path, "a shading-map EXR")?;
     let metadata_text = text_attribute(&image, METADATA_ATTRIBUTE).ok_or_else(|| {
-        error("no shadingmap metadata: expected a file written by `shadingmap build`".into())
+        if text_attribute(&image, crate::compress::file::COMPRESSED_ATTRIBUTE).is_some() {
+            error(
+                "it is a compressed map (written by `shadingmap compress`): expected a full \
+                 shading map (`shading_map.exr`, written by `shadingmap build`)"
+                    .into(),
+            )
+        } else {
+            error("no shadingmap metadata: expected a file written by `shadingmap build`".into())
+        }
     })?;
     let FileMetadata {
         map: metadata,

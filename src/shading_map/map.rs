@@ -38,8 +38,11 @@ pub fn check_a_max_and_rho(a_max: f64, rho: f32) -> Result<(), String> {
             "a_max {a_max:e}: expected a finite average radiance from {MIN_A_MAX:e}"
         ));
     }
-    if !(rho.is_finite() && rho > 0.0) {
-        return Err(format!("rho {rho}: expected a positive number"));
+    if crate::values::check_rho(rho).is_err() {
+        return Err(format!(
+            "rho {rho}: expected a number above 0, at most {:e}",
+            crate::values::MAX_RHO
+        ));
     }
     Ok(())
 }

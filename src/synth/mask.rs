@@ -39,6 +39,7 @@ impl MaskSource {
 
 /// A polygon in texel coordinates (x right, y down), and whether it adds or removes texels.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct MaskPolygon {
     pub points: Vec<[f64; 2]>,
     /// True: texels inside may be used; false: texels inside are avoided.
@@ -81,7 +82,9 @@ impl SourceMask {
                 Error::ImageDecode { path, message } => Error::Mask {
                     path,
                     message: format!(
-                        "{message}; expected a mask image (white = use, black = avoid)"
+                        "{}; expected a mask image (PNG, JPEG or EXR; white = use, black = \
+                         avoid)",
+                        message.trim_end_matches("; expected a PNG, JPEG or EXR file")
                     ),
                 },
                 other => other,
@@ -116,10 +119,8 @@ impl SourceMask {
         if !is_json {
             return Self::from_image(path, width, height);
         }
-        let text = std::fs::read_to_string(path).map_err(|source| Error::Read {
-            path: path.to_path_buf(),
-            source,
-        })?;
+        let text =
+            crate::io::input_file::read_text_file(path, "a mask (an image or JSON polygons)")?;
         let polygons: Vec<MaskPolygon> = serde_json::from_str(&text).map_err(|e| Error::Mask {
             path: path.to_path_buf(),
             message: format!(

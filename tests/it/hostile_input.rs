@@ -3,6 +3,7 @@
 //! inputs are made here; nothing but the code is committed.
 
 use crate::common;
+mod files;
 mod values;
 
 use std::path::{Path, PathBuf};
@@ -88,7 +89,11 @@ fn temporaries_in(folder: &Path) -> Vec<String> {
         .unwrap()
         .flatten()
         .map(|e| e.file_name().to_string_lossy().into_owned())
-        .filter(|name| name.starts_with(".tmp-") || name.starts_with(".old-"))
+        .filter(|name| {
+            [".tmp-", ".old-", ".smtmp-", ".smold-"]
+                .iter()
+                .any(|prefix| name.starts_with(prefix))
+        })
         .collect()
 }
 
@@ -147,6 +152,33 @@ fn crafted_compressed_maps_are_refused_not_indexed() {
     let mut tiny_a_max = honest.clone();
     tiny_a_max.metadata.a_max = 1e-30;
     cases.push(("tiny-a-max", tiny_a_max, "a_max 1e-30"));
+    // Plane scales each precision never writes, a basis no eigenvector has, a rho past the
+    // limit every command enforces.
+    let honest_u8 = common::compress_one(&map, CompressionModel::Paper, Precision::U8).unwrap();
+    for (name, scale, expected) in [
+        ("negative-scale", -1.0, "a power of two"),
+        ("huge-scale", 2f32.powi(100), "a power of two at most"),
+        ("u8-negative-scale", -1.0, "for u8 planes"),
+        ("u8-huge-scale", 1e38, "for u8 planes"),
+        ("u8-denormal-scale", 1e-40, "for u8 planes"),
+    ] {
+        let mut crafted = match name.starts_with("u8") {
+            true => honest_u8.clone(),
+            false => honest.clone(),
+        };
+        crafted.metadata.plane_scales[0].scale = scale;
+        cases.push((name, crafted, expected));
+    }
+    let mut huge_basis = honest.clone();
+    huge_basis.metadata.basis[0][0] = 1e38;
+    cases.push((
+        "huge-basis",
+        huge_basis,
+        "expected the samples of a unit vector",
+    ));
+    let mut huge_rho = honest.clone();
+    huge_rho.metadata.rho = 1e11;
+    cases.push(("huge-rho", huge_rho, "at most 1e10"));
     for (name, crafted, expected) in cases {
         let path = root.path().join(format!("{name}.exr"));
         write_compressed_map(&path, &crafted).unwrap();

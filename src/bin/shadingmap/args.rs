@@ -173,7 +173,10 @@ pub struct BenchArgs {
     #[arg(long)]
     pub markdown: Option<PathBuf>,
     /// Runs per measurement (the median is reported).
-    #[arg(long, default_value_t = 3)]
+    #[arg(long, default_value_t = 3, value_parser =
+        clap::builder::TypedValueParser::map(clap::value_parser!(u64).range(1..=1000), |runs| {
+            runs as usize
+        }))]
     pub runs: usize,
     /// Comma-separated models (default: all).
     #[arg(long, value_delimiter = ',')]
@@ -380,7 +383,8 @@ pub struct RenderArgs {
     #[arg(long, default_value = "512")]
     pub size: String,
     /// Samples per pixel.
-    #[arg(long, default_value_t = 4)]
+    #[arg(long, default_value_t = 4, allow_negative_numbers = true, value_parser = clap::value_parser!(u32)
+        .range(1..=shadingmap::render::scene::MAX_SAMPLES_PER_PIXEL as i64))]
     pub spp: u32,
     /// Exposure in stops.
     #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]

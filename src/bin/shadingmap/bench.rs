@@ -12,13 +12,15 @@ use shadingmap::bench::{default_inputs, BenchInput};
 use shadingmap::{CompressionModel, SampleKind};
 
 use crate::args::{BenchArgs, Suite};
+use crate::outputs::Outputs;
 use crate::spinner;
 
 pub fn bench(args: BenchArgs) -> Result<()> {
-    if args.runs == 0 {
-        anyhow::bail!("invalid --runs 0: expected at least 1 run per measurement");
-    }
-    match args.suite {
+    let outputs = Outputs::default()
+        .file("--json", &args.json, &["json"])
+        .file("--markdown", &args.markdown, &["md"])
+        .file("--plot", &args.plot, &["png"]);
+    outputs.write(|| match args.suite {
         Suite::Compress => compress(args),
         Suite::Synth => synth(args),
         Suite::SynthSizes => synth_sizes(args),
@@ -26,7 +28,7 @@ pub fn bench(args: BenchArgs) -> Result<()> {
         Suite::Render => render(args),
         Suite::Build => build(args),
         Suite::Editor => editor(args),
-    }
+    })
 }
 
 #[cfg(feature = "gui")]

@@ -7,10 +7,7 @@ use std::time::Instant;
 use anyhow::Result;
 use indicatif::{ProgressBar, ProgressStyle};
 
-use shadingmap::io::atomic::{
-    refuse_folder_holding_input, refuse_one_path_for_two_outputs, refuse_overwriting_input,
-    replace_folder_atomically,
-};
+use shadingmap::io::atomic::replace_folder_atomically;
 use shadingmap::shading_map::slice_images::{holds_only_slice_pngs, write_slice_pngs};
 use shadingmap::shading_map::{gathered_file_bytes, write_gathered_map};
 use shadingmap::synth::metrics::gathered_seam_scores;
@@ -29,6 +26,7 @@ use crate::args::{
     SliceCountArg, SynthArgs,
 };
 use crate::output::{say, tell};
+use crate::outputs::Outputs;
 use crate::spinner;
 
 fn build_options(args: &BuildArgs) -> Result<BuildOptions> {
@@ -96,6 +94,13 @@ fn build_options(args: &BuildArgs) -> Result<BuildOptions> {
 }
 
 pub fn build(args: BuildArgs) -> Result<()> {
+    Outputs::default()
+        .folder("--output", &args.output)
+        .file("--save-project", &args.save_project, &["json"])
+        .write(|| build_checked(args))
+}
+
+fn build_checked(args: BuildArgs) -> Result<()> {
     let options = build_options(&args)?;
     if let Some(project) = &args.save_project {
         let inside = std::path::absolute(project)?.starts_with(std::path::absolute(&args.output)?);
@@ -216,7 +221,13 @@ fn print_build(report: &BuildReport, output: &Path, started: Instant) -> Result<
 }
 
 pub fn run(args: RunArgs) -> Result<()> {
-    refuse_folder_holding_input(&args.project, &args.output)?;
+    Outputs::default()
+        .reading(&args.project)
+        .folder("--output", &args.output)
+        .write(|| run_checked(args))
+}
+
+fn run_checked(args: RunArgs) -> Result<()> {
     let project = Project::read(&args.project)?;
     let started = Instant::now();
     let bar = spinner("loading capture");
@@ -279,7 +290,13 @@ fn render_settings(args: &RenderArgs, material: &Material) -> Result<RenderSetti
 }
 
 pub fn render(args: RenderArgs) -> Result<()> {
-    refuse_overwriting_input(&args.map, &args.output)?;
+    Outputs::default()
+        .reading(&args.map)
+        .file("--output", &args.output, &["png", "exr"])
+        .write(|| render_checked(args))
+}
+
+fn render_checked(args: RenderArgs) -> Result<()> {
     let map = read_material(&args.map)?;
     let settings = render_settings(&args, &map)?;
     let tone = ToneMapping {
@@ -352,6 +369,12 @@ pub fn info(args: InfoArgs) -> Result<()> {
 }
 
 pub fn generate(args: GenerateArgs) -> Result<()> {
+    Outputs::default()
+        .folder("--output", &args.output)
+        .write(|| generate_checked(args))
+}
+
+fn generate_checked(args: GenerateArgs) -> Result<()> {
     let lighting = if args.dome {
         SampleLighting::Dome
     } else {
@@ -363,11 +386,14 @@ pub fn generate(args: GenerateArgs) -> Result<()> {
 }
 
 pub fn compress(args: CompressArgs) -> Result<()> {
-    refuse_overwriting_input(&args.map, &args.output)?;
-    if let Some(path) = &args.error_map {
-        refuse_overwriting_input(&args.map, path)?;
-        refuse_one_path_for_two_outputs(&args.output, path)?;
-    }
+    Outputs::default()
+        .reading(&args.map)
+        .file("--output", &args.output, &["exr"])
+        .file("--error-map", &args.error_map, &["png"])
+        .write(|| compress_checked(args))
+}
+
+fn compress_checked(args: CompressArgs) -> Result<()> {
     let material = read_shading_map(&args.map)?;
     let sectors = material.count();
     let started = Instant::now();
@@ -441,14 +467,15 @@ pub fn compress(args: CompressArgs) -> Result<()> {
 }
 
 pub fn synth(args: SynthArgs) -> Result<()> {
-    refuse_overwriting_input(&args.map, &args.output)?;
-    if let Some(folder) = &args.tiled_preview {
-        refuse_folder_holding_input(&args.map, folder)?;
-    }
-    if let Some(path) = &args.source_map {
-        refuse_overwriting_input(&args.map, path)?;
-        refuse_one_path_for_two_outputs(&args.output, path)?;
-    }
+    Outputs::default()
+        .reading(&args.map)
+        .file("--output", &args.output, &["exr"])
+        .file("--source-map", &args.source_map, &["png"])
+        .folder("--tiled-preview", &args.tiled_preview)
+        .write(|| synth_checked(args))
+}
+
+fn synth_checked(args: SynthArgs) -> Result<()> {
     let sectors = read_shading_map(&args.map)?;
     let exemplar = sectors.first();
     let (width, height) = match (&args.size, args.same_size) {

@@ -15,6 +15,7 @@ use shadingmap::evaluation::{
 use crate::args::EvalArgs;
 use crate::output::say;
 use crate::output::write_json;
+use crate::outputs::Outputs;
 use crate::spinner;
 
 /// The sizes an evaluation takes: enough texels for the materials' features, few enough to
@@ -29,11 +30,13 @@ pub fn eval(args: EvalArgs) -> Result<()> {
             SIZES.end()
         );
     }
-    match &args.holdout {
-        Some(capture) => holdout(&args, capture.clone()),
-        None if args.sectors => sector_truth(&args),
-        None => ground_truth(&args),
-    }
+    Outputs::default()
+        .file("--json", &args.json, &["json"])
+        .write(|| match &args.holdout {
+            Some(capture) => holdout(&args, capture.clone()),
+            None if args.sectors => sector_truth(&args),
+            None => ground_truth(&args),
+        })
 }
 
 fn sector_truth(args: &EvalArgs) -> Result<()> {

@@ -6,15 +6,21 @@ use anyhow::{bail, Context, Result};
 use shadingmap::export::{
     engine_export_refusal, export_material, ExportOptions, MapEncoding, PngDepth,
 };
-use shadingmap::io::atomic::refuse_folder_holding_input;
 use shadingmap::{compress, read_shading_map, CancelToken, Project, ProjectRun, ProjectStage};
 
 use crate::args::ExportArgs;
 use crate::output::say;
+use crate::outputs::Outputs;
 use crate::spinner;
 
 pub fn export(args: ExportArgs) -> Result<()> {
-    refuse_folder_holding_input(&args.input, &args.output)?;
+    Outputs::default()
+        .reading(&args.input)
+        .folder("--output", &args.output)
+        .write(|| export_checked(args))
+}
+
+fn export_checked(args: ExportArgs) -> Result<()> {
     let is_project = args.input.extension().is_some_and(|e| e == "json");
     let (map, compressed, render) = if is_project {
         project_material(&args.input)?

@@ -10,6 +10,7 @@ mod edit;
 mod eval;
 mod export;
 mod output;
+mod outputs;
 
 use std::time::Duration;
 
@@ -46,7 +47,7 @@ fn main() {
             // As `cat` or `seq` end when their reader goes: quietly, with SIGPIPE's status.
             std::process::exit(141);
         }
-        tell!("error: {}", one_line(&error));
+        tell!("error: {}", shorten_long_words(&one_line(&error)));
         std::process::exit(1);
     }
 }
@@ -65,6 +66,27 @@ fn one_line(error: &anyhow::Error) -> String {
         }
     }
     line
+}
+
+/// The longest word (a path, a value) an error repeats whole.
+const LONGEST_WORD: usize = 512;
+
+/// An error that quotes a 50 MB file name or value shows its start and end, and how much it
+/// left out, so the message still fits a terminal.
+fn shorten_long_words(line: &str) -> String {
+    line.split(' ')
+        .map(|word| {
+            let chars: Vec<char> = word.chars().collect();
+            if word.len() <= LONGEST_WORD || chars.len() <= 200 {
+                return word.to_string();
+            }
+            let head: String = chars[..120].iter().collect();
+            let tail: String = chars[chars.len() - 60..].iter().collect();
+            let left_out = word.len() - head.len() - tail.len();
+            format!("{head}...[{left_out} bytes left out]...{tail}")
+        })
+        .collect::<Vec<_>>()
+        .join(" ")
 }
 
 /// A spinner with a message and the time elapsed, for work without a known length.

@@ -29,6 +29,11 @@ impl StdoutError {
 
 /// One line on standard output.
 pub fn stdout_line(line: fmt::Arguments) -> Result<(), StdoutError> {
+    if shadingmap::io::output_path::standard_output_is_an_output() {
+        // The data goes to standard output (`-o -`, `-o /dev/stdout`): the words go aside.
+        stderr_line(line);
+        return Ok(());
+    }
     let mut stdout = std::io::stdout().lock();
     writeln!(stdout, "{line}")
         .and_then(|()| stdout.flush())

@@ -8,7 +8,7 @@ fn renders_and_maps_stay_finite_or_are_refused_with_the_range() {
     let (root, _, map) = built_material();
     let render = root.path().join("r.exr");
     for (option, value, expected) in [
-        ("--rho", "1e30", "expected a number above 0, at most 1e6"),
+        ("--rho", "1e30", "expected a number above 0, at most 1e10"),
         ("--light-intensity", "1e30", "expected 0 to 1e6"),
         ("--light", "directional:45,30,1e30", "expected 0 to 1e6"),
         ("--light", "point:1e30,0,0", "finite coordinates within 1e6"),
@@ -166,12 +166,17 @@ fn nan_and_out_of_range_options_are_refused_by_name() {
         (vec!["render", m, "-o", o, "--repeat", "nan"], "uv repeat"),
         (
             vec!["render", m, "-o", o, "--light-azimuth", "inf"],
-            "light angles",
+            "light azimuth",
+        ),
+        (
+            vec!["render", m, "-o", o, "--light-elevation", "91"],
+            "light elevation",
         ),
         (
             vec!["render", m, "-o", o, "--spp", "0"],
-            "samples per pixel",
+            "0 is not in 1..=1024",
         ),
+        (vec!["render", m, "-o", o, "--spp", "-1"], "1..=1024"),
         (vec!["render", m, "-o", o, "--size", "0"], "size"),
         (
             vec!["build", c, "-o", o, "--arc-tolerance", "nan"],
@@ -212,7 +217,7 @@ fn nan_and_out_of_range_options_are_refused_by_name() {
         ),
         (
             vec!["bench", "compress", "--map", m, "--runs", "0"],
-            "--runs 0",
+            "0 is not in 1..=1000",
         ),
     ];
     for (args, expected) in cases {
@@ -276,7 +281,7 @@ fn messages_fit_their_cause() {
     let outcome = shadingmap(&["build", text(&folder_named), "-o", text(&out)]);
     assert_refused(
         &outcome,
-        "image04.png: this is a folder: expected an image file",
+        "image04.png: it is a folder, not a regular file: expected an image file",
     );
 
     // A mask is not a capture.
