@@ -305,15 +305,27 @@ fn render_checked(args: RenderArgs) -> Result<()> {
     };
     tone.validate()?;
     let started = Instant::now();
-    let bar = spinner("rendering");
     let rendered = if args.gpu {
-        render_gpu(&map, &settings)
+        let bar = spinner("rendering");
+        let rendered = render_gpu(&map, &settings);
+        bar.finish_and_clear();
+        rendered
     } else {
-        shadingmap::render(&map, &settings)
+        let bar = ProgressBar::new(settings.height as u64);
+        bar.set_style(
+            ProgressStyle::with_template("{bar:40} {pos}/{len} rows {elapsed}")
+                .expect("static template"),
+        );
+        let rendered = shadingmap::render::cpu::render_with_progress(
+            &map,
+            &settings,
+            &|done, _| bar.set_position(done as u64),
+        );
+        bar.finish_and_clear();
+        rendered
             .map(|image| (image, "the CPU".to_string()))
             .map_err(Into::into)
     };
-    bar.finish_and_clear();
     let (image, renderer) = rendered?;
     let seconds = started.elapsed().as_secs_f64();
     let is_exr = args

@@ -22,20 +22,34 @@ pub const RENDER_OVERFLOW_ADVICE: &str =
 
 /// Renders linear radiance; a render that overflows is refused, naming what to lower.
 pub fn render(source: &dyn ShadingSource, settings: &RenderSettings) -> Result<LinearImage> {
+    render_with_progress(source, settings, &|_, _| {})
+}
+
+/// [`render`], calling `progress(rows done, rows)` as rows finish (from any thread), so a
+/// 16384-pixel render says how far it is.
+pub fn render_with_progress(
+    source: &dyn ShadingSource,
+    settings: &RenderSettings,
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Result<LinearImage> {
     let response = crate::lookup::Response {
         rho: settings.rho.unwrap_or_else(|| source.rho()),
         azimuth_gains: &settings.light_azimuth_gains,
     };
-    render_with(settings, |point| {
-        shade(
-            source,
-            settings.technique,
-            &settings.brdf,
-            &response,
-            settings.above_max,
-            point,
-        )
-    })
+    render_rows(
+        settings,
+        |point| {
+            shade(
+                source,
+                settings.technique,
+                &settings.brdf,
+                &response,
+                settings.above_max,
+                point,
+            )
+        },
+        progress,
+    )
 }
 
 /// Renders the scene's object with any shading of a surface point for one light: the lookup
@@ -44,7 +58,17 @@ pub fn render_with(
     settings: &RenderSettings,
     shade_point: impl Fn(&ShadingPoint) -> Vec3 + Sync,
 ) -> Result<LinearImage> {
+    render_rows(settings, shade_point, &|_, _| {})
+}
+
+fn render_rows(
+    settings: &RenderSettings,
+    shade_point: impl Fn(&ShadingPoint) -> Vec3 + Sync,
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Result<LinearImage> {
     settings.validate()?;
+    let rows_done = std::sync::atomic::AtomicUsize::new(0);
+    let rows = settings.height as usize;
     let camera = CameraFrame::new(settings);
     let offsets = sample_offsets(settings.samples_per_pixel);
     let mut image = LinearImage::new(settings.width, settings.height);
@@ -62,6 +86,8 @@ pub fn render_with(
                 }
                 *pixel = sum * scale;
             }
+            let done = rows_done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+            progress(done, rows);
         });
     image.check_finite("the render", RENDER_OVERFLOW_ADVICE)?;
     Ok(image)
