@@ -8,6 +8,7 @@ use crate::error::{Error, Result};
 
 /// The description of a capture: its images, each with the direction of its light.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct CaptureDescription {
     /// What was captured (free text).
     #[serde(default)]
@@ -20,6 +21,7 @@ pub struct CaptureDescription {
 
 /// One image of a capture description.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct DescribedImage {
     /// Path relative to the description's folder.
     pub file: PathBuf,

@@ -44,7 +44,17 @@ impl CaptureOptions {
             }
             crate::values::check_arc_tolerance(tolerance_deg)?;
         }
-        for correction in &self.overrides {
+        for (index, correction) in self.overrides.iter().enumerate() {
+            if self.overrides[..index]
+                .iter()
+                .any(|o| o.file == correction.file)
+            {
+                return Err(Error::parameter(
+                    "image overrides",
+                    correction.file.display(),
+                    "each image once (it has two overrides, which would contradict each other)",
+                ));
+            }
             if let Some(elevation) = correction.elevation_deg {
                 crate::values::check_elevation("image override elevation_deg", elevation)?;
             }
@@ -117,6 +127,31 @@ pub struct SourceImageRecord {
     pub azimuth_deg: f32,
 }
 
+/// Refuses a light description that names one photograph twice, however it is spelt
+/// (`./a.png`, `sub/../a.png`, an absolute path, a link or a hard link to it): by the files'
+/// device and inode. It would weigh one photograph twice, as two lights.
+fn refuse_one_image_twice(folder: &Path, light_source: &Path, files: &[PathBuf]) -> Result<()> {
+    let mut seen: Vec<(_, &PathBuf)> = Vec::with_capacity(files.len());
+    for file in files {
+        let Some(identity) = crate::io::same_path::file_identity(&folder.join(file)) else {
+            continue;
+        };
+        if let Some((_, first)) = seen.iter().find(|(other, _)| *other == identity) {
+            return Err(Error::Capture {
+                path: light_source.to_path_buf(),
+                message: format!(
+                    "it names one image twice, as {} and {}: expected each photograph once \
+                     (one light per photograph)",
+                    first.display(),
+                    file.display()
+                ),
+            });
+        }
+        seen.push((identity, file));
+    }
+    Ok(())
+}
+
 /// Loads a capture folder: its light file, the selected images, checked for one shared size.
 pub fn load_capture(folder: &Path, options: &CaptureOptions) -> Result<Capture> {
     let capture_error = |message: String| Error::Capture {
@@ -148,6 +183,7 @@ pub fn load_capture(folder: &Path, options: &CaptureOptions) -> Result<Capture> 
         files.remove(index);
         lights.remove(index);
     }
+    refuse_one_image_twice(folder, &light_source, &files)?;
     let selection = arc::select_lights(&lights, options.selection);
     if lights.len() < 2 {
         return Err(capture_error(format!(
@@ -280,7 +316,8 @@ type LightList = (
 fn read_lights(folder: &Path, options: &CaptureOptions) -> Result<LightList> {
     let description_path = folder.join("capture.json");
     let light_file_path = folder.join("dirs.lp");
-    if description_path.is_file() {
+    // There but perhaps not a file (a FIFO, a folder): its reader says what it is.
+    if description_path.symlink_metadata().is_ok() {
         let description = description::read_capture_description(&description_path)?;
         let encoding = if description.linear {
             Encoding::Linear

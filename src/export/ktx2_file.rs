@@ -3,22 +3,42 @@
 //! level index and the data format descriptor come from that crate's types, and the layout
 //! around them follows the specification's section 3: header, level index (level 0 first),
 //! DFD, key/value data sorted by key, then the levels smallest first, each aligned to
-//! lcm(texel size, 4) bytes. No supercompression.
+//! lcm(texel or block size, 4) bytes. Levels may be supercompressed with zstd (scheme 2,
+//! section 3.9: each level alone, the level index giving both sizes, no alignment).
 
 use std::path::Path;
 
 use ktx2::dfd::{Basic, Block};
-use ktx2::{Format, Header, Index, LevelIndex};
+use ktx2::{Format, Header, Index, LevelIndex, SupercompressionScheme};
 
 use crate::error::{Error, Result};
 use crate::io::atomic::write_bytes_atomically;
+
+/// How a file's levels are supercompressed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Supercompression {
+    /// The levels as they are.
+    #[default]
+    None,
+    /// Zstandard at a level from 1 to 22 (3 is zstd's own default).
+    Zstd { level: i32 },
+}
+
+/// The zstd level `--supercompression zstd` uses unless told another: on the Loewenkopf map
+/// (512x512x8, RGBA16F) level 9 writes 11.8 MB in 2.7 s, level 19 11.1 MB in 24 s, level 3
+/// 12.5 MB in 1.4 s (`export --zstd-level`, this machine).
+pub const DEFAULT_ZSTD_LEVEL: i32 = 9;
 
 /// A 2D texture or texture array, every level in memory.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Ktx2Texture {
     pub format: Format,
-    /// Bytes per texel of `format` (8 for RGBA16F, 4 for RGBA8).
+    /// Bytes per texel of `format` (8 for RGBA16F, 4 for RGBA8), or per block of
+    /// `block_side` x `block_side` texels for a block-compressed one (16 for BC6H, BC7).
     pub texel_bytes: usize,
+    /// 1 for uncompressed formats, 4 for BC6H and BC7.
+    pub block_side: u32,
     pub width: u32,
     pub height: u32,
     /// Array layers; 0 for a plain 2D texture (KTX2's convention).
@@ -49,13 +69,13 @@ fn pad_to(bytes: &mut Vec<u8>, alignment: usize) {
 impl Ktx2Texture {
     /// The expected byte length of `level`: its size times the layers times the texel.
     pub fn level_bytes(&self, level: usize) -> usize {
-        let width = (self.width >> level).max(1) as usize;
-        let height = (self.height >> level).max(1) as usize;
+        let width = (self.width >> level).max(1).div_ceil(self.block_side) as usize;
+        let height = (self.height >> level).max(1).div_ceil(self.block_side) as usize;
         width * height * self.layers.max(1) as usize * self.texel_bytes
     }
 
-    /// The whole file.
-    pub fn encode(&self) -> Result<Vec<u8>> {
+    /// The whole file, its levels supercompressed as asked.
+    pub fn encode(&self, supercompression: Supercompression) -> Result<Vec<u8>> {
         let invalid = |what: String| Error::parameter("KTX2 texture", what, "a consistent texture");
         if self.width == 0 || self.height == 0 || self.levels.is_empty() {
             return Err(invalid(format!(
@@ -104,9 +124,31 @@ impl Ktx2Texture {
         }
 
         let level_count = self.levels.len();
+        let stored: Vec<std::borrow::Cow<[u8]>> = match supercompression {
+            Supercompression::None => self.levels.iter().map(|l| l.as_slice().into()).collect(),
+            Supercompression::Zstd { level } => {
+                if !(1..=22).contains(&level) {
+                    return Err(Error::parameter("zstd level", level, "1 to 22"));
+                }
+                self.levels
+                    .iter()
+                    .map(|data| {
+                        zstd::bulk::compress(data, level)
+                            .map(Into::into)
+                            .map_err(|e| invalid(format!("zstd: {e}")))
+                    })
+                    .collect::<Result<_>>()?
+            }
+        };
         let dfd_offset = Header::LENGTH + level_count * LevelIndex::LENGTH;
         let kvd_offset = dfd_offset + dfd.len();
-        let alignment = self.texel_bytes * 4 / greatest_common_divisor(self.texel_bytes, 4);
+        // Supercompressed levels are byte streams: the specification asks no alignment.
+        let alignment = match supercompression {
+            Supercompression::None => {
+                self.texel_bytes * 4 / greatest_common_divisor(self.texel_bytes, 4)
+            }
+            Supercompression::Zstd { .. } => 1,
+        };
         let mut body = Vec::new();
         body.extend_from_slice(&dfd);
         body.extend_from_slice(&key_values);
@@ -117,7 +159,7 @@ impl Ktx2Texture {
                 body.push(0);
             }
             offsets[level] = (dfd_offset + body.len()) as u64;
-            body.extend_from_slice(&self.levels[level]);
+            body.extend_from_slice(&stored[level]);
         }
         let header = Header {
             format: Some(self.format),
@@ -128,7 +170,10 @@ impl Ktx2Texture {
             layer_count: self.layers,
             face_count: 1,
             level_count: level_count as u32,
-            supercompression_scheme: None,
+            supercompression_scheme: match supercompression {
+                Supercompression::None => None,
+                Supercompression::Zstd { .. } => Some(SupercompressionScheme::Zstandard),
+            },
             index: Index {
                 dfd_byte_offset: dfd_offset as u32,
                 dfd_byte_length: dfd.len() as u32,
@@ -142,7 +187,7 @@ impl Ktx2Texture {
         for (level, data) in self.levels.iter().enumerate() {
             let index = LevelIndex {
                 byte_offset: offsets[level],
-                byte_length: data.len() as u64,
+                byte_length: stored[level].len() as u64,
                 uncompressed_byte_length: data.len() as u64,
             };
             file.extend_from_slice(&index.as_bytes());
@@ -152,8 +197,8 @@ impl Ktx2Texture {
     }
 
     /// Writes the file, whole or not at all.
-    pub fn write(&self, path: &Path) -> Result<()> {
-        let bytes = self.encode()?;
+    pub fn write(&self, path: &Path, supercompression: Supercompression) -> Result<()> {
+        let bytes = self.encode(supercompression)?;
         write_bytes_atomically(path, &bytes)
     }
 }

@@ -8,6 +8,7 @@
 //! - PNG ([`png_maps`]): a file per slice and per parameter map, 8 or 16 bits;
 //! - shader snippets ([`snippet`]): the lookup with r for the chosen BRDF, in WGSL and GLSL.
 
+pub mod block_compression;
 pub mod exr_layers;
 pub mod ktx2_file;
 pub mod mip_chain;
@@ -20,7 +21,7 @@ use std::str::FromStr;
 
 use serde::Serialize;
 
-pub use ktx2_file::Ktx2Texture;
+pub use ktx2_file::{Ktx2Texture, Supercompression, DEFAULT_ZSTD_LEVEL};
 pub use png_maps::{PlaneRange, PngDepth};
 pub use textures::{map_texture, parameter_texture, MapEncoding};
 
@@ -65,6 +66,8 @@ pub struct ExportOptions {
     pub formats: Vec<ExportFormat>,
     /// The map's KTX2 encoding.
     pub map_encoding: MapEncoding,
+    /// How the KTX2 files' levels are supercompressed.
+    pub supercompression: Supercompression,
     pub png_depth: PngDepth,
     /// The BRDF the shader snippets evaluate, and their rho (`None`: the map's).
     pub brdf: BrdfModel,
@@ -81,6 +84,9 @@ impl Default for ExportOptions {
                 ExportFormat::Shader,
             ],
             map_encoding: MapEncoding::HalfFloat,
+            supercompression: Supercompression::Zstd {
+                level: DEFAULT_ZSTD_LEVEL,
+            },
             png_depth: PngDepth::Sixteen,
             brdf: BrdfModel::default(),
             rho: None,
@@ -97,6 +103,10 @@ pub struct ExportedFile {
     /// What it holds, in words.
     pub holds: String,
     pub bytes: u64,
+    /// For the map's texture: the RMS error its encoding adds to the slices, as a share of
+    /// a_max (level 0, every texel and channel), decoded as a GPU samples it.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub rms_error: Option<f64>,
 }
 
 /// The manifest, `material.json`.
@@ -112,6 +122,16 @@ pub struct ExportManifest {
     /// Each parameter PNG plane's range: value = low + (high - low) * code / largest code.
     pub png_parameter_ranges: Vec<PlaneRange>,
     pub files: Vec<ExportedFile>,
+}
+
+/// ", zstd-supercompressed (level L)" where the levels are.
+fn supercompressed(supercompression: Supercompression) -> String {
+    match supercompression {
+        Supercompression::None => String::new(),
+        Supercompression::Zstd { level } => {
+            format!(", each level zstd-supercompressed (level {level})")
+        }
+    }
 }
 
 /// Why a material of `sector_count` sectors of light azimuth cannot be exported for engines,
@@ -148,6 +168,18 @@ pub fn export_material(
         crate::values::check_rho(rho)?;
     }
     options.brdf.validate()?;
+    if let Some(twice) = options
+        .formats
+        .iter()
+        .enumerate()
+        .find(|(index, format)| options.formats[..*index].contains(format))
+    {
+        return Err(Error::parameter(
+            "export formats",
+            format!("{:?} twice", twice.1).to_lowercase(),
+            "each format once",
+        ));
+    }
     if options.formats.is_empty() {
         return Err(Error::parameter(
             "export formats",
@@ -179,42 +211,45 @@ fn fill_export(
         png_parameter_ranges: Vec::new(),
         files: Vec::new(),
     };
-    let mut record = |file: &Path, format: ExportFormat, holds: String| -> Result<()> {
-        let bytes = std::fs::metadata(file)
-            .map_err(|e| Error::Write {
-                path: file.to_path_buf(),
-                message: e.to_string(),
-            })?
-            .len();
-        manifest.files.push(ExportedFile {
-            file: file.strip_prefix(folder).unwrap_or(file).to_path_buf(),
-            format,
-            holds,
-            bytes,
-        });
-        Ok(())
-    };
+    let mut record =
+        |file: &Path, format: ExportFormat, holds: String, rms_error: Option<f64>| -> Result<()> {
+            let bytes = std::fs::metadata(file)
+                .map_err(|e| Error::Write {
+                    path: file.to_path_buf(),
+                    message: e.to_string(),
+                })?
+                .len();
+            manifest.files.push(ExportedFile {
+                file: file.strip_prefix(folder).unwrap_or(file).to_path_buf(),
+                format,
+                holds,
+                bytes,
+                rms_error,
+            });
+            Ok(())
+        };
     let slices = map.slice_count();
     for &format in &options.formats {
         match format {
             ExportFormat::Ktx2 => {
                 let path = folder.join("shading_map.ktx2");
-                map_texture(map, options.map_encoding)?.write(&path)?;
-                let encoding = match options.map_encoding {
-                    MapEncoding::HalfFloat => "RGBA16F linear radiance",
-                    MapEncoding::Srgb8 => "RGBA8 sRGB, radiance / radiance_scale",
-                };
+                let texture = map_texture(map, options.map_encoding)?;
+                texture.write(&path, options.supercompression)?;
+                let error = textures::map_texture_error(map, &texture, options.map_encoding);
+                let encoding = options.map_encoding.describe();
                 record(
                     &path,
                     format,
                     format!(
                         "the shading map: a 2D texture array of {slices} layers (layer i = slice \
-                         i), {encoding}, a full mip chain per layer"
+                         i), {encoding}, a full mip chain per layer{}",
+                        supercompressed(options.supercompression)
                     ),
+                    Some(error),
                 )?;
                 if let Some(compressed) = compressed {
                     let path = folder.join("compressed.ktx2");
-                    parameter_texture(compressed).write(&path)?;
+                    parameter_texture(compressed).write(&path, options.supercompression)?;
                     record(
                         &path,
                         format,
@@ -223,6 +258,7 @@ fn fill_export(
                              of R, G, B; value = offset + scale * stored",
                             compressed.metadata.model, compressed.metadata.precision
                         ),
+                        None,
                     )?;
                 }
             }
@@ -242,13 +278,11 @@ fn fill_export(
                             ""
                         }
                     ),
+                    None,
                 )?;
             }
             ExportFormat::Shader => {
-                let scale = match options.map_encoding {
-                    MapEncoding::HalfFloat => 1.0,
-                    MapEncoding::Srgb8 => textures::radiance_scale(map),
-                };
+                let scale = textures::radiance_scale_of(map, options.map_encoding);
                 let mut sources =
                     vec![(SnippetSource::Full(map), "shading_map", "shading_map.ktx2")];
                 if let Some(compressed) = compressed {
@@ -284,6 +318,7 @@ fn fill_export(
                                  lookup with r for {} reading {reads}",
                                 options.brdf
                             ),
+                            None,
                         )?;
                     }
                 }
@@ -299,6 +334,7 @@ fn fill_export(
                         file,
                         format,
                         format!("slice {index}, sRGB-encoded radiance / png_slice_scale"),
+                        None,
                     )?;
                 }
                 if let Some(compressed) = compressed {
@@ -318,6 +354,7 @@ fn fill_export(
                                 "parameter {index} of R, G, B, linear codes over \
                                  png_parameter_ranges"
                             ),
+                            None,
                         )?;
                     }
                 }

@@ -39,8 +39,8 @@ struct Commit {
 enum Placement {
     /// Renamed over this file.
     Rename(PathBuf),
-    /// Copied into this special file (a FIFO, a device, standard output).
-    WriteThrough(PathBuf),
+    /// Copied into this special file (a FIFO, a device; `None`: standard output).
+    WriteThrough(Option<PathBuf>),
     /// Swapped with this folder, whose old contents go.
     SwapFolder(PathBuf),
 }
@@ -64,7 +64,12 @@ pub fn all_or_none<T, E: From<Error>>(
     let outcome = work();
     let commits = DEFERRED.with(|deferred| deferred.borrow_mut().take().unwrap_or_default());
     let value = outcome?;
-    for commit in commits {
+    // What is written through (a FIFO, a device, standard output) fails most often (a full
+    // device, a reader gone) and cannot be taken back: first, before any file is renamed.
+    let (through, renamed): (Vec<_>, Vec<_>) = commits
+        .into_iter()
+        .partition(|commit| matches!(commit.placement, Placement::WriteThrough(_)));
+    for commit in through.into_iter().chain(renamed) {
         commit.apply()?;
     }
     Ok(value)
@@ -98,7 +103,8 @@ fn is_inside_temporary(path: &Path) -> bool {
 impl Placement {
     fn target(&self) -> &Path {
         match self {
-            Self::Rename(path) | Self::WriteThrough(path) | Self::SwapFolder(path) => path,
+            Self::Rename(path) | Self::SwapFolder(path) => path,
+            Self::WriteThrough(path) => path.as_deref().unwrap_or(Path::new("-")),
         }
     }
 }
@@ -108,7 +114,9 @@ impl Commit {
         let outcome = match &self.placement {
             Placement::Rename(target) => std::fs::rename(self.temporary.path(), target)
                 .map_err(|e| format!("cannot rename into place: {e}")),
-            Placement::WriteThrough(target) => write_through(self.temporary.path(), target),
+            Placement::WriteThrough(target) => {
+                write_through(self.temporary.path(), target.as_deref())
+            }
             Placement::SwapFolder(target) => swap_folder(self.temporary.path(), target),
         };
         outcome.map_err(|message| Error::Write {
@@ -133,6 +141,8 @@ pub fn write_atomically(
     let (folder, target) = match &destination {
         Destination::Replaced(file) => (folder_of(file), file.clone()),
         Destination::WrittenThrough(special) => (std::env::temp_dir(), special.clone()),
+        // The name keeps the extension the codec may look at.
+        Destination::StandardOutput => (std::env::temp_dir(), path.to_path_buf()),
     };
     if !is_inside_temporary(&target) {
         reclaim_leftovers(&folder);
@@ -144,7 +154,8 @@ pub fn write_atomically(
         named: path.to_path_buf(),
         placement: match destination {
             Destination::Replaced(file) => Placement::Rename(file),
-            Destination::WrittenThrough(special) => Placement::WriteThrough(special),
+            Destination::WrittenThrough(special) => Placement::WriteThrough(Some(special)),
+            Destination::StandardOutput => Placement::WriteThrough(None),
         },
     })
 }

@@ -31,9 +31,15 @@ pub fn check_input_file(path: &Path, what: &str) -> Result<()> {
 /// regular file.
 pub fn read_text_file(path: &Path, what: &str) -> Result<String> {
     check_input_file(path, what)?;
-    std::fs::read_to_string(path).map_err(|source| Error::Read {
-        path: path.to_path_buf(),
-        source,
+    std::fs::read_to_string(path).map_err(|source| match source.kind() {
+        std::io::ErrorKind::InvalidData => Error::Input {
+            path: path.to_path_buf(),
+            message: format!("it is not text (not UTF-8): expected {what}"),
+        },
+        _ => Error::Read {
+            path: path.to_path_buf(),
+            source,
+        },
     })
 }
 

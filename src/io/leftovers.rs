@@ -59,15 +59,23 @@ fn owner_process(name: &str) -> Option<u32> {
         .find(|c: char| !c.is_ascii_digit())
         .unwrap_or(rest.len());
     let after_serial = &rest[serial_end..];
+    let legacy = name.starts_with(".tmp-") || name.starts_with(".old-");
+    // Today's names end after the serial or in the target's extension (no dot in it, at most
+    // LONGEST_KEPT_EXTENSION bytes); the earlier ones went on with "-NAME".
+    let extension_only = after_serial.strip_prefix('.').is_some_and(|extension| {
+        !extension.is_empty()
+            && extension.len() <= LONGEST_KEPT_EXTENSION
+            && !extension.contains('.')
+    });
     let well_formed = serial_end > 0
         && (after_serial.is_empty()
-            || after_serial.starts_with('.')
-            || (name.starts_with(".tmp-") || name.starts_with(".old-"))
-                && after_serial.starts_with('-'));
+            || !legacy && extension_only
+            || legacy && after_serial.starts_with('-'));
     if !well_formed || pid.is_empty() || !pid.bytes().all(|b| b.is_ascii_digit()) {
         return None;
     }
-    pid.parse().ok()
+    // Process 0 is the kernel's: never a run of ours.
+    pid.parse().ok().filter(|&pid| pid > 0)
 }
 
 /// Removes from `folder` the temporaries of runs that no longer run and were this user's.
@@ -131,6 +139,8 @@ mod tests {
             ".tmp-12",
             "smtmp-12-4.exr",
             ".tmp-12-4x-name",
+            ".smtmp-12-4.exr.keep",
+            ".smtmp-0-0.exr",
             "notes.txt",
         ] {
             assert_eq!(owner_process(theirs), None, "{theirs}");

@@ -21,9 +21,37 @@ pub enum Destination {
     /// A regular file (there or not yet): written beside it and renamed over it. Through a
     /// link, this is the file the link names, so the link stays.
     Replaced(PathBuf),
-    /// A FIFO, a character or block device, a socket or standard output: written through,
-    /// after the whole output was made in a temporary file.
+    /// A FIFO, a character or block device or a socket: written through, after the whole
+    /// output was made in a temporary file.
     WrittenThrough(PathBuf),
+    /// This process's standard output (`-`, `/dev/stdout` or the file it goes to): written at
+    /// its current offset, as a shell's `>>` or `{ ...; } > file` expects, never replaced.
+    StandardOutput,
+}
+
+/// The longest name of one path component most file systems take.
+const LONGEST_NAME: usize = 255;
+
+/// Refuses a file name the write could only fail on after the work: one ending in `/`, or a
+/// component longer than the file system takes.
+fn check_name(path: &Path) -> std::result::Result<(), String> {
+    if path.as_os_str().as_encoded_bytes().ends_with(b"/") {
+        return Err("it ends with /: expected a file name, not a folder".into());
+    }
+    check_component_lengths(path)
+}
+
+fn check_component_lengths(path: &Path) -> std::result::Result<(), String> {
+    if let Some(long) = path
+        .components()
+        .map(|c| c.as_os_str().len())
+        .find(|&length| length > LONGEST_NAME)
+    {
+        return Err(format!(
+            "a name in it is {long} bytes long: expected at most {LONGEST_NAME} bytes a name"
+        ));
+    }
+    Ok(())
 }
 
 /// Whether an output is this process's standard output (so messages go to standard error).
@@ -33,10 +61,12 @@ pub fn standard_output_is_an_output() -> bool {
 
 /// Resolves where a write to `path` lands; refuses a folder.
 pub fn destination(path: &Path) -> std::result::Result<Destination, String> {
-    if path.as_os_str() == "-" {
+    if path.as_os_str() == "-" || is_standard_output(path) {
+        standard_output_handle()?;
         STANDARD_OUTPUT_IS_AN_OUTPUT.store(true, Ordering::Relaxed);
-        return Ok(Destination::WrittenThrough(PathBuf::from("/dev/stdout")));
+        return Ok(Destination::StandardOutput);
     }
+    check_name(path)?;
     match std::fs::metadata(path) {
         Ok(metadata) if metadata.is_dir() => {
             Err("it is a folder: expected a file name to write".into())
@@ -46,12 +76,7 @@ pub fn destination(path: &Path) -> std::result::Result<Destination, String> {
             let real = std::fs::canonicalize(path).map_err(|e| e.to_string())?;
             Ok(Destination::Replaced(real))
         }
-        Ok(_) => {
-            if is_standard_output(path) {
-                STANDARD_OUTPUT_IS_AN_OUTPUT.store(true, Ordering::Relaxed);
-            }
-            Ok(Destination::WrittenThrough(path.to_path_buf()))
-        }
+        Ok(_) => Ok(Destination::WrittenThrough(path.to_path_buf())),
         Err(error) if error.kind() == std::io::ErrorKind::NotFound => {
             Ok(Destination::Replaced(dangling_link_target(path)?))
         }
@@ -59,20 +84,37 @@ pub fn destination(path: &Path) -> std::result::Result<Destination, String> {
     }
 }
 
+/// This process's standard output as a file of its own (a duplicate descriptor, sharing the
+/// offset), or why there is none: a closed standard output (`>&-`) is an error, not a sink.
+#[cfg(unix)]
+pub fn standard_output_handle() -> std::result::Result<std::fs::File, String> {
+    use std::os::fd::AsFd;
+    std::io::stdout()
+        .as_fd()
+        .try_clone_to_owned()
+        .map(std::fs::File::from)
+        .map_err(|e| format!("standard output is closed ({e}): expected somewhere to write"))
+}
+
+#[cfg(not(unix))]
+pub fn standard_output_handle() -> std::result::Result<std::fs::File, String> {
+    Err("writing to standard output needs a Unix system here".into())
+}
+
 /// Whether `path` is the file this process's standard output goes to (its device and inode;
 /// neither is opened).
 #[cfg(unix)]
 fn is_standard_output(path: &Path) -> bool {
-    use std::os::fd::AsFd;
     use std::os::unix::fs::MetadataExt;
-    let stdout = std::io::stdout();
-    let Ok(descriptor) = stdout.as_fd().try_clone_to_owned() else {
+    let Ok(metadata) =
+        standard_output_handle().and_then(|f| f.metadata().map_err(|e| e.to_string()))
+    else {
         return false;
     };
-    let Ok(metadata) = std::fs::File::from(descriptor).metadata() else {
-        return false;
-    };
-    super::same_path::file_identity(path) == Some((metadata.dev(), metadata.ino()))
+    // A terminal or /dev/null shared by many processes is still "a device" to write through.
+    metadata.is_file()
+        && super::same_path::file_identity(path) == Some((metadata.dev(), metadata.ino()))
+        || path == Path::new("/dev/stdout")
 }
 
 #[cfg(not(unix))]
@@ -101,14 +143,18 @@ fn dangling_link_target(path: &Path) -> std::result::Result<PathBuf, String> {
     ))
 }
 
-/// Copies the finished temporary `made` into the special file `target`, which stays what it
-/// is (a FIFO, a device): opened for writing, never truncated or replaced.
-pub fn write_through(made: &Path, target: &Path) -> std::result::Result<(), String> {
+/// Copies the finished temporary `made` into the special file `target` (`None`: standard
+/// output), which stays what it is (a FIFO, a device): opened for writing, never truncated or
+/// replaced.
+pub fn write_through(made: &Path, target: Option<&Path>) -> std::result::Result<(), String> {
     let mut source = std::fs::File::open(made).map_err(|e| e.to_string())?;
-    let mut sink = std::fs::OpenOptions::new()
-        .write(true)
-        .open(target)
-        .map_err(|e| e.to_string())?;
+    let mut sink = match target {
+        Some(target) => std::fs::OpenOptions::new()
+            .write(true)
+            .open(target)
+            .map_err(|e| e.to_string())?,
+        None => standard_output_handle()?,
+    };
     std::io::copy(&mut source, &mut sink).map_err(|e| e.to_string())?;
     use std::io::Write;
     sink.flush().map_err(|e| e.to_string())
@@ -144,6 +190,7 @@ pub fn check_output_file(path: &Path) -> Result<()> {
     let Destination::Replaced(file) = destination(path).map_err(error)? else {
         return Ok(());
     };
+    check_component_lengths(&file).map_err(error)?;
     let folder = match file.parent() {
         Some(parent) if !parent.as_os_str().is_empty() => parent.to_path_buf(),
         _ => PathBuf::from("."),
@@ -164,7 +211,30 @@ pub fn check_output_folder(path: &Path) -> Result<()> {
         path: path.to_path_buf(),
         message,
     };
+    if path.as_os_str() == "-" {
+        return Err(error(
+            "- means standard output, which cannot hold a folder: expected a folder name".into(),
+        ));
+    }
+    check_component_lengths(path).map_err(error)?;
     let real = real_folder(path).map_err(error)?;
+    check_component_lengths(&real).map_err(error)?;
+    if let Ok(working) = std::env::current_dir().and_then(std::fs::canonicalize) {
+        if real.is_dir() && working.starts_with(&real) {
+            return Err(error(format!(
+                "it is {}, the working folder or a folder holding it: replacing it as a whole \
+                 would pull the floor away; expected a new folder",
+                real.display()
+            )));
+        }
+    }
+    if is_mount_point(&real) {
+        return Err(error(
+            "it is a mount point, which cannot be replaced as a whole: expected a folder inside \
+             it"
+            .into(),
+        ));
+    }
     if real.exists() && !real.is_dir() {
         return Err(error(
             "it exists and is not a folder: expected a folder to write the outputs into".into(),
@@ -196,7 +266,58 @@ pub fn real_folder(path: &Path) -> std::result::Result<PathBuf, String> {
     if path.is_dir() {
         return std::fs::canonicalize(path).map_err(|e| e.to_string());
     }
-    dangling_link_target(path)
+    let target = dangling_link_target(path)?;
+    Ok(lexically_resolved(&target))
+}
+
+/// A path that does not exist yet, with its deepest existing ancestor made canonical and the
+/// rest taken as written, `..` and `.` applied: `sub/../new/..` is the working folder.
+fn lexically_resolved(path: &Path) -> PathBuf {
+    let Ok(absolute) = std::path::absolute(path) else {
+        return path.to_path_buf();
+    };
+    let mut rest = Vec::new();
+    let mut existing = absolute.as_path();
+    let base = loop {
+        if let Ok(real) = std::fs::canonicalize(existing) {
+            break real;
+        }
+        match existing.parent() {
+            Some(parent) => {
+                rest.push(existing.components().next_back());
+                existing = parent;
+            }
+            None => return absolute,
+        }
+    };
+    rest.into_iter()
+        .rev()
+        .flatten()
+        .fold(base, |mut path, component| {
+            match component {
+                std::path::Component::ParentDir => {
+                    path.pop();
+                }
+                std::path::Component::CurDir => {}
+                other => path.push(other),
+            }
+            path
+        })
+}
+
+/// Whether the folder `path` is a mount point: on another device than its parent.
+#[cfg(unix)]
+fn is_mount_point(path: &Path) -> bool {
+    use std::os::unix::fs::MetadataExt;
+    let (Ok(folder), Some(parent)) = (std::fs::metadata(path), path.parent()) else {
+        return false;
+    };
+    std::fs::metadata(parent).is_ok_and(|parent| folder.is_dir() && parent.dev() != folder.dev())
+}
+
+#[cfg(not(unix))]
+fn is_mount_point(_: &Path) -> bool {
+    false
 }
 
 fn check_writable(folder: &Path, target: &Path) -> std::result::Result<(), String> {

@@ -92,6 +92,27 @@ impl ShadingMapMetadata {
         if !finite_sources {
             return Err("a source elevation or radiance is not finite".into());
         }
+        // As a capture's photographs can hold them (the capture's BRDF is fitted to these).
+        let max_radiance = crate::io::image_file::MAX_RADIANCE as f64;
+        if let Some(radiance) = self
+            .source_radiances
+            .iter()
+            .find(|r| !(0.0..=max_radiance).contains(*r))
+        {
+            return Err(format!(
+                "a source radiance is {radiance:e}: expected 0 to {max_radiance:e}, as a \
+                 photograph's average"
+            ));
+        }
+        if let Some(elevation) = self
+            .source_elevations_deg
+            .iter()
+            .find(|e| !(-90.0..=90.0).contains(*e))
+        {
+            return Err(format!(
+                "a source elevation is {elevation} degrees: expected -90 to 90"
+            ));
+        }
         Ok(())
     }
 }

@@ -347,7 +347,7 @@ impl<'a> Quilter<'a> {
         if origins.is_empty() {
             return Err(Error::parameter(
                 "source mask",
-                "no room for a patch",
+                "(it leaves no room for a patch)",
                 format!("a usable region holding at least one {patch}x{patch} patch"),
             ));
         }

@@ -9,7 +9,7 @@ use ktx2::{ColorModel, Format, Reader, TransferFunction};
 use shadingmap::capture::{CapturedImage, LightDirection};
 use shadingmap::color::srgb_to_linear;
 use shadingmap::export::mip_chain::level_count;
-use shadingmap::export::{map_texture, parameter_texture, MapEncoding};
+use shadingmap::export::{map_texture, parameter_texture, MapEncoding, Supercompression};
 use shadingmap::{linearize, CompressionModel, Precision, ShadingMap};
 
 fn small_map(width: u32, height: u32) -> ShadingMap {
@@ -51,7 +51,7 @@ fn the_map_is_a_texture_array_with_a_mip_chain_per_slice() {
         let map = small_map(width, height);
         let bytes = map_texture(&map, MapEncoding::HalfFloat)
             .unwrap()
-            .encode()
+            .encode(Supercompression::None)
             .unwrap();
         let reader = Reader::new(bytes.as_slice()).unwrap();
         let header = reader.header();
@@ -114,7 +114,7 @@ fn an_srgb_map_decodes_to_the_radiance_it_was_made_of() {
     map.slices[5].pixels[2] = Vec3::new(3.0, 0.5, 0.1);
     let bytes = map_texture(&map, MapEncoding::Srgb8)
         .unwrap()
-        .encode()
+        .encode(Supercompression::None)
         .unwrap();
     let reader = Reader::new(bytes.as_slice()).unwrap();
     assert_eq!(reader.header().format, Some(Format::R8G8B8A8_SRGB));
@@ -150,7 +150,9 @@ fn parameters_are_stored_in_their_precision_with_their_scales() {
         ),
     ] {
         let compressed = common::compress_one(&map, model, precision).unwrap();
-        let bytes = parameter_texture(&compressed).encode().unwrap();
+        let bytes = parameter_texture(&compressed)
+            .encode(Supercompression::None)
+            .unwrap();
         let reader = Reader::new(bytes.as_slice()).unwrap();
         let header = reader.header();
         assert_eq!(header.format, Some(format));
@@ -420,4 +422,136 @@ fn the_shader_snippets_parse_and_validate_for_every_brdf() {
         let glsl = shader_snippet(source, &brdf, None, 1.0, ShaderLanguage::Glsl);
         validate_glsl_snippet(&glsl, &what);
     }
+}
+
+#[test]
+fn zstd_levels_decompress_to_the_uncompressed_levels() {
+    let map = small_map(9, 6);
+    let texture = map_texture(&map, MapEncoding::HalfFloat).unwrap();
+    let plain = texture.encode(Supercompression::None).unwrap();
+    let plain = Reader::new(plain.as_slice()).unwrap();
+    for level in [1, 19, 22] {
+        let bytes = texture.encode(Supercompression::Zstd { level }).unwrap();
+        let reader = Reader::new(bytes.as_slice()).unwrap();
+        assert_eq!(
+            reader.header().supercompression_scheme,
+            Some(ktx2::SupercompressionScheme::Zstandard)
+        );
+        for (packed, raw) in reader.levels().zip(plain.levels()) {
+            assert_eq!(packed.uncompressed_byte_length, raw.data.len() as u64);
+            let unpacked = zstd::bulk::decompress(packed.data, raw.data.len()).unwrap();
+            assert_eq!(unpacked, raw.data, "zstd level {level}");
+        }
+    }
+    assert!(texture
+        .encode(Supercompression::Zstd { level: 23 })
+        .is_err());
+}
+
+#[test]
+fn block_compressed_maps_decode_within_the_error_the_export_reports() {
+    use shadingmap::export::textures::{decode_map_layer, map_texture_error, radiance_scale_of};
+    for (width, height) in [(16, 16), (5, 3), (1, 1)] {
+        let mut map = small_map(width, height);
+        // An HDR texel, and a black one.
+        map.slices[5].pixels[0] = Vec3::new(40.0, 2.0, 0.5);
+        let last = map.slices[2].pixels.len() - 1;
+        map.slices[2].pixels[last] = Vec3::ZERO;
+        for (encoding, format, worst) in [
+            (MapEncoding::Bc6h, Format::BC6H_UFLOAT_BLOCK, 0.05),
+            (MapEncoding::Bc7, Format::BC7_SRGB_BLOCK, 0.05),
+            // Linear codes spread over 0..40 (the HDR texel): steps of 0.16 radiance.
+            (MapEncoding::Linear8, Format::R8G8B8A8_UNORM, 0.1),
+        ] {
+            let texture = map_texture(&map, encoding).unwrap();
+            let bytes = texture.encode(Supercompression::None).unwrap();
+            let reader = Reader::new(bytes.as_slice()).unwrap();
+            assert_eq!(reader.header().format, Some(format));
+            let block = if format == Format::R8G8B8A8_UNORM {
+                1
+            } else {
+                4
+            };
+            let texel_bytes = if block == 1 { 4 } else { 16 };
+            for (level, data) in reader.levels().enumerate() {
+                let (w, h) = ((width >> level).max(1), (height >> level).max(1));
+                let expected = w.div_ceil(block) * h.div_ceil(block) * 6 * texel_bytes;
+                assert_eq!(
+                    data.data.len(),
+                    expected as usize,
+                    "{encoding:?} level {level}"
+                );
+            }
+            // Decoded as a GPU samples it, the map comes back within the error reported.
+            let reported = map_texture_error(&map, &texture, encoding);
+            let scale = radiance_scale_of(&map, encoding);
+            let mut sum = 0.0f64;
+            let mut count = 0usize;
+            for (layer, slice) in map.slices.iter().enumerate() {
+                let decoded = decode_map_layer(&texture, encoding, scale, layer);
+                for (a, b) in slice.pixels.iter().zip(&decoded.pixels) {
+                    assert!(b.is_finite());
+                    sum += (*a - *b).as_dvec3().length_squared();
+                    count += 3;
+                }
+            }
+            let rms = (sum / count as f64).sqrt() / map.metadata.a_max;
+            assert!((rms - reported).abs() < 1e-9, "{rms} against {reported}");
+            assert!(
+                reported < worst,
+                "{encoding:?} {width}x{height}: {reported}"
+            );
+        }
+    }
+}
+
+#[test]
+fn the_export_takes_a_material_folder() {
+    let root = tempfile::tempdir().unwrap();
+    let capture = root.path().join("capture");
+    common::write_lp_capture(&capture, &common::ten_levels(), (24, 24));
+    let material = root.path().join("material");
+    let text = |p: &std::path::Path| p.to_str().unwrap().to_string();
+    let (ok, _, stderr) = common::shadingmap(&[
+        "build",
+        &text(&capture),
+        "-o",
+        &text(&material),
+        "--size",
+        "16",
+    ]);
+    assert!(ok, "{stderr}");
+    let (from_folder, from_file) = (root.path().join("a"), root.path().join("b"));
+    for (input, output) in [
+        (material.clone(), &from_folder),
+        (material.join("shading_map.exr"), &from_file),
+    ] {
+        let (ok, stdout, stderr) = common::shadingmap(&[
+            "export",
+            &text(&input),
+            "-o",
+            &text(output),
+            "--gpu-format",
+            "bc6h",
+        ]);
+        assert!(ok, "{stderr}");
+        assert!(stdout.contains("RMS error"), "{stdout}");
+    }
+    for file in ["shading_map.ktx2", "shading_map.exr", "shading_map.wgsl"] {
+        assert_eq!(
+            std::fs::read(from_folder.join(file)).unwrap(),
+            std::fs::read(from_file.join(file)).unwrap(),
+            "{file}"
+        );
+    }
+    let (ok, _, stderr) = common::shadingmap(&[
+        "export",
+        &text(&capture),
+        "-o",
+        &text(&root.path().join("c")),
+    ]);
+    assert!(
+        !ok && stderr.contains("holds no shading_map.exr"),
+        "{stderr}"
+    );
 }

@@ -191,7 +191,8 @@ pub struct BenchArgs {
 
 #[derive(clap::Args)]
 pub struct ExportArgs {
-    /// A shading map (.exr from `shadingmap build`) or a project file (.json).
+    /// A material folder (from `shadingmap build` or `run`), a shading map (.exr) or a project
+    /// file (.json).
     pub input: PathBuf,
     /// The export folder: the files and their manifest, material.json.
     #[arg(short, long)]
@@ -211,12 +212,26 @@ pub struct ExportArgs {
     pub model: Option<CompressionModel>,
     #[arg(long, value_enum, default_value = "f16")]
     pub precision: Precision,
-    /// Store the map's KTX2 as RGBA8 sRGB instead of RGBA16F.
-    #[arg(long)]
-    pub srgb8: bool,
+    /// The map's KTX2 format: rgba16f (8 bytes a texel), rgba8 or rgba8-srgb (4, radiance /
+    /// radiance_scale), bc6h (1, HDR) or bc7 (1, sRGB, radiance / radiance_scale).
+    #[arg(long, default_value = "rgba16f")]
+    pub gpu_format: shadingmap::MapEncoding,
+    /// KTX2 supercompression of every level: zstd or none.
+    #[arg(long, default_value = "zstd")]
+    pub supercompression: SupercompressionArg,
+    /// The zstd level, 1 (fast) to 22 (small).
+    #[arg(long, default_value_t = shadingmap::export::DEFAULT_ZSTD_LEVEL)]
+    pub zstd_level: i32,
     /// Bits a channel of the PNGs: 8 or 16.
     #[arg(long, default_value_t = 16)]
     pub png_bits: u8,
+}
+
+/// `--supercompression`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum SupercompressionArg {
+    Zstd,
+    None,
 }
 
 #[cfg(feature = "lab")]

@@ -26,8 +26,9 @@ use crate::args::{
     SliceCountArg, SynthArgs,
 };
 use crate::output::{say, tell};
-use crate::outputs::Outputs;
+use crate::outputs::{Outputs, MATERIAL_WORDS};
 use crate::spinner;
+use shadingmap::pipeline::is_material_folder;
 
 fn build_options(args: &BuildArgs) -> Result<BuildOptions> {
     let tile = match (args.tile, &args.tile_size) {
@@ -95,7 +96,8 @@ fn build_options(args: &BuildArgs) -> Result<BuildOptions> {
 
 pub fn build(args: BuildArgs) -> Result<()> {
     Outputs::default()
-        .folder("--output", &args.output)
+        .reading_folder(&args.capture)
+        .folder_of("--output", &args.output, is_material_folder, MATERIAL_WORDS)
         .file("--save-project", &args.save_project, &["json"])
         .write(|| build_checked(args))
 }
@@ -223,7 +225,7 @@ fn print_build(report: &BuildReport, output: &Path, started: Instant) -> Result<
 pub fn run(args: RunArgs) -> Result<()> {
     Outputs::default()
         .reading(&args.project)
-        .folder("--output", &args.output)
+        .folder_of("--output", &args.output, is_material_folder, MATERIAL_WORDS)
         .write(|| run_checked(args))
 }
 
@@ -316,11 +318,10 @@ fn render_checked(args: RenderArgs) -> Result<()> {
             ProgressStyle::with_template("{bar:40} {pos}/{len} rows {elapsed}")
                 .expect("static template"),
         );
-        let rendered = shadingmap::render::cpu::render_with_progress(
-            &map,
-            &settings,
-            &|done, _| bar.set_position(done as u64),
-        );
+        let rendered =
+            shadingmap::render::cpu::render_with_progress(&map, &settings, &|done, _| {
+                bar.set_position(done as u64)
+            });
         bar.finish_and_clear();
         rendered
             .map(|image| (image, "the CPU".to_string()))
@@ -481,9 +482,15 @@ fn compress_checked(args: CompressArgs) -> Result<()> {
 pub fn synth(args: SynthArgs) -> Result<()> {
     Outputs::default()
         .reading(&args.map)
+        .reading_if(args.mask.as_deref())
         .file("--output", &args.output, &["exr"])
         .file("--source-map", &args.source_map, &["png"])
-        .folder("--tiled-preview", &args.tiled_preview)
+        .folder_of(
+            "--tiled-preview",
+            &args.tiled_preview,
+            holds_only_slice_pngs,
+            "slice PNGs",
+        )
         .write(|| synth_checked(args))
 }
 

@@ -4,11 +4,11 @@ use std::path::Path;
 
 use anyhow::{bail, Context, Result};
 use shadingmap::export::{
-    engine_export_refusal, export_material, ExportOptions, MapEncoding, PngDepth,
+    engine_export_refusal, export_material, ExportOptions, PngDepth, Supercompression,
 };
 use shadingmap::{compress, read_shading_map, CancelToken, Project, ProjectRun, ProjectStage};
 
-use crate::args::ExportArgs;
+use crate::args::{ExportArgs, SupercompressionArg};
 use crate::output::say;
 use crate::outputs::Outputs;
 use crate::spinner;
@@ -16,7 +16,12 @@ use crate::spinner;
 pub fn export(args: ExportArgs) -> Result<()> {
     Outputs::default()
         .reading(&args.input)
-        .folder("--output", &args.output)
+        .folder_of(
+            "--output",
+            &args.output,
+            shadingmap::pipeline::is_material_folder,
+            crate::outputs::MATERIAL_WORDS,
+        )
         .write(|| export_checked(args))
 }
 
@@ -24,6 +29,8 @@ fn export_checked(args: ExportArgs) -> Result<()> {
     let is_project = args.input.extension().is_some_and(|e| e == "json");
     let (map, compressed, render) = if is_project {
         project_material(&args.input)?
+    } else if args.input.is_dir() {
+        folder_material(&args.input)?
     } else {
         (read_shading_map(&args.input)?, None, None)
     };
@@ -37,10 +44,12 @@ fn export_checked(args: ExportArgs) -> Result<()> {
     };
     let options = ExportOptions {
         formats: args.format.clone(),
-        map_encoding: if args.srgb8 {
-            MapEncoding::Srgb8
-        } else {
-            MapEncoding::HalfFloat
+        map_encoding: args.gpu_format,
+        supercompression: match args.supercompression {
+            SupercompressionArg::Zstd => Supercompression::Zstd {
+                level: args.zstd_level,
+            },
+            SupercompressionArg::None => Supercompression::None,
         },
         png_depth: match args.png_bits {
             8 => PngDepth::Eight,
@@ -56,10 +65,14 @@ fn export_checked(args: ExportArgs) -> Result<()> {
     let manifest = export_material(&map, compressed.as_ref(), &options, &args.output)?;
     for file in &manifest.files {
         say!(
-            "wrote {} ({} bytes): {}",
+            "wrote {} ({} bytes): {}{}",
             args.output.join(&file.file).display(),
             file.bytes,
-            file.holds
+            file.holds,
+            match file.rms_error {
+                Some(rms) => format!("; RMS error {rms:.5} of a_max against the map"),
+                None => String::new(),
+            }
         );
     }
     say!("wrote {}", args.output.join("material.json").display());
@@ -73,6 +86,26 @@ type ProjectMaterial = (
     Option<shadingmap::AzimuthSectors<shadingmap::CompressedMap>>,
     Option<shadingmap::RenderSettings>,
 );
+
+/// A material folder's map (`shading_map.exr`) and, where `run` compressed it, its
+/// `compressed.exr`.
+fn folder_material(folder: &Path) -> Result<ProjectMaterial> {
+    let map_path = folder.join("shading_map.exr");
+    if !map_path.exists() {
+        bail!(
+            "cannot export {}: the folder holds no shading_map.exr; expected a material folder \
+             (written by `shadingmap build` or `run`), a map file or a project",
+            folder.display()
+        );
+    }
+    let map = read_shading_map(&map_path)?;
+    let compressed_path = folder.join("compressed.exr");
+    let compressed = compressed_path
+        .exists()
+        .then(|| shadingmap::compress::read_compressed_map(&compressed_path))
+        .transpose()?;
+    Ok((map, compressed, None))
+}
 
 /// Runs a project through compression.
 fn project_material(path: &Path) -> Result<ProjectMaterial> {

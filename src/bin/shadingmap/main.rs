@@ -23,7 +23,18 @@ use output::{tell, StdoutError};
 fn main() {
     // An interrupted write removes its temporaries (files and whole output folders) first.
     let _ = ctrlc::set_handler(|| shadingmap::io::atomic::remove_temporaries_and_exit(130));
-    let cli = Cli::parse();
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        // Help and version as clap prints them; its errors shortened as ours are.
+        Err(error) if !error.use_stderr() => error.exit(),
+        Err(error) => {
+            tell!(
+                "{}",
+                plain(&shorten_long_words(&error.render().to_string()), true)
+            );
+            std::process::exit(error.exit_code());
+        }
+    };
     let outcome = match cli
         .command
         .unwrap_or_else(|| Command::Edit(Default::default()))
@@ -47,7 +58,10 @@ fn main() {
             // As `cat` or `seq` end when their reader goes: quietly, with SIGPIPE's status.
             std::process::exit(141);
         }
-        tell!("error: {}", shorten_long_words(&one_line(&error)));
+        tell!(
+            "error: {}",
+            plain(&shorten_long_words(&one_line(&error)), false)
+        );
         std::process::exit(1);
     }
 }
@@ -87,6 +101,21 @@ fn shorten_long_words(line: &str) -> String {
         })
         .collect::<Vec<_>>()
         .join(" ")
+}
+
+/// The text with control characters (an escape sequence, a newline inside a file name) shown
+/// as escapes, so a crafted name cannot forge lines or colours. `lines` keeps the newlines of
+/// a message that has several (clap's usage); ours are one line.
+fn plain(text: &str, lines: bool) -> String {
+    text.trim_end_matches('\n')
+        .chars()
+        .map(|c| match c {
+            '\n' if lines => "\n".to_string(),
+            '\t' => "\t".to_string(),
+            c if c.is_control() => c.escape_default().collect(),
+            c => c.to_string(),
+        })
+        .collect()
 }
 
 /// A spinner with a message and the time elapsed, for work without a known length.

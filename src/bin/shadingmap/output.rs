@@ -34,6 +34,10 @@ pub fn stdout_line(line: fmt::Arguments) -> Result<(), StdoutError> {
         stderr_line(line);
         return Ok(());
     }
+    // Rust's standard output swallows writes to a closed descriptor (`>&-`): say so instead.
+    if let Err(message) = shadingmap::io::output_path::standard_output_handle() {
+        return Err(StdoutError(std::io::Error::other(message)));
+    }
     let mut stdout = std::io::stdout().lock();
     writeln!(stdout, "{line}")
         .and_then(|()| stdout.flush())

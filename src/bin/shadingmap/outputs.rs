@@ -13,18 +13,48 @@ use shadingmap::io::output_path::{
     check_extension, check_output_file, check_output_folder, real_folder,
 };
 
+/// Whether a folder is one this tool wrote (and may replace).
+type IsOurs = fn(&Path) -> bool;
+
+/// What a material folder holds, for messages.
+pub const MATERIAL_WORDS: &str = "a material (material.json)";
+
 /// A command's outputs: files and folders, each named by its option for messages.
 #[derive(Default)]
 pub struct Outputs {
     inputs: Vec<PathBuf>,
     files: Vec<(&'static str, PathBuf, &'static [&'static str])>,
     folders: Vec<(&'static str, PathBuf)>,
+    /// What each folder that is replaced as a whole must be if it is there and not empty.
+    ours: Vec<(PathBuf, IsOurs, &'static str)>,
 }
 
 impl Outputs {
     /// An input file no output may be (by any path).
     pub fn reading(mut self, input: &Path) -> Self {
         self.inputs.push(input.to_path_buf());
+        self
+    }
+
+    /// An optional input file.
+    pub fn reading_if(self, input: Option<&Path>) -> Self {
+        match input {
+            Some(input) => self.reading(input),
+            None => self,
+        }
+    }
+
+    /// Every file in an input folder (a capture: its images, `dirs.lp`, `capture.json`).
+    pub fn reading_folder(mut self, folder: &Path) -> Self {
+        self.inputs.push(folder.to_path_buf());
+        if let Ok(entries) = std::fs::read_dir(folder) {
+            self.inputs.extend(
+                entries
+                    .flatten()
+                    .map(|entry| entry.path())
+                    .filter(|p| p.is_file()),
+            );
+        }
         self
     }
 
@@ -52,6 +82,22 @@ impl Outputs {
         self
     }
 
+    /// A folder output that replaces only a folder `is_ours` takes (`ours` says what it holds),
+    /// checked before the work as the write checks it after.
+    pub fn folder_of<'a>(
+        mut self,
+        option: &'static str,
+        path: impl Into<Option<&'a PathBuf>>,
+        is_ours: fn(&Path) -> bool,
+        ours: &'static str,
+    ) -> Self {
+        if let Some(path) = path.into() {
+            self.ours.push((path.clone(), is_ours, ours));
+            self = self.folder(option, path);
+        }
+        self
+    }
+
     /// Checks every output, then runs `work` with its writes held back until it succeeds.
     pub fn write<T>(self, work: impl FnOnce() -> Result<T>) -> Result<T> {
         self.check()?;
@@ -63,7 +109,9 @@ impl Outputs {
     fn check(&self) -> Result<()> {
         for input in &self.inputs {
             for (_, file, _) in &self.files {
-                refuse_overwriting_input(input, file)?;
+                if !input.is_dir() {
+                    refuse_overwriting_input(input, file)?;
+                }
             }
             for (_, folder) in &self.folders {
                 refuse_folder_holding_input(input, folder)?;
@@ -77,6 +125,17 @@ impl Outputs {
         for (_, folder) in &self.folders {
             check_output_folder(folder)?;
             refuse_inside_material(folder)?;
+        }
+        for (folder, is_ours, ours) in &self.ours {
+            let real = real_folder(folder).unwrap_or_else(|_| folder.clone());
+            let holds_something = std::fs::read_dir(&real).is_ok_and(|mut e| e.next().is_some());
+            if holds_something && !is_ours(&real) {
+                bail!(
+                    "cannot write {}: the folder holds other files than {ours}, so it is not an \
+                     output of this tool: choose a new or empty folder (nothing was changed)",
+                    folder.display()
+                );
+            }
         }
         Ok(())
     }
@@ -123,14 +182,24 @@ impl Outputs {
 
 /// Whether `path` lies strictly inside `folder`, through links and `..`.
 fn lies_inside(path: &Path, folder: &Path) -> bool {
-    let absolute = |p: &Path| {
-        real_folder(p)
-            .ok()
-            .and_then(|p| std::path::absolute(p).ok())
-    };
-    match (absolute(path), absolute(folder)) {
+    match (resolved(path), resolved(folder)) {
         (Some(path), Some(folder)) => path != folder && path.starts_with(folder),
         _ => false,
+    }
+}
+
+/// `path` with every link and `..` in its existing part resolved: the deepest ancestor that
+/// exists, made canonical, and the rest of the path after it.
+fn resolved(path: &Path) -> Option<PathBuf> {
+    let absolute = std::path::absolute(real_folder(path).ok()?).ok()?;
+    let mut rest = Vec::new();
+    let mut existing = absolute.as_path();
+    loop {
+        if let Ok(real) = std::fs::canonicalize(existing) {
+            return Some(rest.iter().rev().fold(real, |path, name| path.join(name)));
+        }
+        rest.push(existing.file_name()?.to_os_string());
+        existing = existing.parent()?;
     }
 }
 
@@ -138,9 +207,7 @@ fn lies_inside(path: &Path, folder: &Path) -> bool {
 /// build there replaces the material folder as a whole and the output with it, and the output
 /// can replace a part of the material (`synth --tiled-preview MATERIAL/slices`).
 fn refuse_inside_material(folder: &Path) -> Result<()> {
-    let Ok(real) =
-        real_folder(folder).and_then(|p| std::path::absolute(p).map_err(|e| e.to_string()))
-    else {
+    let Some(real) = resolved(folder) else {
         return Ok(());
     };
     for ancestor in real.ancestors().skip(1) {

@@ -296,7 +296,7 @@ fn default_light(settings: &RenderSettings) -> glam::Vec3 {
 #[ignore = "slow tier: cargo test -- --include-ignored"]
 fn the_exported_wgsl_snippet_renders_the_exported_ktx2_as_the_gpu_renderer_does() {
     use shadingmap::export::snippet::SnippetSource;
-    use shadingmap::export::{map_texture, MapEncoding};
+    use shadingmap::export::{map_texture, MapEncoding, Supercompression};
     let Some(context) = context() else {
         return;
     };
@@ -305,7 +305,7 @@ fn the_exported_wgsl_snippet_renders_the_exported_ktx2_as_the_gpu_renderer_does(
     let settings = snippet_settings(true);
     let bytes = map_texture(&map, MapEncoding::HalfFloat)
         .unwrap()
-        .encode()
+        .encode(Supercompression::None)
         .unwrap();
     let pasted = render_exported(&context, SnippetSource::Full(&map), &bytes, &settings);
     let tone = ToneMapping::default();
@@ -318,8 +318,8 @@ fn the_exported_wgsl_snippet_renders_the_exported_ktx2_as_the_gpu_renderer_does(
 #[test]
 #[ignore = "slow tier: cargo test -- --include-ignored"]
 fn the_compressed_snippets_decode_the_exported_parameters_as_the_gpu_renderer_does() {
-    use shadingmap::export::parameter_texture;
     use shadingmap::export::snippet::SnippetSource;
+    use shadingmap::export::{parameter_texture, Supercompression};
     use shadingmap::render::gpu::GpuRenderer;
     use shadingmap::{CompressionModel, Precision};
     let Some(context) = context() else {
@@ -336,7 +336,9 @@ fn the_compressed_snippets_decode_the_exported_parameters_as_the_gpu_renderer_do
         (CompressionModel::Pca { components: 3 }, Precision::U8),
     ] {
         let compressed = common::compress_one(&map, model, precision).unwrap();
-        let bytes = parameter_texture(&compressed).encode().unwrap();
+        let bytes = parameter_texture(&compressed)
+            .encode(Supercompression::None)
+            .unwrap();
         let source = SnippetSource::Compressed(&compressed);
         let pasted = render_exported(&context, source, &bytes, &settings);
         let material = renderer.upload_compressed(&compressed).unwrap();

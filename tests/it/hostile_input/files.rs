@@ -455,3 +455,142 @@ fn messages_name_the_real_cause_and_stay_short() {
         "{stderr}"
     );
 }
+
+#[test]
+fn the_second_round_of_outputs_is_refused_before_the_work() {
+    let (root, capture, map) = built_material();
+    let run = |args: &[&str]| {
+        Command::new(env!("CARGO_BIN_EXE_shadingmap"))
+            .args(args)
+            .current_dir(root.path())
+            .output()
+            .unwrap()
+    };
+    let stderr_of =
+        |output: &std::process::Output| String::from_utf8_lossy(&output.stderr).into_owned();
+    let m = text(&map);
+    let c = text(&capture);
+
+    // A side output onto an input: the capture's light file, the mask.
+    let lights = capture.join("dirs.lp");
+    let before = std::fs::read(&lights).unwrap();
+    let outcome = shadingmap(&[
+        "build",
+        c,
+        "-o",
+        text(&root.path().join("n")),
+        "--save-project",
+        text(&lights),
+    ]);
+    assert_refused(&outcome, "refusing to overwrite it");
+    assert!(!root.path().join("n").exists());
+    let slices = map.parent().unwrap().join("slices");
+    let mask = root.path().join("mask.png");
+    std::fs::copy(slices.join("slice_05.png"), &mask).unwrap();
+    let mask_bytes = std::fs::read(&mask).unwrap();
+    let outcome = shadingmap(&[
+        "synth",
+        m,
+        "-o",
+        text(&root.path().join("s.exr")),
+        "--same-size",
+        "--mask",
+        text(&mask),
+        "--source-map",
+        text(&mask),
+    ]);
+    assert_refused(&outcome, "refusing to overwrite it");
+    assert_eq!(std::fs::read(&mask).unwrap(), mask_bytes);
+    assert_eq!(std::fs::read(&lights).unwrap(), before);
+
+    // Names the write would fail on only after the work.
+    let compressed = root.path().join("c.exr");
+    for (side, expected) in [
+        (root.path().join("e.png/"), "it ends with /"),
+        (
+            root.path().join(format!("{}.png", "e".repeat(260))),
+            "bytes long",
+        ),
+        (
+            std::path::PathBuf::from("/dev/full"),
+            "No space left on device",
+        ),
+    ] {
+        let outcome = shadingmap(&[
+            "compress",
+            m,
+            "-o",
+            text(&compressed),
+            "--error-map",
+            text(&side),
+        ]);
+        assert_refused(&outcome, expected);
+        assert!(
+            !compressed.exists(),
+            "{} left the main output",
+            side.display()
+        );
+    }
+    std::fs::create_dir(root.path().join("sub")).unwrap();
+    let outcome = run(&["build", c, "-o", "sub/../new/..", "--size", "16"]);
+    assert_eq!(outcome.status.code(), Some(1));
+    assert!(
+        stderr_of(&outcome).contains("the working folder"),
+        "{}",
+        stderr_of(&outcome)
+    );
+    assert!(!root.path().join("new").exists());
+    let outcome = run(&["build", c, "-o", "-", "--size", "16"]);
+    assert!(
+        stderr_of(&outcome).contains("cannot hold a folder"),
+        "{}",
+        stderr_of(&outcome)
+    );
+
+    // Standard output redirected to a file is appended to, not replaced.
+    let appended = root.path().join("appended");
+    std::fs::write(&appended, b"HEADER\n").unwrap();
+    let status = Command::new(env!("CARGO_BIN_EXE_shadingmap"))
+        .args(["render", m, "-o", "-", "--size", "8"])
+        .stdout(
+            std::fs::OpenOptions::new()
+                .append(true)
+                .open(&appended)
+                .unwrap(),
+        )
+        .stderr(Stdio::null())
+        .status()
+        .unwrap();
+    assert!(status.success());
+    let bytes = std::fs::read(&appended).unwrap();
+    assert!(bytes.starts_with(b"HEADER\n") && bytes[7..].starts_with(PNG_SIGNATURE));
+}
+
+#[test]
+fn one_photograph_under_two_names_and_odd_descriptions_are_refused() {
+    let (root, capture, _) = built_material();
+    let lights = std::fs::read_to_string(capture.join("dirs.lp")).unwrap();
+    let row = lights.lines().nth(1).unwrap().to_string();
+    std::fs::write(capture.join("dirs.lp"), format!("{lights}./{row}\n")).unwrap();
+    let out = root.path().join("x");
+    let outcome = shadingmap(&["build", text(&capture), "-o", text(&out)]);
+    assert_refused(&outcome, "names one image twice");
+    std::fs::write(capture.join("dirs.lp"), &lights).unwrap();
+    // A capture.json that is a FIFO is named as one, not passed over for dirs.lp.
+    make_fifo(&capture.join("capture.json"));
+    let outcome = shadingmap_within(
+        &["build", text(&capture), "-o", text(&out)],
+        Duration::from_secs(60),
+    );
+    assert_refused(&outcome, "capture.json: it is a named pipe");
+    assert!(!out.exists());
+    // Control characters in a name are shown escaped; a huge value in clap's own error is cut.
+    let outcome = shadingmap(&["info", "a\u{1b}[31mred\nerror: forged"]);
+    assert_refused(&outcome, "\\u{1b}[31mred\\nerror: forged");
+    let outcome = shadingmap(&["info", "x", "--no-such-option", &"v".repeat(100_000)]);
+    assert!(
+        outcome.stderr.len() < 4000,
+        "{} bytes",
+        outcome.stderr.len()
+    );
+}
