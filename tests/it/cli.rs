@@ -26,6 +26,41 @@ fn every_command_has_help() {
 }
 
 #[test]
+fn every_command_has_a_version_completions_and_a_man_page() {
+    let version = env!("CARGO_PKG_VERSION");
+    for command in ["build", "render", "export", "synth", "compress"] {
+        let (success, stdout, _) = common::shadingmap(&[command, "--version"]);
+        assert!(success && stdout.contains(version), "{command}: {stdout}");
+    }
+    for shell in ["bash", "zsh", "fish"] {
+        let (success, stdout, stderr) = common::shadingmap(&["completions", shell]);
+        assert!(success, "{stderr}");
+        assert!(
+            stdout.contains("shadingmap") && stdout.contains("export"),
+            "{shell}"
+        );
+    }
+    let (success, stdout, _) = common::shadingmap(&["man"]);
+    assert!(success && stdout.contains(".TH shadingmap 1"), "{stdout}");
+    assert!(stdout.contains("build"));
+}
+
+#[test]
+fn quiet_says_nothing_but_what_went_wrong() {
+    let root = tempfile::tempdir().unwrap();
+    let capture = root.path().join("capture");
+    common::write_lp_capture(&capture, &common::ten_levels(), (24, 24));
+    let output = root.path().join("material");
+    let (success, stdout, stderr) =
+        common::shadingmap(&["build", text(&capture), "-o", text(&output), "-q"]);
+    assert!(success, "{stderr}");
+    assert!(stdout.is_empty(), "{stdout}");
+    assert!(output.join("material.json").is_file());
+    let (success, _, stderr) = common::shadingmap(&["--quiet", "info", text(&capture)]);
+    assert!(!success && stderr.contains("error:"), "{stderr}");
+}
+
+#[test]
 fn generate_build_info_and_render_work_together() {
     let folder = tempfile::tempdir().unwrap();
     let capture = folder.path().join("capture");

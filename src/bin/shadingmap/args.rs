@@ -16,12 +16,16 @@ use shadingmap::{
 #[command(
     name = "shadingmap",
     version,
+    propagate_version = true,
     about = "Turn photos of a flat material into a relightable shading map (Kautz et al., GI 2004)"
 )]
 pub struct Cli {
     /// Without a command: open the editor on the bundled sample (where the build has it).
     #[command(subcommand)]
     pub command: Option<Command>,
+    /// Say nothing but warnings and errors (what a command wrote goes unsaid).
+    #[arg(short, long, global = true)]
+    pub quiet: bool,
 }
 
 #[derive(Subcommand)]
@@ -51,6 +55,15 @@ pub enum Command {
     Eval(EvalArgs),
     /// Export a map or a project's material for engines and tools: KTX2, OpenEXR, PNG.
     Export(ExportArgs),
+    /// Print a shell's completions for shadingmap (bash, zsh, fish, elvish, powershell).
+    Completions(CompletionsArgs),
+    /// Print shadingmap's man page (roff), for `man -l -` or a man folder.
+    Man,
+}
+
+#[derive(clap::Args)]
+pub struct CompletionsArgs {
+    pub shell: clap_complete::Shell,
 }
 
 #[derive(clap::Args, Default)]

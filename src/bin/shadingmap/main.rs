@@ -11,6 +11,7 @@ mod eval;
 mod export;
 mod output;
 mod outputs;
+mod shell_help;
 
 use std::time::Duration;
 
@@ -35,10 +36,13 @@ fn main() {
             std::process::exit(error.exit_code());
         }
     };
+    output::set_quiet(cli.quiet);
     let outcome = match cli
         .command
         .unwrap_or_else(|| Command::Edit(Default::default()))
     {
+        Command::Completions(args) => shell_help::completions(args.shell),
+        Command::Man => shell_help::man_page(),
         Command::Edit(args) => edit::edit(args),
         Command::Build(args) => commands::build(args),
         Command::Run(args) => commands::run(args),

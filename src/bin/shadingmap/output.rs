@@ -27,8 +27,19 @@ impl StdoutError {
     }
 }
 
-/// One line on standard output.
+/// Set by `--quiet`: the lines that say what a command did go unsaid.
+static QUIET: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+
+/// `--quiet`, once, before the command runs.
+pub fn set_quiet(quiet: bool) {
+    QUIET.store(quiet, std::sync::atomic::Ordering::Relaxed);
+}
+
+/// One line on standard output (none with `--quiet`).
 pub fn stdout_line(line: fmt::Arguments) -> Result<(), StdoutError> {
+    if QUIET.load(std::sync::atomic::Ordering::Relaxed) {
+        return Ok(());
+    }
     if shadingmap::io::output_path::standard_output_is_an_output() {
         // The data goes to standard output (`-o -`, `-o /dev/stdout`): the words go aside.
         stderr_line(line);
