@@ -1,11 +1,13 @@
 //! One OpenEXR file for tools (Blender, Nuke): a single part whose channels are named
 //! `LAYER.R`, `LAYER.G`, `LAYER.B`, the multilayer convention both read as layers: a layer per
 //! slice (`slice_00` ...) and, where the map is compressed, a layer per parameter (`param_0`
-//! ...), in 32-bit float, the metadata as JSON in header attributes.
+//! ...), in half floats where every value is one (a map read from a half-float file, f16
+//! parameters) and 32-bit floats otherwise, the metadata as JSON in header attributes.
 
 use std::path::Path;
 
 use exr::prelude::*;
+use half::f16;
 
 use crate::compress::CompressedMap;
 use crate::error::{Error, Result};
@@ -22,6 +24,11 @@ pub fn channel_names(layer: &str) -> [String; 3] {
     ["R", "G", "B"].map(|channel| format!("{layer}.{channel}"))
 }
 
+/// Whether every value is a half float exactly (so storing it as one loses nothing).
+fn is_half_exact(values: &[f32]) -> bool {
+    values.iter().all(|&v| f16::from_f32(v).to_f32() == v)
+}
+
 /// Writes the map's slices (and the compressed map's parameters) into one single-part EXR,
 /// atomically.
 pub fn write_exr_layers(
@@ -33,23 +40,44 @@ pub fn write_exr_layers(
         path: path.to_path_buf(),
         message,
     };
-    let mut channels: Vec<AnyChannel<FlatSamples>> = Vec::new();
+    let mut planes: Vec<(String, Vec<f32>)> = Vec::new();
     for (index, slice) in map.slices.iter().enumerate() {
         let names = channel_names(&format!("slice_{index:02}"));
-        for (component, name) in names.iter().enumerate() {
-            let values: Vec<f32> = slice.pixels.iter().map(|p| p[component]).collect();
-            channels.push(AnyChannel::new(name.as_str(), FlatSamples::F32(values)));
+        for (component, name) in names.into_iter().enumerate() {
+            planes.push((name, slice.pixels.iter().map(|p| p[component]).collect()));
         }
     }
+    let slice_planes = planes.len();
     if let Some(compressed) = compressed {
         for parameter in 0..compressed.metadata.model.parameters_per_channel() {
             let names = channel_names(&format!("param_{parameter}"));
-            for (component, name) in names.iter().enumerate() {
-                let values = compressed.planes[parameter * 3 + component].clone();
-                channels.push(AnyChannel::new(name.as_str(), FlatSamples::F32(values)));
+            for (component, name) in names.into_iter().enumerate() {
+                planes.push((name, compressed.planes[parameter * 3 + component].clone()));
             }
         }
     }
+    // Half floats where they lose nothing: the slices all at once (one type for the map), the
+    // parameters plane by plane.
+    let slices_half = planes[..slice_planes]
+        .iter()
+        .all(|(_, values)| is_half_exact(values));
+    let channels: Vec<AnyChannel<FlatSamples>> = planes
+        .into_iter()
+        .enumerate()
+        .map(|(index, (name, values))| {
+            let half = if index < slice_planes {
+                slices_half
+            } else {
+                is_half_exact(&values)
+            };
+            let samples = if half {
+                FlatSamples::F16(values.into_iter().map(f16::from_f32).collect())
+            } else {
+                FlatSamples::F32(values)
+            };
+            AnyChannel::new(name.as_str(), samples)
+        })
+        .collect();
     let mut attributes = LayerAttributes::default();
     let text = |value: String| {
         Text::new_or_none(&value)

@@ -269,8 +269,9 @@ fn fill_export(
                     &path,
                     format,
                     format!(
-                        "one single-part OpenEXR, 32-bit float: layers slice_00 .. slice_{:02} \
-                         (channels slice_NN.R/G/B){}; metadata in the `shadingmap` attributes",
+                        "one single-part OpenEXR, half floats where the values are (32-bit \
+                         otherwise): layers slice_00 .. slice_{:02} (channels slice_NN.R/G/B){}; \
+                         metadata in the `shadingmap` attributes",
                         slices - 1,
                         if compressed.is_some() {
                             " and param_0 .. (the compressed parameters)"

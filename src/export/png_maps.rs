@@ -10,7 +10,7 @@ use serde::Serialize;
 use crate::color::linear_to_srgb;
 use crate::compress::CompressedMap;
 use crate::error::Result;
-use crate::io::png_image::{write_png_rgb16, write_png_rgb8};
+use crate::io::png_image::{write_png_tagged, PngCodes, PngSamples};
 use crate::shading_map::ShadingMap;
 
 /// Bits a channel.
@@ -36,8 +36,14 @@ pub struct PlaneRange {
     pub high: f32,
 }
 
-/// Writes codes in [0, 1] (three a pixel) at the depth.
-fn write_png(path: &Path, width: u32, height: u32, unit: &[f32], depth: PngDepth) -> Result<()> {
+/// Writes codes in [0, 1] (three a pixel) at the depth, tagged with what they are.
+fn write_png(
+    path: &Path,
+    size: (u32, u32),
+    unit: &[f32],
+    depth: PngDepth,
+    tag: PngCodes,
+) -> Result<()> {
     let largest = depth.largest_code();
     match depth {
         PngDepth::Eight => {
@@ -45,14 +51,14 @@ fn write_png(path: &Path, width: u32, height: u32, unit: &[f32], depth: PngDepth
                 .iter()
                 .map(|v| (v.clamp(0.0, 1.0) * largest).round() as u8)
                 .collect();
-            write_png_rgb8(path, width, height, &bytes)
+            write_png_tagged(path, size, PngSamples::Eight(&bytes), tag)
         }
         PngDepth::Sixteen => {
             let codes: Vec<u16> = unit
                 .iter()
                 .map(|v| (v.clamp(0.0, 1.0) * largest).round() as u16)
                 .collect();
-            write_png_rgb16(path, width, height, codes)
+            write_png_tagged(path, size, PngSamples::Sixteen(&codes), tag)
         }
     }
 }
@@ -78,7 +84,13 @@ pub fn write_slice_pngs(
             .flat_map(|p| (*p / scale).to_array().map(linear_to_srgb))
             .collect();
         let path = folder.join(format!("slice_{index:02}.png"));
-        write_png(&path, map.width(), map.height(), &unit, depth)?;
+        write_png(
+            &path,
+            (map.width(), map.height()),
+            &unit,
+            depth,
+            PngCodes::Srgb,
+        )?;
         files.push(path);
     }
     Ok((files, scale))
@@ -122,7 +134,13 @@ pub fn write_parameter_pngs(
             }
         }
         let path = folder.join(format!("param_{parameter}.png"));
-        write_png(&path, metadata.width, metadata.height, &unit, depth)?;
+        write_png(
+            &path,
+            (metadata.width, metadata.height),
+            &unit,
+            depth,
+            PngCodes::Linear,
+        )?;
         files.push(path);
     }
     Ok((files, ranges))

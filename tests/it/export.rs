@@ -277,6 +277,11 @@ fn the_export_folder_holds_every_format_each_read_by_its_own_reader() {
     for texel in [0, 17, 1599] {
         assert_eq!(samples[texel], map.slices[3].pixels[texel].y);
     }
+    // The map came from a half-float file: its slices are stored as halves, losing nothing.
+    assert!(matches!(
+        channel.sample_data,
+        exr::prelude::FlatSamples::F16(_)
+    ));
 
     // PNGs: 16 bits, the map's size, decoded by the image crate.
     let slice = image::open(export.join("slices/slice_04.png")).unwrap();
@@ -287,6 +292,22 @@ fn the_export_folder_holds_every_format_each_read_by_its_own_reader() {
     let decoded = srgb_to_linear(code as f32 / 65535.0) * scale;
     assert!((decoded - map.slices[4].pixels[7 * 40 + 5].y).abs() < 1e-3);
     assert!(image::open(export.join("parameters/param_1.png")).is_ok());
+    // The chunks say what the codes are: sRGB colour for slices, linear codes for parameters.
+    let info_of = |file: &str| {
+        let decoder = png::Decoder::new(std::io::BufReader::new(
+            std::fs::File::open(export.join(file)).unwrap(),
+        ));
+        decoder.read_info().unwrap().info().clone()
+    };
+    let slice_info = info_of("slices/slice_04.png");
+    assert!(slice_info.srgb.is_some(), "no sRGB chunk");
+    let parameter_info = info_of("parameters/param_1.png");
+    assert!(parameter_info.srgb.is_none());
+    assert_eq!(
+        parameter_info.source_gamma,
+        Some(png::ScaledFloat::new(1.0)),
+        "no gAMA of 1.0"
+    );
 }
 
 #[test]
@@ -458,7 +479,9 @@ fn block_compressed_maps_decode_within_the_error_the_export_reports() {
         let last = map.slices[2].pixels.len() - 1;
         map.slices[2].pixels[last] = Vec3::ZERO;
         for (encoding, format, worst) in [
-            (MapEncoding::Bc6h, Format::BC6H_UFLOAT_BLOCK, 0.05),
+            // The HDR texel of 40 shares a 4x4 block with texels of 0.1 to 1, whose steps it
+            // makes coarse: on a 5x3 map that block is half the map.
+            (MapEncoding::Bc6h, Format::BC6H_UFLOAT_BLOCK, 0.25),
             (MapEncoding::Bc7, Format::BC7_SRGB_BLOCK, 0.05),
             // Linear codes spread over 0..40 (the HDR texel): steps of 0.16 radiance.
             (MapEncoding::Linear8, Format::R8G8B8A8_UNORM, 0.1),
