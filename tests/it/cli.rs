@@ -61,6 +61,26 @@ fn quiet_says_nothing_but_what_went_wrong() {
 }
 
 #[test]
+fn info_reads_a_map_from_standard_input() {
+    let root = tempfile::tempdir().unwrap();
+    let capture = root.path().join("capture");
+    common::write_lp_capture(&capture, &common::ten_levels(), (24, 24));
+    let output = root.path().join("material");
+    let (success, _, stderr) =
+        common::shadingmap(&["build", text(&capture), "-o", text(&output), "--size", "16"]);
+    assert!(success, "{stderr}");
+    let map = std::fs::File::open(output.join("shading_map.exr")).unwrap();
+    let piped = std::process::Command::new(env!("CARGO_BIN_EXE_shadingmap"))
+        .args(["info", "-"])
+        .stdin(map)
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&piped.stdout);
+    assert!(piped.status.success(), "{piped:?}");
+    assert!(stdout.starts_with("16x16 texels"), "{stdout}");
+}
+
+#[test]
 fn generate_build_info_and_render_work_together() {
     let folder = tempfile::tempdir().unwrap();
     let capture = folder.path().join("capture");

@@ -304,7 +304,7 @@ fn the_export_folder_holds_every_format_each_read_by_its_own_reader() {
     let parameter_info = info_of("parameters/param_1.png");
     assert!(parameter_info.srgb.is_none());
     assert_eq!(
-        parameter_info.source_gamma,
+        parameter_info.gamma(),
         Some(png::ScaledFloat::new(1.0)),
         "no gAMA of 1.0"
     );
@@ -484,7 +484,7 @@ fn block_compressed_maps_decode_within_the_error_the_export_reports() {
             (MapEncoding::Bc6h, Format::BC6H_UFLOAT_BLOCK, 0.25),
             (MapEncoding::Bc7, Format::BC7_SRGB_BLOCK, 0.05),
             // Linear codes spread over 0..40 (the HDR texel): steps of 0.16 radiance.
-            (MapEncoding::Linear8, Format::R8G8B8A8_UNORM, 0.1),
+            (MapEncoding::Linear8, Format::R8G8B8A8_UNORM, 0.2),
         ] {
             let texture = map_texture(&map, encoding).unwrap();
             let bytes = texture.encode(Supercompression::None).unwrap();

@@ -45,7 +45,8 @@ pub enum Command {
     Generate(GenerateArgs),
     /// Compress a shading map into a few parameters per texel and channel (paper section 5).
     Compress(CompressArgs),
-    /// Measure speed against error: `bench compress`.
+    /// Measure speed against error: `bench compress`, `synth`, `synth-sizes`, `synth-search`,
+    /// `render`, `build` or `editor`.
     #[cfg(feature = "lab")]
     Bench(BenchArgs),
     /// Make a shading map tile seamlessly, at any size, by joint patch-based synthesis.
@@ -448,7 +449,7 @@ pub struct RenderArgs {
 
 #[derive(clap::Args)]
 pub struct InfoArgs {
-    /// A shading map (.exr).
+    /// A shading map (.exr), or - to read it from standard input.
     pub map: PathBuf,
     /// Print JSON instead of text.
     #[arg(long)]

@@ -148,10 +148,11 @@ fn print_build(report: &BuildReport, output: &Path, started: Instant) -> Result<
     for warning in &report.warnings {
         tell!("warning: {warning}");
     }
+    // In the order the work happened: the lights chosen, then the tiling.
+    say!("{}", report.selection.describe());
     if let Some(tile) = &report.tile {
         say!("{}", tile.describe());
     }
-    say!("{}", report.selection.describe());
     if let Some(choice) = &report.slice_choice {
         say!(
             "{} slices: the fewest whose map reproduces the photographs within RMS {} (it \
@@ -372,13 +373,37 @@ fn render_gpu(_: &Material, _: &RenderSettings) -> Result<(shadingmap::LinearIma
 }
 
 pub fn info(args: InfoArgs) -> Result<()> {
-    let summary = MapSummary::of(&read_shading_map(&args.map)?);
+    let map = if args.map.as_os_str() == "-" {
+        read_standard_input_map()?
+    } else {
+        read_shading_map(&args.map)?
+    };
+    let summary = MapSummary::of(&map);
     if args.json {
         say!("{}", serde_json::to_string_pretty(&summary)?);
     } else {
         say!("{}", summary.describe());
     }
     Ok(())
+}
+
+/// A map piped in (`shadingmap info - < map.exr`): copied to a temporary file first, as the
+/// EXR reader seeks.
+fn read_standard_input_map() -> Result<shadingmap::AzimuthSectors> {
+    let path = std::env::temp_dir().join(format!("shadingmap-stdin-{}.exr", std::process::id()));
+    let copied = std::fs::File::create(&path)
+        .and_then(|mut file| std::io::copy(&mut std::io::stdin().lock(), &mut file));
+    let map = copied
+        .map_err(anyhow::Error::from)
+        .and_then(|_| read_shading_map(&path).map_err(Into::into));
+    let _ = std::fs::remove_file(&path);
+    map.map_err(|e| {
+        let text = e.to_string();
+        anyhow::anyhow!(
+            "{}",
+            text.replace(&path.display().to_string(), "standard input")
+        )
+    })
 }
 
 pub fn generate(args: GenerateArgs) -> Result<()> {
@@ -451,17 +476,15 @@ fn compress_checked(args: CompressArgs) -> Result<()> {
     let errors = fit_errors(&material, &compressed);
     // The side output only once the main one is in place.
     write_compressed_map(&args.output, &compressed)?;
-    if let Some(path) = &args.error_map {
-        let (heat, scale) = error_heat_map(&errors.per_texel);
-        let (width, height) = material.size();
-        write_png_rgb8(path, width, height, &heat)?;
-        let over = if sectors > 1 {
-            " over every sector"
-        } else {
-            ""
-        };
-        say!("wrote {} (white at RMS {scale:.5}{over})", path.display());
-    }
+    let heat_map = match &args.error_map {
+        Some(path) => {
+            let (heat, scale) = error_heat_map(&errors.per_texel);
+            let (width, height) = material.size();
+            write_png_rgb8(path, width, height, &heat)?;
+            Some((path, scale))
+        }
+        None => None,
+    };
     let per_sector = match sectors {
         1 => String::new(),
         count => format!(" per sector, {count} sectors fitted alone"),
@@ -476,6 +499,14 @@ fn compress_checked(args: CompressArgs) -> Result<()> {
         errors.total.psnr_db,
         args.output.display()
     );
+    if let Some((path, scale)) = heat_map {
+        let over = if sectors > 1 {
+            " over every sector"
+        } else {
+            ""
+        };
+        say!("wrote {} (white at RMS {scale:.5}{over})", path.display());
+    }
     Ok(())
 }
 
