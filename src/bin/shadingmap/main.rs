@@ -12,6 +12,7 @@ mod export;
 mod output;
 mod outputs;
 mod shell_help;
+mod synth_command;
 
 use std::time::Duration;
 
@@ -52,7 +53,7 @@ fn main() {
         Command::Compress(args) => commands::compress(args),
         #[cfg(feature = "lab")]
         Command::Bench(args) => bench::bench(args),
-        Command::Synth(args) => commands::synth(args),
+        Command::Synth(args) => synth_command::synth(args),
         #[cfg(feature = "lab")]
         Command::Eval(args) => eval::eval(args),
         Command::Export(args) => export::export(args),
