@@ -28,8 +28,9 @@ pub fn quantize_plane(values: &mut [f32], precision: Precision) -> PlaneScale {
         Precision::F32 => PlaneScale::IDENTITY,
         Precision::F16 => {
             let largest = values.iter().fold(0.0f32, |m, v| m.max(v.abs()));
+            // At least the smallest normal float (a power of two too), which the reader takes.
             let scale = if largest > 0.0 && largest.is_finite() {
-                largest.log2().ceil().exp2()
+                largest.log2().ceil().exp2().max(f32::MIN_POSITIVE)
             } else {
                 1.0
             };
@@ -49,7 +50,7 @@ pub fn quantize_plane(values: &mut [f32], precision: Precision) -> PlaneScale {
             }
             // A constant plane still needs a non-zero scale to decode.
             let scale = if high > low {
-                (high - low) / 255.0
+                ((high - low) / 255.0).max(f32::MIN_POSITIVE)
             } else {
                 1.0
             };

@@ -54,7 +54,9 @@ pub fn encode_level(image: &LinearImage, format: BlockFormat, scale: f32) -> Vec
                     let mut texels = Vec::with_capacity(width as usize * 4 * 8);
                     for y in y0..y0 + 4 {
                         for x in 0..width {
-                            let p = padded_texel(image, x, y);
+                            // The kernel reads half bit patterns as unsigned integers: a
+                            // negative zero (0x8000) would encode as the brightest value.
+                            let p = padded_texel(image, x, y).max(Vec3::ZERO);
                             for value in [p.x, p.y, p.z, 1.0] {
                                 texels.extend_from_slice(&f16::from_f32(value).to_le_bytes());
                             }

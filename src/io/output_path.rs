@@ -76,6 +76,9 @@ pub fn destination(path: &Path) -> std::result::Result<Destination, String> {
             let real = std::fs::canonicalize(path).map_err(|e| e.to_string())?;
             Ok(Destination::Replaced(real))
         }
+        Ok(metadata) if is_socket(&metadata) => {
+            Err("it is a socket, which no file can be written into: expected a file name".into())
+        }
         Ok(_) => Ok(Destination::WrittenThrough(path.to_path_buf())),
         Err(error) if error.kind() == std::io::ErrorKind::NotFound => {
             Ok(Destination::Replaced(dangling_link_target(path)?))
@@ -303,6 +306,17 @@ fn lexically_resolved(path: &Path) -> PathBuf {
             }
             path
         })
+}
+
+#[cfg(unix)]
+fn is_socket(metadata: &std::fs::Metadata) -> bool {
+    use std::os::unix::fs::FileTypeExt;
+    metadata.file_type().is_socket()
+}
+
+#[cfg(not(unix))]
+fn is_socket(_: &std::fs::Metadata) -> bool {
+    false
 }
 
 /// Whether the folder `path` is a mount point: on another device than its parent.

@@ -36,9 +36,9 @@ pub fn write_png_rgb16(path: &Path, width: u32, height: u32, rgb: Vec<u16>) -> R
     })
 }
 
-/// What a PNG's codes are, as its chunks say: sRGB-encoded colour (`sRGB`, with the `gAMA`
-/// and `cHRM` a reader without sRGB support falls back on), or linear codes that are not a
-/// colour (`gAMA` of 1.0, so no reader applies a display curve to them).
+/// What a PNG's codes are, as its chunks say: sRGB-encoded colour (the `sRGB` chunk), or
+/// linear codes that are not a colour (`gAMA` of 1.0, so no reader applies a display curve to
+/// them).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum PngCodes {
     Srgb,

@@ -81,6 +81,39 @@ fn info_reads_a_map_from_standard_input() {
 }
 
 #[test]
+fn a_reader_that_goes_away_keeps_the_outputs_and_two_standard_outputs_are_refused() {
+    let root = tempfile::tempdir().unwrap();
+    let capture = root.path().join("capture");
+    common::write_lp_capture(&capture, &common::ten_levels(), (24, 24));
+    let output = root.path().join("material");
+    // `build ... | grep -q wrote`: the reader leaves at once; the build still lands whole.
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_shadingmap"))
+        .args(["build", text(&capture), "-o", text(&output), "--size", "16"])
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take());
+    let status = child.wait().unwrap();
+    assert!(matches!(status.code(), Some(0 | 141)), "{status:?}");
+    assert!(output.join("material.json").is_file());
+    assert!(output.join("shading_map.exr").is_file());
+    let map = output.join("shading_map.exr");
+    let (success, _, stderr) = common::shadingmap(&[
+        "compress",
+        text(&map),
+        "-o",
+        "-",
+        "--error-map",
+        "/dev/stdout",
+    ]);
+    assert!(
+        !success && stderr.contains("already goes to standard output"),
+        "{stderr}"
+    );
+}
+
+#[test]
 fn generate_build_info_and_render_work_together() {
     let folder = tempfile::tempdir().unwrap();
     let capture = folder.path().join("capture");

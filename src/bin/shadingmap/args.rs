@@ -234,7 +234,8 @@ pub struct ExportArgs {
     #[arg(long, default_value = "zstd")]
     pub supercompression: SupercompressionArg,
     /// The zstd level, 1 (fast) to 22 (small).
-    #[arg(long, default_value_t = shadingmap::export::DEFAULT_ZSTD_LEVEL)]
+    #[arg(long, default_value_t = shadingmap::export::DEFAULT_ZSTD_LEVEL,
+        value_parser = clap::value_parser!(i32).range(1..=22))]
     pub zstd_level: i32,
     /// Bits a channel of the PNGs: 8 or 16.
     #[arg(long, default_value_t = 16)]

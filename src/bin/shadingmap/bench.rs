@@ -20,7 +20,7 @@ pub fn bench(args: BenchArgs) -> Result<()> {
         .file("--json", &args.json, &["json"])
         .file("--markdown", &args.markdown, &["md"])
         .file("--plot", &args.plot, &["png"]);
-    outputs.write(|| match args.suite {
+    outputs.check_then(|| match args.suite {
         Suite::Compress => compress(args),
         Suite::Synth => synth(args),
         Suite::SynthSizes => synth_sizes(args),

@@ -385,8 +385,17 @@ pub fn info(args: InfoArgs) -> Result<()> {
 /// A map piped in (`shadingmap info - < map.exr`): copied to a temporary file first, as the
 /// EXR reader seeks.
 fn read_standard_input_map() -> Result<shadingmap::AzimuthSectors> {
-    let path = std::env::temp_dir().join(format!("shadingmap-stdin-{}.exr", std::process::id()));
-    let copied = std::fs::File::create(&path)
+    // A fresh name of ours, made new (never through a link someone left there), which a
+    // later run reclaims if this one is killed.
+    let path = shadingmap::io::leftovers::temporary_in(
+        &std::env::temp_dir(),
+        Path::new("standard-input.exr"),
+        shadingmap::io::leftovers::TemporaryKind::Written,
+    );
+    let copied = std::fs::OpenOptions::new()
+        .write(true)
+        .create_new(true)
+        .open(&path)
         .and_then(|mut file| std::io::copy(&mut std::io::stdin().lock(), &mut file));
     let map = copied
         .map_err(anyhow::Error::from)

@@ -58,6 +58,10 @@ fn main() {
         Command::Eval(args) => eval::eval(args),
         Command::Export(args) => export::export(args),
     };
+    if outcome.is_ok() && output::pipe_closed() {
+        // As `cat` or `seq` end when their reader goes: quietly, with SIGPIPE's status.
+        std::process::exit(141);
+    }
     if let Err(error) = outcome {
         if StdoutError::is_closed_pipe(&error) {
             // As `cat` or `seq` end when their reader goes: quietly, with SIGPIPE's status.

@@ -49,10 +49,27 @@ pub fn stdout_line(line: fmt::Arguments) -> Result<(), StdoutError> {
     if let Err(message) = shadingmap::io::output_path::standard_output_handle() {
         return Err(StdoutError(std::io::Error::other(message)));
     }
+    if PIPE_CLOSED.load(std::sync::atomic::Ordering::Relaxed) {
+        return Ok(());
+    }
     let mut stdout = std::io::stdout().lock();
-    writeln!(stdout, "{line}")
-        .and_then(|()| stdout.flush())
-        .map_err(StdoutError)
+    match writeln!(stdout, "{line}").and_then(|()| stdout.flush()) {
+        // The reader went away (`build ... | grep -q wrote`): the work goes on and its outputs
+        // are kept; the command ends with SIGPIPE's status once done (`pipe_closed`).
+        Err(error) if error.kind() == std::io::ErrorKind::BrokenPipe => {
+            PIPE_CLOSED.store(true, std::sync::atomic::Ordering::Relaxed);
+            Ok(())
+        }
+        outcome => outcome.map_err(StdoutError),
+    }
+}
+
+/// Set when standard output's reader went away.
+static PIPE_CLOSED: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+
+/// Whether standard output's reader went away while the command ran.
+pub fn pipe_closed() -> bool {
+    PIPE_CLOSED.load(std::sync::atomic::Ordering::Relaxed)
 }
 
 /// A bench's progress row: a failure to show it is left for the next line outside the bench

@@ -10,7 +10,7 @@ use shadingmap::io::atomic::{
     refuse_overwriting_input,
 };
 use shadingmap::io::output_path::{
-    check_extension, check_output_file, check_output_folder, real_folder,
+    check_extension, check_output_file, check_output_folder, destination, real_folder, Destination,
 };
 
 /// Whether a folder is one this tool wrote (and may replace).
@@ -104,6 +104,14 @@ impl Outputs {
         all_or_none(work)
     }
 
+    /// Checks every output, then runs `work` writing as it goes: for work that reads back
+    /// files it writes on the way (the benches' scratch captures and projects, which the
+    /// editor's bench hands to child processes), whose one output is its report at the end.
+    pub fn check_then<T>(self, work: impl FnOnce() -> Result<T>) -> Result<T> {
+        self.check()?;
+        work()
+    }
+
     /// The outputs against the inputs and each other first (the most telling refusal), then
     /// each on its own.
     fn check(&self) -> Result<()> {
@@ -141,6 +149,18 @@ impl Outputs {
     }
 
     fn check_relations(&self) -> Result<()> {
+        let to_standard_output: Vec<&str> = self
+            .files
+            .iter()
+            .filter(|(_, path, _)| matches!(destination(path), Ok(Destination::StandardOutput)))
+            .map(|(option, _, _)| *option)
+            .collect();
+        if let [first, second, ..] = to_standard_output[..] {
+            bail!(
+                "invalid {second}: {first} already goes to standard output, and two outputs \
+                 there would run into each other; expected another file for one of them"
+            );
+        }
         let all: Vec<(&str, &PathBuf)> = self
             .files
             .iter()
