@@ -107,6 +107,7 @@ impl Outputs {
     /// Checks every output, then runs `work` writing as it goes: for work that reads back
     /// files it writes on the way (the benches' scratch captures and projects, which the
     /// editor's bench hands to child processes), whose one output is its report at the end.
+    #[cfg(feature = "lab")]
     pub fn check_then<T>(self, work: impl FnOnce() -> Result<T>) -> Result<T> {
         self.check()?;
         work()
