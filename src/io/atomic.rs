@@ -13,7 +13,7 @@ use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
 use super::leftovers::{reclaim_leftovers, temporary_in, TemporaryKind};
-use super::output_path::{destination, real_folder, write_through, Destination};
+use super::output_path::{destination, folder_of, real_folder, write_through, Destination};
 pub use super::same_path::{
     refuse_folder_holding_input, refuse_one_path_for_two_outputs, refuse_overwriting_input,
     same_path,
@@ -160,13 +160,6 @@ pub fn write_atomically(
     })
 }
 
-fn folder_of(file: &Path) -> PathBuf {
-    match file.parent() {
-        Some(parent) if !parent.as_os_str().is_empty() => parent.to_path_buf(),
-        _ => PathBuf::from("."),
-    }
-}
-
 /// Writes bytes atomically.
 pub fn write_bytes_atomically(path: &Path, bytes: &[u8]) -> Result<()> {
     write_atomically(path, |temporary| {
@@ -190,6 +183,34 @@ pub fn replace_folder_atomically<T>(
         path: path.to_path_buf(),
         message,
     };
+    let real = check_replaceable_folder(path, (is_ours, ours))?;
+    let parent = folder_of(&real);
+    std::fs::create_dir_all(&parent).map_err(|e| write_error(e.to_string()))?;
+    if !is_inside_temporary(&real) {
+        reclaim_leftovers(&parent);
+    }
+    let temporary = Temporary::register(temporary_in(&parent, &real, TemporaryKind::Written));
+    std::fs::create_dir(temporary.path()).map_err(|e| write_error(e.to_string()))?;
+    let value = fill(temporary.path())?;
+    finish(Commit {
+        temporary,
+        named: path.to_path_buf(),
+        placement: Placement::SwapFolder(real),
+    })?;
+    Ok(value)
+}
+
+/// Checks that the folder `path` may be replaced as a whole (see [`replace_folder_atomically`],
+/// which checks it again when it writes; the CLI checks it before the work): it is not there,
+/// empty, or one `is_ours` takes. Returns the folder it names (through links).
+pub fn check_replaceable_folder(
+    path: &Path,
+    (is_ours, ours): (&dyn Fn(&Path) -> bool, &str),
+) -> Result<PathBuf> {
+    let write_error = |message: String| Error::Write {
+        path: path.to_path_buf(),
+        message,
+    };
     let real = real_folder(path).map_err(write_error)?;
     if real.symlink_metadata().is_ok() {
         if !real.is_dir() {
@@ -208,20 +229,7 @@ pub fn replace_folder_atomically<T>(
             )));
         }
     }
-    let parent = folder_of(&real);
-    std::fs::create_dir_all(&parent).map_err(|e| write_error(e.to_string()))?;
-    if !is_inside_temporary(&real) {
-        reclaim_leftovers(&parent);
-    }
-    let temporary = Temporary::register(temporary_in(&parent, &real, TemporaryKind::Written));
-    std::fs::create_dir(temporary.path()).map_err(|e| write_error(e.to_string()))?;
-    let value = fill(temporary.path())?;
-    finish(Commit {
-        temporary,
-        named: path.to_path_buf(),
-        placement: Placement::SwapFolder(real),
-    })?;
-    Ok(value)
+    Ok(real)
 }
 
 /// Puts the filled folder `made` in place of `target`, moving any old one aside first.

@@ -194,10 +194,7 @@ pub fn check_output_file(path: &Path) -> Result<()> {
         return Ok(());
     };
     check_component_lengths(&file).map_err(error)?;
-    let folder = match file.parent() {
-        Some(parent) if !parent.as_os_str().is_empty() => parent.to_path_buf(),
-        _ => PathBuf::from("."),
-    };
+    let folder = folder_of(&file);
     if !folder.is_dir() {
         return Err(error(format!(
             "its folder {} does not exist: expected an existing folder (make it first)",
@@ -243,10 +240,7 @@ pub fn check_output_folder(path: &Path) -> Result<()> {
             "it exists and is not a folder: expected a folder to write the outputs into".into(),
         ));
     }
-    let mut parent = match real.parent() {
-        Some(parent) if !parent.as_os_str().is_empty() => parent.to_path_buf(),
-        _ => PathBuf::from("."),
-    };
+    let mut parent = folder_of(&real);
     // The write makes missing parents; the first one there must take them.
     while !parent.exists() {
         match parent.parent() {
@@ -261,6 +255,14 @@ pub fn check_output_folder(path: &Path) -> Result<()> {
         )));
     }
     check_writable(&parent, &real).map_err(error)
+}
+
+/// The folder a file at `file` lies in (`.` for a bare name).
+pub fn folder_of(file: &Path) -> PathBuf {
+    match file.parent() {
+        Some(parent) if !parent.as_os_str().is_empty() => parent.to_path_buf(),
+        _ => PathBuf::from("."),
+    }
 }
 
 /// The folder a write to `path` replaces: through a symbolic link to the folder it names, so

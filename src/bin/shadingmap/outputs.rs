@@ -6,8 +6,8 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{bail, Result};
 use shadingmap::io::atomic::{
-    all_or_none, refuse_folder_holding_input, refuse_one_path_for_two_outputs,
-    refuse_overwriting_input,
+    all_or_none, check_replaceable_folder, refuse_folder_holding_input,
+    refuse_one_path_for_two_outputs, refuse_overwriting_input,
 };
 use shadingmap::io::output_path::{
     check_extension, check_output_file, check_output_folder, destination, real_folder, Destination,
@@ -136,15 +136,7 @@ impl Outputs {
             refuse_inside_material(folder)?;
         }
         for (folder, is_ours, ours) in &self.ours {
-            let real = real_folder(folder).unwrap_or_else(|_| folder.clone());
-            let holds_something = std::fs::read_dir(&real).is_ok_and(|mut e| e.next().is_some());
-            if holds_something && !is_ours(&real) {
-                bail!(
-                    "cannot write {}: the folder holds other files than {ours}, so it is not an \
-                     output of this tool: choose a new or empty folder (nothing was changed)",
-                    folder.display()
-                );
-            }
+            check_replaceable_folder(folder, (is_ours, ours))?;
         }
         Ok(())
     }
@@ -203,24 +195,10 @@ impl Outputs {
 
 /// Whether `path` lies strictly inside `folder`, through links and `..`.
 fn lies_inside(path: &Path, folder: &Path) -> bool {
-    match (resolved(path), resolved(folder)) {
+    // Through links and `..`, the missing part of a path taken as written.
+    match (real_folder(path).ok(), real_folder(folder).ok()) {
         (Some(path), Some(folder)) => path != folder && path.starts_with(folder),
         _ => false,
-    }
-}
-
-/// `path` with every link and `..` in its existing part resolved: the deepest ancestor that
-/// exists, made canonical, and the rest of the path after it.
-fn resolved(path: &Path) -> Option<PathBuf> {
-    let absolute = std::path::absolute(real_folder(path).ok()?).ok()?;
-    let mut rest = Vec::new();
-    let mut existing = absolute.as_path();
-    loop {
-        if let Ok(real) = std::fs::canonicalize(existing) {
-            return Some(rest.iter().rev().fold(real, |path, name| path.join(name)));
-        }
-        rest.push(existing.file_name()?.to_os_string());
-        existing = existing.parent()?;
     }
 }
 
@@ -228,7 +206,7 @@ fn resolved(path: &Path) -> Option<PathBuf> {
 /// build there replaces the material folder as a whole and the output with it, and the output
 /// can replace a part of the material (`synth --tiled-preview MATERIAL/slices`).
 fn refuse_inside_material(folder: &Path) -> Result<()> {
-    let Some(real) = resolved(folder) else {
+    let Ok(real) = real_folder(folder) else {
         return Ok(());
     };
     for ancestor in real.ancestors().skip(1) {
