@@ -9,13 +9,45 @@ use crate::error::{Error, Result};
 /// 1e6) stays far below f32's range.
 pub const MAX_RHO: f32 = 1e10;
 
-/// Rho, the shade factor of Eq. 2: above 0, at most [`MAX_RHO`].
+/// The smallest shade factor rho anything accepts: far below the rho of the dimmest map
+/// `build` makes (a_max 1e-12, times pi over a cosine, over the largest BRDF a fit gives), and
+/// an f32 of full precision (a subnormal rho would render with a few bits).
+pub const MIN_RHO: f32 = 1e-30;
+
+/// Rho, the shade factor of Eq. 2: from [`MIN_RHO`] to [`MAX_RHO`].
 pub fn check_rho(rho: f32) -> Result<()> {
-    if !(rho.is_finite() && rho > 0.0 && rho <= MAX_RHO) {
+    check_rho_wide(rho as f64, rho, &shown(rho as f64))
+}
+
+/// A number as a message shows it: very large and very small ones in exponent form.
+fn shown(value: f64) -> String {
+    if value != 0.0 && value.is_finite() && !(1e-4..1e6).contains(&value.abs()) {
+        format!("{value:e}")
+    } else {
+        format!("{value}")
+    }
+}
+
+/// Rho as typed (`--rho 1e-300`): checked before it becomes an f32, so a value that would
+/// round to 0 or overflow is named as written.
+pub fn rho_from_text(text: &str) -> Result<f32> {
+    let wide: f64 = text.trim().parse().map_err(|_| {
+        Error::parameter(
+            "rho",
+            text,
+            format!("a number from {MIN_RHO:e} to {MAX_RHO:e}"),
+        )
+    })?;
+    check_rho_wide(wide, wide as f32, text.trim())?;
+    Ok(wide as f32)
+}
+
+fn check_rho_wide(wide: f64, rho: f32, shown: &str) -> Result<()> {
+    if !(wide.is_finite() && wide >= MIN_RHO as f64 && rho <= MAX_RHO) {
         return Err(Error::parameter(
             "rho",
-            rho,
-            format!("a number above 0, at most {MAX_RHO:e}"),
+            shown,
+            format!("a number from {MIN_RHO:e} to {MAX_RHO:e}"),
         ));
     }
     Ok(())
@@ -55,10 +87,17 @@ mod tests {
 
     #[test]
     fn each_value_has_one_range() {
-        for bad in [f32::NAN, 0.0, -1.0, 1e11, f32::INFINITY] {
+        for bad in [f32::NAN, 0.0, -1.0, 1e11, f32::INFINITY, 1e-40] {
             assert!(check_rho(bad).is_err(), "rho {bad}");
         }
         check_rho(MAX_RHO).unwrap();
+        check_rho(MIN_RHO).unwrap();
+        // Typed values that an f32 would round to 0 or to infinity are named as written.
+        for (typed, named) in [("1e-300", "1e-300"), ("1e300", "1e300"), ("x", "x")] {
+            let message = rho_from_text(typed).unwrap_err().to_string();
+            assert!(message.contains(named), "{message}");
+        }
+        assert_eq!(rho_from_text("2.5").unwrap(), 2.5);
         for bad in [f32::NAN, 90.5, -91.0] {
             assert!(check_elevation("light elevation", bad).is_err(), "{bad}");
         }

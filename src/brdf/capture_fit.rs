@@ -17,6 +17,7 @@ use crate::capture::LightDirection;
 
 /// A BRDF and rho fitted to a capture's average radiances.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct CaptureBrdf {
     #[serde(with = "crate::serde_text")]
     pub brdf: BrdfModel,

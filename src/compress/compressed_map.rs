@@ -17,6 +17,7 @@ use crate::shading_map::{bilinear_wrapped, ShadingMap, ShadingSource};
 
 /// What a compressed map's file stores beside its parameter planes.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct CompressedMetadata {
     pub model: CompressionModel,
     pub precision: Precision,

@@ -29,6 +29,9 @@ struct FileMetadata {
     azimuth_sectors_deg: Vec<f32>,
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     other_sectors: Vec<CompressedMetadata>,
+    /// What none took: refused by name.
+    #[serde(flatten, skip_serializing)]
+    unknown: std::collections::BTreeMap<String, serde_json::Value>,
 }
 
 /// Writes a compressed material atomically, in one file: a lone map (or one sector) as the
@@ -52,6 +55,7 @@ pub fn write_compressed_map(
         first: maps[0].metadata.clone(),
         azimuth_sectors_deg: material.recorded_centres_deg(),
         other_sectors: maps[1..].iter().map(|map| map.metadata.clone()).collect(),
+        unknown: Default::default(),
     };
     write_layered_exr(
         path,
@@ -141,7 +145,9 @@ pub fn read_compressed_map(path: &Path) -> LibResult<AzimuthSectors<CompressedMa
         first,
         azimuth_sectors_deg,
         other_sectors,
+        unknown,
     } = serde_json::from_str(&json).map_err(|e| error(format!("corrupt metadata: {e}")))?;
+    crate::io::exr_image::refuse_unknown_fields(&unknown).map_err(error)?;
     let count = azimuth_sectors_deg.len().max(1);
     if count > MAX_SECTORS || other_sectors.len() + 1 != count {
         return Err(error(format!(
@@ -233,6 +239,16 @@ fn read_planes(
                     "layer {name} channel {channel_name} decodes to {value:e}: expected \
                      parameters within +-{MAX_PARAMETER:e}"
                 )));
+            }
+            if metadata.model.is_power() && parameter == 1 {
+                // r^K with K < 0 grows without bound as r nears 0: no fit stores one (they
+                // search K from 0.1 to 16).
+                if let Some(exponent) = values.iter().find(|k| **k < 0.0) {
+                    return Err(error(format!(
+                        "layer {name} channel {channel_name} holds the exponent {exponent:e}: \
+                         expected exponents K of 0 or more (the fits store 0.1 to 16)"
+                    )));
+                }
             }
             planes[plane] = values;
         }

@@ -10,6 +10,7 @@ use super::model::Precision;
 
 /// value = offset + scale * code, for u8 planes; identity (0, 1) otherwise.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct PlaneScale {
     pub offset: f32,
     pub scale: f32,

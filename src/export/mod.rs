@@ -29,7 +29,7 @@ use crate::brdf::BrdfModel;
 use crate::compress::{CompressedMap, CompressedMetadata};
 use crate::error::{Error, Result};
 use crate::io::atomic::{replace_folder_atomically, write_bytes_atomically};
-use crate::pipeline::{is_material_folder, MATERIAL_RECORD};
+use crate::pipeline::{is_material_folder, MATERIAL_RECORD, MATERIAL_WORDS};
 use crate::shading_map::{AzimuthSectors, ShadingMap, ShadingMapMetadata};
 use snippet::{shader_snippet, ShaderLanguage, SnippetSource};
 
@@ -188,11 +188,9 @@ pub fn export_material(
         ));
     }
     let (map, compressed) = (material.first(), compressed.map(AzimuthSectors::first));
-    replace_folder_atomically(
-        folder,
-        (&is_material_folder, "a material (material.json)"),
-        |temporary| fill_export(map, compressed, options, temporary),
-    )
+    replace_folder_atomically(folder, (&is_material_folder, MATERIAL_WORDS), |temporary| {
+        fill_export(map, compressed, options, temporary)
+    })
 }
 
 fn fill_export(

@@ -21,7 +21,28 @@ pub use super::same_path::{
 use crate::error::{Error, Result};
 
 /// Temporary files and folders now being written.
-static TEMPORARIES: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
+static TEMPORARIES: Mutex<Vec<Registered>> = Mutex::new(Vec::new());
+
+/// Held while [`all_or_none`] renames its outputs into place: an interrupt waits for the last
+/// rename, so a command ends with all of its outputs or none of them.
+static COMMITTING: Mutex<()> = Mutex::new(());
+
+/// A temporary in the registry, and the folders made for it (the missing parents of an output
+/// folder), which go with it when it is not put in place.
+struct Registered {
+    path: PathBuf,
+    made_folders: Vec<PathBuf>,
+}
+
+impl Registered {
+    fn remove(&self) {
+        remove_path(&self.path);
+        // Deepest first; a folder that now holds something else stays.
+        for folder in self.made_folders.iter().rev() {
+            let _ = std::fs::remove_dir(folder);
+        }
+    }
+}
 
 thread_local! {
     /// The outputs made inside [`all_or_none`] on this thread, waiting to be put in place.
@@ -50,6 +71,17 @@ enum Placement {
 pub fn all_or_none<T, E: From<Error>>(
     work: impl FnOnce() -> std::result::Result<T, E>,
 ) -> std::result::Result<T, E> {
+    all_or_none_announced(work, |_| Ok(()))
+}
+
+/// [`all_or_none`], with `announce` called once the work succeeded and what is written
+/// through is written, before any file is renamed into place: a report of what was written
+/// (the CLI's `wrote ...` lines) that fails (a full standard output) still leaves no output,
+/// and no line names an output before it is made.
+pub fn all_or_none_announced<T, E: From<Error>>(
+    work: impl FnOnce() -> std::result::Result<T, E>,
+    announce: impl FnOnce(&T) -> std::result::Result<(), E>,
+) -> std::result::Result<T, E> {
     let outermost = DEFERRED.with(|deferred| {
         let mut deferred = deferred.borrow_mut();
         let outermost = deferred.is_none();
@@ -59,20 +91,47 @@ pub fn all_or_none<T, E: From<Error>>(
         outermost
     });
     if !outermost {
-        return work();
+        let value = work()?;
+        announce(&value)?;
+        return Ok(value);
     }
+    // Whichever way `work` ends, a panic included, its held-back outputs leave the thread's
+    // list: dropped there, their temporaries go.
+    let held = HeldBack;
     let outcome = work();
-    let commits = DEFERRED.with(|deferred| deferred.borrow_mut().take().unwrap_or_default());
+    let commits = held.take();
     let value = outcome?;
     // What is written through (a FIFO, a device, standard output) fails most often (a full
     // device, a reader gone) and cannot be taken back: first, before any file is renamed.
     let (through, renamed): (Vec<_>, Vec<_>) = commits
         .into_iter()
         .partition(|commit| matches!(commit.placement, Placement::WriteThrough(_)));
-    for commit in through.into_iter().chain(renamed) {
+    for commit in through {
+        commit.apply()?;
+    }
+    announce(&value)?;
+    let _committing = COMMITTING.lock().unwrap_or_else(|e| e.into_inner());
+    for commit in renamed {
         commit.apply()?;
     }
     Ok(value)
+}
+
+/// The outermost [`all_or_none`]'s claim on this thread's held-back outputs.
+struct HeldBack;
+
+impl HeldBack {
+    fn take(self) -> Vec<Commit> {
+        DEFERRED.with(|deferred| deferred.borrow_mut().take().unwrap_or_default())
+    }
+}
+
+impl Drop for HeldBack {
+    fn drop(&mut self) {
+        // After `take` the list is gone already; on a panic its temporaries are removed here.
+        let commits = DEFERRED.with(|deferred| deferred.borrow_mut().take());
+        drop(commits);
+    }
 }
 
 /// Puts `commit` in place now, or holds it back inside [`all_or_none`] (unless it is written
@@ -97,7 +156,7 @@ fn is_inside_temporary(path: &Path) -> bool {
         .lock()
         .unwrap_or_else(|e| e.into_inner())
         .iter()
-        .any(|temporary| path.starts_with(temporary))
+        .any(|temporary| path.starts_with(&temporary.path))
 }
 
 impl Placement {
@@ -171,12 +230,12 @@ pub fn write_bytes_atomically(path: &Path, bytes: &[u8]) -> Result<()> {
 /// beside it, which then takes the place of the old folder (whose stale files go with it).
 /// Through a symbolic link, the folder it names is replaced and the link stays.
 ///
-/// An existing `path` is replaced only if it is empty or `is_ours` says this tool wrote it (it
-/// holds `material.json`, say): a folder of the user's own files is never deleted. `ours`
-/// names what such a folder holds, for the message.
+/// An existing `path` is replaced only if it is empty or `is_ours` says this tool wrote it (its
+/// `material.json` lists every file in it, say): a folder of the user's own files is never
+/// deleted. `ours` names what such a folder holds, for the message.
 pub fn replace_folder_atomically<T>(
     path: &Path,
-    (is_ours, ours): (&dyn Fn(&Path) -> bool, &str),
+    (is_ours, ours): (&Ownership, &str),
     fill: impl FnOnce(&Path) -> Result<T>,
 ) -> Result<T> {
     let write_error = |message: String| Error::Write {
@@ -185,11 +244,14 @@ pub fn replace_folder_atomically<T>(
     };
     let real = check_replaceable_folder(path, (is_ours, ours))?;
     let parent = folder_of(&real);
-    std::fs::create_dir_all(&parent).map_err(|e| write_error(e.to_string()))?;
+    let made_folders = make_missing_folders(&parent).map_err(|e| write_error(e.to_string()))?;
     if !is_inside_temporary(&real) {
         reclaim_leftovers(&parent);
     }
-    let temporary = Temporary::register(temporary_in(&parent, &real, TemporaryKind::Written));
+    let temporary = Temporary::register_with(
+        temporary_in(&parent, &real, TemporaryKind::Written),
+        made_folders,
+    );
     std::fs::create_dir(temporary.path()).map_err(|e| write_error(e.to_string()))?;
     let value = fill(temporary.path())?;
     finish(Commit {
@@ -200,12 +262,39 @@ pub fn replace_folder_atomically<T>(
     Ok(value)
 }
 
+/// Makes `folder` and its missing parents; returns those it made, outermost first, so a failed
+/// command can remove them again.
+fn make_missing_folders(folder: &Path) -> std::io::Result<Vec<PathBuf>> {
+    let mut missing: Vec<PathBuf> = folder
+        .ancestors()
+        .filter(|ancestor| !ancestor.as_os_str().is_empty())
+        .take_while(|ancestor| ancestor.symlink_metadata().is_err())
+        .map(Path::to_path_buf)
+        .collect();
+    missing.reverse();
+    let mut made = Vec::new();
+    for folder in missing {
+        match std::fs::create_dir(&folder) {
+            Ok(()) => made.push(folder),
+            // Made meanwhile by another writer: theirs, not ours to remove.
+            Err(error) if error.kind() == std::io::ErrorKind::AlreadyExists => {}
+            Err(error) => {
+                for folder in made.iter().rev() {
+                    let _ = std::fs::remove_dir(folder);
+                }
+                return Err(error);
+            }
+        }
+    }
+    Ok(made)
+}
+
 /// Checks that the folder `path` may be replaced as a whole (see [`replace_folder_atomically`],
 /// which checks it again when it writes; the CLI checks it before the work): it is not there,
 /// empty, or one `is_ours` takes. Returns the folder it names (through links).
 pub fn check_replaceable_folder(
     path: &Path,
-    (is_ours, ours): (&dyn Fn(&Path) -> bool, &str),
+    (is_ours, ours): (&Ownership, &str),
 ) -> Result<PathBuf> {
     let write_error = |message: String| Error::Write {
         path: path.to_path_buf(),
@@ -222,21 +311,31 @@ pub fn check_replaceable_folder(
             .map_err(|e| write_error(e.to_string()))?
             .next()
             .is_none();
-        if !empty && !is_ours(&real) {
-            return Err(write_error(format!(
-                "the folder holds other files than {ours}, so it is not an output of this tool: \
-                 choose a new or empty folder (nothing was changed)"
-            )));
+        if !empty {
+            is_ours(&real).map_err(|why| {
+                write_error(format!(
+                    "the folder is not one this tool wrote ({why}), and replacing it would lose \
+                     what it holds: expected a folder of only {ours}, or a new or empty one \
+                     (nothing was changed)"
+                ))
+            })?;
         }
     }
     Ok(real)
 }
 
-/// Puts the filled folder `made` in place of `target`, moving any old one aside first.
+/// Puts the filled folder `made` in place of `target`. An old folder is exchanged with it in
+/// one step where the system can (Linux's `RENAME_EXCHANGE`): a kill at any moment leaves
+/// either the old folder or the new one in place, and the other under a temporary's name,
+/// which later runs reclaim. Elsewhere the old folder is moved aside first.
 fn swap_folder(made: &Path, target: &Path) -> std::result::Result<(), String> {
-    // The swap holds the registry, so an interrupt cannot land between its two renames.
+    // The swap holds the registry, so an interrupt cannot land between its steps.
     let mut registry = TEMPORARIES.lock().unwrap_or_else(|e| e.into_inner());
     let exists = target.symlink_metadata().is_ok();
+    if exists && exchange(made, target).is_ok() {
+        // `made` now holds the old contents and stays registered: dropping it removes them.
+        return Ok(());
+    }
     let old = temporary_in(&folder_of(target), target, TemporaryKind::MovedAside);
     if exists {
         std::fs::rename(target, &old)
@@ -248,7 +347,7 @@ fn swap_folder(made: &Path, target: &Path) -> std::result::Result<(), String> {
         }
         return Err(format!("cannot rename into place: {error}"));
     }
-    registry.retain(|p| p != made);
+    registry.retain(|p| p.path != made);
     drop(registry);
     if exists {
         let _ = std::fs::remove_dir_all(&old);
@@ -256,14 +355,33 @@ fn swap_folder(made: &Path, target: &Path) -> std::result::Result<(), String> {
     Ok(())
 }
 
-/// Whether every entry of `folder` has a name `accept` takes: for the `is_ours` test of
-/// [`replace_folder_atomically`] on folders of numbered outputs.
-pub fn holds_only(folder: &Path, accept: impl Fn(&str) -> bool) -> bool {
-    std::fs::read_dir(folder).is_ok_and(|entries| {
-        entries
-            .flatten()
-            .all(|entry| accept(&entry.file_name().to_string_lossy()))
-    })
+/// Exchanges two paths in one step.
+#[cfg(any(target_os = "linux", target_os = "android"))]
+fn exchange(first: &Path, second: &Path) -> std::io::Result<()> {
+    use rustix::fs::{renameat_with, RenameFlags, CWD};
+    renameat_with(CWD, first, CWD, second, RenameFlags::EXCHANGE).map_err(Into::into)
+}
+
+#[cfg(not(any(target_os = "linux", target_os = "android")))]
+fn exchange(_: &Path, _: &Path) -> std::io::Result<()> {
+    Err(std::io::ErrorKind::Unsupported.into())
+}
+
+/// Whether this tool wrote a folder (`Ok`), or what in it says otherwise (`Err`: "it holds
+/// notes.txt"): the `is_ours` test of [`replace_folder_atomically`].
+pub type Ownership = dyn Fn(&Path) -> std::result::Result<(), String>;
+
+/// Whether every entry of `folder` has a name `accept` takes, or the first that has not: for
+/// the `is_ours` test of [`replace_folder_atomically`] on folders of numbered outputs.
+pub fn holds_only(folder: &Path, accept: impl Fn(&str) -> bool) -> std::result::Result<(), String> {
+    let entries = std::fs::read_dir(folder).map_err(|e| format!("it cannot be listed ({e})"))?;
+    for entry in entries.flatten() {
+        let name = entry.file_name().to_string_lossy().into_owned();
+        if !accept(&name) {
+            return Err(format!("it holds {name}"));
+        }
+    }
+    Ok(())
 }
 
 /// Whether `name` is `prefix`, one or more digits, then `suffix` (`slice_07.png`).
@@ -277,9 +395,11 @@ pub fn is_numbered_name(name: &str, prefix: &str, suffix: &str) -> bool {
 /// `code`: for a handler of SIGINT and SIGTERM. The registry stays locked until the end, so no
 /// writer can start a new temporary in between.
 pub fn remove_temporaries_and_exit(code: i32) -> ! {
+    // Renames under way finish first (`all_or_none`): then nothing more is put in place.
+    let _committing = COMMITTING.lock().unwrap_or_else(|e| e.into_inner());
     let mut registry = TEMPORARIES.lock().unwrap_or_else(|e| e.into_inner());
-    for path in registry.drain(..) {
-        remove_path(&path);
+    for temporary in registry.drain(..) {
+        temporary.remove();
     }
     std::process::exit(code)
 }
@@ -302,10 +422,19 @@ struct Temporary(PathBuf);
 
 impl Temporary {
     fn register(path: PathBuf) -> Self {
+        Self::register_with(path, Vec::new())
+    }
+
+    /// A temporary for which `made_folders` were made, which go with it unless it is put in
+    /// place.
+    fn register_with(path: PathBuf, made_folders: Vec<PathBuf>) -> Self {
         TEMPORARIES
             .lock()
             .unwrap_or_else(|e| e.into_inner())
-            .push(path.clone());
+            .push(Registered {
+                path: path.clone(),
+                made_folders,
+            });
         Self(path)
     }
 
@@ -317,9 +446,8 @@ impl Temporary {
 impl Drop for Temporary {
     fn drop(&mut self) {
         let mut registry = TEMPORARIES.lock().unwrap_or_else(|e| e.into_inner());
-        if let Some(index) = registry.iter().position(|p| *p == self.0) {
-            registry.swap_remove(index);
-            remove_path(&self.0);
+        if let Some(index) = registry.iter().position(|p| p.path == self.0) {
+            registry.swap_remove(index).remove();
         }
     }
 }
@@ -344,8 +472,11 @@ mod tests {
     fn a_folder_changes_as_a_whole_or_not_at_all() {
         let parent = tempfile::tempdir().unwrap();
         let target = parent.path().join("material");
-        let marked = |folder: &Path| folder.join("marker").is_file();
-        let ours: (&dyn Fn(&Path) -> bool, &str) = (&marked, "a marker");
+        let marked = |folder: &Path| match folder.join("marker").is_file() {
+            true => Ok(()),
+            false => Err("it has no marker".to_string()),
+        };
+        let ours: (&Ownership, &str) = (&marked, "a marker");
         let fill = |files: &'static [&'static str]| {
             move |folder: &Path| {
                 for file in files {
@@ -409,6 +540,54 @@ mod tests {
     }
 
     #[test]
+    fn a_panic_inside_all_or_none_leaves_no_temporary() {
+        let folder = tempfile::tempdir().unwrap();
+        let target = folder.path().join("out.bin");
+        let panicked = std::panic::catch_unwind(|| {
+            let _: Result<()> = all_or_none(|| {
+                write_bytes_atomically(&target, b"held back")?;
+                panic!("a bug in the work");
+            });
+        });
+        assert!(panicked.is_err());
+        assert_eq!(std::fs::read_dir(folder.path()).unwrap().count(), 0);
+        // The thread's list is gone with it: the next command starts afresh.
+        let done: Result<()> = all_or_none(|| write_bytes_atomically(&target, b"next"));
+        done.unwrap();
+        assert_eq!(std::fs::read(&target).unwrap(), b"next");
+    }
+
+    #[test]
+    fn a_failed_folder_write_removes_the_parents_it_made() {
+        let parent = tempfile::tempdir().unwrap();
+        let target = parent.path().join("made/for/it/material");
+        let always: (&Ownership, &str) = (&|_: &Path| Ok(()), "anything");
+        let failed: Result<()> = all_or_none(|| {
+            replace_folder_atomically(&target, always, |_| Ok(()))?;
+            Err(Error::Cancelled)
+        });
+        assert!(failed.is_err());
+        assert_eq!(std::fs::read_dir(parent.path()).unwrap().count(), 0);
+        replace_folder_atomically(&target, always, |_| Ok(())).unwrap();
+        assert!(target.is_dir(), "made where the write succeeds");
+    }
+
+    #[test]
+    fn an_old_folder_is_exchanged_in_one_step() {
+        let parent = tempfile::tempdir().unwrap();
+        let (first, second) = (parent.path().join("first"), parent.path().join("second"));
+        std::fs::create_dir(&first).unwrap();
+        std::fs::write(first.join("one"), b"1").unwrap();
+        std::fs::create_dir(&second).unwrap();
+        // Linux's file systems for temporary folders (tmpfs, ext4, overlayfs) all take it;
+        // elsewhere the swap moves the old folder aside instead.
+        if cfg!(target_os = "linux") {
+            exchange(&first, &second).unwrap();
+            assert!(second.join("one").is_file() && !first.join("one").exists());
+        }
+    }
+
+    #[test]
     fn a_link_stays_a_link_and_a_fifo_a_fifo() {
         let folder = tempfile::tempdir().unwrap();
         let real = folder.path().join("real.bin");
@@ -423,7 +602,7 @@ mod tests {
         let folder_link = folder.path().join("linked");
         std::fs::create_dir(&real_folder).unwrap();
         std::os::unix::fs::symlink(&real_folder, &folder_link).unwrap();
-        let always: (&dyn Fn(&Path) -> bool, &str) = (&|_: &Path| true, "anything");
+        let always: (&Ownership, &str) = (&|_: &Path| Ok(()), "anything");
         replace_folder_atomically(&folder_link, always, |made| {
             std::fs::write(made.join("marker"), b"x").map_err(|e| Error::Write {
                 path: made.to_path_buf(),

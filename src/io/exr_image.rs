@@ -252,3 +252,21 @@ pub fn write_exr_rgb(path: &Path, image: &LinearImage) -> LibResult<()> {
             .map_err(|e| e.to_string())
     })
 }
+
+/// Refuses the fields of a file's JSON metadata that no part of it took (`unknown`, a
+/// flattened map's leftovers), naming them: a field this version does not know is not data
+/// to render from on trust.
+pub fn refuse_unknown_fields(
+    unknown: &std::collections::BTreeMap<String, serde_json::Value>,
+) -> std::result::Result<(), String> {
+    if unknown.is_empty() {
+        return Ok(());
+    }
+    let names: Vec<&str> = unknown.keys().map(String::as_str).take(5).collect();
+    Err(format!(
+        "its metadata holds {} field(s) this version does not know ({}): expected only the \
+         fields shadingmap writes (a file from a newer version, or edited by hand?)",
+        unknown.len(),
+        names.join(", ")
+    ))
+}

@@ -48,6 +48,11 @@ pub fn temporary_in(folder: &Path, target: &Path, kind: TemporaryKind) -> PathBu
     ))
 }
 
+/// Whether `name` is a temporary's of this tool (of any process).
+pub fn is_ours_by_name(name: &str) -> bool {
+    owner_process(name).is_some()
+}
+
 /// The process that made a temporary named `name`, if the name is one of ours (today's
 /// `.smtmp-PID-N...` and `.smold-PID-N`, or the longer `.tmp-PID-N-NAME` of earlier versions).
 fn owner_process(name: &str) -> Option<u32> {

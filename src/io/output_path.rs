@@ -87,11 +87,29 @@ pub fn destination(path: &Path) -> std::result::Result<Destination, String> {
     }
 }
 
+/// Set by [`standard_output_was_closed`].
+static STANDARD_OUTPUT_CLOSED: std::sync::atomic::AtomicBool =
+    std::sync::atomic::AtomicBool::new(false);
+
+/// Tells the library that standard output was closed when the process started (`>&-`). Rust's
+/// runtime then opens /dev/null in its place, where data would vanish without a word; the
+/// binary finds it out before the runtime starts (an ELF constructor) and says so here.
+pub fn standard_output_was_closed() {
+    STANDARD_OUTPUT_CLOSED.store(true, std::sync::atomic::Ordering::Relaxed);
+}
+
 /// This process's standard output as a file of its own (a duplicate descriptor, sharing the
 /// offset), or why there is none: a closed standard output (`>&-`) is an error, not a sink.
 #[cfg(unix)]
 pub fn standard_output_handle() -> std::result::Result<std::fs::File, String> {
     use std::os::fd::AsFd;
+    if STANDARD_OUTPUT_CLOSED.load(std::sync::atomic::Ordering::Relaxed) {
+        return Err(
+            "standard output is closed (>&-): expected somewhere to write (a file, a pipe, or \
+             > /dev/null to discard it)"
+                .into(),
+        );
+    }
     std::io::stdout()
         .as_fd()
         .try_clone_to_owned()

@@ -31,8 +31,10 @@ use crate::synth::metrics::seam_scores;
 use crate::synth::Repetition;
 use crate::synth::{synthesize, CancelToken, MaskSource, SynthesisOptions};
 
+mod material_folder;
 mod options;
 
+pub use material_folder::{is_material_folder, MATERIAL_RECORD, MATERIAL_WORDS};
 pub use options::{BuildOptions, SectorCount, SliceCount, DEFAULT_SLICES};
 
 pub use crate::capture::stack::{
@@ -368,14 +370,6 @@ pub fn render_preview(map: &dyn ShadingSource, size: u32) -> Result<Option<Linea
     Ok(Some(render(map, &settings)?))
 }
 
-/// The file that marks a folder as a material folder this tool wrote (and may replace).
-pub const MATERIAL_RECORD: &str = "material.json";
-
-/// Whether `folder` is a material folder: what [`replace_material_folder`] may replace.
-pub fn is_material_folder(folder: &Path) -> bool {
-    folder.join(MATERIAL_RECORD).is_file()
-}
-
 /// Makes `output_folder` as a whole or not at all (see
 /// [`crate::io::atomic::replace_folder_atomically`]): `fill` writes
 /// into a fresh temporary folder that then replaces it, stale files and all.
@@ -383,11 +377,7 @@ pub fn replace_material_folder<T>(
     output_folder: &Path,
     fill: impl FnOnce(&Path) -> Result<T>,
 ) -> Result<T> {
-    replace_folder_atomically(
-        output_folder,
-        (&is_material_folder, "a material (material.json)"),
-        fill,
-    )
+    replace_folder_atomically(output_folder, (&is_material_folder, MATERIAL_WORDS), fill)
 }
 
 /// Fills a material folder: `shading_map.exr`, `slices/*.png` (where `with_slices`; per

@@ -311,6 +311,11 @@ impl BuildOptions {
                 format!("0 (none) to {MAX_IMAGE_SIDE}"),
             ));
         }
+        // Before the work, named as what it is (the render's own check would say "render").
+        crate::memory_budget::check_fits(
+            format_args!("the {0}x{0} preview (preview_size {0})", self.preview_size),
+            crate::memory_budget::grid_bytes(self.preview_size, self.preview_size, 2, 16),
+        )?;
         if let Some(tile) = &self.tile {
             tile.validate()?;
         }

@@ -446,19 +446,12 @@ impl ProjectRun {
         let mut report = report.clone();
         refuse_folder_holding_input(&project.capture, output_folder)?;
         let files = replace_material_folder(output_folder, |folder| {
-            let preview = preview.value.as_ref().filter(|_| choice.preview);
-            fill_material_folder(
-                folder,
-                (self.built_material(), project.build.precision),
-                preview,
-                choice.slices,
-                &mut report,
-            )?;
-            let mut files = report.files.clone();
+            // Written first, so that the record (`material.json`, last) lists them too: a
+            // file it does not list would make the folder the user's.
+            let mut extras: Vec<PathBuf> = Vec::new();
             if let (Some(compressed), true) = (self.compressed(), choice.compressed) {
-                let path = folder.join("compressed.exr");
-                write_compressed_map(&path, compressed)?;
-                files.push("compressed.exr".into());
+                write_compressed_map(&folder.join("compressed.exr"), compressed)?;
+                extras.push("compressed.exr".into());
             }
             if choice.render {
                 let bytes = project.tone.to_srgb8(image);
@@ -468,9 +461,18 @@ impl ProjectRun {
                     image.height,
                     &bytes,
                 )?;
-                files.push("render.png".into());
+                extras.push("render.png".into());
             }
-            Ok(files)
+            let preview = preview.value.as_ref().filter(|_| choice.preview);
+            report.files.extend(extras.iter().cloned());
+            fill_material_folder(
+                folder,
+                (self.built_material(), project.build.precision),
+                preview,
+                choice.slices,
+                &mut report,
+            )?;
+            Ok(report.files.clone())
         })?;
         Ok(ProjectOutputs { report, files })
     }

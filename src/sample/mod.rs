@@ -19,7 +19,7 @@ use crate::io::png_image::write_png_rgb8;
 /// Whether every entry of `folder` is a file a generated sample holds (`light_NN.png`,
 /// `capture.json`): a folder [`write_sample_capture`] may replace. A real capture, with its
 /// photographs, is never one.
-fn holds_only_a_generated_sample(folder: &Path) -> bool {
+fn holds_only_a_generated_sample(folder: &Path) -> std::result::Result<(), String> {
     holds_only(folder, |name| {
         name == "capture.json" || is_numbered_name(name, "light_", ".png")
     })

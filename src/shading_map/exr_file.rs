@@ -37,6 +37,10 @@ struct FileMetadata {
     map: ShadingMapMetadata,
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     azimuth_sectors_deg: Vec<f32>,
+    /// What neither took: refused by name (a field this version does not know is not data
+    /// to render from on trust).
+    #[serde(flatten, skip_serializing)]
+    unknown: std::collections::BTreeMap<String, serde_json::Value>,
 }
 
 /// The precision a map is written at when `precision` is asked for: half, unless a sample
@@ -103,6 +107,7 @@ pub fn write_shading_map(
     let metadata = FileMetadata {
         map: maps[0].metadata.clone(),
         azimuth_sectors_deg: material.recorded_centres_deg(),
+        unknown: Default::default(),
     };
     write_layered_exr(
         path,
@@ -227,6 +232,7 @@ pub fn write_gathered_map(
     let metadata = FileMetadata {
         map: maps[0].metadata.clone(),
         azimuth_sectors_deg: material.recorded_centres_deg(),
+        unknown: Default::default(),
     };
     write_layered_exr(
         path,
@@ -267,8 +273,10 @@ pub fn read_shading_map(path: &Path) -> LibResult<AzimuthSectors> {
     let FileMetadata {
         map: metadata,
         azimuth_sectors_deg,
+        unknown,
     } = serde_json::from_str(&metadata_text)
         .map_err(|e| error(format!("corrupt metadata: {e}")))?;
+    crate::io::exr_image::refuse_unknown_fields(&unknown).map_err(error)?;
     metadata
         .check()
         .map_err(|message| error(format!("metadata disagrees with itself: {message}")))?;

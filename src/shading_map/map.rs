@@ -40,7 +40,8 @@ pub fn check_a_max_and_rho(a_max: f64, rho: f32) -> Result<(), String> {
     }
     if crate::values::check_rho(rho).is_err() {
         return Err(format!(
-            "rho {rho}: expected a number above 0, at most {:e}",
+            "rho {rho}: expected a number from {:e} to {:e}",
+            crate::values::MIN_RHO,
             crate::values::MAX_RHO
         ));
     }

@@ -57,10 +57,16 @@ fn write_map_slice_pngs(map: &ShadingMap, folder: &Path, exposure: f32) -> Resul
 
 /// Whether every entry of `folder` is a slice PNG, or a sector's folder of them, as
 /// [`write_slice_pngs`] names them: a folder of earlier slices, which a new set may replace.
-pub fn holds_only_slice_pngs(folder: &Path) -> bool {
+pub fn holds_only_slice_pngs(folder: &Path) -> std::result::Result<(), String> {
     let slice_png = |name: &str| is_numbered_name(name, "slice_", ".png");
     holds_only(folder, |name| {
-        slice_png(name)
-            || (is_numbered_name(name, "sector_", "") && holds_only(&folder.join(name), slice_png))
-    })
+        slice_png(name) || is_numbered_name(name, "sector_", "") && folder.join(name).is_dir()
+    })?;
+    for sector in std::fs::read_dir(folder).into_iter().flatten().flatten() {
+        if sector.path().is_dir() {
+            holds_only(&sector.path(), slice_png)
+                .map_err(|why| format!("{why} in {}", sector.file_name().to_string_lossy()))?;
+        }
+    }
+    Ok(())
 }

@@ -3,6 +3,7 @@
 //! inputs are made here; nothing but the code is committed.
 
 use crate::common;
+mod commits;
 mod files;
 mod values;
 
@@ -81,6 +82,23 @@ fn built_material() -> (tempfile::TempDir, PathBuf, PathBuf) {
     assert_eq!(outcome.code, Some(0), "{}", outcome.stderr);
     let map = output.join("shading_map.exr");
     (root, capture, map)
+}
+
+/// A project saved by a build of `capture` (into `root/saved`): `root/p.json`.
+fn saved_project(root: &Path, capture: &Path) -> PathBuf {
+    let project = root.join("p.json");
+    let outcome = shadingmap(&[
+        "build",
+        text(capture),
+        "-o",
+        text(&root.join("saved")),
+        "--size",
+        "16",
+        "--save-project",
+        text(&project),
+    ]);
+    assert_eq!(outcome.code, Some(0), "{}", outcome.stderr);
+    project
 }
 
 /// Names of the files and folders directly in `folder` that are temporaries of ours.
@@ -178,7 +196,16 @@ fn crafted_compressed_maps_are_refused_not_indexed() {
     ));
     let mut huge_rho = honest.clone();
     huge_rho.metadata.rho = 1e11;
-    cases.push(("huge-rho", huge_rho, "at most 1e10"));
+    cases.push(("huge-rho", huge_rho, "to 1e10"));
+    // r^K for K < 0 overflows near black: no fit stores one, every decoded value is finite.
+    let mut negative_exponent =
+        common::compress_one(&map, CompressionModel::Paper, Precision::F32).unwrap();
+    negative_exponent.planes[3][0] = -1e14;
+    cases.push((
+        "negative-exponent",
+        negative_exponent,
+        "holds the exponent -1e14",
+    ));
     for (name, crafted, expected) in cases {
         let path = root.path().join(format!("{name}.exr"));
         write_compressed_map(&path, &crafted).unwrap();
@@ -330,7 +357,7 @@ fn a_folder_of_other_files_is_never_replaced() {
     std::fs::create_dir(&documents).unwrap();
     std::fs::write(documents.join("letter.txt"), "keep me").unwrap();
     let outcome = shadingmap(&["build", text(&capture), "-o", text(&documents)]);
-    assert_refused(&outcome, "not an output of this tool");
+    assert_refused(&outcome, "not one this tool wrote");
     assert_eq!(
         std::fs::read_to_string(documents.join("letter.txt")).unwrap(),
         "keep me"

@@ -218,7 +218,7 @@ pub struct ExportArgs {
     #[arg(long)]
     pub brdf: Option<BrdfModel>,
     /// rho of the shader snippets (default: a project's, else the map's).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true, value_parser = parse_rho)]
     pub rho: Option<f32>,
     /// Compress with this model too (paper | power | power-free | quadratic | pca:K); a
     /// project's own compression applies otherwise.
@@ -422,7 +422,7 @@ pub struct RenderArgs {
     #[arg(long, value_enum, default_value = "filmic")]
     pub tone: ToneCurve,
     /// Shade factor rho of r = rho f_r cos (default: the map's own).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true, value_parser = parse_rho)]
     pub rho: Option<f32>,
     /// Above a_max: clamp at the brightest slice, or scale it by r / a_max.
     #[arg(long, value_enum, default_value = "scale")]
@@ -516,4 +516,9 @@ impl std::str::FromStr for ModelChoiceArg {
             model => model.parse().map(ModelChoiceArg::Model),
         }
     }
+}
+
+/// `--rho`, checked as typed (an f32 would turn 1e-300 into 0 before any check saw it).
+fn parse_rho(text: &str) -> Result<f32, String> {
+    shadingmap::values::rho_from_text(text).map_err(|e| e.to_string())
 }

@@ -238,10 +238,8 @@ fn run_checked(args: RunArgs) -> Result<()> {
     bar.finish_and_clear();
     outcome.map_err(|e| naming(e.into(), "cannot run", &args.project))?;
     let outputs = run.write(&project, &args.output)?;
+    // The report lists every file of the folder (the compressed map and the render too).
     print_build(&outputs.report, &args.output, started)?;
-    for file in &outputs.files[outputs.report.files.len()..] {
-        say!("wrote {}", args.output.join(file).display());
-    }
     Ok(())
 }
 

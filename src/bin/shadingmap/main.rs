@@ -22,6 +22,23 @@ use indicatif::{ProgressBar, ProgressStyle};
 use args::{Cli, Command};
 use output::{tell, StdoutError};
 
+/// Rust's runtime opens /dev/null over a standard output that was closed when the process
+/// started (`>&-`), so `-o -` would write into nothing and succeed: this runs before the
+/// runtime does (an ELF constructor, in `.init_array`) and tells the library.
+#[cfg(target_os = "linux")]
+#[used]
+#[link_section = ".init_array"]
+static NOTE_CLOSED_STANDARD_OUTPUT: extern "C" fn() = note_closed_standard_output;
+
+#[cfg(target_os = "linux")]
+extern "C" fn note_closed_standard_output() {
+    // SAFETY: descriptor 1 is only asked for its flags, never read, written or closed here.
+    let standard_output = unsafe { rustix::fd::BorrowedFd::borrow_raw(1) };
+    if rustix::io::fcntl_getfd(standard_output).is_err() {
+        shadingmap::io::output_path::standard_output_was_closed();
+    }
+}
+
 fn main() {
     // An interrupted write removes its temporaries (files and whole output folders) first.
     let _ = ctrlc::set_handler(|| shadingmap::io::atomic::remove_temporaries_and_exit(130));

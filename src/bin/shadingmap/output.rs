@@ -35,9 +35,58 @@ pub fn set_quiet(quiet: bool) {
     QUIET.store(quiet, std::sync::atomic::Ordering::Relaxed);
 }
 
+/// The lines said while a command's outputs are held back (`Some` then): they say what was
+/// written, so they wait until it was.
+static HELD_LINES: std::sync::Mutex<Option<Vec<String>>> = std::sync::Mutex::new(None);
+
+/// Holds every line said from now on until [`release_lines`].
+pub fn hold_lines() {
+    *HELD_LINES.lock().unwrap_or_else(|e| e.into_inner()) = Some(Vec::new());
+}
+
+/// Ends [`hold_lines`]: says the held lines where `say` (the outputs are made), else drops
+/// them (they would name outputs that were not); nothing where none are held.
+pub fn release_lines(say: bool) -> Result<(), StdoutError> {
+    let lines = HELD_LINES
+        .lock()
+        .unwrap_or_else(|e| e.into_inner())
+        .take()
+        .unwrap_or_default();
+    if say {
+        for line in lines {
+            stdout_line(format_args!("{line}"))?;
+        }
+    }
+    Ok(())
+}
+
+/// Refuses, before any work, a standard output closed at start (`>&-`) where lines are to
+/// be said there: else the work would be done and then found to have no voice.
+pub fn check_words_have_somewhere_to_go() -> Result<(), StdoutError> {
+    if QUIET.load(std::sync::atomic::Ordering::Relaxed)
+        || shadingmap::io::output_path::standard_output_is_an_output()
+    {
+        return Ok(());
+    }
+    match shadingmap::io::output_path::standard_output_handle() {
+        Ok(_) => Ok(()),
+        Err(message) => Err(StdoutError(std::io::Error::other(format!(
+            "{message}; or -q to say nothing"
+        )))),
+    }
+}
+
 /// One line on standard output (none with `--quiet`).
 pub fn stdout_line(line: fmt::Arguments) -> Result<(), StdoutError> {
     if QUIET.load(std::sync::atomic::Ordering::Relaxed) {
+        return Ok(());
+    }
+    if let Some(held) = HELD_LINES
+        .lock()
+        .unwrap_or_else(|e| e.into_inner())
+        .as_mut()
+    {
+        held.push(line.to_string());
         return Ok(());
     }
     if shadingmap::io::output_path::standard_output_is_an_output() {

@@ -6,18 +6,17 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{bail, Result};
 use shadingmap::io::atomic::{
-    all_or_none, check_replaceable_folder, refuse_folder_holding_input,
+    all_or_none_announced, check_replaceable_folder, refuse_folder_holding_input,
     refuse_one_path_for_two_outputs, refuse_overwriting_input,
 };
 use shadingmap::io::output_path::{
     check_extension, check_output_file, check_output_folder, destination, real_folder, Destination,
 };
 
-/// Whether a folder is one this tool wrote (and may replace).
-type IsOurs = fn(&Path) -> bool;
+/// Whether a folder is one this tool wrote (and may replace), or why not.
+type IsOurs = fn(&Path) -> std::result::Result<(), String>;
 
-/// What a material folder holds, for messages.
-pub const MATERIAL_WORDS: &str = "a material (material.json)";
+pub use shadingmap::pipeline::MATERIAL_WORDS;
 
 /// A command's outputs: files and folders, each named by its option for messages.
 #[derive(Default)]
@@ -88,7 +87,7 @@ impl Outputs {
         mut self,
         option: &'static str,
         path: impl Into<Option<&'a PathBuf>>,
-        is_ours: fn(&Path) -> bool,
+        is_ours: IsOurs,
         ours: &'static str,
     ) -> Self {
         if let Some(path) = path.into() {
@@ -98,10 +97,18 @@ impl Outputs {
         self
     }
 
-    /// Checks every output, then runs `work` with its writes held back until it succeeds.
+    /// Checks every output, then runs `work` with its writes held back until it succeeds;
+    /// the lines it says (`wrote ...`) wait until every output is made, and are said before
+    /// the renames that put them in place, so a standard output that fails leaves none.
     pub fn write<T>(self, work: impl FnOnce() -> Result<T>) -> Result<T> {
         self.check()?;
-        all_or_none(work)
+        crate::output::hold_lines();
+        let outcome = all_or_none_announced(work, |_| {
+            crate::output::release_lines(true).map_err(Into::into)
+        });
+        // Dropped where the work failed: they would name outputs that were not made.
+        crate::output::release_lines(false)?;
+        outcome
     }
 
     /// Checks every output, then runs `work` writing as it goes: for work that reads back
@@ -116,6 +123,7 @@ impl Outputs {
     /// The outputs against the inputs and each other first (the most telling refusal), then
     /// each on its own.
     fn check(&self) -> Result<()> {
+        crate::output::check_words_have_somewhere_to_go()?;
         for input in &self.inputs {
             for (_, file, _) in &self.files {
                 if !input.is_dir() {

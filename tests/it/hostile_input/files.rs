@@ -318,19 +318,8 @@ fn garbage_that_was_taken_quietly_is_refused() {
     assert_refused(&outcome, "is already named on line 2");
 
     // An unknown field inside a nested object of a project.
-    let project = root.path().join("p.json");
     std::fs::write(capture.join("dirs.lp"), &lights).unwrap();
-    let outcome = shadingmap(&[
-        "build",
-        text(&capture),
-        "-o",
-        text(&root.path().join("y")),
-        "--size",
-        "16",
-        "--save-project",
-        text(&project),
-    ]);
-    assert_eq!(outcome.code, Some(0), "{}", outcome.stderr);
+    let project = super::saved_project(root.path(), &capture);
     let mut document: serde_json::Value =
         serde_json::from_slice(&std::fs::read(&project).unwrap()).unwrap();
     document["render"]["camera"]["zoom_typo"] = serde_json::json!(2);
@@ -345,7 +334,7 @@ fn one_value_one_range_in_every_command() {
     let out = root.path().join("export");
     for rho in ["NaN", "0", "1e11"] {
         let outcome = shadingmap(&["export", text(&map), "-o", text(&out), "--rho", rho]);
-        assert_refused(&outcome, "at most 1e10");
+        assert_refused(&outcome, "from 1e-30 to 1e10");
         assert!(!out.exists());
     }
     let png = root.path().join("r.png");

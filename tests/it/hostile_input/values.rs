@@ -8,7 +8,13 @@ fn renders_and_maps_stay_finite_or_are_refused_with_the_range() {
     let (root, _, map) = built_material();
     let render = root.path().join("r.exr");
     for (option, value, expected) in [
-        ("--rho", "1e30", "expected a number above 0, at most 1e10"),
+        ("--rho", "1e30", "expected a number from 1e-30 to 1e10"),
+        (
+            "--rho",
+            "1e-300",
+            "invalid rho 1e-300: expected a number from 1e-30 to 1e10",
+        ),
+        ("--rho", "-3", "invalid rho -3"),
         ("--light-intensity", "1e30", "expected 0 to 1e6"),
         ("--light", "directional:45,30,1e30", "expected 0 to 1e6"),
         ("--light", "point:1e30,0,0", "finite coordinates within 1e6"),
