@@ -9,13 +9,13 @@ shadingmap=target/release/shadingmap
 pictures=docs/pictures
 data=../shared/data
 
-"$shadingmap" eval --json docs/eval-ground-truth.json --out "$pictures"
+"$shadingmap" eval --json=docs/eval-ground-truth.json --out "$pictures"
 mv "$pictures/contact-sheet.png" "$pictures/eval-contact-sheet.png"
 
 # The sector tables take 1 to 24 sectors, each made by least squares and by Eq. 1 per sector.
 sectors=1,2,4,8,16,24
 "$shadingmap" eval --holdout "$data/loewenkopf" --azimuth-sectors "$sectors" \
-  --json docs/eval-holdout-loewenkopf.json
+  --json=docs/eval-holdout-loewenkopf.json
 # RealRTI: the numbers go into docs/accuracy.md's tables; nothing derived from them is committed.
 for item in realrti-item1 realrti-item4; do
   "$shadingmap" eval --holdout "$data/$item" --azimuth-sectors "$sectors"
@@ -62,5 +62,5 @@ convert "$data/loewenkopf/$held_out" -gravity center -crop 43x43+0+0 +repage -fi
 convert out/loewenkopf-relit-88.69.png out/loewenkopf-photograph-155.png \
   out/loewenkopf-relit-178.69.png +append "$pictures/loewenkopf-relit-as-photographed.png"
 # Maps per sector against the procedural BTF lit between a dome's lamps.
-"$shadingmap" eval --sectors --azimuth-sectors 1,2,4,8,16 --json docs/eval-sectors-ground-truth.json
+"$shadingmap" eval --sectors --azimuth-sectors 1,2,4,8,16 --json=docs/eval-sectors-ground-truth.json
 echo "accuracy pictures written to $pictures"

@@ -129,6 +129,11 @@ pub enum Error {
 
     #[error("cancelled")]
     Cancelled,
+
+    /// Standard output's reader went away while an output was written there (`render -o - |
+    /// head -c 10`): as `cat` does, the CLI ends quietly with SIGPIPE's status.
+    #[error("cannot write {path}: standard output's reader went away")]
+    ReaderGone { path: PathBuf },
 }
 
 /// The library's result type.

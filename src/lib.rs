@@ -71,7 +71,7 @@ pub use pipeline::{
 };
 pub use project::{
     build_material, make_material, make_material_with_progress, CompressionSettings, ExportChoice,
-    MadeMaterial, Project, ProjectOutputs, ProjectRun, ProjectStage,
+    MadeMaterial, Progress, Project, ProjectOutputs, ProjectRun, ProjectStage,
 };
 #[cfg(feature = "gpu")]
 pub use render::gpu::{GpuContext, GpuMaterial, GpuRenderer};

@@ -42,8 +42,10 @@ pub fn rho_from_text(text: &str) -> Result<f32> {
     Ok(wide as f32)
 }
 
+/// The bounds as each side is reached: below in f32, as rho is kept (so `1e-30` typed and
+/// `1e-30` in a project agree), above in f64 (so `1.00000001e10` is not rounded into range).
 fn check_rho_wide(wide: f64, rho: f32, shown: &str) -> Result<()> {
-    if !(wide.is_finite() && wide >= MIN_RHO as f64 && rho <= MAX_RHO) {
+    if !(wide.is_finite() && rho >= MIN_RHO && wide <= MAX_RHO as f64) {
         return Err(Error::parameter(
             "rho",
             shown,
@@ -98,6 +100,9 @@ mod tests {
             assert!(message.contains(named), "{message}");
         }
         assert_eq!(rho_from_text("2.5").unwrap(), 2.5);
+        // The bounds as typed and as a project's f32 holds them agree.
+        assert_eq!(rho_from_text("1e-30").unwrap(), MIN_RHO);
+        assert!(rho_from_text("1.00000001e10").is_err());
         for bad in [f32::NAN, 90.5, -91.0] {
             assert!(check_elevation("light elevation", bad).is_err(), "{bad}");
         }

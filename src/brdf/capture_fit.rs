@@ -36,6 +36,32 @@ pub struct CaptureBrdf {
 }
 
 impl CaptureBrdf {
+    /// Checks a fit read from a file (a compressed map's metadata): rho in the range every
+    /// command takes, no more gains than a fit makes, each positive and finite, a finite
+    /// residual. The message says what disagrees.
+    pub fn check(&self) -> std::result::Result<(), String> {
+        crate::values::check_rho(self.rho).map_err(|e| format!("the capture's BRDF: {e}"))?;
+        let gains = &self.azimuth_gains;
+        if !(gains.is_empty() || gains.len() == AZIMUTH_GAINS)
+            || gains
+                .iter()
+                .any(|g| !(g.is_finite() && *g > 0.0 && *g <= crate::values::MAX_RHO))
+        {
+            return Err(format!(
+                "the capture's BRDF has {} azimuth gains {gains:?}: expected none or \
+                 {AZIMUTH_GAINS} positive finite factors",
+                gains.len()
+            ));
+        }
+        if !(self.residual.is_finite() && self.residual >= 0.0) {
+            return Err(format!(
+                "the capture's BRDF has the residual {}: expected a finite RMS",
+                self.residual
+            ));
+        }
+        Ok(())
+    }
+
     /// r = rho * gain * f_r * cos(theta_i) seen from straight above under `light` (capture
     /// angles): the average radiance the fit predicts for a photograph lit so.
     pub fn radiance_under(&self, light: LightDirection) -> f32 {

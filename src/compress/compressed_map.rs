@@ -56,6 +56,9 @@ impl CompressedMetadata {
             ));
         }
         crate::shading_map::map::check_a_max_and_rho(self.a_max, self.rho)?;
+        if let Some(fit) = &self.capture_brdf {
+            fit.check()?;
+        }
         let planes = self.model.parameters_per_channel() * 3;
         if self.plane_scales.len() != planes {
             return Err(format!(

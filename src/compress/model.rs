@@ -41,6 +41,15 @@ impl CompressionModel {
         )
     }
 
+    /// Whether the model can be fitted to a map of `slices` slices: a PCA takes at most as
+    /// many components as there are slices.
+    pub fn fits(self, slices: usize) -> bool {
+        match self {
+            CompressionModel::Pca { components } => components <= slices,
+            _ => true,
+        }
+    }
+
     /// The models the bench compares: every kind, PCA at 2, 3 and 4 components.
     pub fn all() -> Vec<CompressionModel> {
         vec![

@@ -395,7 +395,8 @@ fn evaluate_pair(
             sweep_error(&resliced),
         ));
     }
-    for &model in &options.models {
+    // A PCA of more components than the map has slices (`eval --slices 3`) does not apply.
+    for &model in options.models.iter().filter(|m| m.fits(options.slices)) {
         for precision in Precision::ALL {
             let compressed = compress(&map, model, precision)?.into_one("the evaluation")?;
             result.storage.push((

@@ -14,7 +14,7 @@ use super::remembered::{Remembered, RememberedView, REMEMBERED_VIEWS, STORAGE_KE
 use super::steps::layout::file_name;
 use super::steps::{self, Step};
 use super::worker::{Report, RunOutputs, Worker};
-use crate::project::{Project, ProjectStage};
+use crate::project::{Progress, Project};
 use crate::sample::bundled_sample;
 
 /// The status line after the user's Cancel: the views are the last finished run's, not the
@@ -45,7 +45,7 @@ pub struct Results {
 /// The status line's state.
 #[derive(Default)]
 pub struct Status {
-    pub running: Option<ProjectStage>,
+    pub running: Option<Progress>,
     /// An error of the user's last action (an open, a save, an export): it stays until it is
     /// dismissed or replaced, so it cannot scroll away while the artist looks elsewhere.
     pub error: Option<String>,
@@ -380,7 +380,7 @@ impl EditorApp {
                 self.status.running = None;
             }
             match report {
-                Report::Stage(stage) => self.status.running = Some(stage),
+                Report::Stage(progress) => self.status.running = Some(progress),
                 Report::Finished(_, outputs) => {
                     self.status.run_error = None;
                     self.collect_results(outputs);

@@ -15,7 +15,7 @@ use crate::export::{export_material, ExportOptions};
 use crate::linear_image::LinearImage;
 use crate::material::Material;
 use crate::pipeline::BuildReport;
-use crate::project::{ExportChoice, Project, ProjectRun, ProjectStage};
+use crate::project::{ExportChoice, Progress, Project, ProjectRun, ProjectStage};
 use crate::synth::CancelToken;
 
 /// What the UI asks of the worker.
@@ -152,7 +152,7 @@ impl RunOutputs {
 #[derive(Clone)]
 pub enum Report {
     /// A stage started.
-    Stage(ProjectStage),
+    Stage(Progress),
     /// The run finished; these stages were remade, and this is what the views show now.
     Finished(Vec<ProjectStage>, Arc<RunOutputs>),
     /// The files an export wrote.

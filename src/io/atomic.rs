@@ -13,7 +13,9 @@ use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
 use super::leftovers::{reclaim_leftovers, temporary_in, TemporaryKind};
-use super::output_path::{destination, folder_of, real_folder, write_through, Destination};
+use super::output_path::{
+    destination, folder_of, real_folder, write_through, Destination, READER_GONE,
+};
 pub use super::same_path::{
     refuse_folder_holding_input, refuse_one_path_for_two_outputs, refuse_overwriting_input,
     same_path,
@@ -178,9 +180,14 @@ impl Commit {
             }
             Placement::SwapFolder(target) => swap_folder(self.temporary.path(), target),
         };
-        outcome.map_err(|message| Error::Write {
-            path: self.named.clone(),
-            message,
+        outcome.map_err(|message| match message == READER_GONE {
+            true => Error::ReaderGone {
+                path: self.named.clone(),
+            },
+            false => Error::Write {
+                path: self.named.clone(),
+                message,
+            },
         })
     }
 }
@@ -371,13 +378,20 @@ fn exchange(_: &Path, _: &Path) -> std::io::Result<()> {
 /// notes.txt"): the `is_ours` test of [`replace_folder_atomically`].
 pub type Ownership = dyn Fn(&Path) -> std::result::Result<(), String>;
 
-/// Whether every entry of `folder` has a name `accept` takes, or the first that has not: for
-/// the `is_ours` test of [`replace_folder_atomically`] on folders of numbered outputs.
+/// Whether `name` is a file a desktop's file browser leaves in folders it shows (`.DS_Store`,
+/// `Thumbs.db`, `desktop.ini`): no one's work, so it does not make a folder the user's.
+pub fn is_browser_litter(name: &str) -> bool {
+    matches!(name, ".DS_Store" | "Thumbs.db" | "desktop.ini")
+}
+
+/// Whether every entry of `folder` has a name `accept` takes (or is a browser's litter), or
+/// the first that has not: for the `is_ours` test of [`replace_folder_atomically`] on folders
+/// of numbered outputs.
 pub fn holds_only(folder: &Path, accept: impl Fn(&str) -> bool) -> std::result::Result<(), String> {
     let entries = std::fs::read_dir(folder).map_err(|e| format!("it cannot be listed ({e})"))?;
     for entry in entries.flatten() {
         let name = entry.file_name().to_string_lossy().into_owned();
-        if !accept(&name) {
+        if !accept(&name) && !is_browser_litter(&name) {
             return Err(format!("it holds {name}"));
         }
     }

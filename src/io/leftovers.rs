@@ -83,6 +83,20 @@ fn owner_process(name: &str) -> Option<u32> {
     pid.parse().ok().filter(|&pid| pid > 0)
 }
 
+/// Whether process `pid` runs: it is there and not a zombie, a killed run whose parent has not
+/// yet asked for its status (a shell's `kill -9 PID; shadingmap ...` sees that for a moment).
+#[cfg(target_os = "linux")]
+fn is_running(pid: u32) -> bool {
+    let Ok(stat) = std::fs::read_to_string(format!("/proc/{pid}/stat")) else {
+        return false;
+    };
+    // "PID (COMMAND) STATE ...": the command may hold spaces and parentheses.
+    let state = stat
+        .rsplit_once(')')
+        .and_then(|(_, rest)| rest.split_whitespace().next());
+    !matches!(state, Some("Z" | "X" | "x"))
+}
+
 /// Removes from `folder` the temporaries of runs that no longer run and were this user's.
 /// Anything else (another user's file, a live run's temporary, a name not quite ours) stays.
 /// Returns how many were removed.
@@ -102,7 +116,7 @@ pub fn reclaim_leftovers(folder: &Path) -> usize {
             let Some(pid) = owner_process(&name.to_string_lossy()) else {
                 continue;
             };
-            let alive = Path::new(&format!("/proc/{pid}")).exists();
+            let alive = is_running(pid);
             let Ok(metadata) = entry.path().symlink_metadata() else {
                 continue;
             };

@@ -145,7 +145,7 @@ fn is_standard_output(_: &Path) -> bool {
 
 /// A path that does not exist, or a chain of links ending where nothing exists yet: the path
 /// the chain ends at, which the write creates (the links stay and then name it).
-fn dangling_link_target(path: &Path) -> std::result::Result<PathBuf, String> {
+pub(super) fn dangling_link_target(path: &Path) -> std::result::Result<PathBuf, String> {
     let mut current = path.to_path_buf();
     for _ in 0..MOST_LINKS {
         match current.symlink_metadata() {
@@ -164,10 +164,14 @@ fn dangling_link_target(path: &Path) -> std::result::Result<PathBuf, String> {
     ))
 }
 
+/// What [`write_through`] says when standard output's reader went away (a closed pipe).
+pub const READER_GONE: &str = "standard output's reader went away";
+
 /// Copies the finished temporary `made` into the special file `target` (`None`: standard
 /// output), which stays what it is (a FIFO, a device): opened for writing, never truncated or
 /// replaced.
 pub fn write_through(made: &Path, target: Option<&Path>) -> std::result::Result<(), String> {
+    use std::io::Write;
     let mut source = std::fs::File::open(made).map_err(|e| e.to_string())?;
     let mut sink = match target {
         Some(target) => std::fs::OpenOptions::new()
@@ -176,9 +180,11 @@ pub fn write_through(made: &Path, target: Option<&Path>) -> std::result::Result<
             .map_err(|e| e.to_string())?,
         None => standard_output_handle()?,
     };
-    std::io::copy(&mut source, &mut sink).map_err(|e| e.to_string())?;
-    use std::io::Write;
-    sink.flush().map_err(|e| e.to_string())
+    let copied = std::io::copy(&mut source, &mut sink).and_then(|_| sink.flush());
+    copied.map_err(|e| match (target, e.kind()) {
+        (None, std::io::ErrorKind::BrokenPipe) => READER_GONE.to_string(),
+        _ => e.to_string(),
+    })
 }
 
 /// Refuses an output name whose extension says another format than the one written (`compress

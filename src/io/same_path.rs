@@ -8,20 +8,42 @@ use crate::error::{Error, Result};
 /// Whether two paths name one file: by device and inode where both exist (a link, `./`, `..`),
 /// else by their absolute paths (an output not written yet). Only the files' metadata is read:
 /// nothing is opened, so a FIFO cannot block the check.
+///
+/// `-` is standard output, whatever file that is (`1<>map.exr`); a path that does not exist
+/// yet, or a link that names nothing yet, is where the write would land (the end of the chain
+/// of links, its folder resolved), so a dangling `heat.png -> out.exr` is `out.exr`.
 pub fn same_path(a: &Path, b: &Path) -> bool {
     match (file_identity(a), file_identity(b)) {
         (Some(a), Some(b)) => a == b,
-        _ => match (std::path::absolute(a), std::path::absolute(b)) {
-            (Ok(a), Ok(b)) => a == b,
+        _ => match (landing(a), landing(b)) {
+            (Some(a), Some(b)) => a == b,
             _ => false,
         },
     }
 }
 
-/// The device and inode of the file `path` names (through links), without opening it.
+/// Where a write to `path` lands, as an absolute path: through links, even dangling ones,
+/// and the real folder it lies in.
+fn landing(path: &Path) -> Option<std::path::PathBuf> {
+    if let Ok(real) = std::fs::canonicalize(path) {
+        return Some(real);
+    }
+    let end = super::output_path::dangling_link_target(path).ok()?;
+    let folder = super::output_path::real_folder(&super::output_path::folder_of(&end)).ok()?;
+    Some(folder.join(end.file_name()?))
+}
+
+/// The device and inode of the file `path` names (through links; `-`: standard output's),
+/// without opening it.
 #[cfg(unix)]
 pub fn file_identity(path: &Path) -> Option<(u64, u64)> {
     use std::os::unix::fs::MetadataExt;
+    if path.as_os_str() == "-" {
+        return super::output_path::standard_output_handle()
+            .ok()
+            .and_then(|file| file.metadata().ok())
+            .map(|m| (m.dev(), m.ino()));
+    }
     std::fs::metadata(path).ok().map(|m| (m.dev(), m.ino()))
 }
 

@@ -12,9 +12,6 @@ pub const MATERIAL_RECORD: &str = "material.json";
 /// What a material folder holds, for the message that refuses another folder.
 pub const MATERIAL_WORDS: &str = "a material (material.json and the files it lists)";
 
-/// Files a desktop's file browser leaves in folders it shows: no one's work.
-const BROWSER_LITTER: [&str; 3] = [".DS_Store", "Thumbs.db", "desktop.ini"];
-
 /// The deepest a material folder's files lie (`slices/sector_00/slice_00.png`), with room.
 const DEEPEST: usize = 4;
 
@@ -22,7 +19,7 @@ const DEEPEST: usize = 4;
 /// it. Else what says otherwise: no record, or the first file it does not list.
 pub fn is_material_folder(folder: &Path) -> Result<(), String> {
     let listed = listed_files(folder)
-        .ok_or_else(|| format!("it has no {MATERIAL_RECORD} listing its files"))?;
+        .ok_or_else(|| format!("it has no {MATERIAL_RECORD} of this tool's listing its files"))?;
     match unlisted_file(folder, Path::new(""), &listed, 0) {
         None => Ok(()),
         Some(file) => Err(format!(
@@ -32,8 +29,13 @@ pub fn is_material_folder(folder: &Path) -> Result<(), String> {
     }
 }
 
+/// What a material folder's files are: the kinds a build, a run and an export write. A record
+/// that lists anything else (`docs/thesis.txt`) is not one of ours.
+const MATERIAL_EXTENSIONS: [&str; 6] = ["exr", "png", "ktx2", "wgsl", "glsl", "json"];
+
 /// The files `material.json` lists (a build's `files` names, an export's `files[].file`),
-/// itself included; `None` where there is no readable record.
+/// itself included; `None` where there is no readable record of ours: written by this tool
+/// (its `tool` says so) and listing only files of the kinds a material holds, inside it.
 fn listed_files(folder: &Path) -> Option<HashSet<PathBuf>> {
     let record = folder.join(MATERIAL_RECORD);
     // A record is small; anything else there (a FIFO, a huge file) is not one.
@@ -42,13 +44,21 @@ fn listed_files(folder: &Path) -> Option<HashSet<PathBuf>> {
         return None;
     }
     let json: serde_json::Value = serde_json::from_slice(&std::fs::read(&record).ok()?).ok()?;
-    let mut listed: HashSet<PathBuf> = json
-        .get("files")?
-        .as_array()?
-        .iter()
-        .filter_map(|entry| entry.as_str().or_else(|| entry.get("file")?.as_str()))
-        .map(PathBuf::from)
-        .collect();
+    if !json.get("tool")?.as_str()?.starts_with("shadingmap") {
+        return None;
+    }
+    let mut listed = HashSet::new();
+    for entry in json.get("files")?.as_array()? {
+        let file = PathBuf::from(entry.as_str().or_else(|| entry.get("file")?.as_str())?);
+        let inside = file
+            .components()
+            .all(|part| matches!(part, std::path::Component::Normal(_)));
+        let kind = file.extension().and_then(|e| e.to_str());
+        if !inside || !kind.is_some_and(|kind| MATERIAL_EXTENSIONS.contains(&kind)) {
+            return None;
+        }
+        listed.insert(file);
+    }
     listed.insert(PathBuf::from(MATERIAL_RECORD));
     Some(listed)
 }
@@ -73,8 +83,9 @@ fn unlisted_file(
                 false => Some(path),
             }
         } else {
-            let litter = BROWSER_LITTER.iter().any(|litter| name == *litter)
-                || crate::io::leftovers::is_ours_by_name(&name.to_string_lossy());
+            let name = name.to_string_lossy();
+            let litter = crate::io::atomic::is_browser_litter(&name)
+                || crate::io::leftovers::is_ours_by_name(&name);
             (!listed.contains(&path) && !litter).then_some(path)
         };
         if unlisted.is_some() {
@@ -98,7 +109,8 @@ mod tests {
         std::fs::write(root.join("shading_map.exr"), b"exr").unwrap();
         std::fs::write(
             root.join(MATERIAL_RECORD),
-            r#"{"files": ["shading_map.exr", "slices/slice_00.png", "material.json"]}"#,
+            r#"{"tool": "shadingmap 0.1.0",
+                "files": ["shading_map.exr", "slices/slice_00.png", "material.json"]}"#,
         )
         .unwrap();
         assert_eq!(is_material_folder(root), Ok(()));
@@ -115,10 +127,32 @@ mod tests {
         // An export's record lists objects with a `file`.
         std::fs::write(
             root.join(MATERIAL_RECORD),
-            r#"{"files": [{"file": "shading_map.exr"}, {"file": "slices/slice_00.png"}]}"#,
+            r#"{"tool": "shadingmap 0.1.0",
+                "files": [{"file": "shading_map.exr"}, {"file": "slices/slice_00.png"}]}"#,
         )
         .unwrap();
         assert_eq!(is_material_folder(root), Ok(()));
+        // A record of someone else's, or one listing what no material holds, is not ours.
+        std::fs::write(
+            root.join(MATERIAL_RECORD),
+            r#"{"files": ["shading_map.exr", "slices/slice_00.png"]}"#,
+        )
+        .unwrap();
+        assert!(
+            is_material_folder(root).is_err(),
+            "no tool of ours wrote it"
+        );
+        std::fs::write(root.join("thesis.txt"), b"years").unwrap();
+        std::fs::write(
+            root.join(MATERIAL_RECORD),
+            r#"{"tool": "shadingmap", "files": ["shading_map.exr", "slices/slice_00.png",
+                "thesis.txt"]}"#,
+        )
+        .unwrap();
+        assert!(
+            is_material_folder(root).is_err(),
+            "a thesis is no material's"
+        );
         std::fs::write(root.join(MATERIAL_RECORD), "not json").unwrap();
         assert!(
             is_material_folder(root).is_err(),

@@ -140,16 +140,18 @@ pub struct SourceImage {
 }
 
 /// Makes a material tileable (every sector jointly, [`synthesize`]), and records how well its
-/// wrap seams came out: per slice, the worst sector's score.
+/// wrap seams came out: per slice, the worst sector's score. `progress(done, total)` hears
+/// each placed patch.
 pub fn tile_material(
     material: &AzimuthSectors,
     options: &SynthesisOptions,
     mask: Option<&MaskSource>,
+    progress: &dyn Fn(usize, usize),
     cancel: &CancelToken,
 ) -> Result<(AzimuthSectors, TileRecord)> {
     let (width, height) = material.size();
     let mask = mask.map(|source| source.load(width, height)).transpose()?;
-    let synthesis = synthesize(material, options, mask.as_ref(), &|_, _| {}, cancel)?;
+    let synthesis = synthesize(material, options, mask.as_ref(), progress, cancel)?;
     let seam_scores = synthesis
         .material
         .maps()

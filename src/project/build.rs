@@ -6,6 +6,7 @@
 use std::path::Path;
 
 use super::document::Project;
+use super::progress::Progress;
 use super::run::{ProjectRun, ProjectStage};
 use crate::error::Result;
 use crate::io::atomic::refuse_folder_holding_input;
@@ -19,7 +20,7 @@ fn run_build(
     capture_folder: &Path,
     options: &BuildOptions,
     last: ProjectStage,
-    progress: &dyn Fn(ProjectStage),
+    progress: &dyn Fn(Progress),
 ) -> Result<ProjectRun> {
     // The options' own errors, as they read outside a project.
     options.validate()?;
@@ -52,7 +53,7 @@ pub fn make_material(capture_folder: &Path, options: &BuildOptions) -> Result<Ma
 pub fn make_material_with_progress(
     capture_folder: &Path,
     options: &BuildOptions,
-    progress: &dyn Fn(ProjectStage),
+    progress: &dyn Fn(Progress),
 ) -> Result<MadeMaterial> {
     let run = run_build(capture_folder, options, ProjectStage::Tile, progress)?;
     Ok(MadeMaterial {
@@ -68,11 +69,11 @@ pub fn build_material(
     capture_folder: &Path,
     output_folder: &Path,
     options: &BuildOptions,
-    progress: &dyn Fn(ProjectStage),
+    progress: &dyn Fn(Progress),
 ) -> Result<BuildReport> {
     refuse_folder_holding_input(capture_folder, output_folder)?;
     let run = run_build(capture_folder, options, ProjectStage::Preview, progress)?;
-    progress(ProjectStage::Write);
+    progress(ProjectStage::Write.into());
     let mut report = run.report().expect("the run made the map").clone();
     write_material_folder(
         output_folder,

@@ -4,8 +4,10 @@
 
 pub mod build;
 pub mod document;
+pub mod progress;
 pub mod run;
 
 pub use build::{build_material, make_material, make_material_with_progress, MadeMaterial};
 pub use document::{CompressionSettings, Project, PROJECT_VERSION};
+pub use progress::{Progress, StepCount};
 pub use run::{ExportChoice, ProjectOutputs, ProjectRun, ProjectStage};

@@ -25,6 +25,7 @@ use crate::shading_map::{as_stored, AzimuthSectors, SectorFit};
 use crate::synth::{CancelToken, MaskSource, SynthesisOptions};
 
 use super::document::{CompressionSettings, Project};
+use super::progress::{Progress, StepCount};
 
 /// The stages of a project, in the order they run.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -59,6 +60,14 @@ impl ProjectStage {
             ProjectStage::Compress => "compressing",
             ProjectStage::Render => "rendering",
             ProjectStage::Write => "writing",
+        }
+    }
+
+    /// What the stage's counted steps are (see [`Progress`]).
+    pub fn step_name(self) -> &'static str {
+        match self {
+            ProjectStage::Tile => "patches",
+            _ => "steps",
         }
     }
 }
@@ -197,7 +206,7 @@ impl ProjectRun {
     pub fn run(
         &mut self,
         project: &Project,
-        progress: &dyn Fn(ProjectStage),
+        progress: &dyn Fn(Progress),
         cancel: &CancelToken,
     ) -> Result<Vec<ProjectStage>> {
         self.run_through(project, ProjectStage::Render, progress, cancel)
@@ -209,7 +218,7 @@ impl ProjectRun {
         &mut self,
         project: &Project,
         last: ProjectStage,
-        progress: &dyn Fn(ProjectStage),
+        progress: &dyn Fn(Progress),
         cancel: &CancelToken,
     ) -> Result<Vec<ProjectStage>> {
         project.validate()?;
@@ -218,7 +227,7 @@ impl ProjectRun {
 
         let settings = (project.capture.clone(), build.capture.clone());
         let remade = refresh(&mut self.capture, &settings, false, || {
-            progress(ProjectStage::Capture);
+            progress(ProjectStage::Capture.into());
             load_capture(&project.capture, &build.capture)
         })?;
         let remade = step(&mut ran, cancel, ProjectStage::Capture, remade, true)?;
@@ -232,7 +241,7 @@ impl ProjectRun {
             &(build.crop, build.size),
             remade,
             || {
-                progress(ProjectStage::Resample);
+                progress(ProjectStage::Resample.into());
                 if self.previews {
                     resample_capture_with_previews(capture, build.crop, build.size)
                 } else {
@@ -247,7 +256,7 @@ impl ProjectRun {
         }
 
         let remade = refresh(&mut self.linearization, &build.slices, remade, || {
-            progress(ProjectStage::Linearize);
+            progress(ProjectStage::Linearize.into());
             linearize_as_asked(&resampled.images, build)
         })?;
         let remade = step(&mut ran, cancel, ProjectStage::Linearize, remade, true)?;
@@ -262,7 +271,7 @@ impl ProjectRun {
                 let one = AzimuthSectors::one(linearization.map.clone());
                 return Ok((one, SectorChoices::default()));
             }
-            progress(ProjectStage::Linearize);
+            progress(ProjectStage::Linearize.into());
             linearize_capture_sectors(&resampled.images, linearization, build)
         })?;
         // Listed once, whether the map or only its sectors were remade.
@@ -281,9 +290,20 @@ impl ProjectRun {
             let Some(options) = &build.tile else {
                 return Ok(None);
             };
-            progress(ProjectStage::Tile);
+            progress(ProjectStage::Tile.into());
             let mask = build.tile_mask.as_ref();
-            tile_material(linearized, options, mask, cancel).map(Some)
+            let started = std::time::Instant::now();
+            let patches = |done: usize, total: usize| {
+                progress(Progress {
+                    stage: ProjectStage::Tile,
+                    steps: Some(StepCount {
+                        done,
+                        total,
+                        elapsed: started.elapsed(),
+                    }),
+                })
+            };
+            tile_material(linearized, options, mask, &patches, cancel).map(Some)
         })?;
         let remade = step(
             &mut ran,
@@ -319,7 +339,7 @@ impl ProjectRun {
         // The preview reads the map as built, as `build` renders it before writing.
         let remade_preview = refresh(&mut self.preview, &build.preview_size, remade, || {
             if build.preview_size > 0 {
-                progress(ProjectStage::Preview);
+                progress(ProjectStage::Preview.into());
             }
             render_preview(built, build.preview_size)
         })?;
@@ -339,7 +359,7 @@ impl ProjectRun {
                 let Some(settings) = project.compression else {
                     return Ok(None);
                 };
-                progress(ProjectStage::Compress);
+                progress(ProjectStage::Compress.into());
                 let full = stored.full().expect("the stored stage holds full maps");
                 let compressed = compress(full, settings.model, settings.precision)?;
                 Ok(Some(Material::Compressed(compressed)))
@@ -358,7 +378,7 @@ impl ProjectRun {
         }
 
         let remade = refresh(&mut self.rendered, &project.render, remade, || {
-            progress(ProjectStage::Render);
+            progress(ProjectStage::Render.into());
             let source: &Material = compressed.as_ref().unwrap_or(stored);
             render(source, &project.render)
         })?;

@@ -341,11 +341,13 @@ impl RenderSettings {
                 format!("at most {MAX_AZIMUTH_GAINS} positive finite factors up to {MAX_RHO:e}"),
             ));
         }
-        if !(self.uv_repeat.is_finite() && self.uv_repeat > 0.0) {
+        // Beyond 1e4 repeats a texel is far below a pixel, and uv * repeat loses the texel
+        // position in f32 long before it overflows (`--repeat 1e38` did, after the render).
+        if !(self.uv_repeat.is_finite() && self.uv_repeat > 0.0 && self.uv_repeat <= 1e4) {
             return Err(Error::parameter(
                 "uv repeat",
                 self.uv_repeat,
-                "a positive number",
+                "a positive number, at most 1e4",
             ));
         }
         if let Some(rho) = self.rho {

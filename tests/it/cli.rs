@@ -280,3 +280,99 @@ fn the_real_captures_build_with_their_quirks() {
         assert!(stdout.contains("using all"), "{stdout}");
     }
 }
+
+#[test]
+fn json_means_the_same_for_every_command() {
+    let folder = tempfile::tempdir().unwrap();
+    let capture = folder.path().join("capture");
+    common::write_lp_capture(&capture, &common::ten_levels(), (24, 24));
+    let material = folder.path().join("material");
+    let parse = |stdout: &str| -> serde_json::Value {
+        serde_json::from_str(stdout).unwrap_or_else(|e| panic!("{e}: {stdout}"))
+    };
+
+    // To standard output: only the report goes there, the words go to standard error.
+    let (success, stdout, stderr) = common::shadingmap(&[
+        "build",
+        text(&capture),
+        "-o",
+        text(&material),
+        "--size",
+        "16",
+        "--json",
+    ]);
+    assert!(success, "{stderr}");
+    let build = parse(&stdout);
+    assert_eq!(build["slices"], 8);
+    assert!(build["files"]
+        .as_array()
+        .unwrap()
+        .contains(&"shading_map.exr".into()));
+    assert!(stderr.contains("wrote"), "{stderr}");
+
+    let map = material.join("shading_map.exr");
+    let compressed = folder.path().join("c.exr");
+    let (success, stdout, stderr) =
+        common::shadingmap(&["compress", text(&map), "-o", text(&compressed), "--json"]);
+    assert!(success, "{stderr}");
+    let report = parse(&stdout);
+    assert_eq!(report["model"], "power");
+    assert!(report["rms"].as_f64().unwrap() > 0.0);
+
+    // To a file, beside the words; and what -q silences is the words, not the data.
+    let manifest = folder.path().join("export.json");
+    let (success, stdout, stderr) = common::shadingmap(&[
+        "export",
+        text(&material),
+        "-o",
+        text(&folder.path().join("export")),
+        &format!("--json={}", manifest.display()),
+    ]);
+    assert!(success, "{stderr}");
+    assert!(stdout.contains("wrote"), "{stdout}");
+    let exported = parse(&std::fs::read_to_string(&manifest).unwrap());
+    assert!(!exported["files"].as_array().unwrap().is_empty());
+    let (success, stdout, stderr) = common::shadingmap(&["info", text(&map), "--json", "-q"]);
+    assert!(success, "{stderr}");
+    assert_eq!(parse(&stdout)["slices"], 8);
+}
+
+#[test]
+fn errors_are_coloured_on_a_terminal_only_and_never_with_no_color() {
+    // `script` gives the command a terminal (util-linux; where it is missing, say so).
+    if std::process::Command::new("script")
+        .arg("--version")
+        .output()
+        .is_err()
+    {
+        eprintln!("skipped: no `script` to give the command a terminal");
+        return;
+    }
+    let on_a_terminal = |no_color: Option<&str>| {
+        let mut command = std::process::Command::new("script");
+        command
+            .args(["-qec"])
+            .arg(format!(
+                "{} info /nonexistent.exr",
+                env!("CARGO_BIN_EXE_shadingmap")
+            ))
+            .arg("/dev/null")
+            .env("TERM", "xterm")
+            .env_remove("NO_COLOR");
+        if let Some(value) = no_color {
+            command.env("NO_COLOR", value);
+        }
+        let output = command.output().unwrap();
+        String::from_utf8_lossy(&output.stdout).into_owned()
+    };
+    let coloured = on_a_terminal(None);
+    assert!(coloured.contains("\u{1b}[1;31merror:"), "{coloured:?}");
+    let plain = on_a_terminal(Some("1"));
+    assert!(
+        plain.contains("error:") && !plain.contains('\u{1b}'),
+        "{plain:?}"
+    );
+    // Piped, never.
+    let (_, _, stderr) = common::shadingmap(&["info", "/nonexistent.exr"]);
+    assert!(stderr.starts_with("error:"), "{stderr:?}");
+}

@@ -171,7 +171,7 @@ pub fn write_exr_capture(folder: &Path, level: f32) {
 pub fn one_map(
     capture_folder: &Path,
     options: &shadingmap::BuildOptions,
-    progress: &dyn Fn(shadingmap::ProjectStage),
+    progress: &dyn Fn(shadingmap::Progress),
 ) -> shadingmap::Result<(shadingmap::ShadingMap, shadingmap::BuildReport)> {
     let made = shadingmap::make_material_with_progress(capture_folder, options, progress)?;
     Ok((made.material.into_one("a test of one map")?, made.report))

@@ -223,8 +223,7 @@ fn the_command_writes_its_tables_json_and_contact_sheet() {
         "16",
         "--materials",
         "stone",
-        "--json",
-        json.to_str().unwrap(),
+        &format!("--json={}", json.to_str().unwrap()),
         "--out",
         out.to_str().unwrap(),
     ]);

@@ -5,6 +5,7 @@
 use crate::common;
 mod commits;
 mod files;
+mod round_four;
 mod values;
 
 use std::path::{Path, PathBuf};

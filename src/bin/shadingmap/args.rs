@@ -81,7 +81,7 @@ pub struct EditArgs {
     #[arg(long)]
     pub step: Option<String>,
     /// The Crop view's zoom at start, 1 (fits) to 32 (`bench editor`).
-    #[arg(long, hide = true)]
+    #[arg(long, hide = true, value_parser = parse_f32)]
     pub crop_zoom: Option<f32>,
     /// Open a bare window with one empty panel instead of the editor: the yardstick of
     /// `bench editor`.
@@ -96,6 +96,23 @@ pub struct RunArgs {
     /// Output folder: the material folder, compressed.exr and render.png.
     #[arg(short, long)]
     pub output: PathBuf,
+    #[command(flatten)]
+    pub report: JsonReport,
+}
+
+/// `--json`, the same for every command: the command's report, machine-readable.
+#[derive(clap::Args, Default)]
+pub struct JsonReport {
+    /// Write the report as JSON: to standard output (what the command says then goes to
+    /// standard error), or with `--json=FILE` to FILE.
+    #[arg(
+        long,
+        value_name = "FILE",
+        num_args = 0..=1,
+        require_equals = true,
+        default_missing_value = "-"
+    )]
+    pub json: Option<PathBuf>,
 }
 
 #[derive(clap::Args)]
@@ -130,7 +147,7 @@ pub struct SynthArgs {
     /// Draw each patch among the candidates whose match is within this share of the best, e.g.
     /// 0.03 (0: always the best match). More variety on irregular materials; on regular ones
     /// (a weave) a near-best patch can land off the period.
-    #[arg(long, default_value_t = 0.0)]
+    #[arg(long, default_value_t = 0.0, value_parser = parse_f64)]
     pub tolerance: f64,
     /// Source mask: an image (white = use) or a JSON list of polygons
     /// [{"points": [[x, y], ...], "include": true|false}].
@@ -174,9 +191,8 @@ pub enum Suite {
 pub struct BenchArgs {
     #[arg(value_enum)]
     pub suite: Suite,
-    /// Write the report as JSON.
-    #[arg(long)]
-    pub json: Option<PathBuf>,
+    #[command(flatten)]
+    pub report: JsonReport,
     /// Measure this shading map only (default: the bundled sample and the shared captures).
     #[arg(long)]
     pub map: Option<PathBuf>,
@@ -240,6 +256,8 @@ pub struct ExportArgs {
     /// Bits a channel of the PNGs: 8 or 16.
     #[arg(long, default_value_t = 16)]
     pub png_bits: u8,
+    #[command(flatten)]
+    pub report: JsonReport,
 }
 
 /// `--supercompression`.
@@ -256,9 +274,8 @@ pub struct EvalArgs {
     /// comparing with the procedural ground truth.
     #[arg(long)]
     pub holdout: Option<PathBuf>,
-    /// Write the report as JSON.
-    #[arg(long)]
-    pub json: Option<PathBuf>,
+    #[command(flatten)]
+    pub report: JsonReport,
     /// Write the contact sheet (truth, the four techniques, their errors) into this folder.
     #[arg(long)]
     pub out: Option<PathBuf>,
@@ -274,10 +291,10 @@ pub struct EvalArgs {
     pub materials: Option<Vec<SampleKind>>,
     /// The held-out capture's arc: its azimuth in degrees (default: the one holding the most
     /// lights).
-    #[arg(long)]
+    #[arg(long, value_parser = parse_f32)]
     pub arc_azimuth: Option<f32>,
     /// How far from the arc's azimuth a light may lie, in degrees.
-    #[arg(long, default_value_t = 15.0)]
+    #[arg(long, default_value_t = 15.0, value_parser = parse_f32)]
     pub arc_tolerance: f32,
     /// With --holdout: the sector counts of the azimuth-sector table, each image left out of
     /// the whole dome.
@@ -308,11 +325,13 @@ pub struct CompressArgs {
     pub precision: Precision,
     /// With --model auto: the RMS the compressed map may stray from the full one (linear
     /// radiance, 0..1 for 8-bit captures), e.g. 0.01.
-    #[arg(long)]
+    #[arg(long, value_parser = parse_f64)]
     pub max_error: Option<f64>,
     /// Also write a per-texel RMS heat map (PNG; white at the 99.9th percentile).
     #[arg(long)]
     pub error_map: Option<PathBuf>,
+    #[command(flatten)]
+    pub report: JsonReport,
 }
 
 #[derive(clap::Args)]
@@ -332,7 +351,7 @@ pub struct BuildArgs {
     pub slices: SliceCountArg,
     /// With --slices auto: the RMS the map may stray from the photographs it was made of
     /// (linear radiance, 0..1 for 8-bit images), e.g. 0.01.
-    #[arg(long)]
+    #[arg(long, value_parser = parse_f64)]
     pub max_error: Option<f64>,
     /// Crop rectangle X,Y,W,H in source pixels (default: the largest centred square).
     #[arg(long)]
@@ -344,10 +363,10 @@ pub struct BuildArgs {
     #[arg(long, conflicts_with = "azimuth")]
     pub all_lights: bool,
     /// Azimuth of the arc in degrees (default: the arc holding the most lights).
-    #[arg(long, allow_hyphen_values = true)]
+    #[arg(long, allow_hyphen_values = true, value_parser = parse_f32)]
     pub azimuth: Option<f32>,
     /// Half-width of the arc in degrees.
-    #[arg(long, default_value_t = 15.0)]
+    #[arg(long, default_value_t = 15.0, value_parser = parse_f32)]
     pub arc_tolerance: f32,
     /// Leave this image of the light file out (repeat for more): a bad photograph, or one kept
     /// back to compare a render against.
@@ -365,6 +384,8 @@ pub struct BuildArgs {
     /// Also save these settings as a project file (for `shadingmap run` and the editor).
     #[arg(long)]
     pub save_project: Option<PathBuf>,
+    #[command(flatten)]
+    pub report: JsonReport,
     /// Shading maps per sector of light azimuth, from a dome (beyond the paper): K maps, each
     /// from the lights around its azimuth, blended by the light's azimuth when rendered, so
     /// shadows turn with the light. Takes every light above the horizon. 1: the paper's map.
@@ -395,16 +416,16 @@ pub struct RenderArgs {
     #[arg(long, value_enum, default_value = "r")]
     pub technique: Technique,
     /// Light elevation in degrees above the material's plane (90: straight above).
-    #[arg(long, default_value_t = 45.0, allow_hyphen_values = true)]
+    #[arg(long, default_value_t = 45.0, allow_hyphen_values = true, value_parser = parse_f32)]
     pub light_elevation: f32,
     /// Light azimuth in degrees, as the capture's dirs.lp counts it: counter-clockwise seen from
     /// above from the image's right edge (0: right, 90: top, 180: left, -90: bottom edge, where
     /// the camera stands; the sphere's front faces it). A dirs.lp row with `--scene plane
     /// --view-elevation 90` lights the plane as that photograph was lit.
-    #[arg(long, default_value_t = shadingmap::render::scene::DEFAULT_LIGHT_AZIMUTH_DEG, allow_hyphen_values = true)]
+    #[arg(long, default_value_t = shadingmap::render::scene::DEFAULT_LIGHT_AZIMUTH_DEG, allow_hyphen_values = true, value_parser = parse_f32)]
     pub light_azimuth: f32,
     /// Light intensity.
-    #[arg(long, default_value_t = 1.0)]
+    #[arg(long, default_value_t = 1.0, value_parser = parse_f32)]
     pub light_intensity: f32,
     /// One or more lights, replacing the one above (repeat the option for more).
     #[arg(long = "light", help = format!("A light: {LIGHT_SYNTAX}; repeat for more (replaces --light-elevation/--light-azimuth)"))]
@@ -417,7 +438,7 @@ pub struct RenderArgs {
         .range(1..=shadingmap::render::scene::MAX_SAMPLES_PER_PIXEL as i64))]
     pub spp: u32,
     /// Exposure in stops.
-    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
+    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true, value_parser = parse_f32)]
     pub exposure: f32,
     #[arg(long, value_enum, default_value = "filmic")]
     pub tone: ToneCurve,
@@ -428,17 +449,17 @@ pub struct RenderArgs {
     #[arg(long, value_enum, default_value = "scale")]
     pub above: AboveMax,
     /// How often the material repeats around the sphere (or across the plane).
-    #[arg(long, default_value_t = 2.0)]
+    #[arg(long, default_value_t = 2.0, value_parser = parse_f32)]
     pub repeat: f32,
     /// Perspective camera with this vertical field of view in degrees (default: orthographic).
-    #[arg(long)]
+    #[arg(long, value_parser = parse_f32)]
     pub fov: Option<f32>,
     /// Camera elevation in degrees (default: 0 for the sphere, 35 for the plane).
-    #[arg(long, allow_hyphen_values = true)]
+    #[arg(long, allow_hyphen_values = true, value_parser = parse_f32)]
     pub view_elevation: Option<f32>,
     /// Camera azimuth in degrees, counted as --light-azimuth (default -90: from the image's
     /// bottom edge, so the plane is seen upright).
-    #[arg(long, allow_hyphen_values = true)]
+    #[arg(long, allow_hyphen_values = true, value_parser = parse_f32)]
     pub view_azimuth: Option<f32>,
     /// Render on the GPU (wgpu; needs the `gpu` feature); prints the adapter used.
     #[arg(long)]
@@ -452,9 +473,8 @@ pub struct RenderArgs {
 pub struct InfoArgs {
     /// A shading map (.exr), or - to read it from standard input.
     pub map: PathBuf,
-    /// Print JSON instead of text.
-    #[arg(long)]
-    pub json: bool,
+    #[command(flatten)]
+    pub report: JsonReport,
 }
 
 #[derive(clap::Args)]
@@ -521,4 +541,32 @@ impl std::str::FromStr for ModelChoiceArg {
 /// `--rho`, checked as typed (an f32 would turn 1e-300 into 0 before any check saw it).
 fn parse_rho(text: &str) -> Result<f32, String> {
     shadingmap::values::rho_from_text(text).map_err(|e| e.to_string())
+}
+
+/// A number option, parsed wide: a value beyond the type's range (`--light-elevation 1e300`,
+/// which would become inf) or so small it would become 0 (`--arc-tolerance 1e-300`) is named
+/// as typed, not as what it rounds to. NaN and infinity pass, for the option's own range check
+/// to name.
+fn parse_wide(text: &str, largest: f64, smallest: f64) -> Result<f64, String> {
+    let value: f64 = text
+        .trim()
+        .parse()
+        .map_err(|_| format!("{text} is not a number"))?;
+    let magnitude = value.abs();
+    if value.is_finite() && (magnitude > largest || magnitude != 0.0 && magnitude < smallest) {
+        return Err(format!(
+            "{text} is beyond the numbers it takes: expected 0 or a magnitude from {smallest:.1e} \
+             to {largest:.1e} (and the option's own range, in --help)"
+        ));
+    }
+    Ok(value)
+}
+
+fn parse_f32(text: &str) -> Result<f32, String> {
+    parse_wide(text, f32::MAX as f64, f32::MIN_POSITIVE as f64).map(|value| value as f32)
+}
+
+fn parse_f64(text: &str) -> Result<f64, String> {
+    // Beyond 1e30 no option of ours means anything; a message need not print 300 digits.
+    parse_wide(text, 1e30, f64::MIN_POSITIVE)
 }

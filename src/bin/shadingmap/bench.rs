@@ -17,7 +17,7 @@ use crate::spinner;
 
 pub fn bench(args: BenchArgs) -> Result<()> {
     let outputs = Outputs::default()
-        .file("--json", &args.json, &["json"])
+        .file("--json", &args.report.json, &["json"])
         .file("--markdown", &args.markdown, &["md"])
         .file("--plot", &args.plot, &["png"]);
     outputs.check_then(|| match args.suite {
@@ -51,7 +51,7 @@ fn editor(args: BenchArgs) -> Result<()> {
         shadingmap::bench::editor::WORKER_MAX_TARGET,
         report.worker_within_target
     );
-    if let Some(path) = &args.json {
+    if let Some(path) = &args.report.json {
         write_json(path, &report)?;
     }
     Ok(())
@@ -71,7 +71,7 @@ fn build(args: BenchArgs) -> Result<()> {
     });
     let _ = std::fs::remove_dir_all(&scratch);
     let report = report?;
-    if let Some(path) = &args.json {
+    if let Some(path) = &args.report.json {
         write_json(path, &report)?;
     }
     Ok(())
@@ -106,7 +106,7 @@ fn inputs(args: &BenchArgs, size: u32, samples: &[SampleKind]) -> Result<Vec<Ben
 
 fn compress(args: BenchArgs) -> Result<()> {
     if args.runs < 3 {
-        tell!("warning: medians of fewer than 3 runs are noisy");
+        crate::output::warning!("medians of fewer than 3 runs are noisy");
     }
     let models = args.models.clone().unwrap_or_else(CompressionModel::all);
     let inputs = inputs(&args, 512, &[SampleKind::Weave])?;
@@ -123,7 +123,7 @@ fn compress(args: BenchArgs) -> Result<()> {
     for best in &report.best {
         say!("{}", best.describe());
     }
-    if let Some(path) = &args.json {
+    if let Some(path) = &args.report.json {
         write_json(path, &report)?;
     }
     if let Some(path) = &args.markdown {
@@ -147,7 +147,7 @@ fn synth(args: BenchArgs) -> Result<()> {
     for note in &report.notes {
         say!("note: {note}");
     }
-    if let Some(path) = &args.json {
+    if let Some(path) = &args.report.json {
         write_json(path, &report)?;
     }
     Ok(())
@@ -178,7 +178,7 @@ fn synth_sizes(args: BenchArgs) -> Result<()> {
             ratio.seeds
         );
     }
-    if let Some(path) = &args.json {
+    if let Some(path) = &args.report.json {
         write_json(path, &report)?;
     }
     if let Some(path) = &args.markdown {
@@ -198,7 +198,7 @@ fn synth_search(args: BenchArgs) -> Result<()> {
     let report = bench_synth_search(&small, &medium, args.runs, &|row| {
         progress_line(row.console_line())
     })?;
-    if let Some(path) = &args.json {
+    if let Some(path) = &args.report.json {
         write_json(path, &report)?;
     }
     if let Some(path) = &args.markdown {
@@ -239,7 +239,7 @@ fn render(args: BenchArgs) -> Result<()> {
     for note in &report.notes {
         say!("note: {note}");
     }
-    if let Some(path) = &args.json {
+    if let Some(path) = &args.report.json {
         write_json(path, &report)?;
     }
     Ok(())

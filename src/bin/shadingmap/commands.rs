@@ -9,19 +9,15 @@ use indicatif::{ProgressBar, ProgressStyle};
 
 use shadingmap::pipeline::is_material_folder;
 use shadingmap::{
-    build_material, error_heat_map, fit_errors, parse_size, read_material, read_shading_map,
-    smallest_model, write_compressed_map, write_exr_rgb, write_png_rgb8, write_sample_capture,
-    BuildOptions, BuildReport, Camera, CancelToken, CaptureOptions, CropRect, Encoding, Light,
-    LightSelection, MapSummary, Material, Project, ProjectRun, ProjectStage, Projection,
-    RenderSettings, SampleLighting, SamplePrecision, ShadingSource, SliceCount, SynthesisOptions,
+    build_material, parse_size, read_material, read_shading_map, write_exr_rgb, write_png_rgb8,
+    write_sample_capture, BuildOptions, BuildReport, Camera, CancelToken, CaptureOptions, CropRect,
+    Encoding, Light, LightSelection, MapSummary, Material, Progress, Project, ProjectRun,
+    Projection, RenderSettings, SampleLighting, SamplePrecision, SliceCount, SynthesisOptions,
     ToneMapping, DEFAULT_SIZE,
 };
 
-use crate::args::{
-    BuildArgs, CompressArgs, GenerateArgs, InfoArgs, ModelChoiceArg, RenderArgs, RunArgs,
-    SliceCountArg,
-};
-use crate::output::{say, tell};
+use crate::args::{BuildArgs, GenerateArgs, InfoArgs, RenderArgs, RunArgs, SliceCountArg};
+use crate::output::{say, say_text, write_json, write_json_if};
 use crate::outputs::{Outputs, MATERIAL_WORDS};
 use crate::spinner;
 
@@ -94,6 +90,7 @@ pub fn build(args: BuildArgs) -> Result<()> {
         .reading_folder(&args.capture)
         .folder_of("--output", &args.output, is_material_folder, MATERIAL_WORDS)
         .file("--save-project", &args.save_project, &["json"])
+        .file("--json", &args.report.json, &["json"])
         .write(|| build_checked(args))
 }
 
@@ -112,7 +109,7 @@ fn build_checked(args: BuildArgs) -> Result<()> {
     }
     let started = Instant::now();
     let bar = spinner("loading capture");
-    let progress = |stage: ProjectStage| bar.set_message(stage.describe());
+    let progress = |progress: Progress| bar.set_message(progress.describe());
     let outcome = build_material(&args.capture, &args.output, &options, &progress);
     bar.finish_and_clear();
     let report = outcome.map_err(|e| naming(e.into(), "cannot build", &args.capture))?;
@@ -126,7 +123,7 @@ fn build_checked(args: BuildArgs) -> Result<()> {
         project.write(path)?;
         say!("wrote {}", path.display());
     }
-    Ok(())
+    write_json_if(args.report.json.as_deref(), &report)
 }
 
 /// The error, with "VERB PATH" before it unless it already names the path: each clause once.
@@ -141,7 +138,7 @@ fn naming(error: anyhow::Error, verb: &str, path: &Path) -> anyhow::Error {
 /// What a build did: warnings, the tiling, the lights, the map and the files.
 fn print_build(report: &BuildReport, output: &Path, started: Instant) -> Result<()> {
     for warning in &report.warnings {
-        tell!("warning: {warning}");
+        crate::output::warning!("{warning}");
     }
     // In the order the work happened: the lights chosen, then the tiling.
     say!("{}", report.selection.describe());
@@ -222,6 +219,7 @@ pub fn run(args: RunArgs) -> Result<()> {
     Outputs::default()
         .reading(&args.project)
         .folder_of("--output", &args.output, is_material_folder, MATERIAL_WORDS)
+        .file("--json", &args.report.json, &["json"])
         .write(|| run_checked(args))
 }
 
@@ -232,7 +230,7 @@ fn run_checked(args: RunArgs) -> Result<()> {
     let mut run = ProjectRun::new();
     let outcome = run.run(
         &project,
-        &|stage| bar.set_message(stage.describe()),
+        &|progress: Progress| bar.set_message(progress.describe()),
         &CancelToken::default(),
     );
     bar.finish_and_clear();
@@ -240,7 +238,7 @@ fn run_checked(args: RunArgs) -> Result<()> {
     let outputs = run.write(&project, &args.output)?;
     // The report lists every file of the folder (the compressed map and the render too).
     print_build(&outputs.report, &args.output, started)?;
-    Ok(())
+    write_json_if(args.report.json.as_deref(), &outputs.report)
 }
 
 fn render_settings(args: &RenderArgs, material: &Material) -> Result<RenderSettings> {
@@ -366,18 +364,25 @@ fn render_gpu(_: &Material, _: &RenderSettings) -> Result<(shadingmap::LinearIma
 }
 
 pub fn info(args: InfoArgs) -> Result<()> {
-    let map = if args.map.as_os_str() == "-" {
-        read_standard_input_map()?
-    } else {
-        read_shading_map(&args.map)?
-    };
-    let summary = MapSummary::of(&map);
-    if args.json {
-        say!("{}", serde_json::to_string_pretty(&summary)?);
-    } else {
-        say!("{}", summary.describe());
-    }
-    Ok(())
+    let reading_standard_input = args.map.as_os_str() == "-";
+    Outputs::default()
+        .reading_if((!reading_standard_input).then_some(args.map.as_path()))
+        .file("--json", &args.report.json, &["json"])
+        .write(|| {
+            let map = if reading_standard_input {
+                read_standard_input_map()?
+            } else {
+                read_shading_map(&args.map)?
+            };
+            let summary = MapSummary::of(&map);
+            match &args.report.json {
+                Some(path) => write_json(path, &summary),
+                None => {
+                    say_text!("{}", summary.describe());
+                    Ok(())
+                }
+            }
+        })
 }
 
 /// A map piped in (`shadingmap info - < map.exr`): copied to a temporary file first, as the
@@ -385,19 +390,36 @@ pub fn info(args: InfoArgs) -> Result<()> {
 fn read_standard_input_map() -> Result<shadingmap::AzimuthSectors> {
     // A fresh name of ours, made new (never through a link someone left there), which a
     // later run reclaims if this one is killed.
+    let folder = std::env::temp_dir();
+    shadingmap::io::leftovers::reclaim_leftovers(&folder);
     let path = shadingmap::io::leftovers::temporary_in(
-        &std::env::temp_dir(),
+        &folder,
         Path::new("standard-input.exr"),
         shadingmap::io::leftovers::TemporaryKind::Written,
     );
+    // No map larger than the memory available could be read: a stream past that (`info - <
+    // /dev/zero`) is refused there, not copied until the disk is full.
+    let limit = shadingmap::memory_budget::available_bytes()?;
     let copied = std::fs::OpenOptions::new()
         .write(true)
         .create_new(true)
         .open(&path)
-        .and_then(|mut file| std::io::copy(&mut std::io::stdin().lock(), &mut file));
+        .and_then(|mut file| {
+            std::io::copy(
+                &mut std::io::Read::take(std::io::stdin().lock(), limit + 1),
+                &mut file,
+            )
+        });
     let map = copied
         .map_err(anyhow::Error::from)
-        .and_then(|_| read_shading_map(&path).map_err(Into::into));
+        .and_then(|bytes| match bytes > limit {
+            true => Err(anyhow::anyhow!(
+                "standard input holds more than {}, the memory available: no map that large \
+                 could be read (expected a shading-map EXR)",
+                shadingmap::memory_budget::describe_bytes(limit)
+            )),
+            false => read_shading_map(&path).map_err(Into::into),
+        });
     let _ = std::fs::remove_file(&path);
     map.map_err(|e| {
         let text = e.to_string();
@@ -422,92 +444,5 @@ fn generate_checked(args: GenerateArgs) -> Result<()> {
     };
     let files = write_sample_capture(args.sample, args.size, lighting, &args.output)?;
     say!("wrote {} files into {}", files.len(), args.output.display());
-    Ok(())
-}
-
-pub fn compress(args: CompressArgs) -> Result<()> {
-    Outputs::default()
-        .reading(&args.map)
-        .file("--output", &args.output, &["exr"])
-        .file("--error-map", &args.error_map, &["png"])
-        .write(|| compress_checked(args))
-}
-
-fn compress_checked(args: CompressArgs) -> Result<()> {
-    let material = read_shading_map(&args.map)?;
-    let sectors = material.count();
-    let started = Instant::now();
-    let compressed = match (args.model, args.max_error) {
-        (ModelChoiceArg::Model(model), None) => {
-            let bar = spinner(&match sectors {
-                1 => format!("fitting {model}"),
-                _ => format!("fitting {model} to {sectors} sectors"),
-            });
-            let compressed = shadingmap::compress(&material, model, args.precision);
-            bar.finish_and_clear();
-            compressed?
-        }
-        (ModelChoiceArg::Auto, Some(max_rms)) => {
-            let bar = spinner("trying models from the smallest");
-            let chosen = smallest_model(&material, max_rms);
-            bar.finish_and_clear();
-            let shadingmap::SmallestModel { compressed, choice } = chosen?;
-            say!(
-                "{} at {}: the smallest within RMS {max_rms} (tried {})",
-                choice.model,
-                choice.precision,
-                choice
-                    .tried
-                    .iter()
-                    .map(|(name, bytes, rms)| format!("{name} ({bytes} B): {rms:.6}"))
-                    .collect::<Vec<_>>()
-                    .join(", ")
-            );
-            compressed
-        }
-        (ModelChoiceArg::Auto, None) => {
-            anyhow::bail!("--model auto needs --max-error E, the RMS the compressed map may stray")
-        }
-        (ModelChoiceArg::Model(_), Some(_)) => {
-            anyhow::bail!("--max-error goes with --model auto; a chosen model needs none")
-        }
-    };
-    let first = compressed.first();
-    let (model, precision) = (first.metadata.model, first.metadata.precision);
-    let seconds = started.elapsed().as_secs_f64();
-    let errors = fit_errors(&material, &compressed);
-    // The side output only once the main one is in place.
-    write_compressed_map(&args.output, &compressed)?;
-    let heat_map = match &args.error_map {
-        Some(path) => {
-            let (heat, scale) = error_heat_map(&errors.per_texel);
-            let (width, height) = material.size();
-            write_png_rgb8(path, width, height, &heat)?;
-            Some((path, scale))
-        }
-        None => None,
-    };
-    let per_sector = match sectors {
-        1 => String::new(),
-        count => format!(" per sector, {count} sectors fitted alone"),
-    };
-    say!(
-        "{model} at {precision}: {} bytes per texel{per_sector} (full map at f16: {}), rms {:.6}, \
-         max error {:.6}, PSNR {:.2} dB, fitted in {seconds:.3} s; wrote {}",
-        first.bytes_per_texel(),
-        material.slice_count() * 3 * 2,
-        errors.total.rms,
-        errors.total.max_error,
-        errors.total.psnr_db,
-        args.output.display()
-    );
-    if let Some((path, scale)) = heat_map {
-        let over = if sectors > 1 {
-            " over every sector"
-        } else {
-            ""
-        };
-        say!("wrote {} (white at RMS {scale:.5}{over})", path.display());
-    }
     Ok(())
 }

@@ -32,6 +32,7 @@ fn sample_build() -> BuildArgs {
     BuildArgs {
         capture: shadingmap::sample::bundled_sample(),
         output: FALLBACK_OUTPUT.into(),
+        report: Default::default(),
         size: None,
         slices: crate::args::SliceCountArg::Fixed(shadingmap::DEFAULT_SLICES),
         max_error: None,

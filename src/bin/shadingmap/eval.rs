@@ -1,7 +1,7 @@
 //! `shadingmap eval`: the accuracy reports, printed as Markdown tables, written as JSON and a
 //! contact sheet.
 
-use anyhow::{bail, Context, Result};
+use anyhow::{bail, Result};
 use shadingmap::evaluation::sector_truth::sector_truth_table;
 use shadingmap::evaluation::tables::{
     holdout_sector_table, holdout_storage_table, holdout_table, material_table, storage_table,
@@ -11,12 +11,20 @@ use shadingmap::evaluation::{
     evaluate_ground_truth, evaluate_holdout, evaluate_sector_truth, GroundTruthOptions,
     HoldoutOptions, SectorTruthOptions,
 };
+use shadingmap::io::atomic::{holds_only, replace_folder_atomically, Ownership};
 
 use crate::args::EvalArgs;
-use crate::output::say;
 use crate::output::write_json;
+use crate::output::{say, say_text};
 use crate::outputs::Outputs;
 use crate::spinner;
+
+/// The one file of `--out`'s folder, which is replaced as a whole.
+const CONTACT_SHEET: &str = "contact-sheet.png";
+
+fn holds_only_a_contact_sheet(folder: &std::path::Path) -> std::result::Result<(), String> {
+    holds_only(folder, |name| name == CONTACT_SHEET)
+}
 
 /// The sizes an evaluation takes: enough texels for the materials' features, few enough to
 /// finish in minutes.
@@ -30,8 +38,20 @@ pub fn eval(args: EvalArgs) -> Result<()> {
             SIZES.end()
         );
     }
+    // The held-out arc's values are checked even where no capture is held out, so none is
+    // taken quietly (`--arc-tolerance 0`).
+    shadingmap::values::check_arc_tolerance(args.arc_tolerance)?;
+    if let Some(azimuth) = args.arc_azimuth {
+        shadingmap::values::check_azimuth("arc azimuth", azimuth)?;
+    }
     Outputs::default()
-        .file("--json", &args.json, &["json"])
+        .file("--json", &args.report.json, &["json"])
+        .folder_of(
+            "--out",
+            &args.out,
+            holds_only_a_contact_sheet,
+            "a contact sheet (contact-sheet.png)",
+        )
         .write(|| match &args.holdout {
             Some(capture) => holdout(&args, capture.clone()),
             None if args.sectors => sector_truth(&args),
@@ -56,9 +76,9 @@ fn sector_truth(args: &EvalArgs) -> Result<()> {
     let bar = spinner("sectors against ground truth");
     let report = evaluate_sector_truth(&options, &|line| bar.set_message(line.to_string()))?;
     bar.finish_and_clear();
-    say!("{}", sector_truth_table(&report));
+    say_text!("{}", sector_truth_table(&report));
     say!("in {:.1} s", report.seconds);
-    if let Some(path) = &args.json {
+    if let Some(path) = &args.report.json {
         write_json(path, &report)?;
     }
     Ok(())
@@ -90,17 +110,16 @@ fn ground_truth(args: &EvalArgs) -> Result<()> {
         report.view_angles_deg,
         report.seconds
     );
-    say!("{}", technique_table(&report));
-    say!("{}", material_table(&report));
-    say!("{}", storage_table(&report));
-    if let Some(path) = &args.json {
+    say_text!("{}", technique_table(&report));
+    say_text!("{}", material_table(&report));
+    say_text!("{}", storage_table(&report));
+    if let Some(path) = &args.report.json {
         write_json(path, &report)?;
     }
     if let (Some(folder), Some(sheet)) = (&args.out, &report.contact_sheet) {
-        std::fs::create_dir_all(folder)
-            .with_context(|| format!("cannot create the folder {}", folder.display()))?;
-        let path = folder.join("contact-sheet.png");
-        sheet.write(&path)?;
+        let ours: (&Ownership, &str) = (&holds_only_a_contact_sheet, "a contact sheet");
+        replace_folder_atomically(folder, ours, |made| sheet.write(&made.join(CONTACT_SHEET)))?;
+        let path = folder.join(CONTACT_SHEET);
         say!(
             "wrote {} (rows: each material with Phong 5, then with Phong 60; columns: truth, \
              lit, li, angular, r, then the four techniques' errors)",
@@ -126,11 +145,11 @@ fn holdout(args: &EvalArgs, capture: std::path::PathBuf) -> Result<()> {
     let bar = spinner("held out");
     let report = evaluate_holdout(&options, &|line| bar.set_message(line.to_string()))?;
     bar.finish_and_clear();
-    say!("{}", holdout_table(&report));
-    say!("{}", holdout_storage_table(&report));
-    say!("{}", holdout_sector_table(&report));
+    say_text!("{}", holdout_table(&report));
+    say_text!("{}", holdout_storage_table(&report));
+    say_text!("{}", holdout_sector_table(&report));
     say!("in {:.1} s", report.seconds);
-    if let Some(path) = &args.json {
+    if let Some(path) = &args.report.json {
         write_json(path, &report)?;
     }
     Ok(())

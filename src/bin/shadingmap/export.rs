@@ -9,7 +9,7 @@ use shadingmap::export::{
 use shadingmap::{compress, read_shading_map, CancelToken, Project, ProjectRun, ProjectStage};
 
 use crate::args::{ExportArgs, SupercompressionArg};
-use crate::output::say;
+use crate::output::{say, write_json_if};
 use crate::outputs::Outputs;
 use crate::spinner;
 
@@ -22,6 +22,7 @@ pub fn export(args: ExportArgs) -> Result<()> {
             shadingmap::pipeline::is_material_folder,
             crate::outputs::MATERIAL_WORDS,
         )
+        .file("--json", &args.report.json, &["json"])
         .write(|| export_checked(args))
 }
 
@@ -76,7 +77,7 @@ fn export_checked(args: ExportArgs) -> Result<()> {
         );
     }
     say!("wrote {}", args.output.join("material.json").display());
-    Ok(())
+    write_json_if(args.report.json.as_deref(), &manifest)
 }
 
 /// What a project gives the export: its map as stored, its compressed map (if any) and its
@@ -115,7 +116,7 @@ fn project_material(path: &Path) -> Result<ProjectMaterial> {
     let outcome = run.run_through(
         &project,
         ProjectStage::Compress,
-        &|stage| bar.set_message(stage.describe().to_string()),
+        &|progress: shadingmap::Progress| bar.set_message(progress.describe()),
         &CancelToken::default(),
     );
     bar.finish_and_clear();

@@ -5,6 +5,7 @@ mod args;
 #[cfg(feature = "lab")]
 mod bench;
 mod commands;
+mod compress_command;
 mod edit;
 #[cfg(feature = "lab")]
 mod eval;
@@ -20,7 +21,7 @@ use clap::Parser;
 use indicatif::{ProgressBar, ProgressStyle};
 
 use args::{Cli, Command};
-use output::{tell, StdoutError};
+use output::StdoutError;
 
 /// Rust's runtime opens /dev/null over a standard output that was closed when the process
 /// started (`>&-`), so `-o -` would write into nothing and succeed: this runs before the
@@ -44,13 +45,11 @@ fn main() {
     let _ = ctrlc::set_handler(|| shadingmap::io::atomic::remove_temporaries_and_exit(130));
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
-        // Help and version as clap prints them; its errors shortened as ours are.
-        Err(error) if !error.use_stderr() => error.exit(),
+        // Help and version as clap prints them, where they can be written; its errors
+        // shortened as ours are.
+        Err(error) if !error.use_stderr() => print_help_or_version(&error),
         Err(error) => {
-            tell!(
-                "{}",
-                plain(&shorten_long_words(&error.render().to_string()), true)
-            );
+            output::stderr_text(&error.render().to_string());
             std::process::exit(error.exit_code());
         }
     };
@@ -67,7 +66,7 @@ fn main() {
         Command::Render(args) => commands::render(args),
         Command::Info(args) => commands::info(args),
         Command::Generate(args) => commands::generate(args),
-        Command::Compress(args) => commands::compress(args),
+        Command::Compress(args) => compress_command::compress(args),
         #[cfg(feature = "lab")]
         Command::Bench(args) => bench::bench(args),
         Command::Synth(args) => synth_command::synth(args),
@@ -84,11 +83,29 @@ fn main() {
             // As `cat` or `seq` end when their reader goes: quietly, with SIGPIPE's status.
             std::process::exit(141);
         }
-        tell!(
-            "error: {}",
-            plain(&shorten_long_words(&one_line(&error)), false)
-        );
+        output::labelled_line(false, format_args!("{}", one_line(&error)));
         std::process::exit(1);
+    }
+}
+
+/// `--help` or `--version` on standard output, as clap prints them: a standard output that is
+/// closed (`>&-`) or full, or whose reader went away, is said, not taken for success.
+fn print_help_or_version(help: &clap::Error) -> ! {
+    use std::io::Write;
+    let printed = shadingmap::io::output_path::standard_output_handle()
+        .map_err(std::io::Error::other)
+        .and_then(|_| help.print())
+        .and_then(|()| std::io::stdout().flush());
+    match printed {
+        Ok(()) => std::process::exit(0),
+        Err(error) if error.kind() == std::io::ErrorKind::BrokenPipe => std::process::exit(141),
+        Err(error) => {
+            output::labelled_line(
+                false,
+                format_args!("cannot write to standard output: {error}"),
+            );
+            std::process::exit(1)
+        }
     }
 }
 
@@ -106,42 +123,6 @@ fn one_line(error: &anyhow::Error) -> String {
         }
     }
     line
-}
-
-/// The longest word (a path, a value) an error repeats whole.
-const LONGEST_WORD: usize = 512;
-
-/// An error that quotes a 50 MB file name or value shows its start and end, and how much it
-/// left out, so the message still fits a terminal.
-fn shorten_long_words(line: &str) -> String {
-    line.split(' ')
-        .map(|word| {
-            let chars: Vec<char> = word.chars().collect();
-            if word.len() <= LONGEST_WORD || chars.len() <= 200 {
-                return word.to_string();
-            }
-            let head: String = chars[..120].iter().collect();
-            let tail: String = chars[chars.len() - 60..].iter().collect();
-            let left_out = word.len() - head.len() - tail.len();
-            format!("{head}...[{left_out} bytes left out]...{tail}")
-        })
-        .collect::<Vec<_>>()
-        .join(" ")
-}
-
-/// The text with control characters (an escape sequence, a newline inside a file name) shown
-/// as escapes, so a crafted name cannot forge lines or colours. `lines` keeps the newlines of
-/// a message that has several (clap's usage); ours are one line.
-fn plain(text: &str, lines: bool) -> String {
-    text.trim_end_matches('\n')
-        .chars()
-        .map(|c| match c {
-            '\n' if lines => "\n".to_string(),
-            '\t' => "\t".to_string(),
-            c if c.is_control() => c.escape_default().collect(),
-            c => c.to_string(),
-        })
-        .collect()
 }
 
 /// A spinner with a message and the time elapsed, for work without a known length.

@@ -21,9 +21,15 @@ impl std::error::Error for StdoutError {}
 impl StdoutError {
     /// A reader that went away (a closed pipe): not worth a message.
     pub fn is_closed_pipe(error: &anyhow::Error) -> bool {
-        error
-            .downcast_ref::<StdoutError>()
-            .is_some_and(|e| e.0.kind() == std::io::ErrorKind::BrokenPipe)
+        error.chain().any(|cause| {
+            cause
+                .downcast_ref::<StdoutError>()
+                .is_some_and(|e| e.0.kind() == std::io::ErrorKind::BrokenPipe)
+                || matches!(
+                    cause.downcast_ref::<shadingmap::Error>(),
+                    Some(shadingmap::Error::ReaderGone { .. })
+                )
+        })
     }
 }
 
@@ -53,8 +59,8 @@ pub fn release_lines(say: bool) -> Result<(), StdoutError> {
         .take()
         .unwrap_or_default();
     if say {
-        for line in lines {
-            stdout_line(format_args!("{line}"))?;
+        for text in lines {
+            emit(&text)?;
         }
     }
     Ok(())
@@ -76,22 +82,30 @@ pub fn check_words_have_somewhere_to_go() -> Result<(), StdoutError> {
     }
 }
 
-/// One line on standard output (none with `--quiet`).
-pub fn stdout_line(line: fmt::Arguments) -> Result<(), StdoutError> {
+/// One line on standard output (none with `--quiet`). What it quotes cannot forge lines or
+/// colours: control characters (a newline in a file name) are shown escaped, but where
+/// `keep_lines` (a table of several lines, made here).
+pub fn stdout_line(line: fmt::Arguments, keep_lines: bool) -> Result<(), StdoutError> {
     if QUIET.load(std::sync::atomic::Ordering::Relaxed) {
         return Ok(());
     }
+    let text = plain(&shorten_long_words(&line.to_string()), keep_lines);
     if let Some(held) = HELD_LINES
         .lock()
         .unwrap_or_else(|e| e.into_inner())
         .as_mut()
     {
-        held.push(line.to_string());
+        held.push(text);
         return Ok(());
     }
+    emit(&text)
+}
+
+/// Writes a line made by [`stdout_line`].
+fn emit(text: &str) -> Result<(), StdoutError> {
     if shadingmap::io::output_path::standard_output_is_an_output() {
         // The data goes to standard output (`-o -`, `-o /dev/stdout`): the words go aside.
-        stderr_line(line);
+        let _ = writeln!(std::io::stderr(), "{text}");
         return Ok(());
     }
     // Rust's standard output swallows writes to a closed descriptor (`>&-`): say so instead.
@@ -102,7 +116,7 @@ pub fn stdout_line(line: fmt::Arguments) -> Result<(), StdoutError> {
         return Ok(());
     }
     let mut stdout = std::io::stdout().lock();
-    match writeln!(stdout, "{line}").and_then(|()| stdout.flush()) {
+    match writeln!(stdout, "{text}").and_then(|()| stdout.flush()) {
         // The reader went away (`build ... | grep -q wrote`): the work goes on and its outputs
         // are kept; the command ends with SIGPIPE's status once done (`pipe_closed`).
         Err(error) if error.kind() == std::io::ErrorKind::BrokenPipe => {
@@ -125,18 +139,97 @@ pub fn pipe_closed() -> bool {
 /// (a `say!`) to report, so the measurement is not broken off.
 #[cfg(feature = "lab")]
 pub fn progress_line(line: String) {
-    let _ = stdout_line(format_args!("{line}"));
+    let _ = stdout_line(format_args!("{line}"), false);
 }
 
-/// One line on standard error, where a failure to write it has nowhere else to go.
+/// `error:` or `warning:` to start a line on standard error: bold red or yellow on a terminal
+/// (the convention of cargo and ripgrep), plain where standard error is a file or a pipe, or
+/// where `NO_COLOR` is set (no-color.org) or the terminal is dumb.
+pub fn label(warning: bool) -> &'static str {
+    use std::io::IsTerminal;
+    let coloured = std::io::stderr().is_terminal()
+        && std::env::var_os("NO_COLOR").is_none_or(|value| value.is_empty())
+        && std::env::var_os("TERM").is_none_or(|term| term != "dumb");
+    match (coloured, warning) {
+        (false, false) => "error:",
+        (false, true) => "warning:",
+        (true, false) => "\x1b[1;31merror:\x1b[0m",
+        (true, true) => "\x1b[1;33mwarning:\x1b[0m",
+    }
+}
+
+/// One line on standard error, where a failure to write it has nowhere else to go. What it
+/// quotes cannot forge lines or colours (control characters, a newline in a file name, are
+/// shown escaped), and a 100 KB name shows its start and end.
 pub fn stderr_line(line: fmt::Arguments) {
+    let line = plain(&shorten_long_words(&line.to_string()), false);
     let _ = writeln!(std::io::stderr(), "{line}");
+}
+
+/// `error: ...` (`warning`: `warning: ...`) on standard error, its label coloured on a
+/// terminal ([`label`]), the rest shown as [`stderr_line`] shows a line.
+pub fn labelled_line(warning: bool, line: fmt::Arguments) {
+    let line = plain(&shorten_long_words(&line.to_string()), false);
+    let _ = writeln!(std::io::stderr(), "{} {line}", label(warning));
+}
+
+/// A message of several lines (the argument parser's, with its usage) on standard error, each
+/// line as [`stderr_line`] shows one.
+pub fn stderr_text(text: &str) {
+    let _ = writeln!(
+        std::io::stderr(),
+        "{}",
+        plain(&shorten_long_words(text), true)
+    );
+}
+
+/// The longest word (a path, a value) an error repeats whole.
+const LONGEST_WORD: usize = 512;
+
+/// An error that quotes a 50 MB file name or value shows its start and end, and how much it
+/// left out, so the message still fits a terminal.
+pub fn shorten_long_words(line: &str) -> String {
+    line.split(' ')
+        .map(|word| {
+            let chars: Vec<char> = word.chars().collect();
+            if word.len() <= LONGEST_WORD || chars.len() <= 200 {
+                return word.to_string();
+            }
+            let head: String = chars[..120].iter().collect();
+            let tail: String = chars[chars.len() - 60..].iter().collect();
+            let left_out = word.len() - head.len() - tail.len();
+            format!("{head}...[{left_out} bytes left out]...{tail}")
+        })
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
+/// The text with control characters (an escape sequence, a newline inside a file name) shown
+/// as escapes, so a crafted name cannot forge lines or colours. `lines` keeps the newlines of
+/// a message that has several (clap's usage); ours are one line.
+pub fn plain(text: &str, lines: bool) -> String {
+    text.trim_end_matches('\n')
+        .chars()
+        .map(|c| match c {
+            '\n' if lines => "\n".to_string(),
+            '\t' => "\t".to_string(),
+            c if c.is_control() => c.escape_default().collect(),
+            c => c.to_string(),
+        })
+        .collect()
 }
 
 /// `say!(...)`: a line on standard output, returning from the function when it fails.
 macro_rules! say {
     ($($argument:tt)*) => {
-        $crate::output::stdout_line(format_args!($($argument)*))?
+        $crate::output::stdout_line(format_args!($($argument)*), false)?
+    };
+}
+
+/// `say_text!(...)`: lines on standard output (a table), as [`say`] says one.
+macro_rules! say_text {
+    ($($argument:tt)*) => {
+        $crate::output::stdout_line(format_args!($($argument)*), true)?
     };
 }
 
@@ -147,13 +240,37 @@ macro_rules! tell {
     };
 }
 
-pub(crate) use {say, tell};
+/// `warning!(...)`: a `warning:` line on standard error.
+macro_rules! warning {
+    ($($argument:tt)*) => {
+        $crate::output::labelled_line(true, format_args!($($argument)*))
+    };
+}
 
-/// Writes a report as pretty JSON, atomically, and says so.
-#[cfg(feature = "lab")]
+pub(crate) use {say, say_text, tell, warning};
+
+/// Writes a report as pretty JSON (`--json`), atomically, and says so unless it goes to
+/// standard output, where it is all that goes.
 pub fn write_json(path: &std::path::Path, report: &impl serde::Serialize) -> anyhow::Result<()> {
-    let json = serde_json::to_string_pretty(report)?;
+    let mut json = serde_json::to_string_pretty(report)?;
+    json.push('\n');
     shadingmap::io::atomic::write_bytes_atomically(path, json.as_bytes())?;
-    say!("wrote {}", path.display());
+    if !matches!(
+        shadingmap::io::output_path::destination(path),
+        Ok(shadingmap::io::output_path::Destination::StandardOutput)
+    ) {
+        say!("wrote {}", path.display());
+    }
     Ok(())
+}
+
+/// [`write_json`] where `--json` was given.
+pub fn write_json_if(
+    path: Option<&std::path::Path>,
+    report: &impl serde::Serialize,
+) -> anyhow::Result<()> {
+    match path {
+        Some(path) => write_json(path, report),
+        None => Ok(()),
+    }
 }

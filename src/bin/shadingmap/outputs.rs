@@ -138,10 +138,15 @@ impl Outputs {
         for (_, file, extensions) in &self.files {
             check_extension(file, extensions)?;
             check_output_file(file)?;
+            if let Ok(Destination::Replaced(real)) = destination(file) {
+                refuse_replacing_part_of_a_material(file, &real)?;
+            }
         }
         for (_, folder) in &self.folders {
             check_output_folder(folder)?;
-            refuse_inside_material(folder)?;
+            if let Ok(real) = real_folder(folder) {
+                refuse_inside_material(folder, &real)?;
+            }
         }
         for (folder, is_ours, ours) in &self.ours {
             check_replaceable_folder(folder, (is_ours, ours))?;
@@ -210,19 +215,51 @@ fn lies_inside(path: &Path, folder: &Path) -> bool {
     }
 }
 
-/// Refuses an output folder inside a material folder (one holding `material.json`): the next
-/// build there replaces the material folder as a whole and the output with it, and the output
-/// can replace a part of the material (`synth --tiled-preview MATERIAL/slices`).
-fn refuse_inside_material(folder: &Path) -> Result<()> {
-    let Ok(real) = real_folder(folder) else {
-        return Ok(());
-    };
+/// Refuses a file output that is a part of a material folder: its record (`--save-project
+/// MATERIAL/material.json`) or a file the record lists (`compress -o MATERIAL/shading_map.exr`
+/// from another map). Another file may go there (`compress -o MATERIAL/compressed.exr`); the
+/// next build into the folder then names it and keeps it, as it keeps any file not its own.
+fn refuse_replacing_part_of_a_material(named: &Path, real: &Path) -> Result<()> {
+    for material in real.ancestors().skip(1) {
+        let record = material.join(shadingmap::pipeline::MATERIAL_RECORD);
+        let Ok(relative) = real.strip_prefix(material) else {
+            continue;
+        };
+        let listed = || {
+            std::fs::read(&record)
+                .ok()
+                .and_then(|bytes| serde_json::from_slice::<serde_json::Value>(&bytes).ok())
+                .and_then(|json| json.get("files")?.as_array().cloned())
+                .is_some_and(|files| {
+                    files.iter().any(|entry| {
+                        entry.as_str().or_else(|| entry.get("file")?.as_str())
+                            == relative.to_str()
+                    })
+                })
+        };
+        if record.is_file() && (real == record || listed()) {
+            bail!(
+                "cannot write {}: it is a part of the material {} (its record lists it), which \
+                 another command's output would corrupt; choose a file outside it",
+                named.display(),
+                material.display()
+            );
+        }
+    }
+    Ok(())
+}
+
+/// Refuses an output folder inside a material folder (one holding `material.json`), `real`
+/// being where it lands: the next build there replaces the material folder as a whole and the
+/// output with it, and the output can replace a part of the material (`synth --tiled-preview
+/// MATERIAL/slices`).
+fn refuse_inside_material(named: &Path, real: &Path) -> Result<()> {
     for ancestor in real.ancestors().skip(1) {
         if ancestor.join("material.json").is_file() {
             bail!(
                 "cannot write {}: it lies inside the material folder {}, which a build replaces \
-                 as a whole (and whose files it would replace); choose a folder outside it",
-                folder.display(),
+                 as a whole (and whose files it would replace); choose a place outside it",
+                named.display(),
                 ancestor.display()
             );
         }

@@ -21,9 +21,12 @@ pub fn man_page() -> Result<()> {
     write_stdout(&page)
 }
 
+/// Writes all of `bytes` to standard output: a closed one (`>&-`), a full one or a reader that
+/// went away is an error (the last one ends quietly with SIGPIPE's status).
 fn write_stdout(bytes: &[u8]) -> Result<()> {
     use std::io::Write;
-    let mut stdout = std::io::stdout().lock();
+    let mut stdout = shadingmap::io::output_path::standard_output_handle()
+        .map_err(|message| crate::output::StdoutError(std::io::Error::other(message)))?;
     stdout
         .write_all(bytes)
         .and_then(|()| stdout.flush())

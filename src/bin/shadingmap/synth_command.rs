@@ -17,7 +17,7 @@ use shadingmap::{
 };
 
 use crate::args::SynthArgs;
-use crate::output::{say, tell};
+use crate::output::say;
 use crate::outputs::Outputs;
 
 pub fn synth(args: SynthArgs) -> Result<()> {
@@ -126,7 +126,7 @@ fn synth_checked(args: SynthArgs) -> Result<()> {
         shadingmap::synth::Repetition::of(&plan.source, exemplar.width(), exemplar.height());
     say!("{}", repetition.describe());
     if repetition.repeats() {
-        tell!("warning: the tile repeats one motif or leaves much of the source out");
+        crate::output::warning!("the tile repeats one motif or leaves much of the source out");
     }
     if let Some(folder) = &args.tiled_preview {
         let tiled = plan

@@ -90,9 +90,9 @@ pub fn file_name(path: &std::path::Path) -> String {
 
 fn status(app: &mut EditorApp, ui: &mut egui::Ui) {
     ui.horizontal(|ui| {
-        if let Some(stage) = app.status.running {
+        if let Some(progress) = app.status.running {
             ui.spinner();
-            ui.label(format!("{}…", stage.describe()));
+            ui.label(format!("{}…", progress.describe()));
             if ui.button("Cancel").clicked() {
                 app.cancel();
             }

@@ -166,7 +166,13 @@ fn cancel_stops_the_run_and_keeps_the_last_results_until_a_setting_changes() {
         ..SynthesisOptions::new(2048, 2048)
     });
     let started = Instant::now();
-    while harness.state().status.running != Some(shadingmap::ProjectStage::Tile) {
+    while harness
+        .state()
+        .status
+        .running
+        .map(|progress| progress.stage)
+        != Some(shadingmap::ProjectStage::Tile)
+    {
         harness.step();
         assert!(started.elapsed() < Duration::from_secs(60), "no tiling");
         std::thread::sleep(Duration::from_millis(5));
