@@ -242,14 +242,22 @@ impl FromStr for BrdfModel {
                 ));
             }
             given.push(key.trim());
-            let value: f32 = value
+            // Read wide, so a value an f32 would turn into inf or 0 (1e39, 1e-300) is named
+            // as typed rather than called not finite or taken as 0.
+            let wide: f64 = value
                 .trim()
                 .parse()
-                .ok()
-                .filter(|v: &f32| v.is_finite())
-                .ok_or_else(|| {
-                    Error::parameter("BRDF parameter value", value, "a finite number")
-                })?;
+                .map_err(|_| Error::parameter("BRDF parameter value", value, "a finite number"))?;
+            let narrow = wide as f32;
+            if !narrow.is_finite() || wide != 0.0 && narrow == 0.0 {
+                return Err(Error::parameter(
+                    "BRDF parameter value",
+                    value,
+                    "a number within f32's range (its magnitude from 1.2e-38 to 3.4e38, or 0), \
+                     and the parameter's own range",
+                ));
+            }
+            let value = narrow;
             if !model.set_parameter(key.trim(), value) {
                 return Err(Error::parameter(
                     "BRDF parameter",

@@ -321,7 +321,8 @@ fn storage_predictions(
         rows.push((format!("{slices} slices"), slices * 3 * 2, measure(&map)));
     }
     let map = linearize(&owned, options.slices)?.map;
-    for &model in &options.models {
+    // A PCA of more components than the map has slices does not apply.
+    for &model in options.models.iter().filter(|m| m.fits(options.slices)) {
         for precision in Precision::ALL {
             let compressed = compress(&map, model, precision)?.into_one("the evaluation")?;
             rows.push((

@@ -14,6 +14,7 @@ pub mod ktx2_file;
 pub mod mip_chain;
 pub mod png_maps;
 pub mod snippet;
+mod snippet_names;
 pub mod textures;
 
 use std::path::{Path, PathBuf};

@@ -6,6 +6,7 @@
 //! the compressed snippets read `compressed.ktx2` at binding 0 (and, in GLSL, a sampler at 1)
 //! and decode its parameters as the renderers do.
 
+use super::snippet_names::{for_engines, Prefix};
 use crate::brdf::{ggx::MIN_ROUGHNESS, BrdfKind, BrdfModel};
 use crate::compress::{CompressedMap, CompressionModel, Precision};
 use crate::shading_map::ShadingMap;
@@ -195,7 +196,8 @@ pub fn shader_snippet(
         literal(radiance_scale),
     );
     let min = literal(MIN_ROUGHNESS);
-    match language {
+    let setup = engine_setup(source, language);
+    let snippet = match language {
         ShaderLanguage::Wgsl => {
             let (terms, call) = wgsl_brdf(brdf.kind());
             let (extra, layers) = match source {
@@ -206,7 +208,7 @@ pub fn shader_snippet(
                 ),
             };
             format!(
-                "// {header}.\n\nconst PI: f32 = 3.14159265358979;\nconst GGX_MIN_ROUGHNESS: f32 \
+                "// {header}.\n{setup}\nconst PI: f32 = 3.14159265358979;\nconst GGX_MIN_ROUGHNESS: f32 \
                  = {min};\nconst SHADING_MAP_A_MAX: f32 = {a_max};\nconst SHADING_MAP_SLICES: f32 \
                  = {slices};\nconst SHADING_MAP_RHO: f32 = {rho};\nconst SHADING_MAP_RADIANCE_SCALE: \
                  f32 = {scale};\nconst SHADING_MAP_BRDF: vec4<f32> = vec4<f32>({p0}, {p1}, {p2}, \
@@ -224,7 +226,7 @@ pub fn shader_snippet(
                 ),
             };
             format!(
-                "// {header}.\n// GLSL 4.50 (Vulkan): separate texture and sampler objects.\n\nconst float \
+                "// {header}.\n// GLSL 4.50 (Vulkan): separate texture and sampler objects.\n{setup}\nconst float \
                  PI = 3.14159265358979;\nconst float GGX_MIN_ROUGHNESS = {min};\nconst float \
                  SHADING_MAP_A_MAX = {a_max};\nconst float SHADING_MAP_SLICES = {slices};\nconst float \
                  SHADING_MAP_RHO = {rho};\nconst float SHADING_MAP_RADIANCE_SCALE = {scale};\nconst vec4 \
@@ -235,5 +237,48 @@ pub fn shader_snippet(
                 radiance = include_str!("snippet/radiance.glsl"),
             )
         }
-    }
+    };
+    let prefix = match source {
+        SnippetSource::Full(_) => Prefix::ShadingMap,
+        SnippetSource::Compressed(_) => Prefix::CompressedMap,
+    };
+    for_engines(&snippet, prefix)
+}
+
+/// How an engine binds what the snippet reads, and its uv convention.
+fn engine_setup(source: SnippetSource<'_>, language: ShaderLanguage) -> String {
+    let (group, texture) = match language {
+        ShaderLanguage::Wgsl => ("group 0", "texture_2d_array<f32>"),
+        ShaderLanguage::Glsl => ("set 0", "texture2DArray"),
+    };
+    let what = match source {
+        SnippetSource::Full(_) => format!(
+            "// Bind shading_map.ktx2 ({group}, binding 0) as a {texture}, layer i = slice i,\n\
+             // with its mip chain, and a sampler at binding 1: repeat in u and v, linear\n\
+             // filtering within and between mip levels. Call shading_map_radiance from uniform\n\
+             // control flow of a fragment shader, or shading_map_radiance_grad (uv gradients\n\
+             // passed in) from anywhere."
+        ),
+        SnippetSource::Compressed(_) => format!(
+            "// Bind compressed.ktx2 ({group}, binding 0{}) as a {texture}, layer p = parameter p;\n\
+             // the snippet decodes four texels and blends them, so no filtering is asked of the\n\
+             // sampler. Call compressed_map_radiance from uniform control flow of a fragment\n\
+             // shader, or compressed_map_radiance_grad from anywhere (the loads ignore its\n\
+             // gradients).",
+            match language {
+                ShaderLanguage::Wgsl => "",
+                ShaderLanguage::Glsl => ", a sampler at binding 1",
+            }
+        ),
+    };
+    format!(
+        "{what}\n// uv (0, 0) is the texture's first texel row, its top as the KTX2 orientation\n\
+         // says (rd): u to the right, v down, one tile per unit. Every global is prefixed\n\
+         // ({prefix}), so the full map's snippet (shading_map_), the compressed map's\n\
+         // (compressed_map_) and an engine's own shaders can share one module.\n",
+        prefix = match source {
+            SnippetSource::Full(_) => "shading_map_, SHADING_MAP_",
+            SnippetSource::Compressed(_) => "compressed_map_, COMPRESSED_MAP_",
+        }
+    )
 }

@@ -269,6 +269,38 @@ pub fn replace_folder_atomically<T>(
     Ok(value)
 }
 
+/// The first folder in `folder` (itself included, `depth` levels down) whose entries this user
+/// cannot remove: replacing `folder` as a whole would leave its old contents behind.
+#[cfg(unix)]
+fn read_only_folder_within(folder: &Path, depth: usize) -> Option<PathBuf> {
+    use rustix::fs::{access, Access};
+    if access(folder, Access::WRITE_OK | Access::EXEC_OK).is_err() {
+        return Some(folder.to_path_buf());
+    }
+    if depth == 0 {
+        return None;
+    }
+    std::fs::read_dir(folder)
+        .ok()?
+        .flatten()
+        .filter(|entry| entry.file_type().is_ok_and(|kind| kind.is_dir()))
+        .find_map(|entry| read_only_folder_within(&entry.path(), depth - 1))
+}
+
+#[cfg(not(unix))]
+fn read_only_folder_within(_: &Path, _: usize) -> Option<PathBuf> {
+    None
+}
+
+/// Runs `work` with the path of a new scratch file in `folder`, named like `like` (`.ext`
+/// kept): registered while it runs, so an interrupt removes it too, and removed afterwards.
+/// `work` makes the file (with `create_new`, so nothing someone left at the name is followed).
+pub fn with_scratch_file<T>(folder: &Path, like: &Path, work: impl FnOnce(&Path) -> T) -> T {
+    reclaim_leftovers(folder);
+    let temporary = Temporary::register(temporary_in(folder, like, TemporaryKind::Written));
+    work(temporary.path())
+}
+
 /// Makes `folder` and its missing parents; returns those it made, outermost first, so a failed
 /// command can remove them again.
 fn make_missing_folders(folder: &Path) -> std::io::Result<Vec<PathBuf>> {
@@ -318,6 +350,14 @@ pub fn check_replaceable_folder(
             .map_err(|e| write_error(e.to_string()))?
             .next()
             .is_none();
+        if let Some(locked) = read_only_folder_within(&real, 4) {
+            return Err(write_error(format!(
+                "{} is read-only, so the old folder could not be removed once the new one is in \
+                 place (it would stay hidden beside it): expected a folder this user may change \
+                 (chmod u+w), or another output",
+                locked.display()
+            )));
+        }
         if !empty {
             is_ours(&real).map_err(|why| {
                 write_error(format!(

@@ -3,6 +3,8 @@
 
 use crate::common;
 
+mod snippets;
+
 use glam::Vec3;
 use half::f16;
 use ktx2::{ColorModel, Format, Reader, TransferFunction};
@@ -12,7 +14,7 @@ use shadingmap::export::mip_chain::level_count;
 use shadingmap::export::{map_texture, parameter_texture, MapEncoding, Supercompression};
 use shadingmap::{linearize, CompressionModel, Precision, ShadingMap};
 
-fn small_map(width: u32, height: u32) -> ShadingMap {
+pub(super) fn small_map(width: u32, height: u32) -> ShadingMap {
     let images: Vec<CapturedImage> = [(0.1, 15.0), (0.4, 40.0), (0.7, 65.0), (0.9, 88.0)]
         .iter()
         .enumerate()
@@ -376,12 +378,21 @@ fn validate(module: &naga::Module) {
     .unwrap();
 }
 
+/// The prefix of a snippet's globals: the full map's or the compressed map's.
+pub(super) fn snippet_prefix(snippet: &str) -> &'static str {
+    match snippet.contains("compressed_map_radiance(") {
+        true => "compressed_map",
+        false => "shading_map",
+    }
+}
+
 /// Parses and validates a WGSL snippet inside a fragment entry point that calls it, as an
 /// engine's shader would; `what` names it in a failure.
 fn validate_wgsl_snippet(wgsl: &str, what: &str) {
+    let prefix = snippet_prefix(wgsl);
     let source = format!(
         "{wgsl}\n@fragment\nfn main(@location(0) uv: vec2<f32>) -> @location(0) vec4<f32> {{\n    \
-         return vec4<f32>(shading_map_radiance(uv, vec3<f32>(0.0, 0.0, 1.0), \
+         return vec4<f32>({prefix}_radiance(uv, vec3<f32>(0.0, 0.0, 1.0), \
          normalize(vec3<f32>(0.3, 0.2, 0.9)), vec3<f32>(1.0)), 1.0);\n}}\n"
     );
     let module = naga::front::wgsl::parse_str(&source)
@@ -391,9 +402,10 @@ fn validate_wgsl_snippet(wgsl: &str, what: &str) {
 
 /// The same for a GLSL snippet, in a GLSL 4.50 fragment shader.
 fn validate_glsl_snippet(glsl: &str, what: &str) {
+    let prefix = snippet_prefix(glsl);
     let source = format!(
         "#version 450\n{glsl}\nlayout(location = 0) in vec2 v_uv;\nlayout(location = 0) out \
-         vec4 color;\nvoid main() {{\n    color = vec4(shading_map_radiance(v_uv, vec3(0.0, \
+         vec4 color;\nvoid main() {{\n    color = vec4({prefix}_radiance(v_uv, vec3(0.0, \
          0.0, 1.0), normalize(vec3(0.3, 0.2, 0.9)), vec3(1.0)), 1.0);\n}}\n"
     );
     let module = naga::front::glsl::Frontend::default()

@@ -305,7 +305,7 @@ fn render_checked(args: RenderArgs) -> Result<()> {
         bar.finish_and_clear();
         rendered
     } else {
-        let bar = ProgressBar::new(settings.height as u64);
+        let bar = crate::quiet_if_asked(ProgressBar::new(settings.height as u64));
         bar.set_style(
             ProgressStyle::with_template("{bar:40} {pos}/{len} rows {elapsed}")
                 .expect("static template"),
@@ -388,46 +388,43 @@ pub fn info(args: InfoArgs) -> Result<()> {
 /// A map piped in (`shadingmap info - < map.exr`): copied to a temporary file first, as the
 /// EXR reader seeks.
 fn read_standard_input_map() -> Result<shadingmap::AzimuthSectors> {
-    // A fresh name of ours, made new (never through a link someone left there), which a
-    // later run reclaims if this one is killed.
-    let folder = std::env::temp_dir();
-    shadingmap::io::leftovers::reclaim_leftovers(&folder);
-    let path = shadingmap::io::leftovers::temporary_in(
-        &folder,
-        Path::new("standard-input.exr"),
-        shadingmap::io::leftovers::TemporaryKind::Written,
-    );
     // No map larger than the memory available could be read: a stream past that (`info - <
     // /dev/zero`) is refused there, not copied until the disk is full.
     let limit = shadingmap::memory_budget::available_bytes()?;
-    let copied = std::fs::OpenOptions::new()
-        .write(true)
-        .create_new(true)
-        .open(&path)
-        .and_then(|mut file| {
-            std::io::copy(
-                &mut std::io::Read::take(std::io::stdin().lock(), limit + 1),
-                &mut file,
-            )
-        });
-    let map = copied
-        .map_err(anyhow::Error::from)
-        .and_then(|bytes| match bytes > limit {
-            true => Err(anyhow::anyhow!(
+    // A scratch file of ours, made new, removed afterwards or by an interrupt, and reclaimed
+    // by a later run if this one is killed.
+    let folder = std::env::temp_dir();
+    let like = Path::new("standard-input.exr");
+    let map = shadingmap::io::atomic::with_scratch_file(&folder, like, |path| {
+        let copied = std::fs::OpenOptions::new()
+            .write(true)
+            .create_new(true)
+            .open(path)
+            .and_then(|mut file| {
+                std::io::copy(
+                    &mut std::io::Read::take(std::io::stdin().lock(), limit + 1),
+                    &mut file,
+                )
+            });
+        match copied.map_err(anyhow::Error::from)? {
+            0 => Err(anyhow::anyhow!(
+                "standard input is empty: expected a shading-map EXR piped in (`info - < map.exr`)"
+            )),
+            bytes if bytes > limit => Err(anyhow::anyhow!(
                 "standard input holds more than {}, the memory available: no map that large \
                  could be read (expected a shading-map EXR)",
                 shadingmap::memory_budget::describe_bytes(limit)
             )),
-            false => read_shading_map(&path).map_err(Into::into),
-        });
-    let _ = std::fs::remove_file(&path);
-    map.map_err(|e| {
-        let text = e.to_string();
-        anyhow::anyhow!(
-            "{}",
-            text.replace(&path.display().to_string(), "standard input")
-        )
-    })
+            _ => read_shading_map(path).map_err(|e| {
+                anyhow::anyhow!(
+                    "{}",
+                    e.to_string()
+                        .replace(&path.display().to_string(), "standard input")
+                )
+            }),
+        }
+    });
+    map
 }
 
 pub fn generate(args: GenerateArgs) -> Result<()> {

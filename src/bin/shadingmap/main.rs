@@ -125,9 +125,17 @@ fn one_line(error: &anyhow::Error) -> String {
     line
 }
 
+/// `bar`, drawn nowhere with `-q` (which says nothing but what went wrong, on a terminal too).
+fn quiet_if_asked(bar: ProgressBar) -> ProgressBar {
+    if output::is_quiet() {
+        bar.set_draw_target(indicatif::ProgressDrawTarget::hidden());
+    }
+    bar
+}
+
 /// A spinner with a message and the time elapsed, for work without a known length.
 fn spinner(message: &str) -> ProgressBar {
-    let bar = ProgressBar::new_spinner();
+    let bar = quiet_if_asked(ProgressBar::new_spinner());
     bar.set_style(
         ProgressStyle::with_template("{spinner} {msg} {elapsed}").expect("static template"),
     );

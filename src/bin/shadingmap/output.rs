@@ -66,6 +66,18 @@ pub fn release_lines(say: bool) -> Result<(), StdoutError> {
     Ok(())
 }
 
+/// Whether the lines a command says go to standard output (not `-q`, and no output is
+/// standard output, which sends them to standard error).
+pub fn words_go_to_standard_output() -> bool {
+    !QUIET.load(std::sync::atomic::Ordering::Relaxed)
+        && !shadingmap::io::output_path::standard_output_is_an_output()
+}
+
+/// Whether `-q` was given.
+pub fn is_quiet() -> bool {
+    QUIET.load(std::sync::atomic::Ordering::Relaxed)
+}
+
 /// Refuses, before any work, a standard output closed at start (`>&-`) where lines are to
 /// be said there: else the work would be done and then found to have no voice.
 pub fn check_words_have_somewhere_to_go() -> Result<(), StdoutError> {

@@ -123,8 +123,19 @@ impl Outputs {
     /// The outputs against the inputs and each other first (the most telling refusal), then
     /// each on its own.
     fn check(&self) -> Result<()> {
-        crate::output::check_words_have_somewhere_to_go()?;
         for input in &self.inputs {
+            // What the command says goes to standard output: not into one of its inputs
+            // (`compress m.exr -o c.exr 1<>m.exr`).
+            if crate::output::words_go_to_standard_output()
+                && !input.is_dir()
+                && shadingmap::io::atomic::same_path(input, Path::new("-"))
+            {
+                bail!(
+                    "standard output is the input {}: what the command says would overwrite \
+                     it; expected standard output elsewhere (or -q, to say nothing)",
+                    input.display()
+                );
+            }
             for (_, file, _) in &self.files {
                 if !input.is_dir() {
                     refuse_overwriting_input(input, file)?;
@@ -151,6 +162,8 @@ impl Outputs {
         for (folder, is_ours, ours) in &self.ours {
             check_replaceable_folder(folder, (is_ours, ours))?;
         }
+        // After the outputs: one of them may be standard output, which the words then leave.
+        crate::output::check_words_have_somewhere_to_go()?;
         Ok(())
     }
 
@@ -232,8 +245,7 @@ fn refuse_replacing_part_of_a_material(named: &Path, real: &Path) -> Result<()> 
                 .and_then(|json| json.get("files")?.as_array().cloned())
                 .is_some_and(|files| {
                     files.iter().any(|entry| {
-                        entry.as_str().or_else(|| entry.get("file")?.as_str())
-                            == relative.to_str()
+                        entry.as_str().or_else(|| entry.get("file")?.as_str()) == relative.to_str()
                     })
                 })
         };

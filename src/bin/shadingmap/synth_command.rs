@@ -57,7 +57,7 @@ fn synth_checked(args: SynthArgs) -> Result<()> {
         ..SynthesisOptions::new(width, height)
     };
     let started = Instant::now();
-    let bar = ProgressBar::new(1);
+    let bar = crate::quiet_if_asked(ProgressBar::new(1));
     bar.set_style(
         ProgressStyle::with_template("{bar:40} {pos}/{len} patches {elapsed}")
             .expect("static template"),
@@ -86,15 +86,21 @@ fn synth_checked(args: SynthArgs) -> Result<()> {
     );
     bar.finish_and_clear();
     let plan = outcome?;
-    let seconds = started.elapsed().as_secs_f64();
+    let placing = started.elapsed().as_secs_f64();
     let size = (plan.width, plan.height);
-    write_gathered_map(
+    // Gathering a large tile from the source and compressing its file takes longer than the
+    // patches did (13 s after 3 s at 4096): said, not left silent.
+    let bar = crate::spinner("gathering the tile from the source and writing it");
+    let written = write_gathered_map(
         &args.output,
         &sectors,
         &plan.source,
         size,
         SamplePrecision::Half,
-    )?;
+    );
+    bar.finish_and_clear();
+    written?;
+    let seconds = started.elapsed().as_secs_f64();
     let seams: Vec<String> = gathered_seam_scores(exemplar, &plan.source, size)
         .iter()
         .map(|s| format!("{s:.2}"))
@@ -105,7 +111,7 @@ fn synth_checked(args: SynthArgs) -> Result<()> {
     };
     say!(
         "synthesized {width}x{height} from {}x{}{sectors_note} (patch {}, overlap {}) in \
-         {seconds:.2} s; wrap seam scores per slice {}; wrote {}",
+         {seconds:.2} s ({placing:.2} s placing patches); wrap seam scores per slice {}; wrote {}",
         exemplar.width(),
         exemplar.height(),
         plan.patch,

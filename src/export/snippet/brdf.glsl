@@ -1,5 +1,5 @@
-// The GLSL twins of brdf/*.wgsl, term by term; `parameters` packs them as BrdfModel::parameters
-// lists them.
+// The BRDFs, term by term; `parameters` packs a model's parameters in the order its name lists
+// them (phong:exponent,diffuse,specular).
 
 // brdf::Lambert::evaluate (Lambert 1760): albedo / pi.
 float lambert(vec4 parameters) {

@@ -1,12 +1,12 @@
-// The compressed map's layers (paper section 5, Eq. 4), the GLSL twin of compressed.wgsl: the
-// exported compressed.ktx2 as a texture array, a layer per parameter; four texels decoded and
+// The compressed map's layers (Kautz et al. 2004, section 5, Eq. 4): the exported
+// compressed.ktx2 as a texture array, a layer per parameter; four texels decoded and
 // blended, wrapping.
 
-layout(set = 0, binding = 0) uniform texture2DArray compressed;
-layout(set = 0, binding = 1) uniform sampler compressed_sampler;
+layout(set = 0, binding = 0) uniform texture2DArray shading_map_parameters;
+layout(set = 0, binding = 1) uniform sampler shading_map_parameters_sampler;
 
 vec3 shading_map_parameter(ivec2 texel, uint index) {
-    vec3 stored = texelFetch(sampler2DArray(compressed, compressed_sampler), ivec3(texel, int(index)), 0).rgb;
+    vec3 stored = texelFetch(sampler2DArray(shading_map_parameters, shading_map_parameters_sampler), ivec3(texel, int(index)), 0).rgb;
     return SHADING_MAP_PARAMETER_OFFSET[index] + SHADING_MAP_PARAMETER_SCALE[index] * stored;
 }
 
@@ -14,7 +14,7 @@ float shading_map_basis(uint component, uint sample_index) {
     return SHADING_MAP_BASIS[component * uint(SHADING_MAP_SLICES) + sample_index];
 }
 
-// compress::CompressedMap::decode: one texel at fractional `layer`, never negative.
+// One texel at fractional `layer`, never negative.
 vec3 shading_map_decode(ivec2 texel, float layer) {
     float top = SHADING_MAP_SLICES - 1.0;
     float r = clamp(layer / top, 0.0, 1.0);
@@ -42,9 +42,10 @@ vec3 shading_map_decode(ivec2 texel, float layer) {
     return max(value, vec3(0.0));
 }
 
-// Bilinear over decoded texels, texel centres at (i + 0.5) / size, wrapping.
-vec3 shading_map_layer(vec2 uv, float layer) {
-    ivec2 size = textureSize(sampler2DArray(compressed, compressed_sampler), 0).xy;
+// Bilinear over decoded texels, texel centres at (i + 0.5) / size, wrapping (loads need no
+// gradients: `uv_dx` and `uv_dy` are taken for the full map's twin of this function).
+vec3 shading_map_layer(vec2 uv, vec2 uv_dx, vec2 uv_dy, float layer) {
+    ivec2 size = textureSize(sampler2DArray(shading_map_parameters, shading_map_parameters_sampler), 0).xy;
     vec2 position = uv * vec2(size) - 0.5;
     vec2 origin = floor(position);
     vec2 fraction = position - origin;

@@ -1,14 +1,14 @@
-// The compressed map's layers (paper section 5, Eq. 4), as compress::CompressedMap decodes
-// them: the exported compressed.ktx2 as a texture array, a layer per parameter, each stored
+// The compressed map's layers (Kautz et al. 2004, section 5, Eq. 4): the exported
+// compressed.ktx2 as a texture array, a layer per parameter, each stored
 // value turned back by its plane's scale and offset; four texels decoded and blended, wrapping,
 // since a model's parameters cannot be filtered before decoding.
 
-@group(0) @binding(0) var compressed: texture_2d_array<f32>;
+@group(0) @binding(0) var shading_map_parameters: texture_2d_array<f32>;
 
 fn shading_map_parameter(texel: vec2<i32>, index: u32) -> vec3<f32> {
     var scales = SHADING_MAP_PARAMETER_SCALE;
     var offsets = SHADING_MAP_PARAMETER_OFFSET;
-    let stored = textureLoad(compressed, texel, i32(index), 0).rgb;
+    let stored = textureLoad(shading_map_parameters, texel, i32(index), 0).rgb;
     return offsets[index] + scales[index] * stored;
 }
 
@@ -17,7 +17,7 @@ fn shading_map_basis(component: u32, sample: u32) -> f32 {
     return basis[component * u32(SHADING_MAP_SLICES) + sample];
 }
 
-// compress::CompressedMap::decode: one texel at fractional `layer`, never negative.
+// One texel at fractional `layer`, never negative.
 fn shading_map_decode(texel: vec2<i32>, layer: f32) -> vec3<f32> {
     let top = SHADING_MAP_SLICES - 1.0;
     let r = clamp(layer / top, 0.0, 1.0);
@@ -48,9 +48,10 @@ fn shading_map_decode(texel: vec2<i32>, layer: f32) -> vec3<f32> {
     return max(value, vec3<f32>(0.0));
 }
 
-// Bilinear over decoded texels, texel centres at (i + 0.5) / size, wrapping.
-fn shading_map_layer(uv: vec2<f32>, layer: f32) -> vec3<f32> {
-    let size = vec2<i32>(textureDimensions(compressed));
+// Bilinear over decoded texels, texel centres at (i + 0.5) / size, wrapping (loads need no
+// gradients: `uv_dx` and `uv_dy` are taken for the full map's twin of this function).
+fn shading_map_layer(uv: vec2<f32>, uv_dx: vec2<f32>, uv_dy: vec2<f32>, layer: f32) -> vec3<f32> {
+    let size = vec2<i32>(textureDimensions(shading_map_parameters));
     let position = uv * vec2<f32>(size) - 0.5;
     let origin = floor(position);
     let fraction = position - origin;

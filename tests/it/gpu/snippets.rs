@@ -14,6 +14,8 @@ const SIZE: f32 = {size:?};
 const PIXEL: f32 = {pixel:?};
 const LIGHT: vec3<f32> = vec3<f32>({lx:?}, {ly:?}, {lz:?});
 const REPEAT: f32 = 2.0;
+// The engine's own PI, beside the snippet's prefixed one: the names do not meet.
+const PI: f32 = 3.14159265358979;
 
 @vertex
 fn vertex(@builtin(vertex_index) index: u32) -> @builtin(position) vec4<f32> {{
@@ -41,10 +43,11 @@ fn fragment(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f32> {{
     let local = mat3x3<f32>(tangent, bitangent, normal);
     let view = -direction * local;
     let toward_light = LIGHT * local;
-    let radiance = shading_map_radiance(uv, view, toward_light, vec3<f32>(1.0));
+    let radiance = {prefix}_radiance(uv, view, toward_light, vec3<f32>(1.0));
     return vec4<f32>(select(vec3<f32>(0.0), radiance, hit), 1.0);
 }}
 ",
+        prefix = crate::export::snippet_prefix(snippet),
         pixel = 2.0 * half_extent / size as f32,
         lx = light.x,
         ly = light.y,

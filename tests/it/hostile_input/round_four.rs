@@ -41,7 +41,7 @@ fn outputs_that_meet_through_a_dangling_link_or_standard_output_are_refused() {
         .unwrap();
     let stderr = String::from_utf8_lossy(&output.stderr);
     assert_eq!(output.status.code(), Some(1), "{stderr}");
-    assert!(stderr.contains("it is the input"), "{stderr}");
+    assert!(stderr.contains("is the input"), "{stderr}");
     assert_eq!(std::fs::read(&input).unwrap(), before);
 }
 
@@ -269,4 +269,53 @@ fn a_zombie_runs_leftovers_are_reclaimed_at_once() {
     assert_eq!(outcome.code, Some(0), "{}", outcome.stderr);
     assert!(!leftover.exists(), "a zombie's temporary was left");
     child.wait().unwrap();
+}
+
+#[test]
+fn round_five_the_words_the_brdf_and_an_empty_stream() {
+    let (root, _, map) = built_material();
+    // What a command says, where standard output is its input, would overwrite it.
+    let input = root.path().join("m.exr");
+    std::fs::copy(&map, &input).unwrap();
+    let before = std::fs::read(&input).unwrap();
+    let onto_input = std::fs::OpenOptions::new()
+        .read(true)
+        .write(true)
+        .open(&input)
+        .unwrap();
+    let output = Command::new(env!("CARGO_BIN_EXE_shadingmap"))
+        .args([
+            "compress",
+            text(&input),
+            "-o",
+            text(&root.path().join("c.exr")),
+        ])
+        .stdout(onto_input)
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(output.status.code(), Some(1), "{stderr}");
+    assert!(stderr.contains("standard output is the input"), "{stderr}");
+    assert_eq!(std::fs::read(&input).unwrap(), before);
+
+    // BRDF parameters read wide: beyond f32, or rounding to 0, named as typed.
+    for brdf in ["phong:exponent=1e39", "lambert:albedo=1e-300"] {
+        let outcome = shadingmap(&[
+            "render",
+            text(&map),
+            "-o",
+            text(&root.path().join("r.png")),
+            "--brdf",
+            brdf,
+        ]);
+        assert_refused(&outcome, "within f32's range");
+    }
+
+    let output = Command::new(env!("CARGO_BIN_EXE_shadingmap"))
+        .args(["info", "-"])
+        .stdin(Stdio::null())
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(stderr.contains("standard input is empty"), "{stderr}");
 }
