@@ -111,13 +111,64 @@ fn fill_sample_capture(
 }
 
 /// The bundled sample capture (`assets/captures/weave`), found from the repository the binary
-/// was built in, or else from the working directory.
+/// was built in, or else from the working directory; where neither holds it (a binary from
+/// `cargo install`, its source tree gone), the same capture generated once into the user's
+/// cache folder (`$XDG_CACHE_HOME/shadingmap/weave`, else `~/.cache/...`): it is this module's
+/// weave at 512, byte for byte the bundled one.
 pub fn bundled_sample() -> std::path::PathBuf {
     let in_repository =
         std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/captures/weave");
-    if in_repository.is_dir() {
-        in_repository
-    } else {
-        "assets/captures/weave".into()
+    let in_working_folder = PathBuf::from("assets/captures/weave");
+    for folder in [in_repository, in_working_folder] {
+        if folder.join("capture.json").is_file() {
+            return folder;
+        }
+    }
+    cached_sample(&cache_folder())
+}
+
+/// The bundled sample as made in `cache` (`CACHE/shadingmap/weave`), made there if it is not.
+fn cached_sample(cache: &Path) -> PathBuf {
+    let cached = cache.join("shadingmap").join("weave");
+    if !cached.join("capture.json").is_file() {
+        // A failure here (a read-only home) shows later, where the sample is read, with why.
+        let _ = std::fs::create_dir_all(cached.parent().unwrap_or(&cached));
+        let _ = write_sample_capture(SampleKind::Weave, 512, SampleLighting::Arc, &cached);
+    }
+    cached
+}
+
+/// Where a user's programs keep what they can make again (XDG's cache folder).
+fn cache_folder() -> PathBuf {
+    let absolute = |value: Option<std::ffi::OsString>| {
+        value.map(PathBuf::from).filter(|path| path.is_absolute())
+    };
+    absolute(std::env::var_os("XDG_CACHE_HOME"))
+        .or_else(|| absolute(std::env::var_os("HOME")).map(|home| home.join(".cache")))
+        .unwrap_or_else(std::env::temp_dir)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn without_the_repository_the_sample_is_made_byte_for_byte_as_bundled() {
+        let cache = tempfile::tempdir().unwrap();
+        let made = cached_sample(cache.path());
+        let bundled = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/captures/weave");
+        let mut names: Vec<_> = std::fs::read_dir(&bundled)
+            .unwrap()
+            .map(|entry| entry.unwrap().file_name())
+            .collect();
+        names.sort();
+        assert_eq!(names.len(), 11);
+        for name in names {
+            assert_eq!(
+                std::fs::read(made.join(&name)).unwrap(),
+                std::fs::read(bundled.join(&name)).unwrap(),
+                "{name:?}"
+            );
+        }
     }
 }
