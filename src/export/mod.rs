@@ -29,8 +29,8 @@ pub use textures::{map_texture, parameter_texture, MapEncoding};
 use crate::brdf::BrdfModel;
 use crate::compress::{CompressedMap, CompressedMetadata};
 use crate::error::{Error, Result};
-use crate::io::atomic::{replace_folder_atomically, write_bytes_atomically};
-use crate::pipeline::{is_material_folder, MATERIAL_RECORD, MATERIAL_WORDS};
+use crate::io::atomic::write_bytes_atomically;
+use crate::pipeline::{replace_material_folder_keeping, MATERIAL_RECORD};
 use crate::shading_map::{AzimuthSectors, ShadingMap, ShadingMapMetadata};
 use snippet::{shader_snippet, ShaderLanguage, SnippetSource};
 
@@ -189,9 +189,11 @@ pub fn export_material(
         ));
     }
     let (map, compressed) = (material.first(), compressed.map(AzimuthSectors::first));
-    replace_folder_atomically(folder, (&is_material_folder, MATERIAL_WORDS), |temporary| {
+    // The user's files in an earlier export (an engine's `.meta` beside each asset) are kept.
+    let (manifest, _kept) = replace_material_folder_keeping(folder, |temporary| {
         fill_export(map, compressed, options, temporary)
-    })
+    })?;
+    Ok(manifest)
 }
 
 fn fill_export(

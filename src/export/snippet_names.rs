@@ -3,8 +3,8 @@
 //! `COMPRESSED_MAP_`, so both snippets and an engine's own shaders can live in one module, and
 //! no comment naming a file of this repository. The BRDF
 //! terms come from the very WGSL the preview renders with, whose names are short; they are
-//! renamed here, identifier by identifier outside comments (a small scanner, not a WGSL parser:
-//! the files are ours and hold no strings, and naga's writer would drop the comments).
+//! renamed here, identifier by identifier, in the comments as well (a small scanner, not a WGSL
+//! parser: the files are ours and hold no strings, and naga's writer would drop the comments).
 
 /// The BRDF files' globals and what the snippets call them.
 const RENAMED: [(&str, &str); 7] = [
@@ -36,7 +36,8 @@ pub fn for_engines(source: &str, prefix: Prefix) -> String {
             Some(at) => (&line[..at], Some(&line[at + 2..])),
             None => (line, None),
         };
-        let comment = comment.map(engine_comment);
+        // Comments name the functions too ("call shading_map_radiance_grad"): renamed alike.
+        let comment = comment.map(|text| engine_comment(text).map(|text| renamed(&text, prefix)));
         match comment {
             // A comment line about this repository alone goes.
             Some(None) if code.trim().is_empty() => continue,

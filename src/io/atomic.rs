@@ -350,14 +350,6 @@ pub fn check_replaceable_folder(
             .map_err(|e| write_error(e.to_string()))?
             .next()
             .is_none();
-        if let Some(locked) = read_only_folder_within(&real, 4) {
-            return Err(write_error(format!(
-                "{} is read-only, so the old folder could not be removed once the new one is in \
-                 place (it would stay hidden beside it): expected a folder this user may change \
-                 (chmod u+w), or another output",
-                locked.display()
-            )));
-        }
         if !empty {
             is_ours(&real).map_err(|why| {
                 write_error(format!(
@@ -366,6 +358,15 @@ pub fn check_replaceable_folder(
                      (nothing was changed)"
                 ))
             })?;
+            // Only a folder that will be replaced, and is ours, is walked.
+            if let Some(locked) = read_only_folder_within(&real, 4) {
+                return Err(write_error(format!(
+                    "{} is read-only, so the old folder could not be removed once the new one \
+                     is in place (it would stay hidden beside it): expected a folder this user \
+                     may change (chmod u+w), or another output",
+                    locked.display()
+                )));
+            }
         }
     }
     Ok(real)

@@ -11,9 +11,7 @@ use serde::Serialize;
 use crate::capture::crop::CropRect;
 use crate::capture::{Capture, CapturedImage, Encoding, SelectionSummary};
 use crate::error::Result;
-use crate::io::atomic::{
-    refuse_folder_holding_input, replace_folder_atomically, write_bytes_atomically,
-};
+use crate::io::atomic::{refuse_folder_holding_input, write_bytes_atomically};
 use crate::io::png_image::write_png_rgb8;
 use crate::linear_image::LinearImage;
 use crate::render::{render, RenderSettings, ToneMapping};
@@ -34,7 +32,10 @@ use crate::synth::{synthesize, CancelToken, MaskSource, SynthesisOptions};
 mod material_folder;
 mod options;
 
-pub use material_folder::{is_material_folder, MATERIAL_RECORD, MATERIAL_WORDS};
+pub use material_folder::{
+    is_material_folder, listed_files, replace_material_folder_keeping, MATERIAL_RECORD,
+    MATERIAL_WORDS,
+};
 pub use options::{BuildOptions, SectorCount, SliceCount, DEFAULT_SLICES};
 
 pub use crate::capture::stack::{
@@ -373,13 +374,24 @@ pub fn render_preview(map: &dyn ShadingSource, size: u32) -> Result<Option<Linea
 }
 
 /// Makes `output_folder` as a whole or not at all (see
-/// [`crate::io::atomic::replace_folder_atomically`]): `fill` writes
-/// into a fresh temporary folder that then replaces it, stale files and all.
+/// [`crate::io::atomic::replace_folder_atomically`]): `fill` writes into a fresh temporary
+/// folder that then replaces it, stale files of the material and all; the files its record
+/// does not list (the user's) are kept, each said in `report`'s warnings (not in the record).
 pub fn replace_material_folder<T>(
     output_folder: &Path,
-    fill: impl FnOnce(&Path) -> Result<T>,
+    report: &mut BuildReport,
+    fill: impl FnOnce(&Path, &mut BuildReport) -> Result<T>,
 ) -> Result<T> {
-    replace_folder_atomically(output_folder, (&is_material_folder, MATERIAL_WORDS), fill)
+    let (value, kept) =
+        replace_material_folder_keeping(output_folder, |folder| fill(folder, &mut *report))?;
+    report.warnings.extend(kept.iter().map(|file| {
+        format!(
+            "kept {} in the new folder: the material does not list it (it is not this \
+             build's)",
+            output_folder.join(file).display()
+        )
+    }));
+    Ok(value)
 }
 
 /// Fills a material folder: `shading_map.exr`, `slices/*.png` (where `with_slices`; per
@@ -422,7 +434,7 @@ pub fn write_material_folder(
     report: &mut BuildReport,
 ) -> Result<()> {
     refuse_folder_holding_input(&report.capture, output_folder)?;
-    replace_material_folder(output_folder, |folder| {
+    replace_material_folder(output_folder, report, |folder, report| {
         fill_material_folder(folder, (material, precision), preview, true, report)
     })
 }

@@ -465,9 +465,9 @@ impl ProjectRun {
         };
         let mut report = report.clone();
         refuse_folder_holding_input(&project.capture, output_folder)?;
-        let files = replace_material_folder(output_folder, |folder| {
+        let files = replace_material_folder(output_folder, &mut report, |folder, report| {
             // Written first, so that the record (`material.json`, last) lists them too: a
-            // file it does not list would make the folder the user's.
+            // file it does not list is the user's, kept by the next run.
             let mut extras: Vec<PathBuf> = Vec::new();
             if let (Some(compressed), true) = (self.compressed(), choice.compressed) {
                 write_compressed_map(&folder.join("compressed.exr"), compressed)?;
@@ -490,7 +490,7 @@ impl ProjectRun {
                 (self.built_material(), project.build.precision),
                 preview,
                 choice.slices,
-                &mut report,
+                report,
             )?;
             Ok(report.files.clone())
         })?;

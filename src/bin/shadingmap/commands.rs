@@ -402,7 +402,7 @@ fn read_standard_input_map() -> Result<shadingmap::AzimuthSectors> {
             .open(path)
             .and_then(|mut file| {
                 std::io::copy(
-                    &mut std::io::Read::take(std::io::stdin().lock(), limit + 1),
+                    &mut std::io::Read::take(std::io::stdin().lock(), limit.saturating_add(1)),
                     &mut file,
                 )
             });

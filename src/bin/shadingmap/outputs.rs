@@ -230,26 +230,21 @@ fn lies_inside(path: &Path, folder: &Path) -> bool {
 
 /// Refuses a file output that is a part of a material folder: its record (`--save-project
 /// MATERIAL/material.json`) or a file the record lists (`compress -o MATERIAL/shading_map.exr`
-/// from another map). Another file may go there (`compress -o MATERIAL/compressed.exr`); the
-/// next build into the folder then names it and keeps it, as it keeps any file not its own.
+/// from another map), but for the run's steps that a command makes again by hand
+/// (`compress -o MATERIAL/compressed.exr`, `render -o MATERIAL/render.png`). Any other file
+/// may go there too; the next build into the folder keeps it. Only a record of this tool's
+/// makes a folder a material.
 fn refuse_replacing_part_of_a_material(named: &Path, real: &Path) -> Result<()> {
+    const REMADE_BY_HAND: [&str; 2] = ["compressed.exr", "render.png"];
     for material in real.ancestors().skip(1) {
-        let record = material.join(shadingmap::pipeline::MATERIAL_RECORD);
         let Ok(relative) = real.strip_prefix(material) else {
             continue;
         };
-        let listed = || {
-            std::fs::read(&record)
-                .ok()
-                .and_then(|bytes| serde_json::from_slice::<serde_json::Value>(&bytes).ok())
-                .and_then(|json| json.get("files")?.as_array().cloned())
-                .is_some_and(|files| {
-                    files.iter().any(|entry| {
-                        entry.as_str().or_else(|| entry.get("file")?.as_str()) == relative.to_str()
-                    })
-                })
-        };
-        if record.is_file() && (real == record || listed()) {
+        let remade = REMADE_BY_HAND
+            .iter()
+            .any(|file| relative == Path::new(file));
+        let listed = shadingmap::pipeline::listed_files(material);
+        if !remade && listed.is_some_and(|listed| listed.contains(relative)) {
             bail!(
                 "cannot write {}: it is a part of the material {} (its record lists it), which \
                  another command's output would corrupt; choose a file outside it",

@@ -14,35 +14,59 @@ fn a_rebuild_keeps_the_files_its_material_does_not_list() {
     let material = map.parent().unwrap().to_path_buf();
     let retouched = material.join("slices/retouched.psd");
     std::fs::write(&retouched, b"an afternoon's work").unwrap();
+    // A step of the run made by hand, then the rebuild: both are kept.
+    let compressed = material.join("compressed.exr");
+    let outcome = shadingmap(&["compress", text(&map), "-o", text(&compressed)]);
+    assert_eq!(outcome.code, Some(0), "{}", outcome.stderr);
     let rebuild = [
         "build",
         text(&capture),
         "-o",
         text(&material),
         "--size",
-        "16",
+        "12",
     ];
     let outcome = shadingmap(&rebuild);
-    assert_refused(
-        &outcome,
-        "it holds slices/retouched.psd, which its material.json does not list",
-    );
+    assert_eq!(outcome.code, Some(0), "{}", outcome.stderr);
+    assert!(outcome.stderr.contains("kept"), "{}", outcome.stderr);
     assert_eq!(std::fs::read(&retouched).unwrap(), b"an afternoon's work");
-
-    // What a file browser leaves is no one's work; the rebuild goes on without it.
-    std::fs::remove_file(&retouched).unwrap();
-    std::fs::write(material.join(".DS_Store"), b"x").unwrap();
+    assert!(compressed.is_file());
+    let record = std::fs::read_to_string(material.join("material.json")).unwrap();
+    assert!(
+        !record.contains("retouched"),
+        "the record lists the material's own files"
+    );
+    let rebuilt = shadingmap::read_shading_map(&map).unwrap();
+    assert_eq!(rebuilt.first().width(), 12, "the new map is in place");
+    // And again: a kept file is kept every time.
     let outcome = shadingmap(&rebuild);
     assert_eq!(outcome.code, Some(0), "{}", outcome.stderr);
+    assert_eq!(std::fs::read(&retouched).unwrap(), b"an afternoon's work");
 
-    // An export's folder is the same: its record lists what it wrote.
+    // An export's folder is the same (an engine's .meta beside each asset).
     let export = root.path().join("export");
     let outcome = shadingmap(&["export", text(&material), "-o", text(&export)]);
     assert_eq!(outcome.code, Some(0), "{}", outcome.stderr);
-    std::fs::write(export.join("engine.meta"), b"the engine's").unwrap();
+    let meta = export.join("shading_map.ktx2.meta");
+    std::fs::write(&meta, b"the engine's").unwrap();
     let outcome = shadingmap(&["export", text(&material), "-o", text(&export)]);
-    assert_refused(&outcome, "it holds engine.meta");
-    assert!(export.join("engine.meta").is_file());
+    assert_eq!(outcome.code, Some(0), "{}", outcome.stderr);
+    assert_eq!(std::fs::read(&meta).unwrap(), b"the engine's");
+
+    // A folder without a record of ours is never replaced.
+    let documents = root.path().join("documents");
+    std::fs::create_dir(&documents).unwrap();
+    std::fs::write(documents.join("letter.txt"), b"keep").unwrap();
+    let outcome = shadingmap(&[
+        "build",
+        text(&capture),
+        "-o",
+        text(&documents),
+        "--size",
+        "8",
+    ]);
+    assert_refused(&outcome, "not one this tool wrote");
+    assert!(documents.join("letter.txt").is_file());
 }
 
 #[test]
