@@ -70,8 +70,9 @@ pub fn replace_material_folder_keeping<T>(
             let kept = carried
                 .into_iter()
                 .filter(|file| {
-                    kept.as_ref()
-                        .is_some_and(|(old, _)| same_file(&old.join(file), &made.join(file)))
+                    kept.as_ref().is_some_and(|(old, _)| {
+                        crate::io::same_path::same_path(&old.join(file), &made.join(file))
+                    })
                 })
                 .collect();
             Ok((value, kept))
@@ -93,17 +94,6 @@ fn carry(from: &Path, to: &Path) -> std::io::Result<()> {
         return std::fs::copy(from, to).map(|_| ());
     }
     std::fs::hard_link(from, to).or_else(|_| std::fs::copy(from, to).map(|_| ()))
-}
-
-/// Whether two paths are one file (a hard link of it).
-fn same_file(a: &Path, b: &Path) -> bool {
-    match (
-        crate::io::same_path::file_identity(a),
-        crate::io::same_path::file_identity(b),
-    ) {
-        (Some(a), Some(b)) => a == b,
-        _ => false,
-    }
 }
 
 /// What a material folder's files are: the kinds a build, a run and an export write. A record

@@ -81,9 +81,7 @@ pub fn is_quiet() -> bool {
 /// Refuses, before any work, a standard output closed at start (`>&-`) where lines are to
 /// be said there: else the work would be done and then found to have no voice.
 pub fn check_words_have_somewhere_to_go() -> Result<(), StdoutError> {
-    if QUIET.load(std::sync::atomic::Ordering::Relaxed)
-        || shadingmap::io::output_path::standard_output_is_an_output()
-    {
+    if !words_go_to_standard_output() {
         return Ok(());
     }
     match shadingmap::io::output_path::standard_output_handle() {
