@@ -228,7 +228,8 @@ pub fn write_layered_exr(
         layers,
     );
     write_atomically(path, |temporary| {
-        image.write().to_file(temporary).map_err(|e| e.to_string())
+        let file = std::fs::File::create(temporary).map_err(|e| e.to_string())?;
+        super::exr_zip::write_zip16(file, &image)
     })
 }
 

@@ -5,6 +5,7 @@
 
 pub mod atomic;
 pub mod exr_image;
+mod exr_zip;
 pub mod image_file;
 pub mod input_file;
 pub mod leftovers;

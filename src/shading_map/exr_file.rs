@@ -139,37 +139,57 @@ fn layer_name(one: bool, sector: usize, slice: usize) -> String {
 fn slice_layers(
     map: &ShadingMap,
     precision: SamplePrecision,
-    name: impl Fn(usize) -> String,
+    name: impl Fn(usize) -> String + Sync,
 ) -> Vec<(String, [FlatSamples; 3])> {
     gathered_layers(map, None, precision, name)
 }
 
 /// [`slice_layers`] of the map `source` gathers from `map` (output texel -> `map`'s texel), or
-/// of `map` itself: the samples at the file's precision are all that is held.
+/// of `map` itself: the samples at the file's precision are all that is held. Slices are
+/// gathered in parallel (a 2048x2048 tile of 8 slices is 100 million samples).
 fn gathered_layers(
     map: &ShadingMap,
     source: Option<&[u32]>,
     precision: SamplePrecision,
-    name: impl Fn(usize) -> String,
+    name: impl Fn(usize) -> String + Sync,
 ) -> Vec<(String, [FlatSamples; 3])> {
+    use rayon::prelude::*;
     map.slices
-        .iter()
+        .par_iter()
         .enumerate()
         .map(|(index, slice)| {
-            let channel = |component: usize| {
-                let value = |texel: usize| slice.pixels[texel][component];
-                let values: Box<dyn Iterator<Item = f32>> = match source {
-                    Some(source) => Box::new(source.iter().map(move |&s| value(s as usize))),
-                    None => Box::new(slice.pixels.iter().map(move |p| p[component])),
-                };
-                match precision {
-                    SamplePrecision::Half => FlatSamples::F16(values.map(f16::from_f32).collect()),
-                    SamplePrecision::Float => FlatSamples::F32(values.collect()),
+            let channels = match precision {
+                SamplePrecision::Half => {
+                    gathered_channels(slice, source, f16::from_f32).map(FlatSamples::F16)
+                }
+                SamplePrecision::Float => {
+                    gathered_channels(slice, source, |v| v).map(FlatSamples::F32)
                 }
             };
-            (name(index), [channel(0), channel(1), channel(2)])
+            (name(index), channels)
         })
         .collect()
+}
+
+/// The red, green and blue samples of `slice` gathered through `source` (or all of them in
+/// order), each made a sample by `sample`: one pass over the texels.
+fn gathered_channels<T>(
+    slice: &LinearImage,
+    source: Option<&[u32]>,
+    sample: impl Fn(f32) -> T,
+) -> [Vec<T>; 3] {
+    let count = source.map_or(slice.pixels.len(), <[u32]>::len);
+    let [mut red, mut green, mut blue] = [(); 3].map(|_| Vec::with_capacity(count));
+    let mut push = |p: Vec3| {
+        red.push(sample(p.x));
+        green.push(sample(p.y));
+        blue.push(sample(p.z));
+    };
+    match source {
+        Some(source) => source.iter().for_each(|&s| push(slice.pixels[s as usize])),
+        None => slice.pixels.iter().for_each(|&p| push(p)),
+    }
+    [red, green, blue]
 }
 
 /// The precision [`write_gathered_map`] stores `material` at when `precision` is asked for

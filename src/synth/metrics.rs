@@ -53,6 +53,7 @@ pub fn gathered_seam_scores(
     (width, height): (u32, u32),
 ) -> Vec<f64> {
     (1..exemplar.slice_count())
+        .into_par_iter()
         .map(|slice| {
             let pixels = &exemplar.slices[slice].pixels;
             seam_score_of((width, height), |x, y| {

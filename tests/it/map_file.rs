@@ -92,3 +92,72 @@ fn values_beyond_the_half_range_are_kept_by_writing_floats() {
         map
     );
 }
+
+/// OpenEXR's own library (its command-line tools, `apt install openexr`) decodes the ZIP blocks
+/// this tool deflates itself (`src/io/exr_zip.rs`) to the samples we read back: each part is
+/// split out by `exrmultipart` and rewritten uncompressed by `exrmaketiled`, which decodes
+/// every block. Half and float files, 61x61 (the last block holds 13 lines). Skipped without
+/// the tools; CI (`SHADINGMAP_CI`) installs them and fails without them.
+#[test]
+fn openexrs_own_library_decodes_the_files_to_the_same_samples() {
+    use exr::prelude::*;
+    if std::process::Command::new("exrmaketiled").output().is_err() {
+        let message = "OpenEXR's tools are not installed (apt install openexr)";
+        assert!(std::env::var_os("SHADINGMAP_CI").is_none(), "{message}");
+        eprintln!("SKIPPED: {message}");
+        return;
+    }
+    let mut bright = sample_map();
+    bright.slices[2].pixels[7] = glam::Vec3::new(1e5, 0.5, 0.0);
+    let folder = tempfile::tempdir().unwrap();
+    for (name, map) in [("half", sample_map()), ("float", bright)] {
+        let path = folder.path().join(format!("{name}.exr"));
+        write_shading_map(&path, &map, SamplePrecision::Half).unwrap();
+        let ours = read_shading_map(&path)
+            .unwrap()
+            .into_one("one map")
+            .unwrap();
+        let parts = folder.path().join(name);
+        let run = |command: &mut std::process::Command| {
+            let output = command.output().unwrap();
+            assert!(output.status.success(), "{command:?}: {output:?}");
+        };
+        run(std::process::Command::new("exrmultipart")
+            .arg("-separate")
+            .arg("-i")
+            .arg(&path)
+            .arg("-o")
+            .arg(&parts));
+        for (index, slice) in ours.slices.iter().enumerate() {
+            let part = folder.path().join(format!("{name}.{}.exr", index + 1));
+            let plain = folder.path().join(format!("{name}-plain-{index}.exr"));
+            run(std::process::Command::new("exrmaketiled")
+                .arg(&part)
+                .arg(&plain)
+                .args(["-z", "none"]));
+            let decoded = read()
+                .no_deep_data()
+                .largest_resolution_level()
+                .all_channels()
+                .first_valid_layer()
+                .all_attributes()
+                .from_file(&plain)
+                .unwrap();
+            let channels = &decoded.layer_data.channel_data.list;
+            let names: Vec<String> = channels.iter().map(|c| c.name.to_string()).collect();
+            assert_eq!(names, ["B", "G", "R"]);
+            for (component, channel) in [2, 1, 0].into_iter().zip(channels) {
+                let samples: Vec<f32> = match &channel.sample_data {
+                    FlatSamples::F16(values) => values.iter().map(|v| v.to_f32()).collect(),
+                    FlatSamples::F32(values) => values.clone(),
+                    FlatSamples::U32(_) => panic!("{name}: integer samples"),
+                };
+                let expected: Vec<f32> = slice.pixels.iter().map(|p| p[component]).collect();
+                assert_eq!(
+                    samples, expected,
+                    "{name} slice {index} channel {component}"
+                );
+            }
+        }
+    }
+}
