@@ -10,7 +10,10 @@
 /// The second moment sum v v^T (`size` x `size`) of `rows * per_row` vectors, where
 /// `fill(row, item, out)` writes each one. Rows run in parallel and their sums are added in row
 /// order, so the result is the same for any thread count. Both the PCA basis of compression
-/// and the appearance space of synthesis are built on it.
+/// and the appearance space of synthesis are built on it. Only the upper triangle is summed
+/// (the matrix is symmetric: each entry's sum is the same either way) and mirrored at the end:
+/// half the work, which is most of a synthesis of many sectors (96 values a texel for 4
+/// sectors of 8 slices).
 pub fn second_moment(
     size: usize,
     rows: usize,
@@ -26,8 +29,12 @@ pub fn second_moment(
             for item in 0..per_row {
                 fill(row, item, &mut vector);
                 for i in 0..size {
-                    for j in 0..size {
-                        moment[i * size + j] += vector[i] * vector[j];
+                    let vi = vector[i];
+                    for (m, vj) in moment[i * size + i..(i + 1) * size]
+                        .iter_mut()
+                        .zip(&vector[i..])
+                    {
+                        *m += vi * vj;
                     }
                 }
             }
@@ -38,6 +45,11 @@ pub fn second_moment(
     for partial in &partials {
         for (m, p) in moment.iter_mut().zip(partial) {
             *m += p;
+        }
+    }
+    for i in 0..size {
+        for j in 0..i {
+            moment[i * size + j] = moment[j * size + i];
         }
     }
     moment

@@ -24,8 +24,18 @@ impl AppearanceImage {
     }
 }
 
+/// Values a texel holds up to which the covariance is estimated from every texel: a map of 8
+/// slices. Longer vectors (several sectors' slices, or many slices) take every `s`-th texel
+/// in each direction, `s` the ceiling of the square root of their length over this, so a
+/// 4-sector map of 8 slices (96 values) reads a quarter of its texels: its covariance cost
+/// 4 times a lone map's instead of 16 (it was most of a 4-sector tile's extra time). The
+/// leading components of a 96 x 96 covariance are well settled by 16,384 texels of a 256x256
+/// map; the mean is still every texel's.
+const FULL_COVARIANCE_VALUES: usize = 24;
+
 /// Projects every texel of `map` on the `dimensions` leading principal components of its 3N
-/// values (centred; the covariance is estimated from every texel).
+/// values (centred; the covariance estimated from every texel, or from a regular subsample
+/// of them for vectors longer than [`FULL_COVARIANCE_VALUES`]).
 pub fn appearance_space(map: &ShadingMap, dimensions: usize) -> AppearanceImage {
     let n = map.slice_count() * 3;
     let dimensions = dimensions.min(n).max(1);
@@ -47,10 +57,15 @@ pub fn appearance_space(map: &ShadingMap, dimensions: usize) -> AppearanceImage 
         }
     }
     mean.iter_mut().for_each(|m| *m /= texels as f64);
-    // Covariance: the second moment of the centred vectors.
+    // Covariance: the second moment of the centred vectors (its scale does not move the axes).
     let width = map.width() as usize;
-    let covariance = second_moment(n, map.height() as usize, width, |y, x, centred| {
-        vector(y * width + x, centred);
+    let stride = (n.div_ceil(FULL_COVARIANCE_VALUES) as f64).sqrt().ceil() as usize;
+    let (rows, per_row) = (
+        (map.height() as usize).div_ceil(stride),
+        width.div_ceil(stride),
+    );
+    let covariance = second_moment(n, rows, per_row, |y, x, centred| {
+        vector(y * stride * width + x * stride, centred);
         for (c, m) in centred.iter_mut().zip(&mean) {
             *c -= m;
         }

@@ -20,6 +20,10 @@ pub(super) struct Balance {
     targets: Vec<f64>,
     /// 1 / variance per lit slice: what normalizes the cost.
     inverse_variances: Vec<f64>,
+    /// The lit slices' luminance texel by texel (`brightness[s][texel]` at `texel * slices +
+    /// s`), so that a written texel's slices are one read, not one per slice (a material of 4
+    /// sectors of 8 slices has 28 lit slices).
+    by_texel: Vec<f32>,
     written_sums: Vec<f64>,
     written_count: f64,
     /// How often each exemplar texel has been copied: the cost that spreads the copies.
@@ -54,7 +58,11 @@ impl Balance {
             targets.push(target);
             inverse_variances.push(1.0 / variance.max(1e-30));
         }
+        let by_texel = (0..w * h)
+            .flat_map(|texel| brightness.iter().map(move |slice| slice[texel]))
+            .collect();
         Self {
+            by_texel,
             written_sums: vec![0.0; slices],
             sums,
             slices,
@@ -133,18 +141,21 @@ impl Balance {
     }
 
     /// Texel `from` of the exemplar replaces `previous` (None: an empty texel) in the output.
-    pub(super) fn write(&mut self, brightness: &[Vec<f32>], previous: Option<usize>, from: usize) {
+    pub(super) fn write(&mut self, previous: Option<usize>, from: usize) {
         self.occurrence.write(previous, from);
+        let n = self.slices;
         match previous {
             None => self.written_count += 1.0,
             Some(previous) => {
-                for (sum, slice) in self.written_sums.iter_mut().zip(brightness) {
-                    *sum -= slice[previous] as f64;
+                let old = &self.by_texel[previous * n..][..n];
+                for (sum, &value) in self.written_sums.iter_mut().zip(old) {
+                    *sum -= value as f64;
                 }
             }
         }
-        for (sum, slice) in self.written_sums.iter_mut().zip(brightness) {
-            *sum += slice[from] as f64;
+        let new = &self.by_texel[from * n..][..n];
+        for (sum, &value) in self.written_sums.iter_mut().zip(new) {
+            *sum += value as f64;
         }
     }
 }

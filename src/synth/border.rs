@@ -2,32 +2,26 @@
 //! cyclic shift of it tiles exactly as well and holds the same texels. The border is where the
 //! repetition shows when the tile is laid out, so it is placed, as artists place a tile's edge
 //! in a grout line, on the column and the row across which the material varies least (each
-//! slice's difference relative to its own mean neighbour difference, the worst slice counted).
+//! lit slice's difference relative to its own mean neighbour difference, the worst slice of
+//! any sector counted).
 
 use rayon::prelude::*;
 
-use crate::linear_image::LUMINANCE_WEIGHTS;
-use crate::shading_map::ShadingMap;
-
 /// The cyclic shift (dx, dy) that puts the border of the `width` x `height` output whose texel
 /// i is exemplar texel `source[i]` on the quietest column and row: output column dx becomes
-/// column 0, row dy row 0. Ties go to the smallest shift, so the choice is deterministic.
+/// column 0, row dy row 0. `brightness` is each lit slice's luminance per exemplar texel
+/// (`super::lit_brightness`). Ties go to the smallest shift, so the choice is deterministic.
 pub fn quietest_border(
-    exemplar: &ShadingMap,
+    brightness: &[Vec<f32>],
     source: &[u32],
     width: u32,
     height: u32,
 ) -> (u32, u32) {
     let (w, h) = (width as usize, height as usize);
-    // Luminance per lit slice (slice 0 is black), output texel order.
-    let luminance: Vec<Vec<f32>> = exemplar.slices[1..]
+    // Luminance per lit slice, output texel order.
+    let luminance: Vec<Vec<f32>> = brightness
         .par_iter()
-        .map(|slice| {
-            source
-                .iter()
-                .map(|&s| slice.pixels[s as usize].dot(LUMINANCE_WEIGHTS))
-                .collect()
-        })
+        .map(|slice| source.iter().map(|&s| slice[s as usize]).collect())
         .collect();
     let per_slice: Vec<LineDifferences> = luminance
         .par_iter()
@@ -104,7 +98,7 @@ pub fn shift_source(source: &[u32], width: u32, height: u32, (dx, dy): (u32, u32
 mod tests {
     use super::*;
     use crate::linear_image::LinearImage;
-    use crate::shading_map::ShadingMapMetadata;
+    use crate::shading_map::{ShadingMap, ShadingMapMetadata};
     use glam::Vec3;
 
     /// A map whose lit slices vary as `value(x, y)` times the slice index.
@@ -145,7 +139,8 @@ mod tests {
             }
         });
         let source: Vec<u32> = (0..24 * 16).collect();
-        let (dx, dy) = quietest_border(&exemplar, &source, 24, 16);
+        let brightness = super::super::lit_brightness(std::slice::from_ref(&exemplar));
+        let (dx, dy) = quietest_border(&brightness, &source, 24, 16);
         assert!((11..13).contains(&dx), "column {dx}");
         assert!((5..7).contains(&dy), "row {dy}");
     }

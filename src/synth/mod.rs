@@ -254,6 +254,7 @@ pub fn plan_synthesis(
 ) -> Result<SynthesisPlan> {
     plan_audited(
         &matching_stack(exemplar.sector_maps()),
+        lit_brightness(exemplar.sector_maps()),
         options,
         mask,
         progress,
@@ -302,6 +303,7 @@ pub fn plan_synthesis_with_breadth(
 ) -> Result<SynthesisPlan> {
     plan_audited(
         exemplar,
+        lit_brightness(std::slice::from_ref(exemplar)),
         options,
         None,
         &|_, _| {},
@@ -311,8 +313,11 @@ pub fn plan_synthesis_with_breadth(
     )
 }
 
+/// `exemplar` is what is matched (every sector's slices), `brightness` what is balanced.
+#[allow(clippy::too_many_arguments)]
 fn plan_audited(
     exemplar: &ShadingMap,
+    brightness: Vec<Vec<f32>>,
     options: &SynthesisOptions,
     mask: Option<&SourceMask>,
     progress: &dyn Fn(usize, usize),
@@ -371,7 +376,6 @@ fn plan_audited(
         .collect();
 
     let appearance = appearance::appearance_space(exemplar, APPEARANCE_DIMENSIONS);
-    let brightness = lit_brightness(exemplar);
     let quilt = quilting::quilt(
         &appearance,
         &brightness,
@@ -384,7 +388,7 @@ fn plan_audited(
         breadth,
         audit,
     )?;
-    let shift = border::quietest_border(exemplar, &quilt.source, quilt.width, quilt.height);
+    let shift = border::quietest_border(&brightness, &quilt.source, quilt.width, quilt.height);
     let source = border::shift_source(&quilt.source, quilt.width, quilt.height, shift);
     Ok(SynthesisPlan {
         width: quilt.width,
@@ -407,11 +411,14 @@ pub fn tile_map(map: &ShadingMap, across: u32, down: u32) -> ShadingMap {
     }
 }
 
-/// Each lit slice's luminance per texel: what the slices' average radiances are made of, and
-/// what the synthesis keeps balanced.
-fn lit_brightness(map: &ShadingMap) -> Vec<Vec<f32>> {
-    map.slices[1..]
-        .iter()
+/// Each lit slice's luminance per texel, of every sector (their black slice 0 left out): what
+/// the slices' average radiances are made of, and what the synthesis keeps balanced. Balancing
+/// the sectors' mean of each slice instead was tried: a 4-sector tile placed its patches in
+/// 1.5 times the one map's time instead of 2, but sector 0 of realrti-item1 drifted by 3.4%
+/// instead of 2.7% (`tests/it/sectors/tiling.rs`), so every sector is balanced.
+fn lit_brightness(maps: &[ShadingMap]) -> Vec<Vec<f32>> {
+    maps.iter()
+        .flat_map(|map| map.slices[1..].iter())
         .map(|slice| {
             slice
                 .pixels

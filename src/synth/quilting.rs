@@ -115,14 +115,7 @@ pub fn quilt(
             })
             .collect();
         for (&index, (chosen, take)) in wave.iter().zip(placed) {
-            quilter.write(
-                &footprints[index],
-                chosen,
-                &take,
-                brightness,
-                &mut balance,
-                &mut source,
-            );
+            quilter.write(&footprints[index], chosen, &take, &mut balance, &mut source);
             done += 1;
             progress(done, total);
         }
@@ -579,7 +572,6 @@ impl<'a> Quilter<'a> {
         footprint: &Footprint,
         chosen: (u32, u32),
         take: &[bool],
-        brightness: &[Vec<f32>],
         balance: &mut Balance,
         source: &mut [u32],
     ) {
@@ -590,7 +582,7 @@ impl<'a> Quilter<'a> {
                     let from = (chosen.1 + v as u32) * self.exemplar.width + chosen.0 + u as u32;
                     let index = footprint.output_index(u, v);
                     let previous = (source[index] != u32::MAX).then_some(source[index] as usize);
-                    balance.write(brightness, previous, from as usize);
+                    balance.write(previous, from as usize);
                     source[index] = from;
                 }
             }

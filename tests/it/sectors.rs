@@ -7,6 +7,7 @@ use crate::common;
 mod fitting;
 #[cfg(feature = "gpu")]
 mod gpu;
+mod tiling;
 
 use std::path::{Path, PathBuf};
 
