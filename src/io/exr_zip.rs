@@ -2,7 +2,7 @@
 //! decodes) with the deflate level chosen here. The exr crate writes the same blocks but always
 //! deflates at level 4, and that was most of `synth --size 2048`: 2.9 s of its 6.6 s on two
 //! cores for a 2048x2048 map of 8 slices (issue 28). At level 1 the same file is written in
-//! 0.9 s and is a quarter larger (`tests/it/exr_files.rs` reads it back with the exr crate;
+//! 0.9 s and is a quarter larger (`tests/it/map_file.rs` has OpenEXR's own library decode it;
 //! docs/tiling.md has the timings). Why by hand: the crate has no setting for the level, and
 //! the block layout below is all of the format that it needs (OpenEXR's ImfZip.cpp: bytes
 //! split into even and odd halves, then differences of successive bytes, then zlib).

@@ -35,7 +35,7 @@ const FULL_COVARIANCE_VALUES: usize = 24;
 
 /// Projects every texel of `map` on the `dimensions` leading principal components of its 3N
 /// values (centred; the covariance estimated from every texel, or from a regular subsample
-/// of them for vectors longer than [`FULL_COVARIANCE_VALUES`]).
+/// of them for vectors longer than 24 values: a map of 8 slices).
 pub fn appearance_space(map: &ShadingMap, dimensions: usize) -> AppearanceImage {
     let n = map.slice_count() * 3;
     let dimensions = dimensions.min(n).max(1);
