@@ -4,7 +4,8 @@
 # tile laid out 2x2 (all 8 slices synthesized jointly), and from Embark's texture-synthesis
 # (its --tiling, on that one slice) laid out 2x2; each panel scaled to 384x384.
 # Usage: docs/make-tiling-comparison.sh PATH_TO_texture-synthesis
-# (cargo install --locked texture-synthesis-cli --root /tmp/peer gives /tmp/peer/bin/texture-synthesis).
+# (cargo install --locked texture-synthesis-cli --version 0.8.3 --root /tmp/peer gives
+# /tmp/peer/bin/texture-synthesis, the version the README's picture and timing are of).
 # Needs ImageMagick's montage and convert.
 set -euo pipefail
 cd "$(dirname "$0")/.."

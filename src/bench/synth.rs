@@ -29,6 +29,9 @@ pub struct SynthRow {
     pub seconds: f64,
     /// The worst slice's wrap seam score.
     pub seam_score: f64,
+    /// The worst slice's interior cut score ([`cut_scores`](crate::synth::cut_seams::cut_scores)):
+    /// how much the cuts between patches break the material.
+    pub cut_score: f64,
     pub exact_texels: f64,
     /// The worst slice's relative radiance error.
     pub radiance_error: f64,
@@ -44,12 +47,13 @@ impl SynthRow {
     /// The terminal table's header, aligned with [`console_line`](Self::console_line).
     pub fn console_header() -> String {
         format!(
-            "{:<16} {:<31} {:>9} {:>8} {:>6} {:>7} {:>9} {:>9} {:>6} {:>5}",
+            "{:<16} {:<31} {:>9} {:>8} {:>6} {:>6} {:>7} {:>9} {:>9} {:>6} {:>5}",
             "input",
             "method",
             "size",
             "seconds",
             "seam",
+            "cuts",
             "exact",
             "radiance",
             "coherence",
@@ -61,12 +65,13 @@ impl SynthRow {
     /// The row as the terminal table shows it while the bench runs.
     pub fn console_line(&self) -> String {
         format!(
-            "{:<16} {:<31} {:>9} {:>8.3} {:>6.3} {:>7.4} {:>9.5} {:>9.3} {:>6.2} {:>5.2}",
+            "{:<16} {:<31} {:>9} {:>8.3} {:>6.3} {:>6.3} {:>7.4} {:>9.5} {:>9.3} {:>6.2} {:>5.2}",
             self.input,
             self.method,
             format!("{}x{}", self.out_width, self.out_height),
             self.seconds,
             self.seam_score,
+            self.cut_score,
             self.exact_texels,
             self.radiance_error,
             self.coherence,
@@ -82,6 +87,47 @@ pub struct SynthReport {
     pub suite: String,
     pub rows: Vec<SynthRow>,
     pub notes: Vec<String>,
+}
+
+impl SynthReport {
+    /// The rows as docs/tiling.md's table (`bench synth --markdown FILE`); a figure the row
+    /// does not have (the peer's single slice) is a dash.
+    pub fn markdown(&self) -> String {
+        let figure = |value: f64, digits: usize| {
+            if value.is_finite() {
+                format!("{value:.digits$}")
+            } else {
+                "-".into()
+            }
+        };
+        let mut text = String::from(
+            "| input | method | output | seconds | seam (worst slice) | interior cuts (worst slice) \
+             | exact texels | radiance error (worst slice) | coherence | worst block | source used |\n\
+             | --- | --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n",
+        );
+        for row in &self.rows {
+            text.push_str(&format!(
+                "| {} | {} | {}x{} | {:.3} | {} | {} | {} | {} | {} | {} | {} |\n",
+                row.input,
+                row.method,
+                row.out_width,
+                row.out_height,
+                row.seconds,
+                figure(row.seam_score, 3),
+                figure(row.cut_score, 3),
+                figure(row.exact_texels, 3),
+                figure(row.radiance_error, 4),
+                figure(row.coherence, 3),
+                figure(row.worst_block, 2),
+                if row.source_used.is_finite() {
+                    format!("{:.0}%", row.source_used * 100.0)
+                } else {
+                    "-".into()
+                },
+            ));
+        }
+        text
+    }
 }
 
 /// The slices through 8-bit sRGB and back: what the peer sees and can output.
@@ -152,6 +198,7 @@ fn ours(
         slices: map.slice_count(),
         seconds,
         seam_score: metrics.worst_seam(),
+        cut_score: metrics.worst_cut(),
         exact_texels: metrics.exact_texels,
         radiance_error: metrics.worst_radiance_error(),
         coherence: metrics.coherence,
@@ -247,9 +294,7 @@ fn peer_rows(
         slices,
         metadata: map.metadata.clone(),
     };
-    // The peer reports no source map: measure coherence through the nearest exact texel is not
-    // possible, so the source is recovered by matching whole vectors.
-    let source = recover_source(&reference, &output);
+    let source = peer_source(peer, &transform, map, (width, height), work)?;
     let metrics = measure(&reference, &output, &source, 11);
     let repetition = Repetition::of(&source, map.width(), map.height());
     let single_image = read_linear_image(&generated, Encoding::Srgb)?;
@@ -266,6 +311,7 @@ fn peer_rows(
             slices: 1,
             seconds: generate_seconds,
             seam_score: seam_score(&single, 1),
+            cut_score: f64::NAN,
             exact_texels: f64::NAN,
             radiance_error: f64::NAN,
             coherence: f64::NAN,
@@ -280,6 +326,7 @@ fn peer_rows(
             slices: map.slice_count(),
             seconds: generate_seconds + repeat_seconds,
             seam_score: metrics.worst_seam(),
+            cut_score: metrics.worst_cut(),
             exact_texels: metrics.exact_texels,
             radiance_error: metrics.worst_radiance_error(),
             coherence: metrics.coherence,
@@ -289,19 +336,71 @@ fn peer_rows(
     ))
 }
 
-/// For each output texel, an input texel with the same whole vector (or texel 0 where none).
-fn recover_source(input: &ShadingMap, output: &ShadingMap) -> Vec<u32> {
-    let key = |map: &ShadingMap, i: usize| -> Vec<u32> {
-        map.slices
-            .iter()
-            .flat_map(|s| s.pixels[i].to_array().map(f32::to_bits))
-            .collect()
-    };
-    let index: std::collections::HashMap<Vec<u32>, u32> = (0..input.slices[0].pixels.len())
-        .map(|i| (key(input, i), i as u32))
-        .collect();
-    (0..output.slices[0].pixels.len())
-        .map(|i| index.get(&key(output, i)).copied().unwrap_or(0))
+/// Where each texel of the peer's output came from: its transform applied with `repeat` to two
+/// images of the exemplar's size whose texels spell their own coordinates (the low bytes of x
+/// and y in red and green, then the high bytes), read back code by code. Matching output
+/// vectors to input ones instead misplaces every texel that has an identical twin (most of the
+/// weave's), which made the peer's repetition figures up.
+fn peer_source(
+    peer: &Path,
+    transform: &Path,
+    map: &ShadingMap,
+    (width, height): (u32, u32),
+    work: &Path,
+) -> Result<Vec<u32>> {
+    let (w, h) = (map.width(), map.height());
+    let bytes = [0u32, 8].map(|shift| {
+        (0..h)
+            .flat_map(|y| (0..w).flat_map(move |x| [(x >> shift) as u8, (y >> shift) as u8, 0]))
+            .collect::<Vec<u8>>()
+    });
+    let mut codes = Vec::new();
+    for (part, rgb) in bytes.iter().enumerate() {
+        let coordinates = work.join(format!("coordinates_{part}.png"));
+        let repeated = work.join(format!("coordinates_{part}_out.png"));
+        write_png_rgb8(&coordinates, w, h, rgb)?;
+        run_peer(
+            peer,
+            &[
+                "--no-progress",
+                "--out",
+                repeated.to_str().unwrap_or_default(),
+                "repeat",
+                "--transform",
+                transform.to_str().unwrap_or_default(),
+                coordinates.to_str().unwrap_or_default(),
+            ],
+        )?;
+        let decoded = image::open(&repeated)
+            .map_err(|e| Error::ImageDecode {
+                path: repeated.clone(),
+                message: e.to_string(),
+            })?
+            .to_rgb8();
+        if decoded.dimensions() != (width, height) {
+            return Err(Error::parameter(
+                "the peer's output size",
+                format!("{:?}", decoded.dimensions()),
+                format!("{width}x{height}"),
+            ));
+        }
+        codes.push(decoded.into_raw());
+    }
+    let (low, high) = (&codes[0], &codes[1]);
+    (0..(width * height) as usize)
+        .map(|i| {
+            let x = low[i * 3] as u32 | (high[i * 3] as u32) << 8;
+            let y = low[i * 3 + 1] as u32 | (high[i * 3 + 1] as u32) << 8;
+            if x < w && y < h {
+                Ok(y * w + x)
+            } else {
+                Err(Error::parameter(
+                    "the peer's transform",
+                    format!("a texel from ({x}, {y})"),
+                    format!("texels of the {w}x{h} exemplar"),
+                ))
+            }
+        })
         .collect()
 }
 
@@ -368,6 +467,18 @@ pub fn bench_synth(
                 ..SynthesisOptions::new(2 * w, 2 * h)
             },
             1,
+        )?);
+        // The near-best draw, which breaks a regular weave's threads along its cuts (the
+        // interior cut score is what sees it).
+        push(ours(
+            &input.name,
+            "quilt, near-best draw (0.03)",
+            map,
+            &SynthesisOptions {
+                choice_tolerance: 0.03,
+                ..SynthesisOptions::new(2 * w, 2 * h)
+            },
+            runs,
         )?);
         push(ours(
             &input.name,

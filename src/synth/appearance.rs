@@ -27,11 +27,14 @@ impl AppearanceImage {
 /// Values a texel holds up to which the covariance is estimated from every texel: a map of 8
 /// slices. Longer vectors (several sectors' slices, or many slices) take every `s`-th texel
 /// in each direction, `s` the ceiling of the square root of their length over this, so a
-/// 4-sector map of 8 slices (96 values) reads a quarter of its texels: its covariance cost
-/// 4 times a lone map's instead of 16 (it was most of a 4-sector tile's extra time). The
-/// leading components of a 96 x 96 covariance are well settled by 16,384 texels of a 256x256
-/// map; the mean is still every texel's.
+/// 4-sector map of 8 slices (96 values) reads a quarter of its texels: its covariance costs 4
+/// times a lone map's instead of 16 (it was the largest part of a 4-sector tile's extra time).
+/// The stride never leaves fewer than [`MIN_COVARIANCE_TEXELS`] texels; the mean is still
+/// every texel's.
 const FULL_COVARIANCE_VALUES: usize = 24;
+/// The fewest texels a subsampled covariance is estimated from (all of a smaller map): the 16,384
+/// a 256x256 map of 4 sectors gives.
+const MIN_COVARIANCE_TEXELS: usize = 16_384;
 
 /// Projects every texel of `map` on the `dimensions` leading principal components of its 3N
 /// values (centred; the covariance estimated from every texel, or from a regular subsample
@@ -59,7 +62,10 @@ pub fn appearance_space(map: &ShadingMap, dimensions: usize) -> AppearanceImage 
     mean.iter_mut().for_each(|m| *m /= texels as f64);
     // Covariance: the second moment of the centred vectors (its scale does not move the axes).
     let width = map.width() as usize;
-    let stride = (n.div_ceil(FULL_COVARIANCE_VALUES) as f64).sqrt().ceil() as usize;
+    let mut stride = (n.div_ceil(FULL_COVARIANCE_VALUES) as f64).sqrt().ceil() as usize;
+    while stride > 1 && texels / (stride * stride) < MIN_COVARIANCE_TEXELS {
+        stride -= 1;
+    }
     let (rows, per_row) = (
         (map.height() as usize).div_ceil(stride),
         width.div_ceil(stride),

@@ -58,9 +58,10 @@ impl Balance {
             targets.push(target);
             inverse_variances.push(1.0 / variance.max(1e-30));
         }
-        let by_texel = (0..w * h)
-            .flat_map(|texel| brightness.iter().map(move |slice| slice[texel]))
-            .collect();
+        let mut by_texel = Vec::with_capacity(w * h * slices);
+        for texel in 0..w * h {
+            by_texel.extend(brightness.iter().map(|slice| slice[texel]));
+        }
         Self {
             by_texel,
             written_sums: vec![0.0; slices],

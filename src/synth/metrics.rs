@@ -1,5 +1,5 @@
-//! How good a synthesized map is, for tests and the bench: seams across the wrap, exactness of
-//! copied texels, slice radiances, and coherence with the exemplar.
+//! How good a synthesized map is, for tests and the bench: seams across the wrap, cuts inside
+//! the tile, exactness of copied texels, slice radiances, and coherence with the exemplar.
 
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -18,6 +18,9 @@ pub struct SynthesisMetrics {
     /// wrap edges over the mean between interior neighbours. 1.0: the seam looks like any other
     /// pair of neighbouring texels.
     pub seam_scores: Vec<f64>,
+    /// Per lit slice: how much the cuts between patches inside the tile break the material
+    /// (`cut_seams.rs`; 0 where every cut continues it).
+    pub cut_scores: Vec<f64>,
     /// Share of output texels whose whole N-slice vector equals some input texel's.
     pub exact_texels: f64,
     /// Per slice: |output average - input average| / input average.
@@ -30,6 +33,9 @@ pub struct SynthesisMetrics {
 impl SynthesisMetrics {
     pub fn worst_seam(&self) -> f64 {
         self.seam_scores.iter().cloned().fold(0.0, f64::max)
+    }
+    pub fn worst_cut(&self) -> f64 {
+        self.cut_scores.iter().cloned().fold(0.0, f64::max)
     }
     pub fn worst_radiance_error(&self) -> f64 {
         self.radiance_errors.iter().cloned().fold(0.0, f64::max)
@@ -137,6 +143,7 @@ pub fn measure(
         .collect();
     SynthesisMetrics {
         seam_scores,
+        cut_scores: super::cut_seams::cut_scores(input, source, (output.width(), output.height())),
         exact_texels: exact_share(input, output),
         radiance_errors,
         coherence: coherence(&appearance, &output_appearance, seed),

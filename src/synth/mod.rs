@@ -7,6 +7,7 @@
 pub mod appearance;
 mod balance;
 pub mod border;
+pub mod cut_seams;
 pub mod graph_cut;
 pub mod mask;
 pub mod metrics;
@@ -413,9 +414,9 @@ pub fn tile_map(map: &ShadingMap, across: u32, down: u32) -> ShadingMap {
 
 /// Each lit slice's luminance per texel, of every sector (their black slice 0 left out): what
 /// the slices' average radiances are made of, and what the synthesis keeps balanced. Balancing
-/// the sectors' mean of each slice instead was tried: a 4-sector tile placed its patches in
-/// 1.5 times the one map's time instead of 2, but sector 0 of realrti-item1 drifted by 3.4%
-/// instead of 2.7% (`tests/it/sectors/tiling.rs`), so every sector is balanced.
+/// only the sectors' mean of each slice is faster, but lets one sector drift while the others
+/// make up for it (`tests/it/sectors/tiling.rs` measures each sector), so every sector is
+/// balanced.
 fn lit_brightness(maps: &[ShadingMap]) -> Vec<Vec<f32>> {
     maps.iter()
         .flat_map(|map| map.slices[1..].iter())

@@ -95,9 +95,10 @@ fn values_beyond_the_half_range_are_kept_by_writing_floats() {
 
 /// OpenEXR's own library (its command-line tools, `apt install openexr`) decodes the ZIP blocks
 /// this tool deflates itself (`src/io/exr_zip.rs`) to the samples we read back: each part is
-/// split out by `exrmultipart` and rewritten uncompressed by `exrmaketiled`, which decodes
-/// every block. Half and float files, 61x61 (the last block holds 13 lines). Skipped without
-/// the tools; CI (`SHADINGMAP_CI`) installs them and fails without them.
+/// split out by `exrmultipart` (`exrmaketiled -p` read part 0 whatever it was given, here) and
+/// rewritten uncompressed by `exrmaketiled`, which decodes every block. Half and float files,
+/// 61x61 (the last block holds 13 lines). Skipped without the tools; CI (`SHADINGMAP_CI`)
+/// installs them and fails without them.
 #[test]
 fn openexrs_own_library_decodes_the_files_to_the_same_samples() {
     use exr::prelude::*;
@@ -110,14 +111,13 @@ fn openexrs_own_library_decodes_the_files_to_the_same_samples() {
     let mut bright = sample_map();
     bright.slices[2].pixels[7] = glam::Vec3::new(1e5, 0.5, 0.0);
     let folder = tempfile::tempdir().unwrap();
-    for (name, map) in [("half", sample_map()), ("float", bright)] {
+    for (name, map, float) in [("half", sample_map(), false), ("float", bright, true)] {
         let path = folder.path().join(format!("{name}.exr"));
         write_shading_map(&path, &map, SamplePrecision::Half).unwrap();
         let ours = read_shading_map(&path)
             .unwrap()
             .into_one("one map")
             .unwrap();
-        let parts = folder.path().join(name);
         let run = |command: &mut std::process::Command| {
             let output = command.output().unwrap();
             assert!(output.status.success(), "{command:?}: {output:?}");
@@ -127,7 +127,7 @@ fn openexrs_own_library_decodes_the_files_to_the_same_samples() {
             .arg("-i")
             .arg(&path)
             .arg("-o")
-            .arg(&parts));
+            .arg(folder.path().join(name)));
         for (index, slice) in ours.slices.iter().enumerate() {
             let part = folder.path().join(format!("{name}.{}.exr", index + 1));
             let plain = folder.path().join(format!("{name}-plain-{index}.exr"));
@@ -147,10 +147,12 @@ fn openexrs_own_library_decodes_the_files_to_the_same_samples() {
             let names: Vec<String> = channels.iter().map(|c| c.name.to_string()).collect();
             assert_eq!(names, ["B", "G", "R"]);
             for (component, channel) in [2, 1, 0].into_iter().zip(channels) {
-                let samples: Vec<f32> = match &channel.sample_data {
-                    FlatSamples::F16(values) => values.iter().map(|v| v.to_f32()).collect(),
-                    FlatSamples::F32(values) => values.clone(),
-                    FlatSamples::U32(_) => panic!("{name}: integer samples"),
+                let samples: Vec<f32> = match (&channel.sample_data, float) {
+                    (FlatSamples::F16(values), false) => {
+                        values.iter().map(|v| v.to_f32()).collect()
+                    }
+                    (FlatSamples::F32(values), true) => values.clone(),
+                    (other, _) => panic!("{name}: unexpected samples {other:?}"),
                 };
                 let expected: Vec<f32> = slice.pixels.iter().map(|p| p[component]).collect();
                 assert_eq!(

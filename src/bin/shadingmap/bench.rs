@@ -150,6 +150,10 @@ fn synth(args: BenchArgs) -> Result<()> {
     if let Some(path) = &args.report.json {
         write_json(path, &report)?;
     }
+    if let Some(path) = &args.markdown {
+        shadingmap::io::atomic::write_bytes_atomically(path, report.markdown().as_bytes())?;
+        say!("wrote {}", path.display());
+    }
     Ok(())
 }
 

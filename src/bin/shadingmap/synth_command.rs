@@ -88,8 +88,8 @@ fn synth_checked(args: SynthArgs) -> Result<()> {
     let plan = outcome?;
     let placing = started.elapsed().as_secs_f64();
     let size = (plan.width, plan.height);
-    // Gathering a large tile from the source and compressing its file takes longer than the
-    // patches did (13 s after 3 s at 4096): said, not left silent.
+    // Gathering a large tile from the source and compressing its file takes seconds at 4096
+    // (the whole command 16 s there): said, not left silent.
     let bar = crate::spinner("gathering the tile from the source and writing it");
     let written = write_gathered_map(
         &args.output,

@@ -1,9 +1,8 @@
 //! Tiling a material of several sectors on a real dome capture: each sector's own slices are
 //! checked, since the balance keeps 28 lit slices at once for 4 sectors of 8 and can let one
 //! sector drift while the others hold: their average radiances stay within 3% (the one map's
-//! target is 2%; measured here at most 2.7%, sector 0 with seed 1, and 2.9% before its black
-//! slices left the balance), their wrap seams below the interior's, and every texel is an exact
-//! copy in all sectors.
+//! target is 2%; this test prints each sector's, at most 2.7% here, sector 0 with seed 1),
+//! their wrap seams below the interior's, and every texel is an exact copy in all sectors.
 
 use crate::common;
 
