@@ -253,6 +253,8 @@ pub fn plan_synthesis(
     progress: &dyn Fn(usize, usize),
     cancel: &CancelToken,
 ) -> Result<SynthesisPlan> {
+    // Refused options cost nothing: the stack and the brightness are made after the check.
+    options.validate()?;
     plan_audited(
         &matching_stack(exemplar.sector_maps()),
         lit_brightness(exemplar.sector_maps()),
