@@ -237,6 +237,23 @@ fn run_peer(peer: &Path, arguments: &[&str]) -> Result<f64> {
     Ok(started.elapsed().as_secs_f64())
 }
 
+/// The peer's `repeat`: its saved `transform` applied to the image `input`, written to
+/// `output`; the seconds it took.
+fn run_repeat(peer: &Path, transform: &Path, input: &Path, output: &Path) -> Result<f64> {
+    run_peer(
+        peer,
+        &[
+            "--no-progress",
+            "--out",
+            output.to_str().unwrap_or_default(),
+            "repeat",
+            "--transform",
+            transform.to_str().unwrap_or_default(),
+            input.to_str().unwrap_or_default(),
+        ],
+    )
+}
+
 /// The peer on the same job: `--tiling` on the mean slice, then `repeat` of its transform on
 /// every slice. Returns the single-slice row and the whole-stack row.
 fn peer_rows(
@@ -275,18 +292,7 @@ fn peer_rows(
         let source = work.join(format!("slice_{index:02}.png"));
         let output = work.join(format!("out_{index:02}.png"));
         write_srgb(&source, slice)?;
-        repeat_seconds += run_peer(
-            peer,
-            &[
-                "--no-progress",
-                "--out",
-                output.to_str().unwrap_or_default(),
-                "repeat",
-                "--transform",
-                transform.to_str().unwrap_or_default(),
-                source.to_str().unwrap_or_default(),
-            ],
-        )?;
+        repeat_seconds += run_repeat(peer, &transform, &source, &output)?;
         slices.push(read_linear_image(&output, Encoding::Srgb)?);
     }
     let reference = quantized(map);
@@ -359,18 +365,7 @@ fn peer_source(
         let coordinates = work.join(format!("coordinates_{part}.png"));
         let repeated = work.join(format!("coordinates_{part}_out.png"));
         write_png_rgb8(&coordinates, w, h, rgb)?;
-        run_peer(
-            peer,
-            &[
-                "--no-progress",
-                "--out",
-                repeated.to_str().unwrap_or_default(),
-                "repeat",
-                "--transform",
-                transform.to_str().unwrap_or_default(),
-                coordinates.to_str().unwrap_or_default(),
-            ],
-        )?;
+        run_repeat(peer, transform, &coordinates, &repeated)?;
         let decoded = image::open(&repeated)
             .map_err(|e| Error::ImageDecode {
                 path: repeated.clone(),

@@ -9,7 +9,6 @@
 
 use rayon::prelude::*;
 
-use crate::linear_image::LUMINANCE_WEIGHTS;
 use crate::shading_map::ShadingMap;
 
 /// Per lit slice (1 to N - 1): the mean absolute luminance difference between each texel across
@@ -21,14 +20,10 @@ use crate::shading_map::ShadingMap;
 pub fn cut_scores(exemplar: &ShadingMap, source: &[u32], (width, height): (u32, u32)) -> Vec<f64> {
     let (ew, eh) = (exemplar.width() as i64, exemplar.height() as i64);
     let (w, h) = (width as usize, height as usize);
-    (1..exemplar.slice_count())
+    super::lit_brightness(std::slice::from_ref(exemplar))
         .into_par_iter()
-        .map(|slice| {
-            let luminance: Vec<f64> = exemplar.slices[slice]
-                .pixels
-                .iter()
-                .map(|p| p.dot(LUMINANCE_WEIGHTS) as f64)
-                .collect();
+        .map(|brightness| {
+            let luminance: Vec<f64> = brightness.into_iter().map(f64::from).collect();
             let at = |x: i64, y: i64| {
                 ((0..ew).contains(&x) && (0..eh).contains(&y))
                     .then(|| luminance[(y * ew + x) as usize])
@@ -45,15 +40,17 @@ pub fn cut_scores(exemplar: &ShadingMap, source: &[u32], (width, height): (u32, 
                             continue;
                         }
                         // What the exemplar continues each side with, against what is there.
-                        let errors: Vec<f64> = [
+                        let (sum, sides) = [
                             at(sx + dx, sy + dy).map(|c| (c - luminance[next as usize]).abs()),
                             at(nx - dx, ny - dy).map(|c| (c - luminance[here as usize]).abs()),
                         ]
                         .into_iter()
                         .flatten()
-                        .collect();
-                        if !errors.is_empty() {
-                            total += errors.iter().sum::<f64>() / errors.len() as f64;
+                        .fold((0.0, 0usize), |(sum, sides), error| {
+                            (sum + error, sides + 1)
+                        });
+                        if sides > 0 {
+                            total += sum / sides as f64;
                             cuts += 1;
                         }
                     }
