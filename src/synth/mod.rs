@@ -7,6 +7,7 @@
 pub mod appearance;
 mod balance;
 pub mod border;
+mod candidate_scores;
 pub mod cut_seams;
 pub mod graph_cut;
 pub mod mask;

@@ -12,6 +12,7 @@ use rayon::prelude::*;
 
 use super::appearance::AppearanceImage;
 use super::balance::{Balance, BALANCE_WEIGHT};
+use super::candidate_scores::ScoredQuery;
 use super::graph_cut::graph_cut_mask;
 use super::near_best::draw_near_best;
 use super::seam::new_texel_mask;
@@ -396,20 +397,25 @@ impl<'a> Quilter<'a> {
             }
             None => &self.origins,
         };
-        let scores = self.scores(candidates, &query, footprint, balance, &desired);
+        let scored = ScoredQuery {
+            exemplar: self.exemplar,
+            appearance_variance: self.appearance_variance,
+            query: &query,
+            footprint: (footprint.width, footprint.height),
+            balance,
+            desired: &desired,
+        };
         let tolerance = self.options.choice_tolerance;
+        let scores = scored.scores(candidates, tolerance, f64::INFINITY);
         let Some((score, chosen)) = draw_near_best(&scores, tolerance, Some(rng)) else {
             return self.origins[0];
         };
         if let Some(audit) = audit {
             // The search is audited on its best, which the draw only departs from by the
-            // tolerance it is allowed.
-            let optimum = draw_near_best(
-                &self.scores(&self.origins, &query, footprint, balance, &desired),
-                0.0,
-                None,
-            )
-            .map_or(f64::INFINITY, |(optimum, _)| optimum);
+            // tolerance it is allowed; the pick is one of the origins, so no optimum is
+            // above its score.
+            let optimum = draw_near_best(&scored.scores(&self.origins, 0.0, score), 0.0, None)
+                .map_or(f64::INFINITY, |(optimum, _)| optimum);
             audit.record(index, score, optimum);
         }
         candidates[chosen]
@@ -485,27 +491,6 @@ impl<'a> Quilter<'a> {
                 .collect();
         }
         self.neighbourhood(&centres, (side / 2) as i64, 1)
-    }
-
-    /// Each of `candidates` scored on every written texel and the balance, in their order.
-    fn scores(
-        &self,
-        candidates: &[(u32, u32)],
-        query: &OverlapQuery,
-        footprint: &Footprint,
-        balance: &Balance,
-        desired: &[f64],
-    ) -> Vec<f64> {
-        let normalization = query.texels().max(1) as f64 * self.appearance_variance;
-        candidates
-            .par_iter()
-            .with_min_len(64)
-            .map(|&(x, y)| {
-                let matching = query.squared_error(self.exemplar, x, y) as f64 / normalization;
-                let balancing = balance.cost(x, y, footprint.width, footprint.height, desired);
-                matching + BALANCE_WEIGHT * balancing
-            })
-            .collect()
     }
 
     /// The allowed origins within `radius` of each of `centres` in steps of `step`, sorted,

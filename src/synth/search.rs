@@ -133,6 +133,21 @@ impl OverlapQuery {
     /// The sum of squared appearance differences between the query and `image` placed with
     /// the footprint's (0, 0) at (x, y).
     pub(super) fn squared_error(&self, image: &AppearanceImage, x: u32, y: u32) -> f32 {
+        self.squared_error_unless(image, x, y, |_| false)
+            .expect("a sum never stopped")
+    }
+
+    /// [`Self::squared_error`], or None as soon as the sum so far makes `over` true (checked
+    /// after each run of texels). The sum only grows, so a stopped one would have ended over
+    /// too (for any `over` that holds for every value above one that makes it hold); one that
+    /// is not stopped is exactly the full sum.
+    pub(super) fn squared_error_unless(
+        &self,
+        image: &AppearanceImage,
+        x: u32,
+        y: u32,
+        over: impl Fn(f32) -> bool,
+    ) -> Option<f32> {
         let width = image.width as usize;
         let dims = self.dimensions;
         let mut total = 0.0f32;
@@ -143,8 +158,11 @@ impl OverlapQuery {
                 &image.values[start..start + count],
                 &self.values[run.start..run.start + count],
             );
+            if over(total) {
+                return None;
+            }
         }
-        total
+        Some(total)
     }
 
     /// The squared error at every placement of a grid, `across` x `down` from (0, 0),

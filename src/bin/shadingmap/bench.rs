@@ -16,6 +16,11 @@ use crate::outputs::Outputs;
 use crate::spinner;
 
 pub fn bench(args: BenchArgs) -> Result<()> {
+    if args.frames.is_some() && !matches!(args.suite, Suite::Editor) {
+        anyhow::bail!(
+            "--frames counts the editor's frames: it serves `bench editor` only, not this suite"
+        );
+    }
     let outputs = Outputs::default()
         .file("--json", &args.report.json, &["json"])
         .file("--markdown", &args.markdown, &["md"])
@@ -37,9 +42,12 @@ fn editor(args: BenchArgs) -> Result<()> {
     let scratch = tempfile_folder()?;
     let exe = std::env::current_exe()?;
     say!("{}", EditorRow::console_header());
-    // 300 frames a window: the worker's build at start takes some, the step the rest.
-    let frames = 300 * args.runs.max(1) as u64 / 3;
-    let report = bench_editor(&exe, &scratch, frames.max(100), &|row| {
+    // 300 frames a window by default: the worker's build at start takes some, the step the
+    // rest.
+    let frames = args
+        .frames
+        .unwrap_or((100 * args.runs.max(1) as u64).max(100));
+    let report = bench_editor(&exe, &scratch, frames, &|row| {
         progress_line(row.console_line())
     });
     let _ = std::fs::remove_dir_all(&scratch);
