@@ -171,32 +171,56 @@ fn exact_share(input: &ShadingMap, output: &ShadingMap) -> f64 {
 const RADIUS: i64 = 2;
 const SAMPLES: usize = 400;
 
-fn neighbourhood_distance(
-    a: &AppearanceImage,
-    ax: i64,
-    ay: i64,
-    b: &AppearanceImage,
-    bx: i64,
-    by: i64,
-    wrap_a: bool,
-) -> f32 {
-    let mut total = 0.0f32;
+/// The (2 RADIUS + 1)^2 texels around (x, y) of `image`, row by row, wrapping or not.
+fn neighbourhood(image: &AppearanceImage, x: i64, y: i64, wrap: bool) -> Vec<f32> {
+    let mut values = Vec::with_capacity(((2 * RADIUS + 1).pow(2)) as usize * image.dimensions);
     for dy in -RADIUS..=RADIUS {
         for dx in -RADIUS..=RADIUS {
-            let (x, y) = if wrap_a {
+            let (u, v) = if wrap {
                 (
-                    (ax + dx).rem_euclid(a.width as i64),
-                    (ay + dy).rem_euclid(a.height as i64),
+                    (x + dx).rem_euclid(image.width as i64),
+                    (y + dy).rem_euclid(image.height as i64),
                 )
             } else {
-                (ax + dx, ay + dy)
+                (x + dx, y + dy)
             };
-            let p = a.texel(x as u32, y as u32);
-            let q = b.texel((bx + dx) as u32, (by + dy) as u32);
-            total += p.iter().zip(q).map(|(u, v)| (u - v) * (u - v)).sum::<f32>();
+            values.extend_from_slice(image.texel(u as u32, v as u32));
         }
     }
-    total.sqrt()
+    values
+}
+
+/// The smallest distance from `query` (a [`neighbourhood`]) to the exemplar's neighbourhoods
+/// around `centres`. A sum passing the best so far is stopped after its row (it only grows),
+/// so the result is exactly the least of all the full sums.
+fn nearest_distance(
+    query: &[f32],
+    exemplar: &AppearanceImage,
+    centres: impl Iterator<Item = (i64, i64)>,
+) -> f64 {
+    let dims = exemplar.dimensions;
+    let (side, width) = ((2 * RADIUS + 1) as usize, exemplar.width as usize);
+    let mut best = f32::INFINITY;
+    'centres: for (cx, cy) in centres {
+        let mut total = 0.0f32;
+        for (row, dy) in (-RADIUS..=RADIUS).enumerate() {
+            // A row of the neighbourhood is contiguous in the exemplar.
+            let start = ((cy + dy) as usize * width + (cx - RADIUS) as usize) * dims;
+            let exemplar_row = &exemplar.values[start..][..side * dims];
+            let query_row = &query[row * side * dims..][..side * dims];
+            for (p, q) in query_row
+                .chunks_exact(dims)
+                .zip(exemplar_row.chunks_exact(dims))
+            {
+                total += p.iter().zip(q).map(|(u, v)| (u - v) * (u - v)).sum::<f32>();
+            }
+            if total > best {
+                continue 'centres;
+            }
+        }
+        best = best.min(total);
+    }
+    best.sqrt() as f64
 }
 
 /// Mean nearest-neighbourhood distance of sampled output texels (wrapping) over that of sampled
@@ -230,11 +254,11 @@ fn coherence(exemplar: &AppearanceImage, output: &AppearanceImage, seed: u64) ->
         .collect();
     let nearest =
         |image: &AppearanceImage, (x, y): (i64, i64), wrap: bool, exclude_self: bool| -> f64 {
-            candidates
+            let centres = candidates
                 .iter()
-                .filter(|&&(cx, cy)| !exclude_self || (cx - x).abs().max((cy - y).abs()) >= 5)
-                .map(|&(cx, cy)| neighbourhood_distance(image, x, y, exemplar, cx, cy, wrap))
-                .fold(f32::INFINITY, f32::min) as f64
+                .copied()
+                .filter(|&(cx, cy)| !exclude_self || (cx - x).abs().max((cy - y).abs()) >= 5);
+            nearest_distance(&neighbourhood(image, x, y, wrap), exemplar, centres)
         };
     let output_mean: f64 = output_samples
         .par_iter()
