@@ -39,7 +39,8 @@ pub fn read_capture_description(path: &Path) -> Result<CaptureDescription> {
     };
     let description: CaptureDescription = serde_json::from_str(&text).map_err(|e| {
         error(format!(
-            "{e}; expected {{\"images\": [{{\"file\": .., \"elevation_deg\": .., \"azimuth_deg\": ..}}]}}"
+            "{}; expected {{\"images\": [{{\"file\": .., \"elevation_deg\": .., \"azimuth_deg\": ..}}]}}",
+            crate::io::json_words::json_error_words(&e)
         ))
     })?;
     for image in &description.images {

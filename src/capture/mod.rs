@@ -283,8 +283,17 @@ fn apply_overrides(
             .iter()
             .position(|file| *file == correction.file)
             .ok_or_else(|| {
+                // An override that only leaves the image out is the CLI's --exclude.
+                let only_excludes = correction.exclude
+                    && correction.elevation_deg.is_none()
+                    && correction.azimuth_deg.is_none();
+                let what = if only_excludes {
+                    "image to exclude"
+                } else {
+                    "image override"
+                };
                 Error::parameter(
-                    "image override",
+                    what,
                     correction.file.display(),
                     format!("an image that {} lists", light_source.display()),
                 )

@@ -8,6 +8,7 @@ pub mod exr_image;
 mod exr_zip;
 pub mod image_file;
 pub mod input_file;
+pub mod json_words;
 pub mod leftovers;
 pub mod output_path;
 pub mod png_image;

@@ -48,7 +48,7 @@ fn check_component_lengths(path: &Path) -> std::result::Result<(), String> {
         .find(|&length| length > LONGEST_NAME)
     {
         return Err(format!(
-            "a name in it is {long} bytes long: expected at most {LONGEST_NAME} bytes a name"
+            "a name in it is {long} bytes long: expected names of at most {LONGEST_NAME} bytes"
         ));
     }
     Ok(())

@@ -143,7 +143,8 @@ impl Project {
         let mut project: Project = serde_json::from_str(text.trim_start_matches('\u{feff}'))
             .map_err(|e| {
                 in_file(format!(
-                    "{e}; expected a shadingmap project (JSON with \"version\": {PROJECT_VERSION})"
+                    "{}; expected a shadingmap project (JSON with \"version\": {PROJECT_VERSION})",
+                    crate::io::json_words::json_error_words(&e)
                 ))
             })?;
         if project.version == 1 {

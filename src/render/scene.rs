@@ -179,9 +179,25 @@ impl std::str::FromStr for Light {
         let (kind, numbers) = text.split_once(':').ok_or_else(invalid)?;
         let numbers: Vec<f32> = numbers
             .split(',')
-            .map(|n| n.trim().parse::<f32>().ok().filter(|v| v.is_finite()))
-            .collect::<Option<_>>()
-            .ok_or_else(invalid)?;
+            .map(|n| {
+                // Read wide, so a number that is one but overflows (1e300) is named as such
+                // rather than as bad syntax.
+                let wide = n.trim().parse::<f64>().map_err(|_| invalid())?;
+                let value = wide as f32;
+                if !value.is_finite() {
+                    return Err(Error::parameter(
+                        "light",
+                        text,
+                        format!(
+                            "finite numbers within +-{:e} ({} is not); {LIGHT_SYNTAX}",
+                            f32::MAX,
+                            n.trim()
+                        ),
+                    ));
+                }
+                Ok(value)
+            })
+            .collect::<Result<_>>()?;
         let intensity = |index: usize| numbers.get(index).copied().unwrap_or(1.0);
         match (kind.trim(), numbers.len()) {
             ("directional", 2 | 3) => {

@@ -124,7 +124,8 @@ impl SourceMask {
         let polygons: Vec<MaskPolygon> = serde_json::from_str(&text).map_err(|e| Error::Mask {
             path: path.to_path_buf(),
             message: format!(
-                "{e}; expected [{{\"points\": [[x, y], ...], \"include\": true}}, ...]"
+                "{}; expected [{{\"points\": [[x, y], ...], \"include\": true}}, ...]",
+                crate::io::json_words::json_error_words(&e)
             ),
         })?;
         Self::from_polygons(width, height, &polygons)

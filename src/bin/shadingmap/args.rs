@@ -574,3 +574,21 @@ fn parse_f64(text: &str) -> Result<f64, String> {
     // Beyond 1e30 no option of ours means anything; a message need not print 300 digits.
     parse_wide(text, 1e30, f64::MIN_POSITIVE)
 }
+
+/// Refuses a comma-separated option that names one value twice (`--materials weave,weave`):
+/// it would measure or write the same thing twice under one name.
+pub fn refuse_repeats<T: PartialEq>(
+    option: &str,
+    values: &[T],
+    name: impl Fn(&T) -> String,
+) -> anyhow::Result<()> {
+    for (index, value) in values.iter().enumerate() {
+        if values[..index].contains(value) {
+            anyhow::bail!(
+                "{option} names {} twice: expected each value at most once",
+                name(value)
+            );
+        }
+    }
+    Ok(())
+}

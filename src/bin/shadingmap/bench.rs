@@ -117,6 +117,7 @@ fn compress(args: BenchArgs) -> Result<()> {
         crate::output::warning!("medians of fewer than 3 runs are noisy");
     }
     let models = args.models.clone().unwrap_or_else(CompressionModel::all);
+    crate::args::refuse_repeats("--models", &models, |m| m.to_string())?;
     let inputs = inputs(&args, 512, &[SampleKind::Weave])?;
     say!("{}", CompressRow::console_header());
     let report = bench_compress(&inputs, &models, args.runs, &|row| {

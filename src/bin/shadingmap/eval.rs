@@ -13,7 +13,7 @@ use shadingmap::evaluation::{
 };
 use shadingmap::io::atomic::{holds_only, replace_folder_atomically, Ownership};
 
-use crate::args::EvalArgs;
+use crate::args::{refuse_repeats, EvalArgs};
 use crate::output::write_json;
 use crate::output::{say, say_text};
 use crate::outputs::Outputs;
@@ -31,6 +31,13 @@ fn holds_only_a_contact_sheet(folder: &std::path::Path) -> std::result::Result<(
 const SIZES: std::ops::RangeInclusive<u32> = 16..=1024;
 
 pub fn eval(args: EvalArgs) -> Result<()> {
+    if let Some(materials) = &args.materials {
+        refuse_repeats("--materials", materials, |m| m.name().to_string())?;
+    }
+    refuse_repeats("--sector-fit", &args.sector_fit, |f| f.to_string())?;
+    refuse_repeats("--azimuth-sectors", &args.azimuth_sectors, |n| {
+        n.to_string()
+    })?;
     if let Some(size) = args.size.filter(|size| !SIZES.contains(size)) {
         bail!(
             "--size {size}: expected {} to {} texels",
@@ -130,8 +137,23 @@ fn ground_truth(args: &EvalArgs) -> Result<()> {
 }
 
 fn holdout(args: &EvalArgs, capture: std::path::PathBuf) -> Result<()> {
-    if args.out.is_some() || args.materials.is_some() {
-        bail!("--out and --materials belong to the ground truth; --holdout takes a capture only");
+    let given: Vec<&str> = [
+        ("--out", args.out.is_some()),
+        ("--materials", args.materials.is_some()),
+    ]
+    .into_iter()
+    .filter_map(|(name, given)| given.then_some(name))
+    .collect();
+    if !given.is_empty() {
+        bail!(
+            "{} {} to the ground truth (eval without --holdout); --holdout takes a capture only",
+            given.join(" and "),
+            if given.len() == 1 {
+                "belongs"
+            } else {
+                "belong"
+            }
+        );
     }
     let options = HoldoutOptions {
         size: args.size,

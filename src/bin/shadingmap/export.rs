@@ -14,8 +14,11 @@ use crate::outputs::Outputs;
 use crate::spinner;
 
 pub fn export(args: ExportArgs) -> Result<()> {
-    Outputs::default()
-        .reading(&args.input)
+    let outputs = match record_folder(&args.input) {
+        Some(folder) => Outputs::default().reading_folder(folder),
+        None => Outputs::default().reading(&args.input),
+    };
+    outputs
         .folder_of(
             "--output",
             &args.output,
@@ -26,9 +29,26 @@ pub fn export(args: ExportArgs) -> Result<()> {
         .write(|| export_checked(args))
 }
 
+/// The material folder whose own record `input` is (`MATERIAL/material.json`): it names the
+/// folder, not a project.
+fn record_folder(input: &Path) -> Option<&Path> {
+    let folder = match input.parent()? {
+        folder if folder.as_os_str().is_empty() => Path::new("."),
+        folder => folder,
+    };
+    (input.file_name()? == "material.json"
+        && shadingmap::pipeline::is_material_folder(folder).is_ok())
+    .then_some(folder)
+}
+
 fn export_checked(args: ExportArgs) -> Result<()> {
+    crate::args::refuse_repeats("--format", &args.format, |f| {
+        format!("{f:?}").to_lowercase()
+    })?;
     let is_project = args.input.extension().is_some_and(|e| e == "json");
-    let (map, compressed, render) = if is_project {
+    let (map, compressed, render) = if let Some(folder) = record_folder(&args.input) {
+        folder_material(folder)?
+    } else if is_project {
         project_material(&args.input)?
     } else if args.input.is_dir() {
         folder_material(&args.input)?

@@ -319,3 +319,99 @@ fn round_five_the_words_the_brdf_and_an_empty_stream() {
     let stderr = String::from_utf8_lossy(&output.stderr);
     assert!(stderr.contains("standard input is empty"), "{stderr}");
 }
+
+#[test]
+fn round_six_numbers_named_as_typed_lists_without_repeats_and_a_materials_own_record() {
+    let (root, capture, map) = built_material();
+    let material = map.parent().unwrap();
+    let picture = root.path().join("r.png");
+    // A light's number that overflows f32 is named, not called bad syntax.
+    let outcome = shadingmap(&[
+        "render",
+        text(&map),
+        "-o",
+        text(&picture),
+        "--light",
+        "directional:45,0,1e300",
+    ]);
+    assert_refused(&outcome, "(1e300 is not)");
+    // --exclude of an image the light file does not list is an image to exclude.
+    let outcome = shadingmap(&[
+        "build",
+        text(&capture),
+        "-o",
+        text(&root.path().join("other")),
+        "--exclude",
+        "missing.png",
+    ]);
+    assert_refused(&outcome, "invalid image to exclude missing.png");
+    // A list that names one value twice, in every command that takes one.
+    let export = root.path().join("export");
+    for (args, said) in [
+        (
+            vec![
+                "export",
+                text(&map),
+                "-o",
+                text(&export),
+                "--format",
+                "shader,shader",
+            ],
+            "--format names shader twice",
+        ),
+        (
+            vec!["eval", "--materials", "weave,weave", "--size", "16"],
+            "--materials names weave twice",
+        ),
+        (
+            vec!["eval", "--sectors", "--azimuth-sectors", "2,2"],
+            "--azimuth-sectors names 2 twice",
+        ),
+        (
+            vec![
+                "bench",
+                "compress",
+                "--models",
+                "power,power",
+                "--map",
+                text(&map),
+            ],
+            "--models names power twice",
+        ),
+        (
+            vec!["bench", "compress", "--frames", "20", "--map", text(&map)],
+            "serves `bench editor` only",
+        ),
+        (
+            vec!["eval", "--holdout", text(&capture), "--out", text(&export)],
+            "--out belongs to the ground truth",
+        ),
+    ] {
+        assert_refused(&shadingmap(&args), said);
+    }
+    assert!(!export.exists());
+    // A material folder's own record exports the folder (it is no project).
+    let record = material.join("material.json");
+    let outcome = shadingmap(&[
+        "export",
+        text(&record),
+        "-o",
+        text(&export),
+        "--format",
+        "shader",
+    ]);
+    assert_eq!(outcome.code, Some(0), "{}", outcome.stderr);
+    assert!(export.join("shading_map.wgsl").is_file());
+    // A whole number too large for its field is named with the field's range.
+    let project = root.path().join("project.json");
+    std::fs::write(
+        &project,
+        format!(
+            r#"{{"version": 2, "capture": {:?}, "build": {{"size": 1180591620717411303424}}}}"#,
+            capture
+        ),
+    )
+    .unwrap();
+    let outcome = shadingmap(&["run", text(&project), "-o", text(&root.path().join("run"))]);
+    assert_refused(&outcome, "expected a whole number from 0 to 4294967295");
+}
