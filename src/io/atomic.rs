@@ -64,8 +64,10 @@ enum Placement {
     Rename(PathBuf),
     /// Copied into this special file (a FIFO, a device; `None`: standard output).
     WriteThrough(Option<PathBuf>),
-    /// Swapped with this folder, whose old contents go.
-    SwapFolder(PathBuf),
+    /// Swapped with this folder, whose old contents go if the test still takes them (see
+    /// [`replace_folder_checked`]): the work may have been long, and a file saved into the
+    /// folder meanwhile is no output of ours.
+    SwapFolder(PathBuf, Box<StillOurs>),
 }
 
 /// Runs `work`, holding back every output it writes on this thread until it succeeds; then
@@ -110,6 +112,11 @@ pub fn all_or_none_announced<T, E: From<Error>>(
         .partition(|commit| matches!(commit.placement, Placement::WriteThrough(_)));
     for commit in through {
         commit.apply()?;
+    }
+    // A folder that changed during the work is refused before any output is put in place
+    // (the swap checks it again, for what comes in the last moment).
+    for commit in &renamed {
+        commit.still_ours_in_place()?;
     }
     announce(&value)?;
     let _committing = COMMITTING.lock().unwrap_or_else(|e| e.into_inner());
@@ -164,13 +171,27 @@ fn is_inside_temporary(path: &Path) -> bool {
 impl Placement {
     fn target(&self) -> &Path {
         match self {
-            Self::Rename(path) | Self::SwapFolder(path) => path,
+            Self::Rename(path) | Self::SwapFolder(path, _) => path,
             Self::WriteThrough(path) => path.as_deref().unwrap_or(Path::new("-")),
         }
     }
 }
 
 impl Commit {
+    /// For a folder swap: whether the folder in place may still be replaced by the one made.
+    fn still_ours_in_place(&self) -> Result<()> {
+        let Placement::SwapFolder(target, still_ours) = &self.placement else {
+            return Ok(());
+        };
+        if !target.is_dir() {
+            return Ok(());
+        }
+        recheck(still_ours, target, self.temporary.path()).map_err(|why| Error::Write {
+            path: self.named.clone(),
+            message: folder_changed(&why),
+        })
+    }
+
     fn apply(self) -> Result<()> {
         let outcome = match &self.placement {
             Placement::Rename(target) => std::fs::rename(self.temporary.path(), target)
@@ -178,7 +199,9 @@ impl Commit {
             Placement::WriteThrough(target) => {
                 write_through(self.temporary.path(), target.as_deref())
             }
-            Placement::SwapFolder(target) => swap_folder(self.temporary.path(), target),
+            Placement::SwapFolder(target, still_ours) => {
+                swap_folder(self.temporary.path(), target, still_ours)
+            }
         };
         outcome.map_err(|message| match message == READER_GONE {
             true => Error::ReaderGone {
@@ -239,10 +262,27 @@ pub fn write_bytes_atomically(path: &Path, bytes: &[u8]) -> Result<()> {
 ///
 /// An existing `path` is replaced only if it is empty or `is_ours` says this tool wrote it (its
 /// `material.json` lists every file in it, say): a folder of the user's own files is never
-/// deleted. `ours` names what such a folder holds, for the message.
+/// deleted. `ours` names what such a folder holds, for the message. `is_ours` is asked again
+/// when the new folder is put in place.
 pub fn replace_folder_atomically<T>(
     path: &Path,
+    (is_ours, ours): (&'static Ownership, &str),
+    fill: impl FnOnce(&Path) -> Result<T>,
+) -> Result<T> {
+    replace_folder_checked(path, (is_ours, ours), Box::new(|old, _| is_ours(old)), fill)
+}
+
+/// Whether the old folder (first) may still go for the new one (second), asked when the new
+/// one is put in place: `Err` says what in the old folder is the user's now.
+pub type StillOurs = dyn Fn(&Path, &Path) -> std::result::Result<(), String>;
+
+/// [`replace_folder_atomically`], with the test asked at the swap given apart: `still_ours`
+/// sees the old folder and the new one (a material folder checks that every file of the
+/// user's in the old one is in the new one, unchanged).
+pub fn replace_folder_checked<T>(
+    path: &Path,
     (is_ours, ours): (&Ownership, &str),
+    still_ours: Box<StillOurs>,
     fill: impl FnOnce(&Path) -> Result<T>,
 ) -> Result<T> {
     let write_error = |message: String| Error::Write {
@@ -264,7 +304,7 @@ pub fn replace_folder_atomically<T>(
     finish(Commit {
         temporary,
         named: path.to_path_buf(),
-        placement: Placement::SwapFolder(real),
+        placement: Placement::SwapFolder(real, still_ours),
     })?;
     Ok(value)
 }
@@ -375,19 +415,45 @@ pub fn check_replaceable_folder(
 /// Puts the filled folder `made` in place of `target`. An old folder is exchanged with it in
 /// one step where the system can (Linux's `RENAME_EXCHANGE`): a kill at any moment leaves
 /// either the old folder or the new one in place, and the other under a temporary's name,
-/// which later runs reclaim. Elsewhere the old folder is moved aside first.
-fn swap_folder(made: &Path, target: &Path) -> std::result::Result<(), String> {
+/// which later runs reclaim. Elsewhere the old folder is moved aside first. Once out of place,
+/// the old folder is checked again with `still_ours` (a file may have been saved into it
+/// during the work) and put back, with nothing replaced, where that fails.
+fn swap_folder(
+    made: &Path,
+    target: &Path,
+    still_ours: &StillOurs,
+) -> std::result::Result<(), String> {
     // The swap holds the registry, so an interrupt cannot land between its steps.
     let mut registry = TEMPORARIES.lock().unwrap_or_else(|e| e.into_inner());
     let exists = target.symlink_metadata().is_ok();
     if exists && exchange(made, target).is_ok() {
         // `made` now holds the old contents and stays registered: dropping it removes them.
-        return Ok(());
+        let Err(why) = recheck(still_ours, made, target) else {
+            return Ok(());
+        };
+        if exchange(made, target).is_ok() {
+            // `made` holds the new outputs again, and goes with them.
+            return Err(folder_changed(&why));
+        }
+        // The new folder stays in place; the old one must not be taken for a leftover.
+        registry.retain(|p| p.path != made);
+        return Err(kept_aside(
+            made,
+            target,
+            &why,
+            "the new outputs are in place",
+        ));
     }
     let old = temporary_in(&folder_of(target), target, TemporaryKind::MovedAside);
     if exists {
         std::fs::rename(target, &old)
             .map_err(|e| format!("cannot move the old folder aside: {e}"))?;
+        if let Err(why) = recheck(still_ours, &old, made) {
+            if std::fs::rename(&old, target).is_ok() {
+                return Err(folder_changed(&why));
+            }
+            return Err(kept_aside(&old, target, &why, "none of the new outputs is"));
+        }
     }
     if let Err(error) = std::fs::rename(made, target) {
         if exists {
@@ -401,6 +467,46 @@ fn swap_folder(made: &Path, target: &Path) -> std::result::Result<(), String> {
         let _ = std::fs::remove_dir_all(&old);
     }
     Ok(())
+}
+
+/// `still_ours` of the old folder against the new one; an old folder that holds nothing (or a
+/// file browser's litter only) is anyone's, as before the work.
+fn recheck(still_ours: &StillOurs, old: &Path, new: &Path) -> std::result::Result<(), String> {
+    let only_litter = std::fs::read_dir(old).is_ok_and(|entries| {
+        entries
+            .flatten()
+            .all(|entry| is_browser_litter(&entry.file_name().to_string_lossy()))
+    });
+    match only_litter {
+        true => Ok(()),
+        false => still_ours(old, new),
+    }
+}
+
+fn folder_changed(why: &str) -> String {
+    format!(
+        "the folder changed while the outputs were made ({why}), so it was left as it was and \
+         nothing was replaced: expected no new or changed files in it until the command ends \
+         (run it again)"
+    )
+}
+
+/// Where the old folder could not be put back: it is moved under a name that is no
+/// temporary's (a later run would reclaim that), or left where it is, and named.
+fn kept_aside(old: &Path, target: &Path, why: &str, outputs: &str) -> String {
+    let name = target.file_name().unwrap_or_default().to_string_lossy();
+    let kept = (1..100)
+        .map(|n| folder_of(target).join(format!("{name}.kept-{n}")))
+        .find(|candidate| candidate.symlink_metadata().is_err());
+    let kept = match kept {
+        Some(kept) if std::fs::rename(old, &kept).is_ok() => kept,
+        _ => old.to_path_buf(),
+    };
+    format!(
+        "the folder changed while the outputs were made ({why}) and could not be put back: \
+         {outputs}, and the old folder, with what changed in it, is {}",
+        kept.display()
+    )
 }
 
 /// Exchanges two paths in one step.
@@ -527,11 +633,7 @@ mod tests {
     fn a_folder_changes_as_a_whole_or_not_at_all() {
         let parent = tempfile::tempdir().unwrap();
         let target = parent.path().join("material");
-        let marked = |folder: &Path| match folder.join("marker").is_file() {
-            true => Ok(()),
-            false => Err("it has no marker".to_string()),
-        };
-        let ours: (&Ownership, &str) = (&marked, "a marker");
+        let ours = marked;
         let fill = |files: &'static [&'static str]| {
             move |folder: &Path| {
                 for file in files {
@@ -540,8 +642,8 @@ mod tests {
                 Ok(())
             }
         };
-        replace_folder_atomically(&target, ours, fill(&["marker", "a", "b"])).unwrap();
-        replace_folder_atomically(&target, ours, fill(&["marker", "a"])).unwrap();
+        replace_folder_atomically(&target, ours(), fill(&["marker", "a", "b"])).unwrap();
+        replace_folder_atomically(&target, ours(), fill(&["marker", "a"])).unwrap();
         let mut names: Vec<_> = std::fs::read_dir(&target)
             .unwrap()
             .map(|e| e.unwrap().file_name())
@@ -549,7 +651,7 @@ mod tests {
         names.sort();
         assert_eq!(names, ["a", "marker"], "the stale file b must be gone");
 
-        let failed = replace_folder_atomically(&target, ours, |folder| {
+        let failed = replace_folder_atomically(&target, ours(), |folder| {
             std::fs::write(folder.join("marker"), "new").unwrap();
             Err::<(), _>(Error::Cancelled)
         });
@@ -563,8 +665,90 @@ mod tests {
         let foreign = parent.path().join("documents");
         std::fs::create_dir(&foreign).unwrap();
         std::fs::write(foreign.join("letter.txt"), "keep me").unwrap();
-        assert!(replace_folder_atomically(&foreign, ours, fill(&["marker"])).is_err());
+        assert!(replace_folder_atomically(&foreign, ours(), fill(&["marker"])).is_err());
         assert!(foreign.join("letter.txt").is_file());
+    }
+
+    /// Ours: a folder holding a marker and no letter.
+    fn holds_a_marker(folder: &Path) -> std::result::Result<(), String> {
+        let letter = folder.join("letter.txt").exists();
+        match (folder.join("marker").is_file(), letter) {
+            (true, false) => Ok(()),
+            (false, _) => Err("it has no marker".to_string()),
+            (true, true) => Err("it holds letter.txt".to_string()),
+        }
+    }
+
+    fn marked() -> (&'static Ownership, &'static str) {
+        (&holds_a_marker, "a marker")
+    }
+
+    fn takes_anything(_: &Path) -> std::result::Result<(), String> {
+        Ok(())
+    }
+
+    fn anything() -> (&'static Ownership, &'static str) {
+        (&takes_anything, "anything")
+    }
+
+    #[test]
+    fn a_folder_that_changed_is_refused_before_any_output_is_put_in_place() {
+        let parent = tempfile::tempdir().unwrap();
+        let (file, target) = (parent.path().join("map.exr"), parent.path().join("slices"));
+        std::fs::create_dir(&target).unwrap();
+        std::fs::write(target.join("marker"), "old").unwrap();
+        let outcome: Result<()> = all_or_none(|| {
+            write_bytes_atomically(&file, b"map")?;
+            replace_folder_atomically(&target, marked(), |made| {
+                std::fs::write(made.join("marker"), "new").unwrap();
+                std::fs::write(target.join("letter.txt"), "keep me").unwrap();
+                Ok(())
+            })
+        });
+        let message = outcome.unwrap_err().to_string();
+        assert!(message.contains("the folder changed"), "{message}");
+        assert!(!file.exists(), "no output put in place");
+        assert_eq!(
+            std::fs::read_to_string(target.join("marker")).unwrap(),
+            "old"
+        );
+        assert!(target.join("letter.txt").is_file());
+        assert_eq!(std::fs::read_dir(parent.path()).unwrap().count(), 1);
+    }
+
+    #[test]
+    fn a_file_saved_into_the_old_folder_during_the_work_puts_it_back_unreplaced() {
+        let parent = tempfile::tempdir().unwrap();
+        let target = parent.path().join("material");
+        std::fs::create_dir(&target).unwrap();
+        std::fs::write(target.join("marker"), "old").unwrap();
+        let saved = target.join("letter.txt");
+        let outcome = replace_folder_atomically(&target, marked(), |made| {
+            std::fs::write(made.join("marker"), "new").unwrap();
+            // The user saves a letter into the folder while the outputs are made.
+            std::fs::write(&saved, "keep me").unwrap();
+            Ok(())
+        });
+        let message = outcome.unwrap_err().to_string();
+        assert!(
+            message.contains("the folder changed while the outputs were made"),
+            "{message}"
+        );
+        assert_eq!(std::fs::read_to_string(&saved).unwrap(), "keep me");
+        assert_eq!(
+            std::fs::read_to_string(target.join("marker")).unwrap(),
+            "old"
+        );
+        // Nothing else is left beside it: the new outputs went.
+        assert_eq!(std::fs::read_dir(parent.path()).unwrap().count(), 1);
+        // An empty folder stays anyone's to replace at the swap too.
+        let empty = parent.path().join("empty");
+        std::fs::create_dir(&empty).unwrap();
+        replace_folder_atomically(&empty, marked(), |made| {
+            std::fs::write(made.join("marker"), "new").unwrap();
+            Ok(())
+        })
+        .unwrap();
     }
 
     #[test]
@@ -616,14 +800,13 @@ mod tests {
     fn a_failed_folder_write_removes_the_parents_it_made() {
         let parent = tempfile::tempdir().unwrap();
         let target = parent.path().join("made/for/it/material");
-        let always: (&Ownership, &str) = (&|_: &Path| Ok(()), "anything");
         let failed: Result<()> = all_or_none(|| {
-            replace_folder_atomically(&target, always, |_| Ok(()))?;
+            replace_folder_atomically(&target, anything(), |_| Ok(()))?;
             Err(Error::Cancelled)
         });
         assert!(failed.is_err());
         assert_eq!(std::fs::read_dir(parent.path()).unwrap().count(), 0);
-        replace_folder_atomically(&target, always, |_| Ok(())).unwrap();
+        replace_folder_atomically(&target, anything(), |_| Ok(())).unwrap();
         assert!(target.is_dir(), "made where the write succeeds");
     }
 
@@ -657,8 +840,7 @@ mod tests {
         let folder_link = folder.path().join("linked");
         std::fs::create_dir(&real_folder).unwrap();
         std::os::unix::fs::symlink(&real_folder, &folder_link).unwrap();
-        let always: (&Ownership, &str) = (&|_: &Path| Ok(()), "anything");
-        replace_folder_atomically(&folder_link, always, |made| {
+        replace_folder_atomically(&folder_link, anything(), |made| {
             std::fs::write(made.join("marker"), b"x").map_err(|e| Error::Write {
                 path: made.to_path_buf(),
                 message: e.to_string(),

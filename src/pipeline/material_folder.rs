@@ -7,9 +7,10 @@
 
 use std::collections::HashSet;
 use std::path::{Path, PathBuf};
+use std::sync::{Arc, Mutex};
 
 use crate::error::{Error, Result};
-use crate::io::atomic::replace_folder_atomically;
+use crate::io::atomic::replace_folder_checked;
 
 /// The file that marks a folder as a material folder this tool wrote (and may replace).
 pub const MATERIAL_RECORD: &str = "material.json";
@@ -30,7 +31,7 @@ pub fn is_material_folder(folder: &Path) -> std::result::Result<(), String> {
 }
 
 /// Replaces the material folder `output_folder` as a whole (see
-/// [`replace_folder_atomically`]): the files its old record does not list are put into the
+/// [`crate::io::atomic::replace_folder_atomically`]): the files its old record does not list are put into the
 /// new folder first, then `fill` writes the material (over any of them at a path it writes: a
 /// file the material makes again). Returns `fill`'s value and the files kept.
 pub fn replace_material_folder_keeping<T>(
@@ -51,10 +52,36 @@ pub fn replace_material_folder_keeping<T>(
         }
         None => None,
     };
-    replace_folder_atomically(
+    // The files kept are those there before the work. One saved into the old folder during it,
+    // or one kept that changed there since (an editor's save by rename makes a new file, not
+    // the one linked into the new folder), would go with the old folder: the swap then puts the
+    // old folder back instead.
+    let known: HashSet<PathBuf> = kept
+        .as_ref()
+        .map(|(_, files)| files.iter().cloned().collect())
+        .unwrap_or_default();
+    let carried_over: Arc<Mutex<HashSet<PathBuf>>> = Arc::default();
+    let carried_now = Arc::clone(&carried_over);
+    let still_ours = move |old: &Path, new: &Path| {
+        is_material_folder(old)?;
+        let listed = listed_files(old).unwrap_or_default();
+        let carried = carried_now.lock().unwrap_or_else(|e| e.into_inner());
+        for file in unlisted_files(old, &listed)? {
+            if !known.contains(&file) {
+                return Err(format!("{} appeared in it", file.display()));
+            }
+            if carried.contains(&file) && !same_contents(&old.join(&file), &new.join(&file)) {
+                return Err(format!("{} changed in it", file.display()));
+            }
+        }
+        Ok(())
+    };
+    replace_folder_checked(
         output_folder,
         (&is_material_folder, MATERIAL_WORDS),
+        Box::new(still_ours),
         |made| {
+            // Each file carried, with the new folder's entry for it as carried.
             let mut carried = Vec::new();
             if let Some((old, files)) = &kept {
                 for file in files {
@@ -62,22 +89,60 @@ pub fn replace_material_folder_keeping<T>(
                         path: output_folder.join(file),
                         message: format!("cannot keep it in the new folder: {e}"),
                     })?;
-                    carried.push(file.clone());
+                    carried.push((file.clone(), entry_identity(&made.join(file))));
                 }
             }
             let value = fill(made)?;
-            // Those the material wrote again are its own now.
-            let kept = carried
+            // Those the material wrote again (another entry there now) are its own.
+            let kept: Vec<PathBuf> = carried
                 .into_iter()
-                .filter(|file| {
-                    kept.as_ref().is_some_and(|(old, _)| {
-                        crate::io::same_path::same_path(&old.join(file), &made.join(file))
-                    })
+                .filter(|(file, carried)| {
+                    carried.is_some() && entry_identity(&made.join(file)) == *carried
                 })
+                .map(|(file, _)| file)
                 .collect();
+            *carried_over.lock().unwrap_or_else(|e| e.into_inner()) =
+                kept.iter().cloned().collect();
             Ok((value, kept))
         },
     )
+}
+
+/// What tells one directory entry from another put at its path: its device and inode (a link
+/// itself, not what it names), or elsewhere its length and modification time.
+fn entry_identity(path: &Path) -> Option<(u64, u64)> {
+    let metadata = path.symlink_metadata().ok()?;
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::MetadataExt;
+        Some((metadata.dev(), metadata.ino()))
+    }
+    #[cfg(not(unix))]
+    {
+        let modified = metadata
+            .modified()
+            .ok()?
+            .duration_since(std::time::UNIX_EPOCH)
+            .ok()?;
+        Some((metadata.len(), modified.as_nanos() as u64))
+    }
+}
+
+/// Whether `first` and `second` hold the same: one file (a hard link), the same link, or the
+/// same bytes (a copy).
+fn same_contents(first: &Path, second: &Path) -> bool {
+    if crate::io::same_path::same_path(first, second) {
+        return true;
+    }
+    match (first.symlink_metadata(), second.symlink_metadata()) {
+        (Ok(a), Ok(b)) if a.file_type().is_symlink() && b.file_type().is_symlink() => {
+            std::fs::read_link(first).ok() == std::fs::read_link(second).ok()
+        }
+        (Ok(a), Ok(b)) if a.is_file() && b.is_file() && a.len() == b.len() => {
+            matches!((std::fs::read(first), std::fs::read(second)), (Ok(x), Ok(y)) if x == y)
+        }
+        _ => false,
+    }
 }
 
 /// Puts the file (or link) `from` at `to`: a hard link where the file system makes one (the
@@ -257,5 +322,64 @@ mod tests {
             is_material_folder(root).is_err(),
             "a record that does not parse"
         );
+    }
+
+    #[test]
+    fn a_file_saved_into_the_material_during_a_rebuild_keeps_the_old_folder() {
+        let parent = tempfile::tempdir().unwrap();
+        let folder = parent.path().join("material");
+        let write_material = |into: &Path, exr: &[u8]| {
+            std::fs::write(into.join("shading_map.exr"), exr).unwrap();
+            std::fs::write(
+                into.join(MATERIAL_RECORD),
+                r#"{"tool": "shadingmap", "files": ["shading_map.exr", "material.json"]}"#,
+            )
+            .unwrap();
+        };
+        std::fs::create_dir(&folder).unwrap();
+        write_material(&folder, b"old");
+        std::fs::write(folder.join("notes.txt"), b"kept").unwrap();
+        // A file there before the work is carried over.
+        let (_, kept) = replace_material_folder_keeping(&folder, |made| {
+            write_material(made, b"new");
+            Ok(())
+        })
+        .unwrap();
+        assert_eq!(kept, [PathBuf::from("notes.txt")]);
+        assert_eq!(std::fs::read(folder.join("notes.txt")).unwrap(), b"kept");
+        // One saved during the work would go with the old folder: the rebuild is refused and
+        // the old folder stays, the save in it.
+        let outcome = replace_material_folder_keeping(&folder, |made| {
+            write_material(made, b"newer");
+            std::fs::write(folder.join("retouched.psd"), b"an hour's work").unwrap();
+            Ok(())
+        });
+        let message = outcome.unwrap_err().to_string();
+        assert!(
+            message.contains("retouched.psd appeared in it"),
+            "{message}"
+        );
+        assert_eq!(
+            std::fs::read(folder.join("retouched.psd")).unwrap(),
+            b"an hour's work"
+        );
+        assert_eq!(
+            std::fs::read(folder.join("shading_map.exr")).unwrap(),
+            b"new"
+        );
+        assert_eq!(std::fs::read_dir(parent.path()).unwrap().count(), 1);
+        std::fs::remove_file(folder.join("retouched.psd")).unwrap();
+        // A kept file edited during the work, saved as editors do (a new file renamed over
+        // the old), is no longer the one carried over: the old folder stays too.
+        let outcome = replace_material_folder_keeping(&folder, |made| {
+            write_material(made, b"newer");
+            std::fs::write(folder.join("notes.new"), b"edited").unwrap();
+            std::fs::rename(folder.join("notes.new"), folder.join("notes.txt")).unwrap();
+            Ok(())
+        });
+        let message = outcome.unwrap_err().to_string();
+        assert!(message.contains("notes.txt changed in it"), "{message}");
+        assert_eq!(std::fs::read(folder.join("notes.txt")).unwrap(), b"edited");
+        assert_eq!(std::fs::read_dir(parent.path()).unwrap().count(), 1);
     }
 }

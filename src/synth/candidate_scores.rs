@@ -29,9 +29,11 @@ pub(super) struct ScoredQuery<'a> {
 }
 
 impl ScoredQuery<'_> {
-    /// The score of each of `candidates`, in their order: infinite for one that cannot be
-    /// within `tolerance` (a share, as `draw_near_best` takes it) of the lowest score, nor
-    /// below `bound` (a score some candidate is known to reach; infinity where none is).
+    /// The score of each of `candidates`, in their order, or infinity for one whose sum was
+    /// stopped: only ever one that cannot be within `tolerance` (a share, as `draw_near_best`
+    /// takes it) of the lowest score, nor below `bound` (a score some candidate is known to
+    /// reach; infinity where none is). Which of those are stopped depends on the order they
+    /// are scored in; the finite scores are exact.
     pub(super) fn scores(&self, candidates: &[(u32, u32)], tolerance: f64, bound: f64) -> Vec<f64> {
         let normalization = self.query.texels().max(1) as f64 * self.appearance_variance;
         let (width, height) = self.footprint;

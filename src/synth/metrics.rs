@@ -279,3 +279,50 @@ fn coherence(exemplar: &AppearanceImage, output: &AppearanceImage, seed: u64) ->
     }
     output_mean / exemplar_mean
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_stopped_search_finds_exactly_the_least_full_distance() {
+        let (width, height, dimensions) = (20u32, 18u32, 3usize);
+        let noise = |i: usize| ((i as f32 * 12.9898).sin() * 43_758.547).fract().abs();
+        let exemplar = AppearanceImage {
+            width,
+            height,
+            dimensions,
+            values: (0..(width * height) as usize * dimensions)
+                .map(noise)
+                .collect(),
+        };
+        let output = AppearanceImage {
+            values: exemplar.values.iter().map(|v| v * 0.8 + 0.1).collect(),
+            ..exemplar.clone()
+        };
+        let centres: Vec<(i64, i64)> = (RADIUS..height as i64 - RADIUS)
+            .flat_map(|y| (RADIUS..width as i64 - RADIUS).map(move |x| (x, y)))
+            .collect();
+        let side = (2 * RADIUS + 1) as usize;
+        for (x, y, wrap) in [(0, 0, true), (7, 9, true), (19, 17, true), (5, 5, false)] {
+            let query = neighbourhood(&output, x, y, wrap);
+            // Every full sum, in the same order, then the least.
+            let full = centres
+                .iter()
+                .map(|&(cx, cy)| {
+                    let mut total = 0.0f32;
+                    for (row, dy) in (-RADIUS..=RADIUS).enumerate() {
+                        for (column, dx) in (-RADIUS..=RADIUS).enumerate() {
+                            let p = &query[(row * side + column) * dimensions..][..dimensions];
+                            let q = exemplar.texel((cx + dx) as u32, (cy + dy) as u32);
+                            total += p.iter().zip(q).map(|(u, v)| (u - v) * (u - v)).sum::<f32>();
+                        }
+                    }
+                    total.sqrt()
+                })
+                .fold(f32::INFINITY, f32::min) as f64;
+            let stopped = nearest_distance(&query, &exemplar, centres.iter().copied());
+            assert_eq!(stopped.to_bits(), full.to_bits(), "at ({x}, {y})");
+        }
+    }
+}

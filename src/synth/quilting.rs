@@ -412,8 +412,8 @@ impl<'a> Quilter<'a> {
         };
         if let Some(audit) = audit {
             // The search is audited on its best, which the draw only departs from by the
-            // tolerance it is allowed; the pick is one of the origins, so no optimum is
-            // above its score.
+            // tolerance it is allowed; the best candidate is one of the origins, so the
+            // optimum is no higher than its score.
             let optimum = draw_near_best(&scored.scores(&self.origins, 0.0, score), 0.0, None)
                 .map_or(f64::INFINITY, |(optimum, _)| optimum);
             audit.record(index, score, optimum);

@@ -348,14 +348,11 @@ fn errors_are_coloured_on_a_terminal_only_and_never_with_no_color() {
         eprintln!("skipped: no `script` to give the command a terminal");
         return;
     }
-    let on_a_terminal = |no_color: Option<&str>| {
+    let on_a_terminal_with = |arguments: &str, no_color: Option<&str>| {
         let mut command = std::process::Command::new("script");
         command
             .args(["-qec"])
-            .arg(format!(
-                "{} info /nonexistent.exr",
-                env!("CARGO_BIN_EXE_shadingmap")
-            ))
+            .arg(format!("{} {arguments}", env!("CARGO_BIN_EXE_shadingmap")))
             .arg("/dev/null")
             .env("TERM", "xterm")
             .env_remove("NO_COLOR");
@@ -365,8 +362,15 @@ fn errors_are_coloured_on_a_terminal_only_and_never_with_no_color() {
         let output = command.output().unwrap();
         String::from_utf8_lossy(&output.stdout).into_owned()
     };
+    let on_a_terminal = |no_color| on_a_terminal_with("info /nonexistent.exr", no_color);
     let coloured = on_a_terminal(None);
     assert!(coloured.contains("\u{1b}[1;31merror:"), "{coloured:?}");
+    // The argument parser's errors too.
+    let parser = on_a_terminal_with("info --no-such-option", None);
+    assert!(
+        parser.contains("\u{1b}[1;31merror:\u{1b}[0m unexpected argument"),
+        "{parser:?}"
+    );
     let plain = on_a_terminal(Some("1"));
     assert!(
         plain.contains("error:") && !plain.contains('\u{1b}'),

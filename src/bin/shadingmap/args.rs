@@ -219,7 +219,7 @@ pub struct BenchArgs {
     pub peer: Option<PathBuf>,
     /// `bench editor`: frames each window draws (default: 100 a run, 300 with the default
     /// 3 runs). Fewer only check that it runs: the worker's build at start takes about 10.
-    #[arg(long, value_parser = clap::value_parser!(u64).range(10..=100_000))]
+    #[arg(long, value_parser = clap::value_parser!(u64).range(20..=100_000))]
     pub frames: Option<u64>,
 }
 

@@ -113,7 +113,7 @@ fn build_checked(args: BuildArgs) -> Result<()> {
     let outcome = build_material(&args.capture, &args.output, &options, &progress);
     bar.finish_and_clear();
     let report = outcome.map_err(|e| naming(e.into(), "cannot build", &args.capture))?;
-    print_build(&report, &args.output, started)?;
+    print_build(&report, &args.output, (started, "in"))?;
     if let Some(path) = &args.save_project {
         let project = Project {
             capture: args.capture.clone(),
@@ -135,8 +135,9 @@ fn naming(error: anyhow::Error, verb: &str, path: &Path) -> anyhow::Error {
     }
 }
 
-/// What a build did: warnings, the tiling, the lights, the map and the files.
-fn print_build(report: &BuildReport, output: &Path, started: Instant) -> Result<()> {
+/// What a build did: warnings, the tiling, the lights, the map and the files; `timed` is when
+/// the work started and the words before its time.
+fn print_build(report: &BuildReport, output: &Path, timed: (Instant, &str)) -> Result<()> {
     for warning in &report.warnings {
         crate::output::warning!("{warning}");
     }
@@ -161,13 +162,14 @@ fn print_build(report: &BuildReport, output: &Path, started: Instant) -> Result<
         );
     }
     say!(
-        "{}x{} texels, {} slices, a_max {:.5}, rho {:.4}, in {:.2} s",
+        "{}x{} texels, {} slices, a_max {:.5}, rho {:.4}, {} {:.2} s",
         report.size[0],
         report.size[1],
         report.slices,
         report.a_max,
         report.rho,
-        started.elapsed().as_secs_f64()
+        timed.1,
+        timed.0.elapsed().as_secs_f64()
     );
     if let Some(fit) = &report.capture_brdf {
         say!(
@@ -237,7 +239,8 @@ fn run_checked(args: RunArgs) -> Result<()> {
     outcome.map_err(|e| naming(e.into(), "cannot run", &args.project))?;
     let outputs = run.write(&project, &args.output)?;
     // The report lists every file of the folder (the compressed map and the render too).
-    print_build(&outputs.report, &args.output, started)?;
+    // The time is the whole run's: the render and the compression too.
+    print_build(&outputs.report, &args.output, (started, "every stage in"))?;
     write_json_if(args.report.json.as_deref(), &outputs.report)
 }
 

@@ -124,7 +124,7 @@ fn ground_truth(args: &EvalArgs) -> Result<()> {
         write_json(path, &report)?;
     }
     if let (Some(folder), Some(sheet)) = (&args.out, &report.contact_sheet) {
-        let ours: (&Ownership, &str) = (&holds_only_a_contact_sheet, "a contact sheet");
+        let ours: (&'static Ownership, &str) = (&holds_only_a_contact_sheet, "a contact sheet");
         replace_folder_atomically(folder, ours, |made| sheet.write(&made.join(CONTACT_SHEET)))?;
         let path = folder.join(CONTACT_SHEET);
         say!(

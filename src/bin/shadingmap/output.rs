@@ -184,13 +184,14 @@ pub fn labelled_line(warning: bool, line: fmt::Arguments) {
 }
 
 /// A message of several lines (the argument parser's, with its usage) on standard error, each
-/// line as [`stderr_line`] shows one.
+/// line as [`stderr_line`] shows one; a leading `error:` labelled as ours are ([`label`]).
 pub fn stderr_text(text: &str) {
-    let _ = writeln!(
-        std::io::stderr(),
-        "{}",
-        plain(&shorten_long_words(text), true)
-    );
+    let text = plain(&shorten_long_words(text), true);
+    let text = match text.strip_prefix("error:") {
+        Some(rest) => format!("{}{rest}", label(false)),
+        None => text,
+    };
+    let _ = writeln!(std::io::stderr(), "{text}");
 }
 
 /// The longest word (a path, a value) an error repeats whole.

@@ -1,7 +1,9 @@
 //! Export: the project's outputs into a folder (the material folder, the compressed map and a
 //! render), the same files `shadingmap run` writes for the saved project.
 
-use crate::export::{engine_export_refusal, ExportFormat, ExportOptions};
+use crate::export::{
+    engine_export_refusal, ExportFormat, ExportOptions, MapEncoding, Supercompression,
+};
 use crate::gui::app::EditorApp;
 
 pub fn settings(app: &mut EditorApp, ui: &mut egui::Ui) {
@@ -68,6 +70,7 @@ fn engine_export(app: &mut EditorApp, ui: &mut egui::Ui, ready: bool) {
     {
         ui.checkbox(on, *label);
     }
+    gpu_format(app, ui);
     let formats: Vec<ExportFormat> = ENGINE_FORMATS
         .iter()
         .zip(app.views.engine_formats)
@@ -93,6 +96,11 @@ fn engine_export(app: &mut EditorApp, ui: &mut egui::Ui, ready: bool) {
     {
         let options = ExportOptions {
             formats,
+            map_encoding: app.views.engine_encoding,
+            supercompression: match app.views.engine_zstd {
+                true => ExportOptions::default().supercompression,
+                false => Supercompression::None,
+            },
             brdf: app.project.render.brdf,
             rho: app.project.render.rho,
             ..ExportOptions::default()
@@ -101,6 +109,33 @@ fn engine_export(app: &mut EditorApp, ui: &mut egui::Ui, ready: bool) {
         app.worker
             .export_for_engines(app.project.clone(), folder, options);
     }
+}
+
+/// The KTX2 map's GPU format and supercompression, as `export --gpu-format` and
+/// `--supercompression` take them: what an engine ships (BC6H or BC7 at 1 byte a texel, against
+/// RGBA16F's 8).
+fn gpu_format(app: &mut EditorApp, ui: &mut egui::Ui) {
+    let encoding = &mut app.views.engine_encoding;
+    ui.horizontal(|ui| {
+        let label = ui.label("KTX2 map as:");
+        egui::ComboBox::from_id_salt("gpu format")
+            .selected_text(encoding.name())
+            .show_ui(ui, |ui| {
+                for (name, choice) in MapEncoding::ALL {
+                    ui.selectable_value(encoding, choice, format!("{name}: {}", choice.describe()));
+                }
+            })
+            .response
+            .labelled_by(label.id)
+            .on_hover_text(
+                "BC6H and BC7 are the block formats desktop engines ship (1 byte a texel; \
+                 RGBA16F takes 8)",
+            );
+    });
+    ui.checkbox(
+        &mut app.views.engine_zstd,
+        "zstd supercompression of the KTX2 levels",
+    );
 }
 
 pub fn view(app: &mut EditorApp, ui: &mut egui::Ui) {

@@ -44,6 +44,10 @@ pub struct Views {
     pub export_choice: crate::project::ExportChoice,
     /// Which engine formats "Export for engines" writes: KTX2, OpenEXR, PNG, shader snippets.
     pub engine_formats: [bool; 4],
+    /// How the KTX2 map's texels are stored (`export --gpu-format`).
+    pub engine_encoding: crate::export::MapEncoding,
+    /// Whether the KTX2 levels are zstd-supercompressed (`export --supercompression`).
+    pub engine_zstd: bool,
 }
 
 /// The RMS error (linear radiance, 0..1 for 8-bit captures) the budgets start at; the bundled
@@ -70,6 +74,8 @@ impl Default for Views {
             model_budget: DEFAULT_BUDGET,
             export_choice: crate::project::ExportChoice::default(),
             engine_formats: [true; 4],
+            engine_encoding: crate::export::MapEncoding::HalfFloat,
+            engine_zstd: true,
         }
     }
 }

@@ -82,9 +82,29 @@ fn export_for_engines_writes_the_formats_engines_read() {
     let folder = tempfile::tempdir().unwrap();
     let target = folder.path().join("engine");
     harness.state_mut().views.export_folder = target.display().to_string();
-    // PNGs off: the other three formats only.
+    // PNGs off: the other three formats only; the map in BC7 without zstd, picked in the
+    // step's GPU format choice and its supercompression tick.
     harness.state_mut().views.engine_formats[2] = false;
+    harness
+        .get_by_role_and_label(egui::accesskit::Role::ComboBox, "KTX2 map as:")
+        .click();
     harness.run_steps(2);
+    harness
+        .get_by_label("bc7: BC7 sRGB, radiance / radiance_scale")
+        .click();
+    harness.run_steps(2);
+    harness
+        .get_by_label("zstd supercompression of the KTX2 levels")
+        .click();
+    harness.run_steps(2);
+    assert_eq!(
+        harness.state().views.engine_encoding,
+        shadingmap::MapEncoding::Bc7
+    );
+    assert!(
+        !harness.state().views.engine_zstd,
+        "the tick turned zstd off"
+    );
     harness.get_by_label("Export for engines").click();
     settle(&mut harness);
     let exported = harness.state().results.exported.clone();
@@ -109,6 +129,8 @@ fn export_for_engines_writes_the_formats_engines_read() {
     let bytes = std::fs::read(target.join("shading_map.ktx2")).unwrap();
     let reader = ktx2::Reader::new(bytes.as_slice()).unwrap();
     assert_eq!(reader.header().layer_count, 6);
+    assert_eq!(reader.header().format, Some(ktx2::Format::BC7_SRGB_BLOCK));
+    assert_eq!(reader.header().supercompression_scheme, None);
     let wgsl = std::fs::read_to_string(target.join("shading_map.wgsl")).unwrap();
     assert!(wgsl.contains(&harness.state().project.render.brdf.to_string()));
 }
