@@ -386,6 +386,18 @@ fn round_six_numbers_named_as_typed_lists_without_repeats_and_a_materials_own_re
             vec!["eval", "--holdout", text(&capture), "--out", text(&export)],
             "--out belongs to the ground truth",
         ),
+        (
+            vec![
+                "eval",
+                "--holdout",
+                text(&capture),
+                "--out",
+                text(&export),
+                "--materials",
+                "weave",
+            ],
+            "--out and --materials belong to the ground truth",
+        ),
     ] {
         assert_refused(&shadingmap(&args), said);
     }
