@@ -180,10 +180,9 @@ impl std::str::FromStr for Light {
         let numbers: Vec<f32> = numbers
             .split(',')
             .map(|n| {
-                // Read wide, so a number that is one but overflows (1e300) is named as such
+                // A number that overflows f32 (1e300) parses to infinity: named as such
                 // rather than as bad syntax.
-                let wide = n.trim().parse::<f64>().map_err(|_| invalid())?;
-                let value = wide as f32;
+                let value = n.trim().parse::<f32>().map_err(|_| invalid())?;
                 if !value.is_finite() {
                     return Err(Error::parameter(
                         "light",

@@ -70,7 +70,8 @@ fn engine_export(app: &mut EditorApp, ui: &mut egui::Ui, ready: bool) {
     {
         ui.checkbox(on, *label);
     }
-    gpu_format(app, ui);
+    // The GPU format and zstd are the KTX2 files' only.
+    ui.add_enabled_ui(app.views.engine_formats[0], |ui| gpu_format(app, ui));
     let formats: Vec<ExportFormat> = ENGINE_FORMATS
         .iter()
         .zip(app.views.engine_formats)
