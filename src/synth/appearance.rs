@@ -16,6 +16,21 @@ pub struct AppearanceImage {
     pub values: Vec<f32>,
 }
 
+/// A `width` x `height` appearance image of `dims` values a texel, in -1..1 and varied with
+/// no pattern a search could exploit: the search and metric tests' exemplar.
+#[cfg(test)]
+pub(crate) fn test_image(width: u32, height: u32, dims: usize) -> AppearanceImage {
+    let values = (0..width as usize * height as usize * dims)
+        .map(|i| ((i * 7919) % 101) as f32 / 50.0 - 1.0)
+        .collect();
+    AppearanceImage {
+        width,
+        height,
+        dimensions: dims,
+        values,
+    }
+}
+
 impl AppearanceImage {
     /// The coordinates of texel (x, y).
     pub fn texel(&self, x: u32, y: u32) -> &[f32] {

@@ -72,23 +72,9 @@ impl ScoredQuery<'_> {
 mod tests {
     use super::*;
 
-    /// A 24x20 exemplar of 3 dimensions whose values look random, deterministically.
-    fn exemplar() -> AppearanceImage {
-        let (width, height, dimensions) = (24u32, 20u32, 3usize);
-        let values = (0..width as usize * height as usize * dimensions)
-            .map(|i| ((i as f32 * 12.9898).sin() * 43_758.547).fract().abs())
-            .collect();
-        AppearanceImage {
-            width,
-            height,
-            dimensions,
-            values,
-        }
-    }
-
     #[test]
     fn stopped_sums_are_never_the_ones_the_choice_could_take_and_the_rest_are_exact() {
-        let exemplar = exemplar();
+        let exemplar = crate::synth::appearance::test_image(24, 20, 3);
         let brightness: Vec<f32> = exemplar.values.iter().step_by(3).copied().collect();
         let balance = Balance::new(&[brightness], exemplar.width, exemplar.height);
         let desired = balance.desired();

@@ -287,15 +287,7 @@ mod tests {
     #[test]
     fn the_stopped_search_finds_exactly_the_least_full_distance() {
         let (width, height, dimensions) = (20u32, 18u32, 3usize);
-        let noise = |i: usize| ((i as f32 * 12.9898).sin() * 43_758.547).fract().abs();
-        let exemplar = AppearanceImage {
-            width,
-            height,
-            dimensions,
-            values: (0..(width * height) as usize * dimensions)
-                .map(noise)
-                .collect(),
-        };
+        let exemplar = crate::synth::appearance::test_image(width, height, dimensions);
         let output = AppearanceImage {
             values: exemplar.values.iter().map(|v| v * 0.8 + 0.1).collect(),
             ..exemplar.clone()

@@ -317,17 +317,7 @@ fn squared_distance(a: &[f32], b: &[f32]) -> f32 {
 mod tests {
     use super::*;
 
-    fn image(width: u32, height: u32, dims: usize) -> AppearanceImage {
-        let values = (0..width as usize * height as usize * dims)
-            .map(|i| ((i * 7919) % 101) as f32 / 50.0 - 1.0)
-            .collect();
-        AppearanceImage {
-            width,
-            height,
-            dimensions: dims,
-            values,
-        }
-    }
+    use crate::synth::appearance::test_image as image;
 
     #[test]
     fn runs_give_the_texel_by_texel_error() {
