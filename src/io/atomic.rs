@@ -633,7 +633,6 @@ mod tests {
     fn a_folder_changes_as_a_whole_or_not_at_all() {
         let parent = tempfile::tempdir().unwrap();
         let target = parent.path().join("material");
-        let ours = marked;
         let fill = |files: &'static [&'static str]| {
             move |folder: &Path| {
                 for file in files {
@@ -642,8 +641,8 @@ mod tests {
                 Ok(())
             }
         };
-        replace_folder_atomically(&target, ours(), fill(&["marker", "a", "b"])).unwrap();
-        replace_folder_atomically(&target, ours(), fill(&["marker", "a"])).unwrap();
+        replace_folder_atomically(&target, marked(), fill(&["marker", "a", "b"])).unwrap();
+        replace_folder_atomically(&target, marked(), fill(&["marker", "a"])).unwrap();
         let mut names: Vec<_> = std::fs::read_dir(&target)
             .unwrap()
             .map(|e| e.unwrap().file_name())
@@ -651,7 +650,7 @@ mod tests {
         names.sort();
         assert_eq!(names, ["a", "marker"], "the stale file b must be gone");
 
-        let failed = replace_folder_atomically(&target, ours(), |folder| {
+        let failed = replace_folder_atomically(&target, marked(), |folder| {
             std::fs::write(folder.join("marker"), "new").unwrap();
             Err::<(), _>(Error::Cancelled)
         });
@@ -665,7 +664,7 @@ mod tests {
         let foreign = parent.path().join("documents");
         std::fs::create_dir(&foreign).unwrap();
         std::fs::write(foreign.join("letter.txt"), "keep me").unwrap();
-        assert!(replace_folder_atomically(&foreign, ours(), fill(&["marker"])).is_err());
+        assert!(replace_folder_atomically(&foreign, marked(), fill(&["marker"])).is_err());
         assert!(foreign.join("letter.txt").is_file());
     }
 

@@ -31,9 +31,10 @@ pub fn is_material_folder(folder: &Path) -> std::result::Result<(), String> {
 }
 
 /// Replaces the material folder `output_folder` as a whole (see
-/// [`crate::io::atomic::replace_folder_atomically`]): the files its old record does not list are put into the
-/// new folder first, then `fill` writes the material (over any of them at a path it writes: a
-/// file the material makes again). Returns `fill`'s value and the files kept.
+/// [`crate::io::atomic::replace_folder_atomically`]): the files its old record does not list
+/// are put into the new folder first, then `fill` writes the material (over any of them at a
+/// path it writes: a file the material makes again). Returns `fill`'s value and the files
+/// kept.
 pub fn replace_material_folder_keeping<T>(
     output_folder: &Path,
     fill: impl FnOnce(&Path) -> Result<T>,

@@ -14,7 +14,9 @@ use crate::outputs::Outputs;
 use crate::spinner;
 
 pub fn export(args: ExportArgs) -> Result<()> {
-    let outputs = match record_folder(&args.input) {
+    // Walked once: whether the input is a material's own record decides what is read.
+    let record = record_folder(&args.input).map(Path::to_path_buf);
+    let outputs = match &record {
         Some(folder) => Outputs::default().reading_folder(folder),
         None => Outputs::default().reading(&args.input),
     };
@@ -26,7 +28,7 @@ pub fn export(args: ExportArgs) -> Result<()> {
             crate::outputs::MATERIAL_WORDS,
         )
         .file("--json", &args.report.json, &["json"])
-        .write(|| export_checked(args))
+        .write(|| export_checked(args, record.as_deref()))
 }
 
 /// The material folder whose own record `input` is (`MATERIAL/material.json`): it names the
@@ -41,12 +43,13 @@ fn record_folder(input: &Path) -> Option<&Path> {
     .then_some(folder)
 }
 
-fn export_checked(args: ExportArgs) -> Result<()> {
+/// `record`: the material folder whose record the input is, if it is one.
+fn export_checked(args: ExportArgs, record: Option<&Path>) -> Result<()> {
     crate::args::refuse_repeats("--format", &args.format, |f| {
         format!("{f:?}").to_lowercase()
     })?;
     let is_project = args.input.extension().is_some_and(|e| e == "json");
-    let (map, compressed, render) = if let Some(folder) = record_folder(&args.input) {
+    let (map, compressed, render) = if let Some(folder) = record {
         folder_material(folder)?
     } else if is_project {
         project_material(&args.input)?
